@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.20)
+project(xmogen LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(XMOGEN_BUILD_STUDIO "Build the GL/GLFW/ImGui studio" OFF)
+option(XMOGEN_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+if(XMOGEN_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+# Where the shipped resources live; the CLI falls back to this when run from the build tree.
+set(XMOGEN_RESOURCE_DIR "${CMAKE_SOURCE_DIR}/resources")
+# Real motion capture for tests, outside the product (tests skip with a message when absent).
+set(XMOGEN_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Folder holding realdata/ and species/")
+
+add_subdirectory(core)
+add_subdirectory(app)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

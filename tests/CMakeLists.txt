@@ -1,0 +1,15 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+# One test binary per module folder; one CTest entry per Catch2 test case.
+add_library(xmogen_test_main OBJECT test_main.cpp)
+target_link_libraries(xmogen_test_main PUBLIC Catch2::Catch2)
+
+file(GLOB XMOGEN_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
+add_executable(xmogen_core_tests ${XMOGEN_CORE_TEST_SOURCES} $<TARGET_OBJECTS:xmogen_test_main>)
+target_link_libraries(xmogen_core_tests PRIVATE xmogen_core Catch2::Catch2)
+target_compile_definitions(xmogen_core_tests PRIVATE
+  XMOGEN_SHARED_DIR="${XMOGEN_SHARED_DIR}"
+  XMOGEN_XMOGEN_EXE="$<TARGET_FILE:xmogen>")
+catch_discover_tests(xmogen_core_tests
+  PROPERTIES ENVIRONMENT "XMOGEN_RESOURCE_DIR=${XMOGEN_RESOURCE_DIR}")
