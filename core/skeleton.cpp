@@ -46,11 +46,11 @@ struct RestSpec {
 // forward and down, the collar rises outward to the shoulder, the arms are horizontal. The tail
 // bones have length 0 for humans; their direction (backwards) only matters for other species.
 constexpr RestSpec kBipedRest[] = {
-    {kLeftHip, {0.55, -0.83, 0}},    {kSpine1, {0, 1, -0.05}},   {kLeftKnee, {0, -1, 0}},
-    {kSpine2, {0, 1, 0.05}},         {kLeftAnkle, {0, -1, 0}},   {kSpine3, {0, 1, 0}},
-    {kLeftFoot, {0, -0.45, 0.89}},   {kNeck, {0, 1, -0.1}},      {kLeftCollar, {0.55, 0.83, 0}},
-    {kHead, {0, 0.95, 0.3}},         {kLeftShoulder, {1, 0.2, 0}}, {kLeftElbow, {1, 0, 0}},
-    {kLeftWrist, {1, 0, 0}},         {kTail1, {0, -0.3, -1}},    {kTail2, {0, -0.5, -1}},
+    {kLeftHip, {0.7, -0.71, 0}},   {kSpine1, {0, 1, -0.05}},     {kLeftKnee, {0, -1, 0}},
+    {kSpine2, {0, 1, 0.05}},       {kLeftAnkle, {0, -1, 0}},     {kSpine3, {0, 1, 0}},
+    {kLeftFoot, {0, -0.45, 0.89}}, {kNeck, {0, 1, -0.1}},        {kLeftCollar, {0.55, 0.83, 0}},
+    {kHead, {0, 0.95, 0.3}},       {kLeftShoulder, {1, 0.2, 0}}, {kLeftElbow, {1, 0, 0}},
+    {kLeftWrist, {1, 0, 0}},       {kTail1, {0, -0.3, -1}},      {kTail2, {0, -0.5, -1}},
     {kTail3, {0, -0.7, -1}},
 };
 
@@ -61,12 +61,14 @@ constexpr RestSpec kBipedRest[] = {
 // elbow -> fore foot (forearm and foot as one rigid segment, vertical). Neck rises forward to the
 // poll; the head points forward and a little down. The tail hangs back and down.
 constexpr RestSpec kQuadrupedRest[] = {
-    {kLeftHip, {0.95, -0.3, 0}},      {kSpine1, {0, 0.05, 1}},      {kLeftKnee, {0, -0.87, 0.5}},
-    {kSpine2, {0, 0, 1}},             {kLeftAnkle, {0, -0.7, -0.71}}, {kSpine3, {0, 0.08, 1}},
-    {kLeftFoot, {0, -0.99, 0.12}},    {kNeck, {0, 0.7, 0.71}},      {kLeftCollar, {0.5, -0.87, 0.05}},
-    {kHead, {0, -0.35, 0.94}},        {kLeftShoulder, {0, -0.85, 0.53}},
-    {kLeftElbow, {0, -0.87, -0.5}},   {kLeftWrist, {0, -1, 0.04}},  {kTail1, {0, -0.3, -0.95}},
-    {kTail2, {0, -0.6, -0.8}},        {kTail3, {0, -0.8, -0.6}},
+    {kLeftHip, {0.95, -0.3, 0}},       {kSpine1, {0, 0.05, 1}},
+    {kLeftKnee, {0, -0.87, 0.5}},      {kSpine2, {0, 0, 1}},
+    {kLeftAnkle, {0, -0.7, -0.71}},    {kSpine3, {0, 0.08, 1}},
+    {kLeftFoot, {0, -0.99, 0.12}},     {kNeck, {0, 0.7, 0.71}},
+    {kLeftCollar, {0.5, -0.87, 0.05}}, {kHead, {0, -0.35, 0.94}},
+    {kLeftShoulder, {0, -0.85, 0.53}}, {kLeftElbow, {0, -0.87, -0.5}},
+    {kLeftWrist, {0, -1, 0.04}},       {kTail1, {0, -0.3, -0.95}},
+    {kTail2, {0, -0.6, -0.8}},         {kTail3, {0, -0.8, -0.6}},
 };
 
 template <size_t N>

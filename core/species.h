@@ -29,18 +29,19 @@ struct GaitParams {
 };
 
 struct Species {
-  std::string id;              // "tiger", "human_adult_man"
-  std::string display_name;    // "tiger", "adult man"
-  std::string scientific_name; // "Panthera tigris"
-  std::string wordnet_lemma;   // WordNet noun used for the condition vector ("tiger")
-  std::string family;          // coarse group for captions and splits: felid, canid, human, ...
+  std::string id;               // "tiger", "human_adult_man"
+  std::string display_name;     // "tiger", "adult man"
+  std::string scientific_name;  // "Panthera tigris"
+  std::string wordnet_lemma;    // WordNet noun used for the condition vector ("tiger")
+  std::string family;           // coarse group for captions and splits: felid, canid, human, ...
   BodyPlan plan = BodyPlan::kQuadruped;
   bool has_tail = false;
-  BoneLengths bones{};          // reference bone lengths (DESIGN §2), metres
-  double shoulder_height_m = 0; // withers (quadrupeds) / acromion (humans)
-  double hip_height_m = 0;      // hip joint height standing: leg length in the Froude sense
+  BoneLengths bones{};           // reference bone lengths (DESIGN §2), metres
+  double shoulder_height_m = 0;  // withers (quadrupeds) / acromion (humans)
+  double hip_height_m = 0;       // hip joint height standing: leg length in the Froude sense
   double mass_kg = 0;
   GaitParams gait;
+  std::string source;  // where the measurements come from (citation text)
 
   bool hasGait(std::string_view name) const;
 };

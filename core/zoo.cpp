@@ -6,8 +6,7 @@
 namespace xmogen {
 
 std::vector<ActionKind> actionsFor(const Species& species) {
-  return species.plan == BodyPlan::kBiped ? bipedActionsFor(species)
-                                          : quadrupedActionsFor(species);
+  return species.plan == BodyPlan::kBiped ? bipedActionsFor(species) : quadrupedActionsFor(species);
 }
 
 std::vector<ActionSpec> planActions(const Species& species, Rng& rng) {
@@ -15,8 +14,7 @@ std::vector<ActionSpec> planActions(const Species& species, Rng& rng) {
                                           : planQuadrupedActions(species, rng);
 }
 
-MotionClip synthesizeMotion(const Species& species, const std::vector<ActionSpec>& plan,
-                            Rng& rng) {
+MotionClip synthesizeMotion(const Species& species, const std::vector<ActionSpec>& plan, Rng& rng) {
   return species.plan == BodyPlan::kBiped ? synthesizeBiped(species, plan, rng)
                                           : synthesizeQuadruped(species, plan, rng);
 }

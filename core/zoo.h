@@ -15,8 +15,8 @@ namespace xmogen {
 
 struct ZooClip {
   std::string species_id;
-  std::vector<ActionSpec> actions;  // in play order
-  MotionClip motion;                // 20 fps, 2-10 s
+  std::vector<ActionSpec> actions;    // in play order
+  MotionClip motion;                  // 20 fps, 2-10 s
   std::vector<std::string> captions;  // 2-3 captions, each describing the whole clip
 };
 

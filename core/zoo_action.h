@@ -54,11 +54,11 @@ enum class Side { kNone, kLeft, kRight, kBoth };
 struct ActionSpec {
   ActionKind kind = ActionKind::kStandStill;
   Pace pace = Pace::kNormal;
-  double duration_s = 0;  // time given to this action inside the clip (blends included)
-  double speed_mps = 0;   // ground speed for locomotion and forward jumps; 0 otherwise
-  double turn_deg = 0;    // heading change over the action, positive = left (counter-clockwise
-                          // seen from above); for locomotion an arc, for kTurnInPlace on the spot
-  int repeats = 1;        // jumps, waves, kicks, punches, claps, squats, jacks
+  double duration_s = 0;    // time given to this action inside the clip (blends included)
+  double speed_mps = 0;     // ground speed for locomotion and forward jumps; 0 otherwise
+  double turn_deg = 0;      // heading change over the action, positive = left (counter-clockwise
+                            // seen from above); for locomotion an arc, for kTurnInPlace on the spot
+  int repeats = 1;          // jumps, waves, kicks, punches, claps, squats, jacks
   Side side = Side::kNone;  // limb for wave/kick/punch, direction for kSidestep
 };
 

@@ -1,4 +1,5 @@
-// Quadruped half of the procedural zoo (every four-legged species). See core/zoo.h for the contract.
+// Quadruped half of the procedural zoo (every four-legged species). See core/zoo.h for the
+// contract.
 #pragma once
 
 #include <vector>
@@ -12,6 +13,7 @@ namespace xmogen {
 
 std::vector<ActionKind> quadrupedActionsFor(const Species& species);
 std::vector<ActionSpec> planQuadrupedActions(const Species& species, Rng& rng);
-MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionSpec>& plan, Rng& rng);
+MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionSpec>& plan,
+                               Rng& rng);
 
 }  // namespace xmogen

@@ -8,6 +8,7 @@ target_link_libraries(xmogen_test_main PUBLIC Catch2::Catch2)
 file(GLOB XMOGEN_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
 add_executable(xmogen_core_tests ${XMOGEN_CORE_TEST_SOURCES} $<TARGET_OBJECTS:xmogen_test_main>)
 target_link_libraries(xmogen_core_tests PRIVATE xmogen_core Catch2::Catch2)
+target_include_directories(xmogen_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(xmogen_core_tests PRIVATE
   XMOGEN_SHARED_DIR="${XMOGEN_SHARED_DIR}"
   XMOGEN_XMOGEN_EXE="$<TARGET_FILE:xmogen>")

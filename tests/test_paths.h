@@ -15,7 +15,8 @@ inline std::filesystem::path sharedDir() { return XMOGEN_SHARED_DIR; }
 inline std::filesystem::path sharedPath(const std::string& relative) {
   const std::filesystem::path p = sharedDir() / relative;
   if (!std::filesystem::exists(p)) {
-    WARN("SKIPPED: " << p.string() << " is absent (real data lives in ../shared, outside the repo)");
+    WARN("SKIPPED: " << p.string()
+                     << " is absent (real data lives in ../shared, outside the repo)");
     return {};
   }
   return p;

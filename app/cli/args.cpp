@@ -84,7 +84,8 @@ double Args::getDouble(const std::string& option, double fallback) const {
   const std::string s = get(option);
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || *end != '\0') throw UsageError("--" + option + " expects a number, got '" + s + "'");
+  if (s.empty() || *end != '\0')
+    throw UsageError("--" + option + " expects a number, got '" + s + "'");
   return v;
 }
 

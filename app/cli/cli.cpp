@@ -15,6 +15,7 @@ namespace {
 
 // Every verb, in the order `xmogen --help` lists them.
 const std::vector<const Command*> kCommands = {
+    &kSpeciesBuildCommand,
 };
 
 void printOverview(std::ostream& os) {
@@ -50,17 +51,18 @@ int run(int argc, char** argv) {
       std::ostream& os = a.size() == 1 ? std::cerr : std::cout;
       os << "xmogen " << a[0] << ": choose one of:\n";
       for (const Command* c : kCommands)
-        if (a[0] == c->verb) os << "  xmogen " << c->verb << " " << c->subverb << "  " << c->summary << "\n";
+        if (a[0] == c->verb)
+          os << "  xmogen " << c->verb << " " << c->subverb << "  " << c->summary << "\n";
       return a.size() == 1 ? 2 : 0;
     }
-    std::cerr << "xmogen: unknown command '" << a[0] << (a.size() > 1 && verb_known ? " " + a[1] : "")
-              << "' (try xmogen --help)\n";
+    std::cerr << "xmogen: unknown command '" << a[0]
+              << (a.size() > 1 && verb_known ? " " + a[1] : "") << "' (try xmogen --help)\n";
     return 2;
   }
   const size_t skip = *found->subverb ? 2 : 1;
   std::vector<std::string> rest(a.begin() + skip, a.end());
-  const std::string name =
-      std::string("xmogen ") + found->verb + (*found->subverb ? std::string(" ") + found->subverb : "");
+  const std::string name = std::string("xmogen ") + found->verb +
+                           (*found->subverb ? std::string(" ") + found->subverb : "");
   for (const std::string& r : rest) {
     if (r == "--help" || r == "-h") {
       std::cout << found->usage;

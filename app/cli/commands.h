@@ -7,10 +7,10 @@
 namespace xmogen::cli {
 
 struct Command {
-  const char* verb;      // "data"
-  const char* subverb;   // "synth", or "" for a verb without subverbs
-  const char* summary;   // one line for `xmogen --help`
-  const char* usage;     // full help text printed by `--help` and on usage errors
+  const char* verb;     // "data"
+  const char* subverb;  // "synth", or "" for a verb without subverbs
+  const char* summary;  // one line for `xmogen --help`
+  const char* usage;    // full help text printed by `--help` and on usage errors
   // Runs with the arguments after the (sub)verb. Returns the exit code; throws UsageError for
   // bad arguments and std::exception for runtime failures.
   int (*run)(const std::vector<std::string>& args);

@@ -13,7 +13,7 @@ TEST_CASE("joint table: parents precede children and mirrors are symmetric", "[s
     CHECK(t[t[j].mirror].mirror == j);
   }
   // HumanML3D parents for joints 0-21 (DESIGN §2) and the tail chain.
-  const int expected[kNumJoints] = {-1, 0, 0, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9,
+  const int expected[kNumJoints] = {-1, 0, 0,  0,  1,  2,  3,  4,  5,  6, 7,  8, 9,
                                     9,  9, 12, 13, 14, 16, 17, 18, 19, 0, 22, 23};
   for (int j = 0; j < kNumJoints; ++j) CHECK(parentOf(j) == expected[j]);
   CHECK(jointIndex("left_wrist") == kLeftWrist);

@@ -1,0 +1,17 @@
+// Writes that never leave a half-written file: data goes to a temporary file in the same folder,
+// is flushed, and is renamed over the target (rename is atomic on POSIX file systems).
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+namespace xmogen {
+
+// Throws std::runtime_error naming the path on any failure; the target is then untouched.
+void writeFileAtomically(const std::filesystem::path& path, std::string_view bytes);
+
+// Reads a whole file; throws std::runtime_error naming the path when it cannot.
+std::string readFile(const std::filesystem::path& path);
+
+}  // namespace xmogen
