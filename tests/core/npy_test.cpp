@@ -1,0 +1,87 @@
+#include "core/npy.h"
+
+#include <filesystem>
+
+#include <catch2/catch.hpp>
+
+#include "core/atomic_file.h"
+#include "test_paths.h"
+
+using namespace xmogen;
+
+namespace {
+
+std::filesystem::path tmp(const std::string& name) {
+  return std::filesystem::temp_directory_path() / ("xmogen_npy_test_" + name);
+}
+
+std::string readError(const std::string& bytes) {
+  const auto p = tmp("bad.npy");
+  writeFileAtomically(p, bytes);
+  try {
+    readNpy(p);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("npy float32 and float64 round-trip with shape", "[npy]") {
+  std::vector<float> f(2 * 3 * 4);
+  for (size_t i = 0; i < f.size(); ++i) f[i] = 0.25f * i - 1.5f;
+  writeNpyFloat32(tmp("f32.npy"), {2, 3, 4}, f.data());
+  const NpyArray a = readNpy(tmp("f32.npy"));
+  CHECK(a.shape == std::vector<int64_t>{2, 3, 4});
+  CHECK_FALSE(a.was_float64);
+  for (size_t i = 0; i < f.size(); ++i) CHECK(a.data[i] == f[i]);
+
+  std::vector<double> d{1e-300, -2.5, 3.141592653589793};
+  writeNpyFloat64(tmp("f64.npy"), {3}, d.data());
+  const NpyArray b = readNpy(tmp("f64.npy"));
+  CHECK(b.shape == std::vector<int64_t>{3});
+  CHECK(b.was_float64);
+  CHECK(b.data == d);
+  // numpy's layout: the data starts at a multiple of 64 bytes, header ends with '\n'.
+  const std::string bytes = encodeNpy({3}, d.data(), true);
+  const size_t data_start = bytes.size() - 3 * 8;
+  CHECK(data_start % 64 == 0);
+  CHECK(bytes[data_start - 1] == '\n');
+  CHECK(bytes.find("'shape': (3,)") != std::string::npos);
+}
+
+TEST_CASE("npy reads the real HumanML3D clip and MoMask's float64 vectors", "[npy][realdata]") {
+  const auto joints = test::sharedPath("realdata/human/humanml3d/new_joints/012314.npy");
+  if (!joints.empty()) {
+    const NpyArray a = readNpy(joints);
+    CHECK(a.shape == std::vector<int64_t>{170, 22, 3});
+    CHECK_FALSE(a.was_float64);
+  }
+  const auto vecs = test::sharedPath("realdata/human/humanml3d/momask_example_000612_vecs.npy");
+  if (!vecs.empty()) {
+    const NpyArray b = readNpy(vecs);
+    CHECK(b.shape == std::vector<int64_t>{199, 263});
+    CHECK(b.was_float64);
+  }
+}
+
+TEST_CASE("npy refuses other dtypes, Fortran order, big endian and truncation", "[npy]") {
+  std::vector<float> f(6, 1.0f);
+  const std::string good = encodeNpy({2, 3}, f.data(), false);
+  auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string s = good;
+    s.replace(s.find(from), from.size(), to);
+    return s;
+  };
+  CHECK_THAT(readError(replaced("<f4", "<i4")), Catch::Contains("bad.npy") &&
+                                                      Catch::Contains("dtype '<i4'"));
+  CHECK_THAT(readError(replaced("<f4", ">f4")), Catch::Contains("dtype '>f4'"));
+  CHECK_THAT(readError(replaced("False", "True ")), Catch::Contains("Fortran"));
+  CHECK_THAT(readError(good.substr(0, good.size() - 5)),
+             Catch::Contains("truncated data") && Catch::Contains("expected 24"));
+  CHECK_THAT(readError(good.substr(0, 20)), Catch::Contains("truncated npy header"));
+  CHECK_THAT(readError("hello world, not numpy"), Catch::Contains("magic"));
+  CHECK_THAT(readError(good + "xx"), Catch::Contains("trailing bytes"));
+  CHECK_THROWS_WITH(readNpy(tmp("does_not_exist.npy")), Catch::Contains("cannot open"));
+}
