@@ -32,7 +32,9 @@ MotionClip clipFromNpy(const NpyArray& a, const std::filesystem::path& source) {
   return clip;
 }
 
-MotionClip readClipNpy(const std::filesystem::path& path) { return clipFromNpy(readNpy(path), path); }
+MotionClip readClipNpy(const std::filesystem::path& path) {
+  return clipFromNpy(readNpy(path), path);
+}
 
 void writeClipNpy(const std::filesystem::path& path, const MotionClip& clip) {
   writeNpyFloat32(path, {clip.frames, kNumJoints, 3}, clip.xyz.data());

@@ -7,20 +7,36 @@
 
 namespace xmogen {
 
-FeatureStats FeatureStats::compute(const std::vector<const MotionFeatures*>& clips) {
-  std::array<double, kFeatureDim> sum{}, sum_sq{};
-  double n = 0;
-  for (const MotionFeatures* f : clips) {
-    for (int r = 0; r < f->rows; ++r) {
-      for (int c = 0; c < kFeatureDim; ++c) {
-        const double v = f->at(r, c);
-        sum[c] += v;
-        sum_sq[c] += v * v;
-      }
+void FeatureMoments::add(const MotionFeatures& f) {
+  for (int r = 0; r < f.rows; ++r) {
+    for (int c = 0; c < kFeatureDim; ++c) {
+      const double v = f.at(r, c);
+      sum[c] += v;
+      sum_sq[c] += v * v;
     }
-    n += f->rows;
   }
-  if (n < 2) throw std::invalid_argument("FeatureStats::compute: need at least 2 feature rows");
+  rows += f.rows;
+}
+
+void FeatureMoments::merge(const FeatureMoments& o) {
+  for (int c = 0; c < kFeatureDim; ++c) {
+    sum[c] += o.sum[c];
+    sum_sq[c] += o.sum_sq[c];
+  }
+  rows += o.rows;
+}
+
+FeatureStats FeatureStats::compute(const std::vector<const MotionFeatures*>& clips) {
+  FeatureMoments m;
+  for (const MotionFeatures* f : clips) m.add(*f);
+  return fromMoments(m);
+}
+
+FeatureStats FeatureStats::fromMoments(const FeatureMoments& m) {
+  const double n = m.rows;
+  const auto& sum = m.sum;
+  const auto& sum_sq = m.sum_sq;
+  if (n < 2) throw std::invalid_argument("FeatureStats: need at least 2 feature rows");
   FeatureStats s;
   std::array<double, kFeatureDim> sd{};
   for (int c = 0; c < kFeatureDim; ++c) {

@@ -11,6 +11,17 @@
 
 namespace xmogen {
 
+// Running sums of features, kept in double. Merging in a fixed order gives bit-identical
+// statistics however the work was split across threads.
+struct FeatureMoments {
+  std::array<double, kFeatureDim> sum{};
+  std::array<double, kFeatureDim> sum_sq{};
+  double rows = 0;
+
+  void add(const MotionFeatures& f);
+  void merge(const FeatureMoments& other);
+};
+
 struct FeatureStats {
   std::array<float, kFeatureDim> mean{};
   std::array<float, kFeatureDim> std{};
@@ -18,6 +29,7 @@ struct FeatureStats {
   // Accumulated in double over every row of every clip. A group whose spread is (near) zero
   // gets std 1 so normalising never divides by zero.
   static FeatureStats compute(const std::vector<const MotionFeatures*>& clips);
+  static FeatureStats fromMoments(const FeatureMoments& m);
   // stats/mean.npy and stats/std.npy, float32 (76,). Throws naming the file on errors.
   static FeatureStats load(const std::filesystem::path& stats_dir);
   void save(const std::filesystem::path& stats_dir) const;

@@ -51,8 +51,8 @@ MotionClip decodeFeatures(const MotionFeatures& f, const RootStart& start) {
   double heading = start.heading_rad;
   double x = start.x, z = start.z;
   for (int t = 0; t < f.rows; ++t) {
-    const Vec3 step = rotateY(
-        Vec3{f.at(t, kRootVelocityFeature), 0, f.at(t, kRootVelocityFeature + 1)}, heading);
+    const Vec3 step =
+        rotateY(Vec3{f.at(t, kRootVelocityFeature), 0, f.at(t, kRootVelocityFeature + 1)}, heading);
     x += step.x;
     z += step.z;
     heading += 2.0 * f.at(t, kRootYawFeature);

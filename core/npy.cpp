@@ -94,8 +94,9 @@ NpyArray readNpy(const std::filesystem::path& path) {
     item = 8;
     out.was_float64 = true;
   } else {
-    fail(path, "dtype " + descr + " is not supported (expected little-endian float32 '<f4' or "
-               "float64 '<f8')");
+    fail(path, "dtype " + descr +
+                   " is not supported (expected little-endian float32 '<f4' or "
+                   "float64 '<f8')");
   }
   if (headerValue(header, "fortran_order", path) != "False")
     fail(path, "Fortran-ordered arrays are not supported (expected C order)");

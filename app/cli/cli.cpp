@@ -15,6 +15,7 @@ namespace {
 
 // Every verb, in the order `xmogen --help` lists them.
 const std::vector<const Command*> kCommands = {
+    &kDataStatsCommand,
     &kSpeciesBuildCommand,
 };
 

@@ -38,7 +38,8 @@ MotionClip spinningClip(BodyPlan plan, int frames, double turns) {
   MotionClip clip(frames);
   for (int t = 0; t < frames; ++t) {
     const double heading = 2 * kPi * turns * t / (frames - 1);
-    const Vec3 offset{1.5 * std::sin(heading), 0.02 * std::sin(0.3 * t), 1.5 * (1 - std::cos(heading))};
+    const Vec3 offset{1.5 * std::sin(heading), 0.02 * std::sin(0.3 * t),
+                      1.5 * (1 - std::cos(heading))};
     for (int j = 0; j < kNumJoints; ++j) clip.setJoint(t, j, rotateY(rest[j], heading) + offset);
   }
   return clip;
@@ -102,7 +103,8 @@ TEST_CASE("feature stats: group-averaged std, normalise/denormalise inverse, sav
   for (int r = 0; r < f.rows; ++r) mean0 += f.at(r, kRootHeightFeature);
   CHECK(mean0 / f.rows == Approx(0).margin(1e-4));
   s.denormalize(f);
-  for (size_t i = 0; i < f.values.size(); ++i) CHECK(f.values[i] == Approx(orig.values[i]).margin(1e-5));
+  for (size_t i = 0; i < f.values.size(); ++i)
+    CHECK(f.values[i] == Approx(orig.values[i]).margin(1e-5));
   const auto dir = std::filesystem::temp_directory_path() / "xmogen_stats_test";
   s.save(dir);
   const FeatureStats back = FeatureStats::load(dir);

@@ -74,8 +74,8 @@ TEST_CASE("npy refuses other dtypes, Fortran order, big endian and truncation", 
     s.replace(s.find(from), from.size(), to);
     return s;
   };
-  CHECK_THAT(readError(replaced("<f4", "<i4")), Catch::Contains("bad.npy") &&
-                                                      Catch::Contains("dtype '<i4'"));
+  CHECK_THAT(readError(replaced("<f4", "<i4")),
+             Catch::Contains("bad.npy") && Catch::Contains("dtype '<i4'"));
   CHECK_THAT(readError(replaced("<f4", ">f4")), Catch::Contains("dtype '>f4'"));
   CHECK_THAT(readError(replaced("False", "True ")), Catch::Contains("Fortran"));
   CHECK_THAT(readError(good.substr(0, good.size() - 5)),
