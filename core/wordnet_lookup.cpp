@@ -18,16 +18,18 @@ std::mutex& libraryMutex() {
   return m;
 }
 
-bool g_open = false;                   // guarded by libraryMutex()
-std::string g_last_message;            // guarded by libraryMutex(); filled by captureMessage
+bool g_open = false;          // guarded by libraryMutex()
+std::string g_first_message;  // guarded by libraryMutex(); first library message since cleared
 std::map<long, NounSynset> g_synsets;  // guarded by libraryMutex()
 
 // The library reports errors through this hook (default: print to stderr). Capturing them lets
 // the error we throw say what the library saw instead of leaving a stray line on stderr.
 int captureMessage(char* message) {
-  g_last_message = message ? message : "";
-  while (!g_last_message.empty() && std::isspace(static_cast<unsigned char>(g_last_message.back())))
-    g_last_message.pop_back();
+  std::string m = message ? message : "";
+  while (!m.empty() && std::isspace(static_cast<unsigned char>(m.back()))) m.pop_back();
+  // Keep the first message only: wninit reports the first missing data file and then one line
+  // for every other file, and the first one explains the failure.
+  if (g_first_message.empty()) g_first_message = m;
   return -1;
 }
 
@@ -41,12 +43,12 @@ std::string searchDirLocked() {
 void ensureOpenLocked() {
   if (g_open) return;
   display_message = captureMessage;
-  g_last_message.clear();
+  g_first_message.clear();
   if (wninit() != 0) {
     std::string msg = "WordNet dictionary files not found in '" + searchDirLocked() +
                       "' (install Debian's wordnet-base, or point WNSEARCHDIR at the folder "
                       "holding index.noun and data.noun)";
-    if (!g_last_message.empty()) msg += ": " + g_last_message;
+    if (!g_first_message.empty()) msg += ": " + g_first_message;
     throw WordNetUnavailable(msg);
   }
   g_open = true;
@@ -124,11 +126,11 @@ NounSynset nounSynset(long offset) {
   std::lock_guard<std::mutex> lock(libraryMutex());
   ensureOpenLocked();
   if (auto it = g_synsets.find(offset); it != g_synsets.end()) return it->second;
-  g_last_message.clear();
+  g_first_message.clear();
   SynsetPtr s = read_synset(NOUN, offset, nullptr);
   if (!s) {
     throw std::runtime_error("WordNet: no noun synset at offset " + std::to_string(offset) +
-                             (g_last_message.empty() ? "" : " (" + g_last_message + ")"));
+                             (g_first_message.empty() ? "" : " (" + g_first_message + ")"));
   }
   NounSynset out;
   out.offset = offset;
