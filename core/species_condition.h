@@ -81,8 +81,10 @@ class UnknownSpeciesName : public std::runtime_error {
 
   const std::string& name() const { return name_; }
   Reason reason() const { return reason_; }
-  // Best first: WordNet base forms that resolve ("wolves" -> "wolf"), then candidates by edit
-  // distance. Empty when nothing is close.
+  // Best first: WordNet base forms that resolve ("wolves" -> "wolf"), then candidates within a
+  // typo's edit distance (nearMisses). When neither gives anything, the 3 nearest candidates
+  // (the message then says "nothing close, nearest known names: ..."), so the user sees what is
+  // accepted; empty only when no candidates were passed and WordNet has no base form.
   const std::vector<std::string>& suggestions() const { return suggestions_; }
 
  private:
