@@ -9,6 +9,7 @@
 #include <optional>
 #include <set>
 
+#include "core/text_match.h"
 #include "core/wordnet_lookup.h"
 
 namespace xmogen {
@@ -176,35 +177,18 @@ std::string comparable(std::string_view s) {
   return out;
 }
 
-// Optimal string alignment distance: Levenshtein plus adjacent transpositions, so "tigre" is one
-// edit from "tiger" (typed letter swaps are the commonest typo).
-size_t osaDistance(const std::string& a, const std::string& b) {
-  const size_t n = a.size(), m = b.size();
-  std::vector<std::vector<size_t>> d(n + 1, std::vector<size_t>(m + 1));
-  for (size_t i = 0; i <= n; ++i) d[i][0] = i;
-  for (size_t j = 0; j <= m; ++j) d[0][j] = j;
-  for (size_t i = 1; i <= n; ++i) {
-    for (size_t j = 1; j <= m; ++j) {
-      const size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
-        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-    }
-  }
-  return d[n][m];
-}
-
 // Distance of `name` to `candidate`, or through one word of a multi-word candidate (one more, so
 // the whole-name match ranks first).
 size_t candidateDistance(const std::string& name, const std::string& candidate) {
-  size_t best = osaDistance(name, candidate);
+  size_t best = static_cast<size_t>(editDistance(name, candidate));
   if (candidate.find('_') == std::string::npos) return best;
   size_t start = 0;
   while (start <= candidate.size()) {
     size_t end = candidate.find('_', start);
     if (end == std::string::npos) end = candidate.size();
     if (end > start)
-      best = std::min(best, osaDistance(name, candidate.substr(start, end - start)) + 1);
+      best = std::min(
+          best, static_cast<size_t>(editDistance(name, candidate.substr(start, end - start))) + 1);
     start = end + 1;
   }
   return best;

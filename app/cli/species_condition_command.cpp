@@ -1,20 +1,17 @@
 // xmogen species condition NAME [NAME...]: the WordNet sense, hypernym chain and condition-vector
 // cosines of species names (core/species_condition.h).
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
 #include "core/species_condition.h"
+#include "core/species_table.h"
 #include "core/wordnet_lookup.h"
 
 namespace xmogen::cli {
@@ -30,50 +27,12 @@ const char kUsage[] =
     "or any WordNet noun for an animal or a person (\"okapi\", \"gray wolf\", "
     "\"Labrador_retriever\").\n"
     "\n"
-    "  --species FILE  species.json whose ids, display names and lemmas are accepted as names\n"
-    "                  and offered as suggestions (default: the shipped resources/species.json,\n"
-    "                  skipped when absent)\n"
+    "  --species FILE  species table whose ids, display names and lemmas are accepted as\n"
+    "                  names and offered as suggestions (default: the shipped\n"
+    "                  resources/species.json, skipped when absent)\n"
     "  --vector        also print each name's condition vector\n"
     "\n"
     "An unknown name exits with code 1 and a message with near-miss suggestions.\n";
-
-// One row of species.json, reduced to the names this command needs.
-struct NamedSpecies {
-  std::string id, display_name, wordnet_lemma;
-};
-
-// Reads only id / display_name / wordnet_lemma, so this command does not depend on the full
-// table loader; accepts a top-level array or {"species": [...]}.
-std::vector<NamedSpecies> readSpeciesNames(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open species table '" + path.string() + "'");
-  nlohmann::json j;
-  try {
-    in >> j;
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error("species table '" + path.string() +
-                             "' is not valid JSON: " + e.what());
-  }
-  const nlohmann::json& rows = j.is_object() && j.contains("species") ? j["species"] : j;
-  if (!rows.is_array())
-    throw std::runtime_error("species table '" + path.string() +
-                             "': expected an array of species or {\"species\": [...]}");
-  std::vector<NamedSpecies> out;
-  for (const nlohmann::json& r : rows) {
-    if (!r.is_object()) continue;
-    auto str = [&](const char* key) {
-      return r.contains(key) && r[key].is_string() ? r[key].get<std::string>() : std::string();
-    };
-    out.push_back({str("id"), str("display_name"), str("wordnet_lemma")});
-  }
-  return out;
-}
-
-std::filesystem::path defaultSpeciesFile() {
-  if (const char* dir = std::getenv("XMOGEN_RESOURCE_DIR"))
-    return std::filesystem::path(dir) / "species.json";
-  return std::filesystem::path(XMOGEN_RESOURCE_DIR) / "species.json";
-}
 
 std::string joinChain(const std::vector<std::string>& synsets) {
   std::string out;
@@ -85,15 +44,20 @@ int runSpeciesCondition(const std::vector<std::string>& argv) {
   const Args args(argv, {"species"}, {"vector"});
   if (args.positionals().empty()) throw UsageError("give at least one species NAME");
 
-  std::vector<NamedSpecies> table;
+  // The table's names are accepted as input (mapped to their WordNet lemma) and offered as
+  // suggestions. The shipped table is optional here: WordNet alone can still answer.
+  SpeciesTable loaded;
+  const SpeciesTable* table = nullptr;
   if (args.has("species")) {
-    table = readSpeciesNames(args.get("species"));
-  } else if (std::filesystem::exists(defaultSpeciesFile())) {
-    table = readSpeciesNames(defaultSpeciesFile());
+    loaded = SpeciesTable::load(args.get("species"));
+    table = &loaded;
+  } else if (std::filesystem::exists(resourceDir() / "species.json")) {
+    table = &builtinSpecies();
   }
   std::vector<std::string> candidates;
   std::map<std::string, std::string> lemma_of;  // normalised id or display name -> lemma
-  for (const NamedSpecies& s : table) {
+  const std::vector<Species> no_rows;
+  for (const Species& s : table ? table->all() : no_rows) {
     for (const std::string& n : {s.id, s.display_name, s.wordnet_lemma})
       if (!n.empty()) candidates.push_back(n);
     if (s.wordnet_lemma.empty()) continue;

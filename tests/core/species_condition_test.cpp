@@ -12,6 +12,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "core/species_table.h"
 #include "core/wordnet_lookup.h"
 #include "tests/test_paths.h"
 
@@ -188,6 +189,21 @@ TEST_CASE("condition: every wordnet_lemma of the species table resolves", "[spec
     ++rows;
   }
   CHECK(rows >= 40);
+}
+
+TEST_CASE("condition: every species of the shipped table resolves, and its names suggest",
+          "[species][condition]") {
+  const SpeciesTable& table = builtinSpecies();
+  REQUIRE(table.size() >= 40);
+  std::vector<std::string> candidates;
+  for (const Species& s : table.all()) {
+    INFO("species " << s.id << ", lemma '" << s.wordnet_lemma << "'");
+    CHECK_NOTHROW(speciesCondition(s.wordnet_lemma));
+    candidates.insert(candidates.end(), {s.id, s.display_name, s.wordnet_lemma});
+  }
+  const UnknownSpeciesName e = expectRefusal([&] { speciesCondition("tigre", candidates); });
+  REQUIRE_FALSE(e.suggestions().empty());
+  CHECK(e.suggestions().front() == "tiger");
 }
 
 TEST_CASE("condition: a word not in WordNet is refused with suggestions", "[species][condition]") {
