@@ -17,6 +17,7 @@ namespace {
 const std::vector<const Command*> kCommands = {
     &kDataStatsCommand,
     &kSpeciesBuildCommand,
+    &kSpeciesConditionCommand,
 };
 
 void printOverview(std::ostream& os) {
