@@ -4,6 +4,7 @@
 // never fast and a sprint never slow.
 #include <cmath>
 #include <cstdint>
+#include <initializer_list>
 
 #include "core/zoo_caption.h"
 
@@ -46,10 +47,16 @@ bool isFelidOrCanid(const Species& s) { return s.family == "felid" || s.family =
 std::vector<Core> coresFor(const ActionSpec& a, const Species& sp) {
   const bool biped = sp.plan == BodyPlan::kBiped;
   const uint8_t pre = kPrefixSpeed;
+  const uint8_t bit = paceBit(a.pace);
   std::vector<Core> c;
+  // Keeps the cores that agree with the pace.
+  const auto add = [&](std::initializer_list<Core> cores) {
+    for (const Core& core : cores)
+      if (core.paces & bit) c.push_back(core);
+  };
   switch (a.kind) {
     case ActionKind::kWalk:
-      c = {{"^walk", kAny, kNone},
+      add({{"^walk", kAny, kNone},
            {"^stroll", kSlow | kNormal, kNone},
            {"^amble", kSlow | kNormal, kNone},
            {"^stride", kNormal | kFast, kNone},
@@ -59,138 +66,137 @@ std::vector<Core> coresFor(const ActionSpec& a, const Species& sp) {
            {"^make {pos} way", kAny, kNeedsDir},
            {"^walk along", kAny, kOwnParticle},
            {"^saunter", kSlow, kNone},
-           {"^hurry", kFast, kNoSpeed | kNeedsDir}};
-      if (biped) c.push_back({"^march", kNormal | kFast, kNeedsDir});
-      if (!biped && isFelidOrCanid(sp)) c.push_back({"^pad", kSlow | kNormal, kNeedsDir});
-      if (!biped && isHeavy(sp)) c.push_back({"^lumber", kSlow | kNormal, kNeedsDir});
+           {"^hurry", kFast, kNoSpeed | kNeedsDir}});
+      if (biped) add({{"^march", kNormal | kFast, kNeedsDir}});
+      if (!biped && isFelidOrCanid(sp)) add({{"^pad", kSlow | kNormal, kNeedsDir}});
+      if (!biped && isHeavy(sp)) add({{"^lumber", kSlow | kNormal, kNeedsDir}});
       break;
     case ActionKind::kTrot:
       if (biped) {
-        c = {{"^jog", kAny, kNone},
+        add({{"^jog", kAny, kNone},
              {"^jog along", kAny, kOwnParticle},
              {"^trot", kSlow | kNormal, kNone},
              {"^move {dir} at a jog", kAny, pre},
              {"^break into a jog", kAny, kOwnParticle | pre},
-             {"^do a light jog", kSlow | kNormal, kOwnParticle | kNoSpeed}};
+             {"^do a light jog", kSlow | kNormal, kOwnParticle | kNoSpeed}});
       } else {
-        c = {{"^trot", kAny, kNone},
+        add({{"^trot", kAny, kNone},
              {"^trot along", kAny, kOwnParticle},
              {"^move {dir} at a trot", kAny, pre},
              {"^go {dir} at a trot", kAny, pre},
              {"^break into a trot", kAny, kOwnParticle | pre},
-             {"^jog", kSlow | kNormal, kNone}};
+             {"^jog", kSlow | kNormal, kNone}});
       }
       break;
     case ActionKind::kCanter:
       if (!biped) {
-        c = {{"^canter", kAny, kNone},
+        add({{"^canter", kAny, kNone},
              {"^canter along", kAny, kOwnParticle},
              {"^move {dir} at a canter", kAny, pre},
              {"^go {dir} at a canter", kAny, pre},
              {"^break into a canter", kAny, kOwnParticle | pre},
              {"^lope", kSlow | kNormal, kNone},
-             {"^lope along", kSlow | kNormal, kOwnParticle}};
+             {"^lope along", kSlow | kNormal, kOwnParticle}});
         break;
       }
       [[fallthrough]];  // a biped has no three-beat gait: the synthesiser runs
     case ActionKind::kRun:
-      c = {{"^run", kAny, kNone},
+      add({{"^run", kAny, kNone},
            {"^run along", kAny, kOwnParticle},
            {"^break into a run", kAny, kOwnParticle | pre},
            {"^set off at a run", kAny, kOwnParticle | pre},
            {"^take off running", kNormal | kFast, kOwnParticle | pre},
            {"^rush", kFast, kNoSpeed | kNeedsDir},
            {"^race", kFast, kNoSpeed | kNeedsDir},
-           {"^dash", kFast, kNoSpeed | kNeedsDir}};
+           {"^dash", kFast, kNoSpeed | kNeedsDir}});
       break;
     case ActionKind::kGallop:
       if (biped) {
         // A sprint is fast by definition: never add slow words to it.
-        c = {{"^sprint", kAny, kNoSpeed},
+        add({{"^sprint", kAny, kNoSpeed},
              {"^dash", kAny, kNoSpeed | kNeedsDir},
              {"^race", kAny, kNoSpeed | kNeedsDir},
              {"^break into a sprint", kAny, kNoSpeed | kOwnParticle},
              {"^run as fast as {subj} can", kFast, kNoSpeed | kOwnParticle},
              {"^run {dir} at full speed", kFast, kNoSpeed},
-             {"^sprint flat out", kFast, kNoSpeed | kOwnParticle}};
+             {"^sprint flat out", kFast, kNoSpeed | kOwnParticle}});
       } else {
-        c = {{"^gallop", kAny, kNone},
+        add({{"^gallop", kAny, kNone},
              {"^gallop along", kAny, kOwnParticle},
              {"^run {dir} at a gallop", kAny, pre},
              {"^break into a gallop", kAny, kOwnParticle | pre},
              {"^race {dir} at a gallop", kNormal | kFast, kNoSpeed},
-             {"^charge {dir} at a full gallop", kFast, kNoSpeed}};
+             {"^charge {dir} at a full gallop", kFast, kNoSpeed}});
         if (sp.family != "equid") {
-          c.push_back({"^sprint", kNormal | kFast, kNone});
-          c.push_back({"^run {dir} at full speed", kFast, kNoSpeed});
+          add({{"^sprint", kNormal | kFast, kNone}});
+          add({{"^run {dir} at full speed", kFast, kNoSpeed}});
         }
       }
       break;
     case ActionKind::kHop:
       if (biped) {
-        c = {{"^hop {dir} on one leg", kAny, pre},
+        add({{"^hop {dir} on one leg", kAny, pre},
              {"^hop {dir} on one foot", kAny, pre},
              {"^hop along on one leg", kAny, kOwnParticle | pre},
              {"^bounce along on one foot", kAny, kOwnParticle | pre},
              {"^do a series of one-legged hops", kAny, kOwnParticle | pre},
-             {"^hop {dir} on a single leg", kAny, pre}};
+             {"^hop {dir} on a single leg", kAny, pre}});
       } else {
-        c = {{"^hop", kAny, kNone},
+        add({{"^hop", kAny, kNone},
              {"^bound", kAny, kNone},
              {"^hop along", kAny, kOwnParticle},
              {"^bound along", kAny, kOwnParticle},
              {"^bounce along", kAny, kOwnParticle},
-             {"^move {dir} in bounds", kAny, pre}};
+             {"^move {dir} in bounds", kAny, pre}});
       }
       break;
     case ActionKind::kWalkBackward:
-      c = {{"^walk backwards", kAny, kOwnDirection}, {"^walk backward", kAny, kOwnDirection},
-           {"^step backwards", kAny, kOwnDirection}, {"^back up", kAny, kOwnDirection},
-           {"^back away", kAny, kOwnDirection},      {"^move backwards", kAny, kOwnDirection},
-           {"^walk in reverse", kAny, kOwnDirection}};
+      add({{"^walk backwards", kAny, kOwnDirection},
+           {"^walk backward", kAny, kOwnDirection},
+           {"^step backwards", kAny, kOwnDirection},
+           {"^back up", kAny, kOwnDirection},
+           {"^back away", kAny, kOwnDirection},
+           {"^move backwards", kAny, kOwnDirection},
+           {"^walk in reverse", kAny, kOwnDirection}});
       break;
     case ActionKind::kSidestep: {
       const uint8_t f = kOwnDirection | kTailOnly;
       if (a.side == Side::kLeft || a.side == Side::kRight) {
         // `side` is the direction of travel, the subject's own left or right.
         const bool left = a.side == Side::kLeft;
-        c = {{left ? "^step sideways to the left" : "^step sideways to the right", kAny, f},
+        add({{left ? "^step sideways to the left" : "^step sideways to the right", kAny, f},
              {left ? "^sidestep to the left" : "^sidestep to the right", kAny, f},
              {left ? "^shuffle sideways to the left" : "^shuffle sideways to the right", kAny, f},
              {left ? "^move sideways to {pos} left" : "^move sideways to {pos} right", kAny, f},
              {left ? "^take side steps to the left" : "^take side steps to the right", kAny, f},
-             {left ? "^sidestep toward {pos} left" : "^sidestep toward {pos} right", kAny, f}};
+             {left ? "^sidestep toward {pos} left" : "^sidestep toward {pos} right", kAny, f}});
       } else if (a.side == Side::kBoth) {
-        c = {{"^step from side to side", kAny, f},
+        add({{"^step from side to side", kAny, f},
              {"^shuffle from side to side", kAny, f},
              {"^sidestep back and forth", kAny, f},
              {"^take side steps back and forth", kAny, f},
-             {"^move sideways back and forth", kAny, f}};
+             {"^move sideways back and forth", kAny, f}});
       } else {
-        c = {{"^step sideways", kAny, f},
+        add({{"^step sideways", kAny, f},
              {"^sidestep", kAny, f},
              {"^shuffle sideways", kAny, f},
              {"^move sideways", kAny, f},
-             {"^take side steps", kAny, f}};
+             {"^take side steps", kAny, f}});
       }
       break;
     }
     case ActionKind::kSkip:
-      c = {{"^skip", kAny, kNone},
+      add({{"^skip", kAny, kNone},
            {"^skip along", kAny, kOwnParticle},
            {"^go skipping", kAny, kOwnParticle},
            {"^move {dir} with skipping steps", kAny, pre},
-           {"^skip {dir} with bouncy steps", kAny, pre}};
+           {"^skip {dir} with bouncy steps", kAny, pre}});
       break;
     default:
-      c = {{"^move", kAny, kNeedsDir}};
+      add({{"^move", kAny, kNeedsDir}});
       break;
   }
-  std::vector<Core> fitting;
-  const uint8_t bit = paceBit(a.pace);
-  for (const Core& core : c)
-    if (core.paces & bit) fitting.push_back(core);
-  return fitting;
+  return c;
 }
 
 // A path: `dir` goes right after the verb (or at {dir}), `tail` ends the phrase.
@@ -226,7 +232,7 @@ Path pathFor(double turn_deg, uint8_t flags, Rng& rng) {
                {"", " while turning to {pos} " + side},
                {fwd, " and ^make a " + side + " turn"}};
     if (dir_ok) options.push_back({"in an arc to the " + side, ""});
-    if (dir_ok) options.push_back({"along a curve to the " + side, ""});
+    if (dir_ok) options.push_back({"on a curve to the " + side, ""});
     if (a <= 100) options.push_back({fwd, " and ^veer " + side});
     if (a >= 75 && a <= 105) options.push_back({"", " and ^make a quarter turn to the " + side});
   } else if (a < 210) {

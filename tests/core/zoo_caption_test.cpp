@@ -38,13 +38,14 @@ Species tiger() {
   return makeSpecies("tiger", "tiger (Bengal, male)", "felid", BodyPlan::kQuadruped);
 }
 Species horse() {
-  return makeSpecies("horse", "horse (light riding / Thoroughbred)", "equid",
-                     BodyPlan::kQuadruped);
+  return makeSpecies("horse", "horse (light riding / Thoroughbred)", "equid", BodyPlan::kQuadruped);
 }
 // Species outside every naming table: their names are the documented fallbacks, which lets
 // tests strip the subject and look at the verb phrase alone.
 Species genericPerson() { return makeSpecies("test_person", "", "human", BodyPlan::kBiped); }
-Species genericBeast() { return makeSpecies("test_beast", "tapir", "tapirid", BodyPlan::kQuadruped); }
+Species genericBeast() {
+  return makeSpecies("test_beast", "tapir", "tapirid", BodyPlan::kQuadruped);
+}
 
 ActionSpec act(ActionKind kind, Pace pace = Pace::kNormal, double turn_deg = 0, int repeats = 1,
                Side side = Side::kNone) {
@@ -119,9 +120,9 @@ std::string chronological(const std::string& c) {
 
 // Subjects the generic species can get (see the fallbacks in core/zoo_caption_names.cpp).
 std::string stripSubject(const std::string& c) {
-  static const std::vector<std::string> subjects = {
-      "a person ", "someone ", "a human ",    "the person ", "the figure ",
-      "a tapir ",  "the tapir ", "the animal ", "the creature "};
+  static const std::vector<std::string> subjects = {"a person ",   "someone ",    "a human ",
+                                                    "the person ", "the figure ", "a tapir ",
+                                                    "the tapir ",  "the animal ", "the creature "};
   for (const std::string& s : subjects)
     if (c.rfind(s, 0) == 0) return c.substr(s.size());
   return "";
@@ -134,8 +135,10 @@ bool bipedKind(ActionKind k) {
     case ActionKind::kGraze:
     case ActionKind::kSniff:
     case ActionKind::kPlayBow:
-    case ActionKind::kPounce: return false;
-    default: return true;
+    case ActionKind::kPounce:
+      return false;
+    default:
+      return true;
   }
 }
 bool quadrupedKind(ActionKind k) {
@@ -153,8 +156,10 @@ bool quadrupedKind(ActionKind k) {
     case ActionKind::kBow:
     case ActionKind::kSquat:
     case ActionKind::kJumpingJacks:
-    case ActionKind::kStretch: return false;
-    default: return true;
+    case ActionKind::kStretch:
+      return false;
+    default:
+      return true;
   }
 }
 
@@ -244,9 +249,9 @@ TEST_CASE("captions: every action kind has at least five phrasings", "[caption]"
 
 TEST_CASE("captions: turn sides follow the sign of turn_deg, small turns are not mentioned",
           "[caption]") {
-  const std::vector<std::string> turn_words = {"turn", "left", "right", "circl", "curv", "around",
-                                               "arc",  "veer", "pivot", "rotat", "spin", "u-turn",
-                                               "loop", "quarter"};
+  const std::vector<std::string> turn_words = {"turn",   "left",   "right", "circl",  "curv",
+                                               "around", "arc",    "veer",  "pivot",  "rotat",
+                                               "spin",   "u-turn", "loop",  "quarter"};
   for (const Species& s : {man(), tiger()}) {
     const ActionKind fast = s.plan == BodyPlan::kBiped ? ActionKind::kRun : ActionKind::kTrot;
     for (ActionKind kind :
@@ -259,15 +264,16 @@ TEST_CASE("captions: turn sides follow the sign of turn_deg, small turns are not
               INFO(c << " (turn " << turn << ")");
               // Positive turn_deg is a left turn: the other side is never said.
               CHECK(!hasWord(c, turn > 0 ? "right" : "left"));
-              if (deg < 150 || (deg >= 210 && deg < 300)) CHECK(hasWord(c, turn > 0 ? "left" : "right"));
+              if (deg < 150 || (deg >= 210 && deg < 300))
+                CHECK(hasWord(c, turn > 0 ? "left" : "right"));
               if (deg == 180.0)
                 CHECK((contains(c, "around") || contains(c, "opposite") ||
-                       contains(c, "other way") || contains(c, "u-turn") ||
-                       contains(c, "half") || contains(c, "about-face")));
+                       contains(c, "other way") || contains(c, "u-turn") || contains(c, "half") ||
+                       contains(c, "about-face")));
               if (deg >= 300 && kind != ActionKind::kTurnInPlace) CHECK(contains(c, "circl"));
               if (deg >= 300 && kind == ActionKind::kTurnInPlace)
-                CHECK((contains(c, "full") || contains(c, "all the way") ||
-                       contains(c, "complete")));
+                CHECK(
+                    (contains(c, "full") || contains(c, "all the way") || contains(c, "complete")));
             }
           }
         }
@@ -310,9 +316,9 @@ std::set<std::string> checkOrder(const Species& s, const std::vector<ActionSpec>
 }
 
 TEST_CASE("captions: sequences keep the play order, whatever the joiner", "[caption]") {
-  const std::vector<std::string> walk = {"walk",  "stroll", "ambl", "strid",  "step",
-                                         "mov",   "head",   "mak",  "march",  "saunter",
-                                         "hurr",  "pad",    "lumber"};
+  const std::vector<std::string> walk = {"walk", "stroll", "ambl",  "strid", "step",
+                                         "mov",  "head",   "mak",   "march", "saunter",
+                                         "hurr", "pad",    "lumber"};
   const std::vector<std::string> sit = {"sit", "seat", "settl", "haunch"};
   const std::vector<std::string> lie = {"lie", "lies", "lying", "reclin", "bed", "settl"};
   const std::vector<std::string> jump = {"jump", "leap", "spring"};
@@ -335,14 +341,14 @@ TEST_CASE("captions: repeats are counted", "[caption]") {
   const std::map<int, std::vector<std::string>> count_words = {
       {2, {"twice", "two", "2"}}, {3, {"three", "3"}}, {4, {"four", "4"}}};
   const std::vector<std::string> any_count = {"twice", "two", "2", "three", "3", "four", "4"};
-  for (ActionKind kind : {ActionKind::kJump, ActionKind::kClap, ActionKind::kSquat,
-                          ActionKind::kJumpingJacks, ActionKind::kKick, ActionKind::kPunch,
-                          ActionKind::kWave}) {
+  for (ActionKind kind :
+       {ActionKind::kJump, ActionKind::kClap, ActionKind::kSquat, ActionKind::kJumpingJacks,
+        ActionKind::kKick, ActionKind::kPunch, ActionKind::kWave}) {
     std::set<std::string> forms_of_four;
     for (int n : {1, 2, 3, 4}) {
       for (uint64_t seed = 0; seed < 60; ++seed)
-        for (const std::string& c : captions(man(), {act(kind, Pace::kNormal, 0, n, Side::kLeft)},
-                                             seed)) {
+        for (const std::string& c :
+             captions(man(), {act(kind, Pace::kNormal, 0, n, Side::kLeft)}, seed)) {
           INFO(c << " (repeats " << n << ")");
           if (n == 1) {
             for (const std::string& w : any_count) CHECK(!hasWord(c, w));
@@ -360,8 +366,8 @@ TEST_CASE("captions: repeats are counted", "[caption]") {
   }
   // A jump count also works for animals.
   for (uint64_t seed = 0; seed < 30; ++seed)
-    for (const std::string& c : captions(tiger(), {act(ActionKind::kJump, Pace::kNormal, 0, 2)},
-                                         seed)) {
+    for (const std::string& c :
+         captions(tiger(), {act(ActionKind::kJump, Pace::kNormal, 0, 2)}, seed)) {
       INFO(c);
       CHECK((hasWord(c, "twice") || hasWord(c, "two") || hasWord(c, "2")));
     }
@@ -374,8 +380,8 @@ TEST_CASE("captions: limbs and sideways steps name the side of the spec", "[capt
     for (ActionKind kind :
          {ActionKind::kWave, ActionKind::kKick, ActionKind::kPunch, ActionKind::kSidestep})
       for (uint64_t seed = 0; seed < 40; ++seed)
-        for (const std::string& c : captions(woman(), {act(kind, Pace::kNormal, 0, 1, side)},
-                                             seed)) {
+        for (const std::string& c :
+             captions(woman(), {act(kind, Pace::kNormal, 0, 1, side)}, seed)) {
           INFO(c);
           CHECK(hasWord(c, said));
           CHECK(!hasWord(c, other));
@@ -402,10 +408,9 @@ TEST_CASE("captions: limbs and sideways steps name the side of the spec", "[capt
 }
 
 TEST_CASE("captions: speed words agree with the pace", "[caption]") {
-  const std::vector<std::string> fast_words = {"quick", "brisk", "fast",  "swift", "hurr",
-                                               "rapid", "strid", "march", "dash",  "race",
-                                               "rush",  "speed"};
-  const std::vector<std::string> slow_words = {"slow", "leisure", "stroll", "ambl",  "saunter",
+  const std::vector<std::string> fast_words = {"quick", "brisk", "fast", "swift", "hurr", "rapid",
+                                               "strid", "march", "dash", "race",  "rush", "speed"};
+  const std::vector<std::string> slow_words = {"slow", "leisure", "stroll",  "ambl",     "saunter",
                                                "easy", "gentl",   "relaxed", "unhurried"};
   for (const Species& s : {man(), horse()}) {
     for (ActionKind kind : {ActionKind::kWalk, ActionKind::kTrot, ActionKind::kWalkBackward}) {
@@ -476,25 +481,64 @@ TEST_CASE("captions: every species of the measurements table is named, with its 
   const CsvTable table = readCsv(csv_path);
   // Species::family values, as the species table builder assigns them.
   const std::map<std::string, std::string> family_of_prefix = {
-      {"human", "human"}, {"domestic_cat", "felid"}, {"lion", "felid"}, {"tiger", "felid"},
-      {"leopard", "felid"}, {"cheetah", "felid"}, {"eurasian_lynx", "felid"}, {"jaguar", "felid"},
-      {"puma", "felid"}, {"dog", "canid"}, {"gray_wolf", "canid"}, {"red_fox", "canid"},
-      {"coyote", "canid"}, {"golden_jackal", "canid"}, {"horse", "equid"}, {"pony", "equid"},
-      {"donkey", "equid"}, {"plains_zebra", "equid"}, {"cow", "bovid"},
-      {"american_bison", "bovid"}, {"water_buffalo", "bovid"}, {"goat", "bovid"},
-      {"sheep", "bovid"}, {"impala", "bovid"}, {"thomsons_gazelle", "bovid"},
-      {"blue_wildebeest", "bovid"}, {"red_deer", "cervid"}, {"white_tailed_deer", "cervid"},
-      {"moose", "cervid"}, {"reindeer", "cervid"}, {"elk_wapiti", "cervid"},
-      {"brown_bear", "ursid"}, {"polar_bear", "ursid"}, {"american_black_bear", "ursid"},
-      {"giant_panda", "ursid"}, {"african_bush_elephant", "elephantid"},
-      {"asian_elephant", "elephantid"}, {"giraffe", "giraffid"}, {"okapi", "giraffid"},
-      {"dromedary", "camelid"}, {"llama", "camelid"}, {"hippopotamus", "hippopotamid"},
-      {"white_rhinoceros", "rhinocerotid"}, {"domestic_pig", "suid"}, {"wild_boar", "suid"},
-      {"european_rabbit", "leporid"}, {"european_hare", "leporid"}, {"capybara", "rodent"},
-      {"eastern_gray_squirrel", "rodent"}, {"brown_rat", "rodent"}, {"raccoon", "procyonid"},
-      {"european_badger", "mustelid"}, {"eurasian_otter", "mustelid"},
-      {"red_kangaroo", "macropodid"}, {"spotted_hyena", "hyaenid"}, {"meerkat", "herpestid"},
-      {"komodo_dragon", "varanid"}, {"nile_crocodile", "crocodylid"}};
+      {"human", "human"},
+      {"domestic_cat", "felid"},
+      {"lion", "felid"},
+      {"tiger", "felid"},
+      {"leopard", "felid"},
+      {"cheetah", "felid"},
+      {"eurasian_lynx", "felid"},
+      {"jaguar", "felid"},
+      {"puma", "felid"},
+      {"dog", "canid"},
+      {"gray_wolf", "canid"},
+      {"red_fox", "canid"},
+      {"coyote", "canid"},
+      {"golden_jackal", "canid"},
+      {"horse", "equid"},
+      {"pony", "equid"},
+      {"donkey", "equid"},
+      {"plains_zebra", "equid"},
+      {"cow", "bovid"},
+      {"american_bison", "bovid"},
+      {"water_buffalo", "bovid"},
+      {"goat", "bovid"},
+      {"sheep", "bovid"},
+      {"impala", "bovid"},
+      {"thomsons_gazelle", "bovid"},
+      {"blue_wildebeest", "bovid"},
+      {"red_deer", "cervid"},
+      {"white_tailed_deer", "cervid"},
+      {"moose", "cervid"},
+      {"reindeer", "cervid"},
+      {"elk_wapiti", "cervid"},
+      {"brown_bear", "ursid"},
+      {"polar_bear", "ursid"},
+      {"american_black_bear", "ursid"},
+      {"giant_panda", "ursid"},
+      {"african_bush_elephant", "elephantid"},
+      {"asian_elephant", "elephantid"},
+      {"giraffe", "giraffid"},
+      {"okapi", "giraffid"},
+      {"dromedary", "camelid"},
+      {"llama", "camelid"},
+      {"hippopotamus", "hippopotamid"},
+      {"white_rhinoceros", "rhinocerotid"},
+      {"domestic_pig", "suid"},
+      {"wild_boar", "suid"},
+      {"european_rabbit", "leporid"},
+      {"european_hare", "leporid"},
+      {"capybara", "rodent"},
+      {"eastern_gray_squirrel", "rodent"},
+      {"brown_rat", "rodent"},
+      {"raccoon", "procyonid"},
+      {"european_badger", "mustelid"},
+      {"eurasian_otter", "mustelid"},
+      {"red_kangaroo", "macropodid"},
+      {"spotted_hyena", "hyaenid"},
+      {"meerkat", "herpestid"},
+      {"komodo_dragon", "varanid"},
+      {"nile_crocodile", "crocodylid"}};
   std::set<std::string> all_first_mentions;
   for (const auto& row : table.rows) {
     const std::string id = row.at("species");
@@ -502,9 +546,9 @@ TEST_CASE("captions: every species of the measurements table is named, with its 
     std::string family;
     for (const auto& [prefix, fam] : family_of_prefix)
       if (id.rfind(prefix, 0) == 0) family = fam;
-    const Species s = makeSpecies(id, common, family,
-                                  row.at("body_plan") == "biped" ? BodyPlan::kBiped
-                                                                 : BodyPlan::kQuadruped);
+    const Species s =
+        makeSpecies(id, common, family,
+                    row.at("body_plan") == "biped" ? BodyPlan::kBiped : BodyPlan::kQuadruped);
     // The head noun of the common name: "tiger (bengal, male)" -> "tiger",
     // "puma / cougar (male)" -> "cougar", "child ~8 years" -> "child".
     std::string head = common.substr(0, common.find_first_of("(,~"));
@@ -550,8 +594,8 @@ TEST_CASE("captions: every species of the measurements table is named, with its 
 
 TEST_CASE("captions: family nouns fit the species", "[caption]") {
   // "the big cat" is said of a tiger, never of a house cat; both are "the feline".
-  const Species house_cat = makeSpecies("domestic_cat", "domestic cat", "felid",
-                                        BodyPlan::kQuadruped);
+  const Species house_cat =
+      makeSpecies("domestic_cat", "domestic cat", "felid", BodyPlan::kQuadruped);
   bool tiger_big = false, tiger_feline = false, cat_feline = false;
   for (uint64_t seed = 0; seed < 200; ++seed) {
     for (const std::string& c : captions(tiger(), {act(ActionKind::kStandStill)}, seed)) {
