@@ -81,11 +81,9 @@ std::string inflectVerb(std::string_view lemma, VerbForm form);
 // Expands ^verb markers and pronoun slots of a phrase template.
 std::string realize(std::string_view phrase_template, VerbForm form, const Pronouns& pronouns);
 
-// Counts: "once"/"twice"/"three times"/"4 times"; cardinals "two"/"4"; noun plurals by count.
+// Counts: "once" / "twice" / "three times" / "4 times", and cardinals "two" / "4" (mostly words,
+// sometimes digits, as people write them).
 std::string timesWord(int n, Rng& rng);
 std::string cardinal(int n, Rng& rng);
-
-// Picks one of the candidates uniformly. Keeps call sites short where tables are built inline.
-std::string pickOne(Rng& rng, const std::vector<std::string>& options);
 
 }  // namespace xmogen::caption

@@ -104,10 +104,12 @@ std::string kickPhrase(const ActionSpec& a, bool biped, Rng& rng) {
     with =
         rng.pick(Options{"{pos} " + s + " " + leg, "the " + s + " " + leg, "{pos} " + s + " foot"});
   }
-  if (n <= 1)
-    return rng.pick(Options{"^kick with " + with, "^kick out with " + with,
-                            "^do a kick with " + with, "^throw a kick with " + with,
-                            "^deliver a kick with " + with, "^kick once with " + with});
+  if (n <= 1) {
+    Options o = {"^kick with " + with, "^kick out with " + with, "^do a kick with " + with,
+                 "^throw a kick with " + with, "^deliver a kick with " + with};
+    if (n == 1) o.push_back("^kick once with " + with);  // repeats 0: the count is not known
+    return rng.pick(o);
+  }
   const std::string t = timesWord(n, rng), c = cardinal(n, rng);
   return rng.pick(Options{"^kick " + t + " with " + with, "^kick out " + t + " with " + with,
                           "^do " + c + " kicks with " + with, "^throw " + c + " kicks with " + with,
@@ -124,8 +126,8 @@ std::string punchPhrase(const ActionSpec& a, bool biped, Rng& rng) {
           "^throw " + c + " alternating punches", "^punch " + t + ", alternating fists",
           "^punch " + t + " with both fists in turn", "^throw " + c + " punches, left and right",
           "^box with " + c + " alternating punches"});
-    return rng.pick(Options{"^throw a punch", "^punch forward", "^throw a single punch",
-                            "^punch once", "^jab forward once"});
+    return rng.pick(
+        Options{"^throw a punch", "^punch forward", "^jab forward", "^punch out", "^throw a jab"});
   }
   const char* fist = biped ? "fist" : "foreleg";
   std::string with = std::string("{pos} ") + fist;

@@ -137,8 +137,4 @@ std::string timesWord(int n, Rng& rng) {
   return cardinal(n, rng) + " times";
 }
 
-std::string pickOne(Rng& rng, const std::vector<std::string>& options) {
-  return options.empty() ? std::string() : rng.pick(options);
-}
-
 }  // namespace xmogen::caption
