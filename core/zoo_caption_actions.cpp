@@ -1,6 +1,8 @@
 // Verb phrases for actions done on the spot or with a short displacement: postures, gestures,
 // feeding, play. Counts come from `repeats`, limbs from `side`, tempo words from `pace`, and
 // "for a while" from duration_s; nothing else is claimed (no mood, no target, no music).
+#include <cmath>
+
 #include "core/zoo_caption.h"
 
 namespace xmogen::caption {
@@ -62,6 +64,25 @@ std::string jumpPhrase(const ActionSpec& a, Rng& rng) {
                           : Options{"^jump up and down " + t, "^jump in place " + t,
                                     "^do " + c + " jumps on the spot", "^leap into the air " + t,
                                     "^spring up " + t});
+}
+
+// Jumps may turn the body (turn_deg spread over the jumps): said as a trailing clause, with the
+// same thresholds as locomotion.
+std::string jumpTurnTail(double turn_deg, Rng& rng) {
+  const double a = std::fabs(turn_deg);
+  if (a < kMinTurnDeg) return {};
+  const std::string side(sideWord(turn_deg));
+  if (a < 150)
+    return rng.pick(Options{" and ^turn " + side, ", turning to the " + side,
+                            " while turning to {pos} " + side});
+  if (a < 210)
+    return rng.pick(Options{" and ^turn around", ", turning around to the " + side,
+                            " and ^land facing the other way"});
+  if (a < 300)
+    return rng.pick(
+        Options{" and ^turn " + side, ", turning most of the way around to the " + side});
+  return rng.pick(Options{", turning all the way around", " and ^turn a full circle to the " + side,
+                          " while turning all the way around"});
 }
 
 std::string standUpPhrase(const ActionSpec* previous, Rng& rng) {
@@ -180,7 +201,7 @@ std::string actionPhrase(const ActionSpec& a, const ActionSpec* previous, const 
     case ActionKind::kTurnInPlace:
       return turnInPlacePhrase(a, sp, rng);
     case ActionKind::kJump:
-      return withTempo(jumpPhrase(a, rng), a.pace, rng);
+      return withTempo(jumpPhrase(a, rng) + jumpTurnTail(a.turn_deg, rng), a.pace, rng);
     case ActionKind::kSit:
       return withTempo(
           rng.pick(biped ? Options{"^sit down on the ground", "^sit on the floor",
@@ -223,13 +244,17 @@ std::string actionPhrase(const ActionSpec& a, const ActionSpec* previous, const 
                                     "^feed from the ground", "^put {pos} head down to eat",
                                     "^nibble at something on the ground"}) +
              durationWords(a.duration_s, rng);
-    case ActionKind::kSniff:
-      return rng.pick(Options{"^sniff the ground", "^sniff around", "^nose along the ground",
-                              "^creep forward sniffing the ground",
-                              "^put {pos} nose to the ground and ^sniff",
-                              "^follow a scent along the ground",
-                              "^sniff along the ground while creeping forward"}) +
-             durationWords(a.duration_s, rng);
+    case ActionKind::kSniff: {
+      // Creeping forward is only said when the spec gives the creep a speed.
+      Options o = {"^sniff the ground",      "^sniff around",
+                   "^nose along the ground", "^put {pos} nose to the ground and ^sniff",
+                   "^sniff at the ground",   "^follow a scent along the ground"};
+      if (a.speed_mps > 0) {
+        o.push_back("^creep forward sniffing the ground");
+        o.push_back("^sniff along the ground while creeping forward");
+      }
+      return rng.pick(o) + durationWords(a.duration_s, rng);
+    }
     case ActionKind::kShake:
       return withTempo(
           rng.pick(biped ? Options{"^shake {pos} arms out", "^shake out {pos} arms",

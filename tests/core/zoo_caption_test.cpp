@@ -254,8 +254,9 @@ TEST_CASE("captions: turn sides follow the sign of turn_deg, small turns are not
                                                "spin",   "u-turn", "loop",  "quarter"};
   for (const Species& s : {man(), tiger()}) {
     const ActionKind fast = s.plan == BodyPlan::kBiped ? ActionKind::kRun : ActionKind::kTrot;
-    for (ActionKind kind :
-         {ActionKind::kWalk, fast, ActionKind::kWalkBackward, ActionKind::kTurnInPlace}) {
+    for (ActionKind kind : {ActionKind::kWalk, fast, ActionKind::kWalkBackward,
+                            ActionKind::kTurnInPlace, ActionKind::kJump}) {
+      const bool on_the_spot = kind == ActionKind::kTurnInPlace || kind == ActionKind::kJump;
       for (double deg : {50.0, 90.0, 135.0, 180.0, 250.0, 360.0}) {
         for (double sign : {1.0, -1.0}) {
           const double turn = sign * deg;
@@ -270,8 +271,8 @@ TEST_CASE("captions: turn sides follow the sign of turn_deg, small turns are not
                 CHECK((contains(c, "around") || contains(c, "opposite") ||
                        contains(c, "other way") || contains(c, "u-turn") || contains(c, "half") ||
                        contains(c, "about-face")));
-              if (deg >= 300 && kind != ActionKind::kTurnInPlace) CHECK(contains(c, "circl"));
-              if (deg >= 300 && kind == ActionKind::kTurnInPlace)
+              if (deg >= 300 && !on_the_spot) CHECK(contains(c, "circl"));
+              if (deg >= 300 && on_the_spot)
                 CHECK(
                     (contains(c, "full") || contains(c, "all the way") || contains(c, "complete")));
             }
@@ -283,7 +284,8 @@ TEST_CASE("captions: turn sides follow the sign of turn_deg, small turns are not
           for (const std::string& c : captions(s, {act(kind, Pace::kNormal, turn)}, seed)) {
             INFO(c << " (turn " << turn << ")");
             CHECK(!hasStem(c, turn_words));
-            if (std::abs(turn) >= 15) CHECK(!contains(c, "straight"));
+            if (std::abs(turn) >= 15) CHECK(!contains(c, "straight ahead"));
+            if (std::abs(turn) >= 15) CHECK(!contains(c, "straight line"));
           }
       }
     }
