@@ -128,13 +128,25 @@ std::vector<Core> coresFor(const ActionSpec& a, const Species& sp) {
              {"^race {dir} at a gallop", kNormal | kFast, kNoSpeed},
              {"^charge {dir} at a full gallop", kFast, kNoSpeed}});
         if (sp.family != "equid") {
-          add({{"^sprint", kNormal | kFast, kNone}});
+          add({{"^sprint", kNormal | kFast, kNoSpeed}});
           add({{"^run {dir} at full speed", kFast, kNoSpeed}});
         }
       }
       break;
     case ActionKind::kHop:
-      if (biped) {
+      if (biped && (a.side == Side::kLeft || a.side == Side::kRight)) {
+        // The synthesiser hops on the foot of `side`.
+        const bool left = a.side == Side::kLeft;
+        add({{left ? "^hop {dir} on {pos} left leg" : "^hop {dir} on {pos} right leg", kAny, pre},
+             {left ? "^hop {dir} on the left foot" : "^hop {dir} on the right foot", kAny, pre},
+             {left ? "^hop along on {pos} left leg" : "^hop along on {pos} right leg", kAny,
+              kOwnParticle | pre},
+             {left ? "^bounce along on {pos} left foot" : "^bounce along on {pos} right foot", kAny,
+              kOwnParticle | pre},
+             {left ? "^do one-legged hops {dir} on the left leg"
+                   : "^do one-legged hops {dir} on the right leg",
+              kAny, pre}});
+      } else if (biped) {
         add({{"^hop {dir} on one leg", kAny, pre},
              {"^hop {dir} on one foot", kAny, pre},
              {"^hop along on one leg", kAny, kOwnParticle | pre},

@@ -379,8 +379,8 @@ TEST_CASE("captions: limbs and sideways steps name the side of the spec", "[capt
   for (Side side : {Side::kLeft, Side::kRight}) {
     const std::string said = side == Side::kLeft ? "left" : "right";
     const std::string other = side == Side::kLeft ? "right" : "left";
-    for (ActionKind kind :
-         {ActionKind::kWave, ActionKind::kKick, ActionKind::kPunch, ActionKind::kSidestep})
+    for (ActionKind kind : {ActionKind::kWave, ActionKind::kKick, ActionKind::kPunch,
+                            ActionKind::kSidestep, ActionKind::kHop})
       for (uint64_t seed = 0; seed < 40; ++seed)
         for (const std::string& c :
              captions(woman(), {act(kind, Pace::kNormal, 0, 1, side)}, seed)) {
@@ -390,7 +390,8 @@ TEST_CASE("captions: limbs and sideways steps name the side of the spec", "[capt
           if (kind == ActionKind::kWave) CHECK((hasStem(c, {"hand", "arm"})));
           // "throws a left punch" names the side through the punch itself.
           if (kind == ActionKind::kPunch) CHECK((hasStem(c, {"hand", "fist", "arm", "punch"})));
-          if (kind == ActionKind::kKick) CHECK((hasStem(c, {"leg", "foot"})));
+          if (kind == ActionKind::kKick || kind == ActionKind::kHop)
+            CHECK((hasStem(c, {"leg", "foot"})));
           if (kind == ActionKind::kSidestep) CHECK((hasStem(c, {"side"})));
         }
   }
