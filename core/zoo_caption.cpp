@@ -146,8 +146,7 @@ std::string oneCaption(const Species& species, const caption::SpeciesNames& name
   const Pronouns p2 = caption::pronounsFor(again.gender);
   std::vector<std::string> ind, ind2, ger;
   for (size_t i = 0; i < plan.size(); ++i) {
-    const std::string t =
-        caption::actionPhrase(plan[i], i > 0 ? &plan[i - 1] : nullptr, species, rng);
+    const std::string t = caption::actionPhrase(plan, i, species, rng);
     ind.push_back(caption::realize(t, VerbForm::kThirdPerson, p1));
     ind2.push_back(caption::realize(t, VerbForm::kThirdPerson, p2));
     ger.push_back(caption::realize(t, VerbForm::kGerund, p1));

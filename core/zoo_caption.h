@@ -64,10 +64,15 @@ std::string_view frontFeetWord(const Species& species);
 bool isHerbivore(const Species& species);
 bool isHeavy(const Species& species);  // lumbering gait words fit (elephants, bears, rhinos, ...)
 
-// Verb phrase of one action (a template as described above). `previous` is the action played
-// just before it, or nullptr for the first one (kStandUp says "gets back up" after lying down).
-std::string actionPhrase(const ActionSpec& action, const ActionSpec* previous,
-                         const Species& species, Rng& rng);
+// The body's posture when an action starts: kSit and kLieDown leave the subject down until a
+// kStandUp, and idle actions in between are said in that posture ("stays lying down", never
+// "stands still").
+enum class Posture { kStanding, kSitting, kLying };
+Posture postureBefore(const std::vector<ActionSpec>& plan, size_t index);
+
+// Verb phrase of plan[index] (a template as described above), in the posture it starts from.
+std::string actionPhrase(const std::vector<ActionSpec>& plan, size_t index, const Species& species,
+                         Rng& rng);
 // Locomotion kinds (isLocomotion) and kTurnInPlace; called by actionPhrase.
 std::string locomotionPhrase(const ActionSpec& action, const Species& species, Rng& rng);
 std::string turnInPlacePhrase(const ActionSpec& action, const Species& species, Rng& rng);

@@ -85,15 +85,34 @@ std::string jumpTurnTail(double turn_deg, Rng& rng) {
                           " while turning all the way around"});
 }
 
-std::string standUpPhrase(const ActionSpec* previous, Rng& rng) {
-  if (previous && previous->kind == ActionKind::kLieDown)
+std::string standUpPhrase(Posture posture, Rng& rng) {
+  if (posture == Posture::kLying)
     return rng.pick(Options{"^get back up", "^get up from the ground", "^rise from the ground",
                             "^stand back up", "^get to {pos} feet"});
-  if (previous && previous->kind == ActionKind::kSit)
+  if (posture == Posture::kSitting)
     return rng.pick(Options{"^stand up", "^get up", "^stand back up", "^rise to {pos} feet",
                             "^get back on {pos} feet"});
   return rng.pick(Options{"^stand up", "^get up", "^rise to {pos} feet", "^get to {pos} feet",
                           "^push {self} up to stand"});
+}
+
+// Idle actions said in the posture the body is in.
+std::string standStillPhrase(Posture posture, Rng& rng) {
+  if (posture == Posture::kSitting)
+    return rng.pick(Options{"^stay seated", "^sit still", "^remain sitting", "^keep sitting",
+                            "^rest in a sitting position"});
+  if (posture == Posture::kLying)
+    return rng.pick(Options{"^lie still", "^stay lying down", "^rest on the ground",
+                            "^remain lying down", "^keep lying on the ground"});
+  return rng.pick(Options{"^stand still", "^stand in place", "^stay still", "^stand idle",
+                          "^wait in place", "^stand quietly", "^remain standing", "^stand there"});
+}
+
+std::string postureClause(Posture posture, Rng& rng) {
+  if (posture == Posture::kSitting)
+    return rng.pick(Options{" while sitting", " from a sitting position"});
+  if (posture == Posture::kLying) return rng.pick(Options{" while lying down", " from the ground"});
+  return {};
 }
 
 std::string wavePhrase(const ActionSpec& a, bool biped, Rng& rng) {
@@ -192,8 +211,23 @@ std::string withTempo(std::string phrase, Pace pace, Rng& rng) {
 
 }  // namespace
 
-std::string actionPhrase(const ActionSpec& a, const ActionSpec* previous, const Species& sp,
+Posture postureBefore(const std::vector<ActionSpec>& plan, size_t index) {
+  Posture p = Posture::kStanding;
+  for (size_t i = 0; i < index && i < plan.size(); ++i) {
+    if (plan[i].kind == ActionKind::kSit)
+      p = Posture::kSitting;
+    else if (plan[i].kind == ActionKind::kLieDown)
+      p = Posture::kLying;
+    else if (plan[i].kind == ActionKind::kStandUp)
+      p = Posture::kStanding;
+  }
+  return p;
+}
+
+std::string actionPhrase(const std::vector<ActionSpec>& plan, size_t index, const Species& sp,
                          Rng& rng) {
+  const ActionSpec& a = plan[index];
+  const Posture posture = postureBefore(plan, index);
   if (isLocomotion(a.kind)) return locomotionPhrase(a, sp, rng);
   const bool biped = sp.plan == BodyPlan::kBiped;
   const std::string feet(frontFeetWord(sp));
@@ -203,6 +237,11 @@ std::string actionPhrase(const ActionSpec& a, const ActionSpec* previous, const 
     case ActionKind::kJump:
       return withTempo(jumpPhrase(a, rng) + jumpTurnTail(a.turn_deg, rng), a.pace, rng);
     case ActionKind::kSit:
+      if (posture == Posture::kLying)
+        return withTempo(
+            rng.pick(Options{"^sit up", "^sit back up", "^rise to a sitting position",
+                             "^push {self} up into a sit", "^get up into a sitting position"}),
+            a.pace, rng);
       return withTempo(
           rng.pick(biped ? Options{"^sit down on the ground", "^sit on the floor",
                                    "^sit down on the floor", "^take a seat on the ground",
@@ -223,7 +262,7 @@ std::string actionPhrase(const ActionSpec& a, const ActionSpec* previous, const 
                                    "^get down and ^lie on the ground", "^bed down"}),
           a.pace, rng);
     case ActionKind::kStandUp:
-      return withTempo(standUpPhrase(previous, rng), a.pace, rng);
+      return withTempo(standUpPhrase(posture, rng), a.pace, rng);
     case ActionKind::kRearUp:
       return rng.pick(Options{"^rear up", "^rear up on {pos} hind legs",
                               "^rise onto {pos} hind legs and ^come back down",
@@ -234,7 +273,7 @@ std::string actionPhrase(const ActionSpec& a, const ActionSpec* previous, const 
       return rng.pick(Options{"^look around", "^glance around", "^look about",
                               "^survey {pos} surroundings", "^scan the area", "^peer around",
                               "^look from side to side", "^take a look around"}) +
-             durationWords(a.duration_s, rng);
+             postureClause(posture, rng) + durationWords(a.duration_s, rng);
     case ActionKind::kGraze:
       return rng.pick(isHerbivore(sp) && !biped
                           ? Options{"^graze", "^eat grass", "^lower {pos} head to graze",
@@ -265,10 +304,7 @@ std::string actionPhrase(const ActionSpec& a, const ActionSpec* previous, const 
                                    "^shake {pos} whole body"}),
           a.pace, rng);
     case ActionKind::kStandStill:
-      return rng.pick(Options{"^stand still", "^stand in place", "^stay still", "^stand idle",
-                              "^wait in place", "^stand quietly", "^remain standing",
-                              "^stand there"}) +
-             durationWords(a.duration_s, rng);
+      return standStillPhrase(posture, rng) + durationWords(a.duration_s, rng);
     case ActionKind::kPlayBow:
       return rng.pick(Options{"^do a play bow", "^drop into a play bow", "^bow playfully",
                               "^lower {pos} front end with {pos} rump in the air",

@@ -615,3 +615,33 @@ TEST_CASE("captions: family nouns fit the species", "[caption]") {
   CHECK(tiger_feline);
   CHECK(cat_feline);
 }
+
+TEST_CASE("captions: idle actions after sitting or lying down keep that posture", "[caption]") {
+  for (const Species& s : {man(), horse()}) {
+    for (uint64_t seed = 0; seed < 60; ++seed) {
+      // Down, idle, then up: "stands still" would be false while lying.
+      for (const std::string& c :
+           captions(s, {act(ActionKind::kLieDown), act(ActionKind::kStandStill)}, seed)) {
+        INFO(c);
+        CHECK(!hasStem(c, {"stand", "wait"}));
+        CHECK(hasStem(c, {"lie", "lies", "lying", "rest", "reclin", "bed", "settl"}));
+      }
+      for (const std::string& c :
+           captions(s, {act(ActionKind::kSit), act(ActionKind::kStandStill)}, seed)) {
+        INFO(c);
+        CHECK(!hasStem(c, {"stand", "wait"}));
+      }
+      for (const std::string& c : captions(
+               s, {act(ActionKind::kSit), act(ActionKind::kLookAround), act(ActionKind::kStandUp)},
+               seed)) {
+        INFO(c);
+        CHECK((contains(c, "while sitting") || contains(c, "from a sitting position")));
+      }
+      for (const std::string& c :
+           captions(s, {act(ActionKind::kLieDown), act(ActionKind::kSit)}, seed)) {
+        INFO(c);
+        CHECK((contains(c, " up") || contains(c, "sitting position")));
+      }
+    }
+  }
+}
