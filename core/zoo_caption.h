@@ -1,12 +1,13 @@
 // Internals of the procedural zoo's caption writer (the public entry is captionClip in zoo.h).
 //
-// A caption is assembled from three parts, each in its own file:
+// A caption is assembled from parts kept in separate files:
 //  - zoo_caption_names.cpp: how the species is named ("a tiger", "the big cat", "someone") and
 //    which pronouns go with each name;
 //  - zoo_caption_locomotion.cpp / zoo_caption_actions.cpp: one verb phrase per ActionSpec, said
 //    only from what the spec implies (turns from turn_deg, speed words from pace, counts from
 //    repeats, limbs from side);
-//  - zoo_caption.cpp: sequences of phrases joined in play order ("then", "before", ...).
+//  - zoo_caption.cpp: sequences of phrases joined in play order ("then", "before", ...);
+//  - zoo_caption_grammar.cpp: articles, verb inflection, pronouns and counts.
 //
 // Verb phrases are templates so one phrase serves both "a dog trots" and "before trotting":
 //   ^verb   a verb to inflect: third person singular ("trots") or gerund ("trotting");
