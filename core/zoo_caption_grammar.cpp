@@ -42,8 +42,8 @@ std::string_view indefiniteArticle(std::string_view noun_phrase) {
   if (word.empty()) return "a";
   // Letters that sound like a consonant ("a european", "a unicorn", "a one-humped") and silent
   // h ("an hour"); the rest go by the first letter.
-  static constexpr std::array<std::string_view, 6> kConsonantSound = {"eu",  "uni", "use",
-                                                                      "one", "ewe", "ubiq"};
+  static constexpr std::array<std::string_view, 7> kConsonantSound = {"eu",  "uni",  "use", "one",
+                                                                      "ewe", "ubiq", "u-"};
   static constexpr std::array<std::string_view, 3> kSilentH = {"hour", "honest", "heir"};
   for (std::string_view p : kSilentH)
     if (startsWith(word, p)) return "an";

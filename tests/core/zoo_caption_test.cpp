@@ -180,6 +180,22 @@ std::vector<ActionSpec> randomPlan(BodyPlan plan, Rng& rng) {
   return out;
 }
 
+// "an" before a vowel sound, "a" before a consonant sound ("a european", "a one-legged hop",
+// "a u-turn").
+void checkArticles(const std::string& c) {
+  const auto ws = words(c);
+  for (size_t i = 0; i + 1 < ws.size(); ++i) {
+    const std::string& w = ws[i + 1];
+    const bool vowel = std::string("aeiou").find(w[0]) != std::string::npos;
+    const bool consonant_sound = w.rfind("eu", 0) == 0 || w.rfind("uni", 0) == 0 ||
+                                 w.rfind("one", 0) == 0 || w.rfind("use", 0) == 0 ||
+                                 w.rfind("u-", 0) == 0;
+    INFO(c);
+    if (ws[i] == "a") CHECK((!vowel || consonant_sound));
+    if (ws[i] == "an") CHECK((vowel && !consonant_sound));
+  }
+}
+
 }  // namespace
 
 TEST_CASE("captions: the same seed gives the same captions, other seeds vary", "[caption]") {
@@ -215,6 +231,7 @@ TEST_CASE("captions: 2-3 distinct, lower case, one sentence end, no template lef
         CHECK(!contains(t, " ."));
         CHECK(t.find_first_of("^{}_~()/") == std::string::npos);
         CHECK(!contains(t, "unknown"));
+        checkArticles(t);
         CHECK(std::none_of(t.begin(), t.end(),
                            [](char ch) { return std::isupper(static_cast<unsigned char>(ch)); }));
       }
@@ -574,15 +591,7 @@ TEST_CASE("captions: every species of the measurements table is named, with its 
         CHECK(!contains(c, ","));
         if (s.plan == BodyPlan::kQuadruped) CHECK(!hasAnyWord(c, {"his", "her", "their"}));
         named += hasWord(c, noun) ? 1 : 0;
-        // Articles: "an" before a vowel sound, "a" before a consonant sound.
-        for (size_t i = 0; i + 1 < ws.size(); ++i) {
-          const std::string& w = ws[i + 1];
-          const bool vowel = std::string("aeiou").find(w[0]) != std::string::npos;
-          const bool consonant_sound = w.rfind("eu", 0) == 0 || w.rfind("uni", 0) == 0 ||
-                                       w.rfind("one", 0) == 0 || w.rfind("use", 0) == 0;
-          if (ws[i] == "a") CHECK((!vowel || consonant_sound));
-          if (ws[i] == "an") CHECK((vowel && !consonant_sound));
-        }
+        checkArticles(c);
         if (ws[0] == "a" || ws[0] == "an") all_first_mentions.insert(ws[0] + " " + ws[1]);
       }
     }
