@@ -270,4 +270,13 @@ std::vector<Vec3> bvhGlobalPositions(const BvhFile& bvh, int frame) {
   return pos;
 }
 
+std::vector<Vec3> bvhRestPositions(const BvhFile& bvh) {
+  std::vector<Vec3> pos(bvh.joints.size());
+  for (size_t i = 0; i < bvh.joints.size(); ++i) {
+    const BvhJoint& j = bvh.joints[i];
+    pos[i] = j.parent < 0 ? Vec3{} : pos[j.parent] + j.offset;
+  }
+  return pos;
+}
+
 }  // namespace xmogen

@@ -51,4 +51,8 @@ BvhFile readBvh(const std::filesystem::path& path);
 // MANN dog's root OFFSET is non-zero although its position channels are absolute).
 std::vector<Vec3> bvhGlobalPositions(const BvhFile& bvh, int frame);
 
+// The rig's rest pose: every joint at the sum of its OFFSETs, no rotation (how the rig was
+// built; importers read its up axis, proportions and units from it).
+std::vector<Vec3> bvhRestPositions(const BvhFile& bvh);
+
 }  // namespace xmogen
