@@ -58,6 +58,37 @@ int countGroundContacts(const BvhFile& bvh, const std::vector<Vec3>& g, int up_a
   return static_cast<int>(contacts.size());
 }
 
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+// Our skeleton has fixed bone lengths; a rig can bend inside one of our bones (the dog's carpus
+// lies between our elbow and fore foot; CMU's Neck1 between our neck and head). Each bone keeps
+// the rig's direction and gets its median length over the clip, placed from its parent down.
+MotionClip rigidify(const std::vector<std::vector<Vec3>>& raw, double* max_shift_m) {
+  const int frames = static_cast<int>(raw.size());
+  BoneLengths lengths{};
+  for (int j = 1; j < kNumJoints; ++j) {
+    std::vector<double> l(frames);
+    for (int t = 0; t < frames; ++t) l[t] = (raw[t][j] - raw[t][parentOf(j)]).norm();
+    lengths[j - 1] = median(l);
+  }
+  MotionClip clip(frames);
+  *max_shift_m = 0;
+  for (int t = 0; t < frames; ++t) {
+    std::array<Vec3, kNumJoints> p;
+    p[kPelvis] = raw[t][kPelvis];
+    for (int j = 1; j < kNumJoints; ++j) {
+      const Vec3 dir = (raw[t][j] - raw[t][parentOf(j)]).normalized();
+      p[j] = p[parentOf(j)] + dir * lengths[j - 1];
+      *max_shift_m = std::max(*max_shift_m, (p[j] - raw[t][j]).norm());
+    }
+    clip.setFrame(t, p);
+  }
+  return clip;
+}
+
 }  // namespace
 
 bool parseLengthUnit(const std::string& unit, double* metres) {
@@ -142,9 +173,8 @@ MotionClip importBvh(const BvhFile& bvh, const std::string& source, const BvhImp
   for (auto& f : frames)
     for (Vec3& v : f) v = toYUp(v, up_axis, up_sign) * scale;
   const auto resampled = resampleFrames(frames, bvh.fps(), kFps);
-  MotionClip clip(static_cast<int>(resampled.size()));
-  for (int t = 0; t < clip.frames; ++t)
-    for (int j = 0; j < kNumJoints; ++j) clip.setJoint(t, j, resampled[t][j]);
+  double max_shift = 0;
+  MotionClip clip = rigidify(resampled, &max_shift);
 
   // Face +Z at frame 0 with the root over the origin, floor at the lowest foot of the clip.
   const auto f0 = clip.frame(0);
@@ -167,6 +197,7 @@ MotionClip importBvh(const BvhFile& bvh, const std::string& source, const BvhImp
     report->up_axis = std::string(up_sign > 0 ? "+" : "-") + "XYZ"[up_axis];
     report->source_fps = bvh.fps();
     report->source_frames = bvh.frames;
+    report->max_rigidify_shift_m = max_shift;
   }
   return clip;
 }

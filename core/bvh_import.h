@@ -1,6 +1,7 @@
 // BVH file -> MotionClip in our conventions (DESIGN §2): mapped to 25 joints (bvh_mapping.h),
 // metres (units detected from the rig's leg length, or given), y-up, facing +Z at frame 0 with the
-// root at x = z = 0, floor at y = 0 (the lowest foot of the clip), resampled to 20 fps.
+// root at x = z = 0, floor at y = 0 (the lowest foot of the clip), resampled to 20 fps, and every
+// bone at one length (the rig's median) along the rig's own direction.
 #pragma once
 
 #include <filesystem>
@@ -29,6 +30,9 @@ struct BvhImportReport {
   std::string up_axis;  // "+Y", "+Z", ...: the file's up axis before conversion
   double source_fps = 0;
   int source_frames = 0;
+  // Largest distance a joint moved when bones were given constant lengths (the rig bends
+  // inside one of our bones, e.g. the dog's carpus between elbow and fore paw).
+  double max_rigidify_shift_m = 0;
 };
 
 // Parses `unit` names: m, cm, mm, in, cmu. Returns false for anything else.

@@ -224,13 +224,21 @@ int endSiteOf(const BvhFile& bvh, int joint) {
   return -1;
 }
 
+// A candidate "Name/end" is the End Site below Name (the MANN dog's fore paw on the ground).
+int findCandidate(const BvhFile& bvh, const std::string& candidate) {
+  const size_t slash = candidate.rfind("/end");
+  if (slash != std::string::npos && slash + 4 == candidate.size())
+    return endSiteOf(bvh, findNormalized(bvh, candidate.substr(0, slash)));
+  return findNormalized(bvh, candidate);
+}
+
 ResolvedMapping resolveWith(const BvhFile& bvh, const RigMapping& table) {
   ResolvedMapping r;
   r.table = &table;
   r.source.fill(-1);
   for (int j = 0; j < kNumJoints; ++j) {
     for (const std::string& name : table.candidates[j]) {
-      const int i = findNormalized(bvh, name);
+      const int i = findCandidate(bvh, name);
       if (i >= 0) {
         r.source[j] = i;
         ++r.matched;

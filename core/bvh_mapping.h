@@ -2,7 +2,8 @@
 // rigs in ../shared/realdata (CMU cgspeed, CMU 3dsMax, Character Creator CC_Base_*, the MANN dog,
 // 3ds Max Biped "Bip01" rigs such as the Truebones elephant) and common ones (Mixamo, Daz /
 // Second Life), or a user table in JSON: {"body_plan": "biped", "joints": {"pelvis": "Hips", ...}}
-// with our joint names as keys (core/skeleton.cpp) and the rig's names as values.
+// with our joint names as keys (core/skeleton.cpp) and the rig's names as values ("Name/end" is
+// the End Site below Name).
 //
 // Rules when a joint is missing from the rig: spine joints are interpolated along the chain
 // between pelvis and neck; tails sit on the pelvis; a missing toe takes the ankle's End Site;
