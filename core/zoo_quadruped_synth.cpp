@@ -1,0 +1,434 @@
+// The quadruped clip: lays the actions on a timeline, blends their body parameters and ground
+// speeds across each boundary, integrates the root path (speed along the heading plus each
+// action's exact turn), plans the feet, and builds every frame.
+//
+// Foot planner. A foot is always in one of five states: planted at a world foothold (it does not
+// move at all), swinging between two footholds, lifting to or dropping from the body, or carried
+// by the body (jumps, rearing, a kangaroo's forelimbs). Steps are triggered
+//  - by the gait clock of a locomotion action: lift-off when the foot's phase passes its duty
+//    factor, landing where the body will be at mid-stance (so stride length follows speed);
+//  - by reach: a planted foot left too far behind by an accelerating body steps at once;
+//  - reactively when standing (turning on the spot, sitting, lying, settling after a stop):
+//    the foot furthest from where the posture wants it steps, one foot at a time.
+#include <algorithm>
+#include <cmath>
+
+#include "core/zoo_quadruped.h"
+#include "core/zoo_quadruped_internal.h"
+
+namespace xmogen {
+
+using namespace quad;
+
+namespace {
+
+constexpr double kCarrySwing_s = 0.1;  // lift to / drop from the body
+constexpr double kMinLift_m = 0.015;   // swing clearance even for rat-sized feet
+
+Posture postureAfter(ActionKind kind, Posture from) {
+  switch (kind) {
+    case ActionKind::kSit: return Posture::kSit;
+    case ActionKind::kLieDown: return Posture::kLie;
+    case ActionKind::kStandUp: return Posture::kStand;
+    case ActionKind::kLookAround:
+    case ActionKind::kStandStill: return from;
+    default: return Posture::kStand;  // everything else is done standing
+  }
+}
+
+bool isStepping(ActionKind kind) { return isLocomotion(kind) || kind == ActionKind::kSniff; }
+
+// Per-frame turn profile of an action: a plateau with smooth ramps whose discrete sum over the
+// action's frame transitions is exactly the requested turn.
+void fillYaw(const ActionInstance& a, std::vector<double>& dyaw) {
+  const int n = a.num_frames;
+  if (n < 2 || a.spec.turn_deg == 0) return;
+  const double d = (n - 1) * kDt;
+  const double ramp = std::min(0.4, 0.3 * d);
+  double sum = 0;
+  for (int k = 1; k < n; ++k) {
+    const double t = (k - 0.5) * kDt;
+    sum += smoothstep(t / ramp) * smoothstep((d - t) / ramp);
+  }
+  const double scale = sum > 0 ? degToRad(a.spec.turn_deg) / sum : 0;
+  for (int k = 1; k < n; ++k) {
+    const double t = (k - 0.5) * kDt;
+    dyaw[a.first_frame + k] = scale * smoothstep(t / ramp) * smoothstep((d - t) / ramp);
+  }
+}
+
+enum class FootMode { kPlanted, kSwing, kLift, kCarried, kDrop };
+
+struct FootState {
+  FootMode mode = FootMode::kPlanted;
+  Vec3 hold;            // foothold (planted) or swing start
+  Vec3 to;              // swing end
+  double t0 = 0, t1 = 0;  // swing times (s)
+  double lift_m = 0;
+  double landed_s = -1e9;
+  long long last_cycle = 0;
+  int cycle_owner = -1;
+};
+
+struct Timeline {
+  const QuadBody* body;
+  std::vector<BodyParams> params;
+  std::vector<double> speed, heading;
+  std::vector<Vec3> anchor;
+  int frames = 0;
+
+  // Nominal foothold of `foot` for the posture at time t (s), on the floor, in the world.
+  // Outside the clip the body is extrapolated at its boundary speed.
+  Vec3 desired(int foot, double t) const {
+    const double ft = std::clamp(t / kDt, 0.0, frames - 1.0);
+    const int i = std::min(static_cast<int>(ft), frames - 1);
+    const int j = std::min(i + 1, frames - 1);
+    const double w = ft - i;
+    const BodyParams& a = params[i];
+    const BodyParams& b = params[j];
+    const double dz = a[kFootDz0 + foot] + (b[kFootDz0 + foot] - a[kFootDz0 + foot]) * w;
+    const double spread = a[kFootSpread] + (b[kFootSpread] - a[kFootSpread]) * w;
+    const Vec3 nominal = body->nominal[foot];
+    const Vec3 local{nominal.x + sideSign(foot) * spread, 0, nominal.z + dz};
+    const double hd = heading[i] + (heading[j] - heading[i]) * w;
+    Vec3 origin = lerp(anchor[i], anchor[j], w);
+    double extra = 0;
+    if (t < 0) extra = speed[0] * t;
+    if (t > (frames - 1) * kDt) extra = speed[frames - 1] * (t - (frames - 1) * kDt);
+    origin += rotateY(Vec3{0, 0, extra}, hd);
+    Vec3 p = rotateY(local, hd) + origin;
+    p.y = 0;
+    return p;
+  }
+  Vec3 carried(int foot, int frame) const {
+    return rotateY(carriedFootLocal(*body, params[frame], foot), heading[frame]) + anchor[frame];
+  }
+};
+
+Vec3 swingPoint(const FootState& s, double t) {
+  const double u = std::clamp((t - s.t0) / std::max(1e-6, s.t1 - s.t0), 0.0, 1.0);
+  // Lift first and set down last: no horizontal motion in the first and last 15% of the swing,
+  // and a height profile that rises quickly off the floor (a foot that scuffs would slide).
+  Vec3 p = lerp(s.hold, s.to, smoothstep((u - 0.15) / 0.7));
+  p.y += std::max(s.lift_m, kMinLift_m) * std::sqrt(std::sin(kPi * u));
+  return p;
+}
+
+}  // namespace
+
+MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionSpec>& plan,
+                               Rng& rng) {
+  const QuadBody body = deriveBody(species);
+  const double h = body.hip_height_m;
+
+  // ---- actions on the timeline ----
+  std::vector<ActionInstance> acts;
+  int frames = 0;
+  Posture posture = Posture::kStand;
+  for (const ActionSpec& spec : plan) {
+    ActionInstance a;
+    a.spec = spec;
+    a.first_frame = frames;
+    a.num_frames = std::max(1, static_cast<int>(std::lround(spec.duration_s * kFps)));
+    a.from = posture;
+    a.to = postureAfter(spec.kind, posture);
+    a.stepping = isStepping(spec.kind);
+    for (double& v : a.var) v = rng.uniform(-1.0, 1.0);
+    const bool left_lead = a.var[7] > 0;
+    if (spec.kind == ActionKind::kSniff) {
+      a.creep_mps = 0.2 * species.gait.walk_speed_mps;
+      a.gait = gaitFor(species, body, ActionKind::kWalk, a.creep_mps, left_lead);
+    } else if (a.stepping) {
+      a.gait = gaitFor(species, body, spec.kind, spec.speed_mps, left_lead);
+    }
+    a.phase0 = rng.uniform();
+    posture = a.to;
+    frames += a.num_frames;
+    acts.push_back(a);
+  }
+  MotionClip clip(frames);
+  if (frames == 0) return clip;
+  const int n_acts = static_cast<int>(acts.size());
+
+  // ---- blended parameters and speeds ----
+  // Half-width of the blend at the boundary before action i (0.2-0.8 s: longer for big changes
+  // of speed, never more than 40% of either action).
+  std::vector<double> half(n_acts, 0.0);
+  for (int i = 1; i < n_acts; ++i) {
+    const double dv = std::abs(acts[i].spec.speed_mps - acts[i - 1].spec.speed_mps);
+    const double shortest = std::min(acts[i].num_frames, acts[i - 1].num_frames) * kDt;
+    half[i] = std::min(std::clamp(0.2 + 0.12 * dv, 0.2, 0.8), 0.4 * shortest);
+  }
+  Timeline tl;
+  tl.body = &body;
+  tl.frames = frames;
+  tl.params.resize(frames);
+  tl.speed.assign(frames, 0.0);
+  tl.heading.assign(frames, 0.0);
+  tl.anchor.assign(frames, Vec3{});
+  std::vector<double> speed_scale(n_acts, 1.0);
+  // Blend weights per frame: own action, neighbour and weight of the neighbour.
+  std::vector<int> owner(frames), other(frames, -1);
+  std::vector<double> other_w(frames, 0.0);
+  std::vector<double> own_v(frames), other_v(frames, 0.0);
+  for (int i = 0; i < n_acts; ++i) {
+    const ActionInstance& a = acts[i];
+    const double t0 = a.first_frame * kDt;
+    for (int k = 0; k < a.num_frames; ++k) {
+      const int f = a.first_frame + k;
+      const double tau = f * kDt;
+      owner[f] = i;
+      BodyParams p;
+      double v;
+      evalAction(body, a, tau - t0, &p, &v);
+      own_v[f] = v;
+      int j = -1;
+      double w = 0;
+      if (i > 0 && tau < t0 + half[i]) {
+        j = i - 1;
+        w = 1.0 - smoothstep((tau - (t0 - half[i])) / (2 * half[i]));
+      } else if (i + 1 < n_acts && tau >= acts[i + 1].first_frame * kDt - half[i + 1]) {
+        j = i + 1;
+        const double b = acts[i + 1].first_frame * kDt;
+        w = smoothstep((tau - (b - half[i + 1])) / (2 * half[i + 1]));
+      }
+      if (j >= 0 && w > 0) {
+        BodyParams q;
+        double vq;
+        evalAction(body, acts[j], tau - acts[j].first_frame * kDt, &q, &vq);
+        for (int m = 0; m < kNumParams; ++m) p[m] += (q[m] - p[m]) * w;
+        other[f] = j;
+        other_w[f] = w;
+        other_v[f] = vq;
+      }
+      tl.params[f] = p;
+    }
+  }
+  // Locomotion keeps its requested mean speed despite the ramps of the blends (two passes).
+  for (int pass = 0; pass < 3; ++pass) {
+    for (int f = 0; f < frames; ++f) {
+      const double vo = own_v[f] * speed_scale[owner[f]];
+      const double vn = other[f] >= 0 ? other_v[f] * speed_scale[other[f]] : 0.0;
+      tl.speed[f] = vo + (vn - vo) * other_w[f];
+    }
+    if (pass == 2) break;
+    for (int i = 0; i < n_acts; ++i) {
+      if (!isLocomotion(acts[i].spec.kind) || acts[i].num_frames < 2) continue;
+      double sum = 0;
+      for (int k = 1; k < acts[i].num_frames; ++k) {
+        const int f = acts[i].first_frame + k;
+        sum += 0.5 * (tl.speed[f - 1] + tl.speed[f]);
+      }
+      const double mean = sum / (acts[i].num_frames - 1);
+      const double want = std::abs(acts[i].spec.speed_mps);
+      if (std::abs(mean) > 1e-6 && want > 0)
+        speed_scale[i] *= std::clamp(want / std::abs(mean), 0.8, 1.25);
+    }
+  }
+
+  // ---- root path ----
+  std::vector<double> dyaw(frames, 0.0);
+  for (const ActionInstance& a : acts) fillYaw(a, dyaw);
+  tl.anchor[0] = Vec3{0, 0, body.pivot_m - tl.params[0][kRootDz]};
+  for (int f = 1; f < frames; ++f) {
+    tl.heading[f] = tl.heading[f - 1] + dyaw[f];
+    const double mid = 0.5 * (tl.heading[f - 1] + tl.heading[f]);
+    const double step = 0.5 * (tl.speed[f - 1] + tl.speed[f]) * kDt;
+    tl.anchor[f] = tl.anchor[f - 1] + rotateY(Vec3{0, 0, step}, mid);
+  }
+  // Lean into curves (tan(lean) = v * omega / g), capped.
+  for (int f = 0; f < frames; ++f) {
+    const double omega = (f > 0 ? dyaw[f] : (frames > 1 ? dyaw[1] : 0.0)) / kDt;
+    tl.params[f][kRoll] += std::clamp(std::atan(tl.speed[f] * omega / kGravity), -0.25, 0.25);
+  }
+
+  // ---- stepping windows: which gait clock drives the feet at each time ----
+  std::vector<double> win_lo(n_acts), win_hi(n_acts);
+  for (int i = 0; i < n_acts; ++i) {
+    win_lo[i] = acts[i].first_frame * kDt;
+    win_hi[i] = (acts[i].first_frame + acts[i].num_frames) * kDt;
+    if (i > 0 && !acts[i - 1].stepping) win_lo[i] -= half[i];
+    if (i + 1 < n_acts && !acts[i + 1].stepping) win_hi[i] += half[i + 1];
+  }
+  auto stepOwner = [&](double tau, int own) {
+    if (acts[own].stepping) return own;
+    if (own > 0 && acts[own - 1].stepping && tau < win_hi[own - 1]) return own - 1;
+    if (own + 1 < n_acts && acts[own + 1].stepping && tau >= win_lo[own + 1]) return own + 1;
+    return -1;
+  };
+  auto cycleOf = [&](const ActionInstance& a, int foot, double tau) {
+    const double phi = a.phase0 + a.gait.freq_hz * (tau - a.first_frame * kDt);
+    return static_cast<long long>(std::floor(phi - a.gait.offset[foot] - a.gait.duty[foot]));
+  };
+
+  // ---- foot planner ----
+  std::array<FootState, kNumFeet> feet;
+  for (int f = 0; f < kNumFeet; ++f) {
+    feet[f].hold = tl.desired(f, 0.0);
+    feet[f].landed_s = -1.0;
+  }
+  // A clip that starts in a gait starts mid-stride: each foot where its phase puts it.
+  if (acts[0].stepping) {
+    const ActionInstance& a = acts[0];
+    const Gait& g = a.gait;
+    for (int f = 0; f < kNumFeet; ++f) {
+      if (g.fore_carried && isFore(f)) continue;
+      const double u = a.phase0 - g.offset[f] - std::floor(a.phase0 - g.offset[f]);
+      const double df = g.duty[f];
+      if (u < df) {
+        feet[f].hold = tl.desired(f, (0.5 * df - u) / g.freq_hz);
+        feet[f].landed_s = -u / g.freq_hz;
+      } else {
+        FootState& s = feet[f];
+        s.mode = FootMode::kSwing;
+        s.t0 = -(u - df) / g.freq_hz;
+        s.t1 = s.t0 + (1 - df) / g.freq_hz;
+        s.hold = tl.desired(f, s.t0 - 0.5 * df / g.freq_hz);
+        s.to = tl.desired(f, s.t1 + 0.5 * df / g.freq_hz);
+        s.lift_m = g.lift_m;
+      }
+    }
+  }
+  const double reactive_swing_s = std::clamp(0.25 + 0.15 * h, 0.25, 0.55);
+  const double reach = maxStanceSweep(body);
+  std::array<Vec3, kNumFeet> pos;
+  Pose pose;
+  for (int fr = 0; fr < frames; ++fr) {
+    const double tau = fr * kDt;
+    const BodyParams& p = tl.params[fr];
+    const int own = owner[fr];
+    // Finish swings.
+    for (FootState& s : feet) {
+      if ((s.mode == FootMode::kSwing || s.mode == FootMode::kDrop) && tau >= s.t1) {
+        s.mode = FootMode::kPlanted;
+        s.hold = s.to;
+        s.landed_s = s.t1;
+      } else if (s.mode == FootMode::kLift && tau >= s.t1) {
+        s.mode = FootMode::kCarried;
+      }
+    }
+    // Carrying: the body takes the foot off the ground and gives it back.
+    for (int f = 0; f < kNumFeet; ++f) {
+      FootState& s = feet[f];
+      const bool carry = p[kCarry0 + f] >= 0.5;
+      if (carry && s.mode == FootMode::kPlanted) {
+        s.mode = FootMode::kLift;
+        s.t0 = tau;
+        s.t1 = tau + kCarrySwing_s;
+        s.to = tl.carried(f, fr);  // the lift's offset is hold - to
+      } else if (!carry && (s.mode == FootMode::kCarried || s.mode == FootMode::kLift)) {
+        s.hold = s.mode == FootMode::kCarried ? tl.carried(f, fr) : pos[f];
+        s.mode = FootMode::kDrop;
+        s.t0 = tau;
+        s.t1 = tau + kCarrySwing_s;
+        s.to = tl.desired(f, s.t1);
+        s.lift_m = 0;
+      }
+    }
+    const int so = stepOwner(tau, own);
+    if (so >= 0) {
+      const ActionInstance& a = acts[so];
+      const Gait& g = a.gait;
+      for (int f = 0; f < kNumFeet; ++f) {
+        FootState& s = feet[f];
+        if (g.fore_carried && isFore(f)) continue;
+        const long long cyc = cycleOf(a, f, tau);
+        if (s.cycle_owner != so) {
+          s.cycle_owner = so;
+          s.last_cycle = cycleOf(a, f, std::max(tau - kDt, win_lo[so]));
+        }
+        const bool due = cyc > s.last_cycle;
+        s.last_cycle = cyc;
+        if (s.mode != FootMode::kPlanted) continue;
+        const double swing_s = (1 - g.duty[f]) / g.freq_hz;
+        const double min_stance = 0.5 * g.duty[f] / g.freq_hz;
+        if (tau - s.landed_s < min_stance) continue;
+        double lift_at = -1;
+        if (due) {
+          lift_at = a.first_frame * kDt +
+                    (cyc + g.offset[f] + g.duty[f] - a.phase0) / g.freq_hz;
+          lift_at = std::clamp(lift_at, tau - kDt, tau);
+        } else if ((s.hold - tl.desired(f, tau)).norm() > 0.5 * reach) {
+          lift_at = tau;  // left behind by an accelerating body
+        }
+        if (lift_at < 0) continue;
+        s.mode = FootMode::kSwing;
+        s.t0 = lift_at;
+        s.t1 = lift_at + swing_s;
+        s.to = tl.desired(f, s.t1 + 0.5 * g.duty[f] / g.freq_hz);
+        s.lift_m = g.lift_m;
+      }
+    } else {
+      // One foot at a time, or two that support each other: diagonal partners (turning), or a
+      // pair while the posture changes (both hind feet come forward to sit).
+      const ActionInstance& a = acts[own];
+      const double t_local = tau - a.first_frame * kDt;
+      const bool posture_change = a.from != a.to && t_local < 1.2;
+      const bool turning = a.spec.kind == ActionKind::kTurnInPlace;
+      int swinging = -1, n_swinging = 0;
+      for (int f = 0; f < kNumFeet; ++f) {
+        if (feet[f].mode == FootMode::kSwing) {
+          swinging = f;
+          ++n_swinging;
+        }
+      }
+      if (n_swinging < 2) {
+        const double tol = (turning ? 0.06 : 0.1) * h;
+        // Look ahead to where the posture is going, so feet step early rather than overreach.
+        const double look = posture_change ? 0.8 : (turning ? 0.25 : 0.15);
+        int best = -1;
+        double best_err = tol;
+        for (int f = 0; f < kNumFeet; ++f) {
+          const FootState& s = feet[f];
+          if (s.mode != FootMode::kPlanted || tau - s.landed_s < 0.15) continue;
+          if (n_swinging == 1) {
+            const int diagonal = f == kLH ? kRF : f == kRF ? kLH : f == kRH ? kLF : kRH;
+            const int pair = f ^ 1;  // LH<->RH, LF<->RF
+            const bool ok = (turning && swinging == diagonal) ||
+                            (posture_change && swinging == pair);
+            if (!ok || tau - feet[swinging].t0 > 0.12) continue;
+          }
+          const double err = (s.hold - tl.desired(f, tau + reactive_swing_s + look)).norm();
+          if (err > best_err) {
+            best_err = err;
+            best = f;
+          }
+        }
+        if (best >= 0) {
+          FootState& s = feet[best];
+          s.mode = FootMode::kSwing;
+          s.t0 = tau;
+          s.t1 = tau + reactive_swing_s;
+          s.to = tl.desired(best, s.t1 + look);
+          s.lift_m = 0.08 * h;
+        }
+      }
+    }
+    // Foot positions for this frame.
+    for (int f = 0; f < kNumFeet; ++f) {
+      FootState& s = feet[f];
+      switch (s.mode) {
+        case FootMode::kPlanted: pos[f] = s.hold; break;
+        case FootMode::kSwing: pos[f] = swingPoint(s, tau); break;
+        case FootMode::kCarried: pos[f] = tl.carried(f, fr); break;
+        case FootMode::kLift: {
+          // Offset from the (moving) carried point decays: the foot keeps up with the body.
+          const double u = smoothstep((tau - s.t0) / (s.t1 - s.t0));
+          pos[f] = tl.carried(f, fr) + (s.hold - s.to) * (1 - u);
+          break;
+        }
+        case FootMode::kDrop: {
+          const double u = smoothstep((tau - s.t0) / (s.t1 - s.t0));
+          pos[f] = s.to + (tl.carried(f, fr) - s.to) * (1 - u);
+          break;
+        }
+      }
+      pos[f].y = std::max(pos[f].y, 0.0);
+    }
+    buildPose(body, tl.anchor[fr], tl.heading[fr], p, pos, pose);
+    clip.setFrame(fr, pose);
+  }
+  return clip;
+}
+
+}  // namespace xmogen

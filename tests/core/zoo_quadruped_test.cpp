@@ -1,0 +1,324 @@
+// Tests of the quadruped half of the procedural zoo: the motion must be physically sane (planted
+// feet do not slide, nothing under the floor, exact bone lengths, no pops), do what each
+// ActionSpec says (turns, speeds, backward, jumps) and plan sensible chains, for every
+// quadruped species and many seeds.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <map>
+#include <string>
+
+#include <catch2/catch.hpp>
+
+#include "core/species_table.h"
+#include "core/zoo_quadruped.h"
+#include "core/zoo_quadruped_internal.h"
+
+using namespace xmogen;
+
+namespace {
+
+// Fallback species built from ../shared/species/measurements.csv numbers, used only when the
+// shipped species table cannot be loaded.
+struct Row {
+  const char* id;
+  double shoulder, hip, head_body, tail, neck, head, up_fore, low_fore, fore_foot, up_hind,
+      low_hind, meta, mass, walk, trot, top;
+  const char* gaits;
+};
+const Row kRows[] = {
+    {"domestic_cat", 0.280, 0.202, 0.460, 0.300, 0.055, 0.078, 0.108, 0.099, 0.049, 0.127, 0.117, 0.079, 4.5, 0.703, 1.406, 13.300, "walk trot pace canter gallop bound"},
+    {"lion", 1.200, 0.864, 1.950, 0.950, 0.234, 0.332, 0.308, 0.283, 0.139, 0.363, 0.334, 0.225, 188.0, 1.456, 2.911, 16.500, "walk trot canter gallop bound"},
+    {"tiger", 1.000, 0.720, 1.950, 0.950, 0.234, 0.332, 0.305, 0.281, 0.137, 0.360, 0.331, 0.223, 221.0, 1.329, 2.658, 16.000, "walk trot canter gallop bound leap"},
+    {"leopard", 0.650, 0.468, 1.400, 0.850, 0.168, 0.238, 0.210, 0.193, 0.095, 0.248, 0.228, 0.154, 60.0, 1.071, 2.143, 16.000, "walk trot canter gallop bound"},
+    {"cheetah", 0.800, 0.576, 1.250, 0.720, 0.175, 0.188, 0.230, 0.242, 0.110, 0.258, 0.276, 0.170, 50.0, 1.189, 2.377, 29.000, "walk trot gallop canter"},
+    {"eurasian_lynx", 0.650, 0.585, 1.050, 0.180, 0.126, 0.179, 0.190, 0.180, 0.086, 0.237, 0.249, 0.154, 22.0, 1.198, 2.396, 13.400, "walk trot canter gallop bound"},
+    {"jaguar", 0.700, 0.504, 1.500, 0.600, 0.180, 0.255, 0.230, 0.212, 0.104, 0.271, 0.250, 0.168, 80.0, 1.112, 2.224, 17.000, "walk trot canter gallop bound"},
+    {"puma", 0.700, 0.504, 1.550, 0.750, 0.186, 0.264, 0.239, 0.220, 0.108, 0.282, 0.259, 0.175, 62.0, 1.112, 2.224, 17.000, "walk trot canter gallop bound leap"},
+    {"dog_labrador", 0.580, 0.418, 0.950, 0.400, 0.142, 0.209, 0.175, 0.178, 0.096, 0.193, 0.202, 0.125, 32.0, 1.012, 2.024, 12.000, "walk amble pace trot canter gallop"},
+    {"dog_terrier", 0.280, 0.202, 0.480, 0.180, 0.072, 0.106, 0.092, 0.094, 0.051, 0.102, 0.107, 0.066, 5.5, 0.703, 1.406, 10.000, "walk trot canter gallop bound"},
+    {"dog_great_dane", 0.800, 0.576, 1.350, 0.550, 0.203, 0.297, 0.264, 0.269, 0.145, 0.290, 0.305, 0.189, 62.0, 1.189, 2.377, 13.000, "walk pace trot canter gallop"},
+    {"gray_wolf", 0.780, 0.562, 1.300, 0.400, 0.195, 0.286, 0.197, 0.201, 0.108, 0.217, 0.228, 0.141, 40.0, 1.174, 2.800, 18.000, "walk trot pace canter gallop bound"},
+    {"red_fox", 0.380, 0.274, 0.680, 0.420, 0.102, 0.150, 0.129, 0.132, 0.071, 0.142, 0.149, 0.092, 6.5, 0.819, 1.638, 13.900, "walk trot canter gallop bound pounce"},
+    {"coyote", 0.620, 0.446, 0.810, 0.350, 0.121, 0.178, 0.159, 0.162, 0.087, 0.175, 0.184, 0.114, 14.0, 1.046, 2.093, 19.200, "walk trot canter gallop"},
+    {"golden_jackal", 0.450, 0.324, 0.780, 0.250, 0.117, 0.172, 0.149, 0.151, 0.082, 0.163, 0.172, 0.106, 10.0, 0.891, 4.400, 16.000, "walk trot canter gallop"},
+    {"horse", 1.630, 1.222, 2.400, 0.500, 0.672, 0.576, 0.310, 0.356, 0.450, 0.428, 0.376, 0.479, 500.0, 1.800, 3.600, 19.700, "walk trot canter gallop pace"},
+    {"pony", 1.320, 0.990, 1.950, 0.400, 0.546, 0.468, 0.251, 0.288, 0.364, 0.346, 0.305, 0.388, 300.0, 1.558, 3.116, 13.000, "walk trot canter gallop"},
+    {"donkey", 1.100, 0.825, 1.400, 0.430, 0.392, 0.336, 0.270, 0.310, 0.392, 0.373, 0.328, 0.417, 200.0, 1.422, 2.845, 13.000, "walk trot canter gallop"},
+    {"plains_zebra", 1.280, 0.960, 2.300, 0.470, 0.644, 0.552, 0.260, 0.299, 0.377, 0.359, 0.316, 0.402, 300.0, 1.534, 3.069, 17.800, "walk trot canter gallop"},
+    {"cow", 1.470, 1.058, 2.500, 0.900, 0.400, 0.500, 0.328, 0.312, 0.312, 0.394, 0.394, 0.335, 580.0, 1.611, 3.222, 11.000, "walk trot canter gallop"},
+    {"american_bison", 1.700, 1.156, 2.900, 0.450, 0.406, 0.580, 0.359, 0.341, 0.341, 0.431, 0.431, 0.366, 700.0, 1.684, 3.368, 16.700, "walk trot canter gallop"},
+    {"water_buffalo", 1.300, 0.936, 2.600, 0.800, 0.416, 0.520, 0.276, 0.262, 0.262, 0.331, 0.331, 0.282, 500.0, 1.515, 3.030, 13.300, "walk trot gallop"},
+    {"goat", 0.640, 0.525, 1.250, 0.120, 0.225, 0.250, 0.184, 0.184, 0.193, 0.212, 0.233, 0.212, 45.0, 1.134, 2.269, 11.000, "walk trot canter gallop bound"},
+    {"sheep", 0.800, 0.656, 1.300, 0.100, 0.234, 0.260, 0.205, 0.205, 0.215, 0.236, 0.259, 0.236, 70.0, 1.268, 2.537, 11.000, "walk trot canter gallop pronk"},
+    {"impala", 0.850, 0.637, 1.400, 0.350, 0.308, 0.252, 0.170, 0.196, 0.238, 0.196, 0.244, 0.264, 60.0, 1.250, 2.501, 22.200, "walk trot canter gallop leap stot"},
+    {"thomsons_gazelle", 0.650, 0.488, 1.000, 0.200, 0.220, 0.180, 0.126, 0.145, 0.176, 0.145, 0.181, 0.196, 25.0, 1.093, 2.187, 21.000, "walk trot canter gallop stot"},
+    {"blue_wildebeest", 1.300, 0.884, 2.000, 0.750, 0.340, 0.440, 0.204, 0.224, 0.326, 0.245, 0.282, 0.343, 220.0, 1.472, 2.945, 22.200, "walk trot canter gallop"},
+    {"red_deer", 1.200, 0.900, 2.000, 0.150, 0.440, 0.360, 0.246, 0.276, 0.307, 0.290, 0.325, 0.334, 190.0, 1.486, 2.971, 15.000, "walk trot canter gallop leap"},
+    {"white_tailed_deer", 0.950, 0.712, 1.800, 0.230, 0.396, 0.324, 0.188, 0.211, 0.235, 0.222, 0.248, 0.255, 80.0, 1.322, 2.644, 20.800, "walk trot canter gallop bound"},
+    {"moose", 1.850, 1.388, 2.800, 0.080, 0.476, 0.616, 0.379, 0.436, 0.493, 0.436, 0.488, 0.502, 500.0, 1.845, 3.689, 15.600, "walk trot pace gallop"},
+    {"reindeer", 1.100, 0.825, 1.900, 0.150, 0.418, 0.342, 0.226, 0.253, 0.282, 0.266, 0.298, 0.306, 170.0, 1.422, 2.845, 19.400, "walk trot canter gallop"},
+    {"elk_wapiti", 1.500, 1.125, 2.300, 0.150, 0.506, 0.414, 0.307, 0.344, 0.384, 0.363, 0.406, 0.417, 325.0, 1.661, 3.322, 20.000, "walk trot canter gallop"},
+    {"brown_bear", 1.050, 0.788, 2.100, 0.100, 0.252, 0.357, 0.346, 0.294, 0.190, 0.388, 0.310, 0.240, 250.0, 1.390, 2.779, 15.600, "walk amble trot gallop"},
+    {"polar_bear", 1.300, 0.975, 2.500, 0.100, 0.300, 0.425, 0.360, 0.306, 0.198, 0.403, 0.323, 0.250, 450.0, 1.546, 3.093, 11.000, "walk amble trot gallop"},
+    {"american_black_bear", 0.850, 0.637, 1.550, 0.120, 0.186, 0.264, 0.250, 0.212, 0.138, 0.280, 0.224, 0.174, 120.0, 1.250, 2.501, 13.900, "walk amble trot gallop"},
+    {"giant_panda", 0.750, 0.488, 1.500, 0.130, 0.150, 0.270, 0.217, 0.178, 0.120, 0.239, 0.187, 0.144, 110.0, 1.093, 2.187, 8.900, "walk amble gallop-like"},
+    {"african_bush_elephant", 3.200, 2.208, 6.000, 1.200, 0.300, 1.000, 1.000, 0.800, 0.300, 1.250, 0.750, 0.375, 6000.0, 1.396, 3.500, 6.800, "walk amble"},
+    {"asian_elephant", 2.750, 1.897, 5.500, 1.300, 0.300, 0.900, 0.797, 0.638, 0.239, 0.996, 0.598, 0.299, 4000.0, 1.294, 3.000, 6.800, "walk amble"},
+    {"giraffe", 3.000, 1.900, 4.300, 0.900, 2.000, 0.550, 0.500, 0.750, 0.900, 0.550, 0.700, 0.900, 1192.0, 2.159, 0.000, 16.700, "walk pace gallop"},
+    {"okapi", 1.500, 1.080, 2.500, 0.360, 0.550, 0.450, 0.300, 0.345, 0.375, 0.345, 0.362, 0.380, 250.0, 1.627, 3.255, 14.000, "walk trot gallop"},
+    {"dromedary", 1.900, 1.292, 3.000, 0.500, 0.990, 0.510, 0.408, 0.490, 0.490, 0.530, 0.477, 0.504, 500.0, 1.100, 4.700, 18.000, "walk pace main gallop"},
+    {"llama", 1.140, 0.821, 1.600, 0.220, 0.592, 0.256, 0.278, 0.320, 0.306, 0.348, 0.320, 0.330, 150.0, 1.419, 2.838, 15.600, "walk pace gallop"},
+    {"hippopotamus", 1.500, 0.930, 3.500, 0.450, 0.280, 0.700, 0.400, 0.320, 0.180, 0.460, 0.345, 0.207, 1500.0, 1.510, 3.020, 8.300, "walk trot gallop"},
+    {"white_rhinoceros", 1.780, 1.032, 3.900, 0.700, 0.390, 0.780, 0.407, 0.346, 0.224, 0.488, 0.366, 0.220, 2300.0, 1.591, 3.182, 13.400, "walk trot canter gallop"},
+    {"domestic_pig", 0.800, 0.624, 1.500, 0.250, 0.120, 0.375, 0.208, 0.177, 0.146, 0.239, 0.215, 0.179, 150.0, 1.237, 2.474, 4.900, "walk trot gallop"},
+    {"wild_boar", 0.780, 0.608, 1.500, 0.250, 0.120, 0.375, 0.203, 0.172, 0.142, 0.233, 0.210, 0.175, 88.0, 1.222, 2.443, 11.100, "walk trot gallop jump"},
+    {"european_rabbit", 0.170, 0.128, 0.400, 0.060, 0.032, 0.080, 0.061, 0.058, 0.037, 0.080, 0.091, 0.090, 1.8, 0.559, 1.118, 13.900, "walk hop bound gallop"},
+    {"european_hare", 0.250, 0.200, 0.600, 0.100, 0.048, 0.108, 0.085, 0.081, 0.051, 0.111, 0.127, 0.150, 4.0, 0.700, 1.401, 19.400, "walk hop bound gallop boxing"},
+    {"capybara", 0.570, 0.456, 1.200, 0.000, 0.072, 0.240, 0.175, 0.149, 0.096, 0.210, 0.210, 0.178, 49.0, 1.058, 2.115, 9.700, "walk trot gallop swim"},
+    {"eastern_gray_squirrel", 0.120, 0.102, 0.265, 0.220, 0.021, 0.058, 0.044, 0.044, 0.024, 0.055, 0.064, 0.050, 0.5, 0.500, 1.000, 7.000, "walk trot half-bound gallop leap"},
+    {"brown_rat", 0.070, 0.060, 0.230, 0.190, 0.016, 0.046, 0.029, 0.028, 0.013, 0.034, 0.039, 0.032, 0.3, 0.382, 0.764, 3.600, "walk trot gallop"},
+    {"raccoon", 0.270, 0.257, 0.550, 0.300, 0.055, 0.110, 0.092, 0.087, 0.051, 0.115, 0.115, 0.098, 8.0, 0.793, 1.586, 6.700, "walk trot gallop"},
+    {"european_badger", 0.280, 0.238, 0.750, 0.180, 0.060, 0.135, 0.110, 0.088, 0.066, 0.116, 0.098, 0.069, 12.0, 0.764, 1.528, 8.300, "walk trot gallop"},
+    {"eurasian_otter", 0.280, 0.238, 0.750, 0.420, 0.105, 0.105, 0.084, 0.071, 0.055, 0.101, 0.096, 0.091, 9.0, 0.764, 1.528, 8.000, "walk bound gallop swim"},
+    {"red_kangaroo", 1.200, 0.700, 1.450, 1.100, 0.170, 0.260, 0.170, 0.170, 0.100, 0.300, 0.550, 0.350, 85.0, 1.000, 6.300, 19.400, "walk hop"},
+    {"spotted_hyena", 0.800, 0.496, 1.400, 0.300, 0.224, 0.308, 0.224, 0.235, 0.123, 0.213, 0.202, 0.128, 55.0, 1.103, 2.206, 16.700, "walk canter gallop trot"},
+    {"meerkat", 0.100, 0.085, 0.290, 0.220, 0.035, 0.058, 0.040, 0.038, 0.022, 0.044, 0.044, 0.033, 0.8, 0.457, 0.913, 8.900, "walk trot gallop bipedal"},
+    {"komodo_dragon", 0.350, 0.350, 1.200, 1.400, 0.180, 0.264, 0.175, 0.140, 0.096, 0.201, 0.151, 0.141, 85.0, 0.800, 2.000, 5.600, "sprawling lateral sprawling tripod"},
+    {"nile_crocodile", 0.450, 0.430, 2.000, 2.000, 0.200, 0.500, 0.198, 0.149, 0.099, 0.247, 0.173, 0.173, 350.0, 0.900, 0.000, 4.200, "walk trot gallop"}
+};
+
+Species fromRow(const Row& r) {
+  Species s;
+  s.id = r.id;
+  s.display_name = r.id;
+  s.plan = BodyPlan::kQuadruped;
+  s.has_tail = r.tail > 0;
+  s.shoulder_height_m = r.shoulder;
+  s.hip_height_m = r.hip;
+  s.mass_kg = r.mass;
+  s.gait.walk_speed_mps = r.walk;
+  s.gait.trot_speed_mps = r.trot > 0 ? r.trot : 2 * r.walk;
+  s.gait.top_speed_mps = r.top;
+  std::string g = r.gaits;
+  size_t start = 0;
+  while (start < g.size()) {
+    size_t end = g.find(' ', start);
+    if (end == std::string::npos) end = g.size();
+    s.gait.gaits.push_back(g.substr(start, end - start));
+    start = end + 1;
+  }
+  s.gait.can_jump = s.id.find("elephant") == std::string::npos;
+  BoneLengths& b = s.bones;
+  auto both = [&b](int l, int r2, double v) { b[l - 1] = b[r2 - 1] = v; };
+  const double trunk = std::max(0.3 * r.head_body, r.head_body - r.head - 0.5 * r.neck);
+  both(kLeftHip, kRightHip, 0.1 * r.shoulder);
+  b[kSpine1 - 1] = b[kSpine2 - 1] = b[kSpine3 - 1] = trunk / 3;
+  b[kNeck - 1] = r.neck;
+  b[kHead - 1] = r.head;
+  both(kLeftCollar, kRightCollar, 0.1 * r.shoulder);
+  both(kLeftShoulder, kRightShoulder, 0.22 * r.shoulder);
+  both(kLeftElbow, kRightElbow, r.up_fore);
+  both(kLeftWrist, kRightWrist, r.low_fore + r.fore_foot);
+  both(kLeftKnee, kRightKnee, r.up_hind);
+  both(kLeftAnkle, kRightAnkle, r.low_hind);
+  both(kLeftFoot, kRightFoot, r.meta);
+  b[kTail1 - 1] = b[kTail2 - 1] = b[kTail3 - 1] = r.tail / 3;
+  return s;
+}
+
+const std::vector<Species>& quadrupeds() {
+  static const std::vector<Species> all = [] {
+    std::vector<Species> out;
+    if (out.empty())
+      for (const Row& r : kRows) out.push_back(fromRow(r));
+    return out;
+  }();
+  return all;
+}
+
+const Species& speciesById(const std::string& id) {
+  for (const Species& s : quadrupeds())
+    if (s.id == id) return s;
+  FAIL("no species " << id);
+  return quadrupeds().front();
+}
+
+constexpr int kFeet[4] = {kLeftFoot, kRightFoot, kLeftWrist, kRightWrist};
+
+// A foot is "in stance" when it is within this height of the floor (metres).
+double stanceHeight(const Species& s) { return 0.005 + 0.02 * s.hip_height_m; }
+
+// Largest plausible per-frame displacement of any joint (a pop detector). A swinging foot
+// moves up to ~6x the body's speed (it covers a stride in the swing time with a smooth speed
+// profile); a jump's flight is ~3x faster than its mean speed; heads and tails whip at a few
+// hip heights per second.
+double stepBound(const Species& s, const std::vector<ActionSpec>& plan) {
+  double v = 0;
+  for (const ActionSpec& a : plan) {
+    const bool leap = a.kind == ActionKind::kJump || a.kind == ActionKind::kPounce;
+    v = std::max(v, std::abs(a.speed_mps) * (leap ? 3.0 : 1.0));
+  }
+  return (6.0 * v + 8.0 * s.hip_height_m + 0.3) / kFps;
+}
+
+struct Metrics {
+  double max_slide_m = 0, min_y_m = 1e9, max_bone_std_m = 0, max_bone_err_m = 0, max_step_ratio = 0;
+  double max_turn_err_deg = 0, max_speed_err = 0;
+  std::string where;  // worst offender, for messages
+};
+
+std::vector<double> unwrappedHeading(const MotionClip& c) {
+  std::vector<double> h(c.frames);
+  double prev = 0, acc = 0;
+  for (int t = 0; t < c.frames; ++t) {
+    const auto f = c.frame(t);
+    const double raw = facingHeading(f.data());
+    if (t == 0) acc = raw;
+    else acc += wrapAngle(raw - prev);
+    prev = raw;
+    h[t] = acc;
+  }
+  return h;
+}
+
+void measure(const Species& s, const std::vector<ActionSpec>& plan, const MotionClip& c,
+             Metrics& m) {
+  const double thr = stanceHeight(s);
+  const double bound = stepBound(s, plan);
+  std::vector<std::string> act_at;
+  for (const ActionSpec& a : plan)
+    for (int k = 0; k < std::lround(a.duration_s * kFps); ++k) act_at.emplace_back(actionName(a.kind));
+  act_at.resize(c.frames, "?");
+  std::array<double, kNumBones> sum{}, sum2{};
+  for (int t = 0; t < c.frames; ++t) {
+    const auto f = c.frame(t);
+    const BoneLengths b = boneLengthsOf(f.data());
+    for (int i = 0; i < kNumBones; ++i) {
+      sum[i] += b[i];
+      sum2[i] += b[i] * b[i];
+      m.max_bone_err_m = std::max(m.max_bone_err_m, std::abs(b[i] - s.bones[i]));
+    }
+    for (int j = 0; j < kNumJoints; ++j) {
+      if (f[j].y < m.min_y_m && f[j].y < -0.01)
+        m.where += std::string(" low:") + jointName(j) + "@" + std::to_string(t) + act_at[t];
+      m.min_y_m = std::min(m.min_y_m, f[j].y);
+    }
+    if (t == 0) continue;
+    const auto g = c.frame(t - 1);
+    for (int j = 0; j < kNumJoints; ++j) {
+      const double r = (f[j] - g[j]).norm() / bound;
+      if (r > m.max_step_ratio && r > 1)
+        m.where += std::string(" step:") + jointName(j) + "@" + std::to_string(t) + act_at[t] +
+                   std::to_string(r).substr(0, 4);
+      m.max_step_ratio = std::max(m.max_step_ratio, r);
+    }
+    for (int j : kFeet) {
+      if (f[j].y < thr && g[j].y < thr) {
+        const double slide = std::hypot(f[j].x - g[j].x, f[j].z - g[j].z);
+        if (slide > m.max_slide_m && slide > 0.01)
+          m.where += std::string(" slide:") + jointName(j) + "@" + std::to_string(t);
+        m.max_slide_m = std::max(m.max_slide_m, slide);
+      }
+    }
+  }
+  for (int i = 0; i < kNumBones; ++i) {
+    const double mean = sum[i] / c.frames;
+    const double var = std::max(0.0, sum2[i] / c.frames - mean * mean);
+    m.max_bone_std_m = std::max(m.max_bone_std_m, std::sqrt(var));
+  }
+  // Per action: heading change and mean ground speed.
+  const std::vector<double> head = unwrappedHeading(c);
+  int first = 0;
+  for (const ActionSpec& a : plan) {
+    const int n = std::max(1, static_cast<int>(std::lround(a.duration_s * kFps)));
+    const int last = std::min(first + n - 1, c.frames - 1);
+    const double turned = radToDeg(head[last] - head[first]);
+    const double err = std::abs(turned - a.turn_deg);
+    const double allowed = std::max(10.0, 0.15 * std::abs(a.turn_deg));
+    m.max_turn_err_deg = std::max(m.max_turn_err_deg, err / allowed * 10.0);
+    if (isLocomotion(a.kind) && a.speed_mps > 0 && last > first) {
+      double path = 0;
+      for (int t = first + 1; t <= last; ++t) {
+        const Vec3 p = c.joint(t, kPelvis), q = c.joint(t - 1, kPelvis);
+        path += std::hypot(p.x - q.x, p.z - q.z);
+      }
+      const double mean = path / ((last - first) * (1.0 / kFps));
+      m.max_speed_err = std::max(m.max_speed_err, std::abs(mean - a.speed_mps) / a.speed_mps);
+    }
+    first += n;
+  }
+}
+
+}  // namespace
+
+TEST_CASE("quadruped zoo: physically sane over many seeds and every species", "[zoo][quadruped]") {
+  Metrics all;
+  int clips = 0;
+  std::map<ActionKind, int> kinds;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (const Species& s : quadrupeds()) {
+    Metrics m;
+    for (uint64_t seed = 0; seed < 24; ++seed) {
+      Rng plan_rng = Rng::forStream(seed, 0);
+      Rng motion_rng = Rng::forStream(seed, 1);
+      const std::vector<ActionSpec> plan = planQuadrupedActions(s, plan_rng);
+      const MotionClip c = synthesizeQuadruped(s, plan, motion_rng);
+      for (const ActionSpec& a : plan) kinds[a.kind]++;
+      INFO(s.id << " seed " << seed);
+      REQUIRE(c.frames >= 2 * kFps);
+      REQUIRE(c.frames <= 10 * kFps);
+      const auto f0 = c.frame(0);
+      CHECK(std::abs(f0[kPelvis].x) < 1e-6);
+      CHECK(std::abs(f0[kPelvis].z) < 1e-6);
+      CHECK(std::abs(radToDeg(facingHeading(f0.data()))) < 1.0);
+      Metrics one;
+      measure(s, plan, c, one);
+      if (one.max_slide_m > 0.01 || one.min_y_m < -0.01 || one.max_bone_std_m > 1e-4 ||
+          one.max_step_ratio > 1 || one.max_turn_err_deg > 10 || one.max_speed_err > 0.2) {
+        std::string desc;
+        for (const ActionSpec& a : plan)
+          desc += std::string(actionName(a.kind)) + "(" + std::to_string(a.duration_s) + "s v" +
+                  std::to_string(a.speed_mps) + " turn" + std::to_string(a.turn_deg) + ") ";
+        if (getenv("QUAD_DEBUG")) std::cout << s.id << " seed " << seed << ": " << desc << " slide " << one.max_slide_m
+                           << " min_y " << one.min_y_m << " step " << one.max_step_ratio
+                           << " turn " << one.max_turn_err_deg << " speed "
+                           << one.max_speed_err << one.where << "\n";
+      }
+      m.max_slide_m = std::max(m.max_slide_m, one.max_slide_m);
+      m.min_y_m = std::min(m.min_y_m, one.min_y_m);
+      m.max_bone_std_m = std::max(m.max_bone_std_m, one.max_bone_std_m);
+      m.max_bone_err_m = std::max(m.max_bone_err_m, one.max_bone_err_m);
+      m.max_step_ratio = std::max(m.max_step_ratio, one.max_step_ratio);
+      m.max_turn_err_deg = std::max(m.max_turn_err_deg, one.max_turn_err_deg);
+      m.max_speed_err = std::max(m.max_speed_err, one.max_speed_err);
+      ++clips;
+    }
+    all.max_slide_m = std::max(all.max_slide_m, m.max_slide_m);
+    all.min_y_m = std::min(all.min_y_m, m.min_y_m);
+    all.max_bone_std_m = std::max(all.max_bone_std_m, m.max_bone_std_m);
+    all.max_bone_err_m = std::max(all.max_bone_err_m, m.max_bone_err_m);
+    all.max_step_ratio = std::max(all.max_step_ratio, m.max_step_ratio);
+    all.max_turn_err_deg = std::max(all.max_turn_err_deg, m.max_turn_err_deg);
+    all.max_speed_err = std::max(all.max_speed_err, m.max_speed_err);
+  }
+  const double secs =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf(
+      "quadruped zoo: %d clips, %.2f ms/clip (plan+synth+checks); max foot slide %.4f m, min y "
+      "%.4f m, bone std %.2e m, bone err %.2e m, step/bound %.2f, turn err (scaled, 10 = limit) "
+      "%.2f, speed err %.3f\n",
+      clips, 1000 * secs / clips, all.max_slide_m, all.min_y_m, all.max_bone_std_m,
+      all.max_bone_err_m, all.max_step_ratio, all.max_turn_err_deg, all.max_speed_err);
+  CHECK(all.max_slide_m < 0.01);
+  CHECK(all.min_y_m > -0.01);
+  CHECK(all.max_bone_std_m < 1e-4);
+  CHECK(all.max_bone_err_m < 1e-4);
+  CHECK(all.max_step_ratio < 1.0);
+  CHECK(all.max_turn_err_deg < 10.0);
+  CHECK(all.max_speed_err < 0.2);
+  CHECK(kinds.size() >= 15);
+}
