@@ -129,8 +129,10 @@ void jumpAction(const QuadBody& body, const ActionInstance& a, double t, double 
   // Horizontal speed only while airborne (feet planted on the ground do not slide).
   const double w = smoothstep((s - j.takeoff_s) / j.ramp_s) * smoothstep((j.land_s - s) / j.ramp_s);
   *speed = j.flight_speed_mps * w;
-  const bool hind_air = s >= j.takeoff_s && s < j.land_s - j.land_swing_s;
-  const bool fore_air = s >= j.takeoff_s - 0.04 && s < j.land_s - j.land_swing_s - 0.04;
+  // The feet start to lift a frame before the body leaves (fore first), so that no foot is
+  // dragged off the floor by a rising hip.
+  const bool hind_air = s >= j.takeoff_s - 0.06 && s < j.land_s - j.land_swing_s;
+  const bool fore_air = s >= j.takeoff_s - 0.1 && s < j.land_s - j.land_swing_s - 0.04;
   p[kCarry0] = p[kCarry1] = hind_air ? 1 : 0;
   p[kCarry2] = p[kCarry3] = fore_air ? 1 : 0;
 }
@@ -167,8 +169,8 @@ void pounceAction(const QuadBody& body, const ActionInstance& a, double t, doubl
   const double w = smoothstep((t - crouch_end) / ramp) * smoothstep((land - t) / ramp);
   *speed = v_air * w;
   const double swing = std::min(0.12, 0.3 * flight);
-  const bool fore_air = t >= crouch_end - 0.04 && t < land - swing - 0.06;  // front lands first
-  const bool hind_air = t >= crouch_end && t < land - swing + 0.02;
+  const bool fore_air = t >= crouch_end - 0.1 && t < land - swing - 0.06;  // front lands first
+  const bool hind_air = t >= crouch_end - 0.06 && t < land - swing + 0.02;
   p[kCarry0] = p[kCarry1] = hind_air ? 1 : 0;
   p[kCarry2] = p[kCarry3] = fore_air ? 1 : 0;
 }
@@ -193,9 +195,20 @@ void evalAction(const QuadBody& body, const ActionInstance& a, double t, BodyPar
   if (a.from == a.to) {
     p = postureParams(body, a.from);
   } else {
-    const double trans = std::min(a.to == Posture::kLie ? 1.6 : 1.2, 0.7 * d);
-    lerpParams(p, postureParams(body, a.from), postureParams(body, a.to),
-               smootherstep(t / trans));
+    // The feet move to their new places first (the planner steps them), then the body folds or
+    // rises: lowering the hips over feet that have not stepped yet would fold the legs into
+    // the floor.
+    // Standing up is the other way round: the body rises part way on the folded legs first,
+    // then the feet step back under it.
+    const double trans = std::min(a.to == Posture::kLie ? 1.6 : 1.2, 0.6 * d);
+    const double delay = std::min(0.35, 0.1 * d);
+    const BodyParams from = postureParams(body, a.from), to = postureParams(body, a.to);
+    const bool rising = a.to == Posture::kStand;
+    lerpParams(p, from, to, smootherstep((t - (rising ? 0.0 : delay)) / trans));
+    const double w_feet = rising ? smootherstep((t - 0.3 * trans) / (0.6 * trans))
+                                 : smootherstep(t / (0.5 * trans + delay));
+    for (int i : {kFootDz0, kFootDz1, kFootDz2, kFootDz3, kFootSpread})
+      p[i] = from[i] + (to[i] - from[i]) * w_feet;
   }
   const double env = envelope(t, d, 0.5);
   const double turn_rad = degToRad(a.spec.turn_deg);

@@ -87,6 +87,24 @@ TwoBoneResult solveLeg(const Vec3& root, double upper, double lower, const Vec3&
     beta = x1 > x2 ? b1 : b2;
   }
   r.mid = c + (u * std::cos(beta) + w * std::sin(beta)) * h;
+  if (r.mid.y < kFloorClear_m) {
+    // No bend keeps the joint up (a long femur folded under a low hip in mid-transition):
+    // put the joint on the floor line at bone length from the root, the end then hangs off it.
+    Vec3 horiz{r.mid.x - root.x, 0, r.mid.z - root.z};
+    if (horiz.norm() < 1e-9) horiz = Vec3{0, 0, 1};
+    const double drop = std::clamp(root.y - kFloorClear_m, 0.0, upper);
+    r.mid = root + horiz.normalized() * std::sqrt(upper * upper - drop * drop) + Vec3{0, -drop, 0};
+    Vec3 d = target - r.mid;
+    if (d.norm() < 1e-9) d = Vec3{0, -1, 0};
+    r.end = r.mid + d.normalized() * lower;
+    if (r.end.y < 0) {
+      const double dy = std::clamp(-r.mid.y / lower, -1.0, 1.0);
+      Vec3 flat{d.x, 0, d.z};
+      if (flat.norm() < 1e-9) flat = Vec3{0, 0, 1};
+      r.end = r.mid + flat.normalized() * (lower * std::sqrt(1 - dy * dy)) + Vec3{0, dy * lower, 0};
+    }
+    r.reached = false;
+  }
   return r;
 }
 
@@ -347,8 +365,23 @@ void buildPose(const QuadBody& body, const Vec3& anchor, double heading_rad, con
         std::clamp(body.meta_tilt0_rad + p[kMetaTilt] - coupling * sweep, -0.35, degToRad(88));
     // The metatarsus lines up with the leg as the foot trails (more reach at push-off) and leans
     // back under a foot placed ahead.
-    const Vec3 up_back{0, std::cos(alpha), -std::sin(alpha)};
-    const Vec3 hock_target = ft + up_back * meta;
+    auto hockFor = [&](double a) { return ft + Vec3{0, std::cos(a), -std::sin(a)} * meta; };
+    Vec3 hock_target = hockFor(alpha);
+    // Near full extension, turn the metatarsus toward the hip line until the stifle-hock pair
+    // reaches (bisection on the blend; a leg at push-off is nearly straight).
+    const double ft_reach = 0.985 * (femur + tibia);
+    if ((hock_target - pose[hip]).norm() > ft_reach) {
+      const double line = -std::atan2(pose[hip].z - ft.z, pose[hip].y - ft.y);
+      double lo = 0, hi = 1;
+      if ((hockFor(line) - pose[hip]).norm() <= ft_reach) {
+        for (int it = 0; it < 10; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          const bool ok = (hockFor(alpha + (line - alpha) * mid) - pose[hip]).norm() <= ft_reach;
+          (ok ? hi : lo) = mid;
+        }
+      }
+      hock_target = hockFor(alpha + (line - alpha) * hi);
+    }
     const Vec3 pole = body.sprawler ? Vec3{side * 1.0, 0.3, 0.5} : Vec3{0, -0.1, 1};
     const TwoBoneResult r = solveLeg(pose[hip], femur, tibia, hock_target, pole, side);
     placeBone(pose, b, knee, r.mid - pose[hip]);
@@ -390,7 +423,11 @@ void buildPose(const QuadBody& body, const Vec3& anchor, double heading_rad, con
   if (getenv("QDBG")) {
     for (int f = 0; f < 4; ++f) {
       const double e = (pose[kFootJoint[f]] - target[f]).norm();
-      if (e > 0.002) fprintf(stderr, "foot %d miss %.3f target y %.3f\n", f, e, target[f].y);
+      const int root = f == 0 ? kLeftHip : f == 1 ? kRightHip : f == 2 ? kLeftShoulder : kRightShoulder;
+      const double reach = f < 2 ? body.hind_leg_m : body.fore_leg_m;
+      if (e > 0.002)
+        fprintf(stderr, "foot %d miss %.3f target y %.3f dist %.3f reach %.3f\n", f, e, target[f].y,
+                (target[f] - pose[root]).norm(), reach);
     }
   }
   for (Vec3& v : pose) v = rotateY(v, heading_rad) + anchor;

@@ -141,7 +141,8 @@ std::vector<ActionSpec> planQuadrupedActions(const Species& s, Rng& rng) {
       add(ActionKind::kCanter, 1.3);
       add(ActionKind::kGallop, 1.5);
       add(ActionKind::kHop, 2.0);
-      add(ActionKind::kWalkBackward, 0.7);
+      // Backing up needs the animal (nearly) stopped first: not straight out of a run.
+      if (!isLocomotion(last) || last == ActionKind::kWalk) add(ActionKind::kWalkBackward, 0.7);
       add(ActionKind::kTurnInPlace, 1.2);
       add(ActionKind::kJump, 1.0);
       add(ActionKind::kSit, 1.0);
@@ -199,9 +200,14 @@ std::vector<ActionSpec> planQuadrupedActions(const Species& s, Rng& rng) {
       }
       case ActionKind::kTurnInPlace: {
         // Big animals turn slower on the spot.
-        const double rate = rng.uniform(40, 90) * std::clamp(std::sqrt(0.5 / h), 0.35, 1.2);
+        // Big animals turn slower on the spot; the stepping (diagonal pairs, ~0.8 s a cycle)
+        // must keep each fore foot within reach of its shoulder, which circles the mid-trunk.
+        const double step_limit =
+            radToDeg(0.8 * body.max_sweep_m / (std::max(body.pivot_m, 0.05) * 0.8));
+        const double rate = std::min(
+            rng.uniform(40, 90) * std::clamp(std::sqrt(0.5 / h), 0.35, 1.2), step_limit);
         a.turn_deg = signedTurn(rng, 60, 200);
-        a.duration_s = std::clamp(std::abs(a.turn_deg) / rate, 1.5, 5.0);
+        a.duration_s = std::clamp(std::abs(a.turn_deg) / rate, 1.5, 6.0);
         a.turn_deg = std::copysign(std::min(std::abs(a.turn_deg), rate * a.duration_s),
                                    a.turn_deg);
         break;

@@ -12,6 +12,8 @@
 //    the foot furthest from where the posture wants it steps, one foot at a time.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include "core/zoo_quadruped.h"
 #include "core/zoo_quadruped_internal.h"
@@ -100,8 +102,12 @@ struct Timeline {
     p.y = 0;
     return p;
   }
+  // Where a carried foot is held: tucked under the body, and always clear of the floor (a body
+  // crouched to leap would otherwise tuck the feet into the ground).
   Vec3 carried(int foot, int frame) const {
-    return rotateY(carriedFootLocal(*body, params[frame], foot), heading[frame]) + anchor[frame];
+    Vec3 p = rotateY(carriedFootLocal(*body, params[frame], foot), heading[frame]) + anchor[frame];
+    p.y = std::max(p.y, 0.06 * body->hip_height_m + 0.01);
+    return p;
   }
 };
 
@@ -159,6 +165,16 @@ MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionS
     const double shortest = std::min(acts[i].num_frames, acts[i - 1].num_frames) * kDt;
     half[i] = std::min(std::clamp(0.2 + 0.12 * dv, 0.2, 0.8), 0.4 * shortest);
   }
+  // Centre of each blend: on the boundary, or shifted into the faster action when the speeds
+  // differ a lot, so that a slow action is not eaten by the other's acceleration or braking.
+  std::vector<double> centre(n_acts, 0.0);
+  for (int i = 1; i < n_acts; ++i) {
+    centre[i] = acts[i].first_frame * kDt;
+    const double va = std::abs(acts[i - 1].spec.speed_mps), vb = std::abs(acts[i].spec.speed_mps);
+    const bool loco_a = isLocomotion(acts[i - 1].spec.kind), loco_b = isLocomotion(acts[i].spec.kind);
+    if (loco_a && loco_b && va > 2 * vb) centre[i] -= 0.9 * half[i];
+    if (loco_a && loco_b && vb > 2 * va) centre[i] += 0.9 * half[i];
+  }
   Timeline tl;
   tl.body = &body;
   tl.frames = frames;
@@ -184,13 +200,12 @@ MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionS
       own_v[f] = v;
       int j = -1;
       double w = 0;
-      if (i > 0 && tau < t0 + half[i]) {
+      if (i > 0 && tau < centre[i] + half[i]) {
         j = i - 1;
-        w = 1.0 - smoothstep((tau - (t0 - half[i])) / (2 * half[i]));
-      } else if (i + 1 < n_acts && tau >= acts[i + 1].first_frame * kDt - half[i + 1]) {
+        w = 1.0 - smoothstep((tau - (centre[i] - half[i])) / (2 * half[i]));
+      } else if (i + 1 < n_acts && tau >= centre[i + 1] - half[i + 1]) {
         j = i + 1;
-        const double b = acts[i + 1].first_frame * kDt;
-        w = smoothstep((tau - (b - half[i + 1])) / (2 * half[i + 1]));
+        w = smoothstep((tau - (centre[i + 1] - half[i + 1])) / (2 * half[i + 1]));
       }
       if (j >= 0 && w > 0) {
         BodyParams q;
@@ -247,8 +262,8 @@ MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionS
   for (int i = 0; i < n_acts; ++i) {
     win_lo[i] = acts[i].first_frame * kDt;
     win_hi[i] = (acts[i].first_frame + acts[i].num_frames) * kDt;
-    if (i > 0 && !acts[i - 1].stepping) win_lo[i] -= half[i];
-    if (i + 1 < n_acts && !acts[i + 1].stepping) win_hi[i] += half[i + 1];
+    if (i > 0 && !acts[i - 1].stepping) win_lo[i] = centre[i] - half[i];
+    if (i + 1 < n_acts && !acts[i + 1].stepping) win_hi[i] = centre[i + 1] + half[i + 1];
   }
   auto stepOwner = [&](double tau, int own) {
     if (acts[own].stepping) return own;
@@ -290,6 +305,7 @@ MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionS
     }
   }
   const double reactive_swing_s = std::clamp(0.25 + 0.15 * h, 0.25, 0.55);
+  const double turn_swing_s = std::clamp(0.2 + 0.1 * h, 0.2, 0.4);
   const double reach = maxStanceSweep(body);
   std::array<Vec3, kNumFeet> pos;
   Pose pose;
@@ -311,11 +327,11 @@ MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionS
     for (int f = 0; f < kNumFeet; ++f) {
       FootState& s = feet[f];
       const bool carry = p[kCarry0 + f] >= 0.5;
-      if (carry && s.mode == FootMode::kPlanted) {
+      if (carry && (s.mode == FootMode::kPlanted || s.mode == FootMode::kSwing)) {
+        if (s.mode == FootMode::kSwing) s.hold = swingPoint(s, tau);  // a step cut short
         s.mode = FootMode::kLift;
         s.t0 = tau;
         s.t1 = tau + kCarrySwing_s;
-        s.to = tl.carried(f, fr);  // the lift's offset is hold - to
       } else if (!carry && (s.mode == FootMode::kCarried || s.mode == FootMode::kLift)) {
         s.hold = s.mode == FootMode::kCarried ? tl.carried(f, fr) : pos[f];
         s.mode = FootMode::kDrop;
@@ -355,7 +371,12 @@ MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionS
         s.mode = FootMode::kSwing;
         s.t0 = lift_at;
         s.t1 = lift_at + swing_s;
-        s.to = tl.desired(f, s.t1 + 0.5 * g.duty[f] / g.freq_hz);
+        // Land where the body will be at mid-stance, but never beyond reach at touchdown
+        // (a slow gait's clock with an accelerating body would overreach).
+        const Vec3 under = tl.desired(f, s.t1);
+        Vec3 ahead = tl.desired(f, s.t1 + 0.5 * g.duty[f] / g.freq_hz) - under;
+        if (ahead.norm() > 0.45 * reach) ahead = ahead.normalized() * (0.45 * reach);
+        s.to = under + ahead;
         s.lift_m = g.lift_m;
       }
     } else {
@@ -363,7 +384,7 @@ MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionS
       // pair while the posture changes (both hind feet come forward to sit).
       const ActionInstance& a = acts[own];
       const double t_local = tau - a.first_frame * kDt;
-      const bool posture_change = a.from != a.to && t_local < 1.2;
+      const bool posture_change = a.from != a.to && t_local < 1.5;
       const bool turning = a.spec.kind == ActionKind::kTurnInPlace;
       int swinging = -1, n_swinging = 0;
       for (int f = 0; f < kNumFeet; ++f) {
@@ -372,15 +393,22 @@ MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionS
           ++n_swinging;
         }
       }
-      if (n_swinging < 2) {
-        const double tol = (turning ? 0.06 : 0.1) * h;
-        // Look ahead to where the posture is going, so feet step early rather than overreach.
-        const double look = posture_change ? 0.8 : (turning ? 0.25 : 0.15);
+      // Leaps and rearing move the feet through carrying, never by stepping.
+      const bool airborne_action = a.spec.kind == ActionKind::kJump ||
+                                   a.spec.kind == ActionKind::kPounce ||
+                                   a.spec.kind == ActionKind::kRearUp;
+      if (n_swinging < 2 && !airborne_action) {
+        const double tol = (turning ? 0.04 : 0.1) * h;
+        // Look ahead to where the posture is going, so feet step early rather than overreach;
+        // when turning, land ahead of the turn so a foot's lag swings from -x to +x.
+        const double look =
+            posture_change ? (a.to == Posture::kStand ? 0.3 : 0.8) : (turning ? 0.4 : 0.15);
         int best = -1;
         double best_err = tol;
         for (int f = 0; f < kNumFeet; ++f) {
           const FootState& s = feet[f];
-          if (s.mode != FootMode::kPlanted || tau - s.landed_s < 0.15) continue;
+          if (s.mode != FootMode::kPlanted || tau - s.landed_s < (turning ? 0.08 : 0.15))
+            continue;
           if (n_swinging == 1) {
             const int diagonal = f == kLH ? kRF : f == kRF ? kLH : f == kRH ? kLF : kRH;
             const int pair = f ^ 1;  // LH<->RH, LF<->RF
@@ -398,7 +426,7 @@ MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionS
           FootState& s = feet[best];
           s.mode = FootMode::kSwing;
           s.t0 = tau;
-          s.t1 = tau + reactive_swing_s;
+          s.t1 = tau + (turning ? turn_swing_s : reactive_swing_s);
           s.to = tl.desired(best, s.t1 + look);
           s.lift_m = 0.08 * h;
         }
@@ -412,9 +440,11 @@ MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionS
         case FootMode::kSwing: pos[f] = swingPoint(s, tau); break;
         case FootMode::kCarried: pos[f] = tl.carried(f, fr); break;
         case FootMode::kLift: {
-          // Offset from the (moving) carried point decays: the foot keeps up with the body.
-          const double u = smoothstep((tau - s.t0) / (s.t1 - s.t0));
-          pos[f] = tl.carried(f, fr) + (s.hold - s.to) * (1 - u);
+          // Up first, then along with the body: a foot still near the floor must not slide.
+          const double u = std::clamp((tau - s.t0) / (s.t1 - s.t0), 0.0, 1.0);
+          const Vec3 c = tl.carried(f, fr);
+          pos[f] = lerp(s.hold, c, smoothstep(u));
+          pos[f].y = s.hold.y + (c.y - s.hold.y) * std::sqrt(u);
           break;
         }
         case FootMode::kDrop: {
@@ -425,6 +455,10 @@ MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionS
       }
       pos[f].y = std::max(pos[f].y, 0.0);
     }
+    if (getenv("QDBG2"))
+      for (int f = 0; f < kNumFeet; ++f)
+        fprintf(stderr, "fr %d foot %d mode %d pos %.3f %.3f %.3f carry %.2f\n", fr, f,
+                static_cast<int>(feet[f].mode), pos[f].x, pos[f].y, pos[f].z, p[kCarry0 + f]);
     buildPose(body, tl.anchor[fr], tl.heading[fr], p, pos, pose);
     clip.setFrame(fr, pose);
   }

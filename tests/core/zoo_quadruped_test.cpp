@@ -220,7 +220,7 @@ void measure(const Species& s, const std::vector<ActionSpec>& plan, const Motion
       if (f[j].y < thr && g[j].y < thr) {
         const double slide = std::hypot(f[j].x - g[j].x, f[j].z - g[j].z);
         if (slide > m.max_slide_m && slide > 0.01)
-          m.where += std::string(" slide:") + jointName(j) + "@" + std::to_string(t);
+          m.where += std::string(" slide:") + jointName(j) + "@" + std::to_string(t) + act_at[t];
         m.max_slide_m = std::max(m.max_slide_m, slide);
       }
     }
