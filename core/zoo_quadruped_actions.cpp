@@ -69,7 +69,7 @@ void gaitOverlay(const QuadBody& body, const ActionInstance& a, double t, double
       break;
   }
   // Sprawlers undulate the spine laterally in time with the diagonal pair (§8).
-  if (body.sprawler) p[kBend] += env * 0.22 * std::sin(kTwoPi * phi);
+  if (body.sprawler) p[kBend] += env * 0.15 * std::sin(kTwoPi * phi);
   p[kTailYaw] += env * 0.12 * std::sin(kTwoPi * phi + a.var[0]);
   // Carry the fore limbs during a bipedal hop.
   if (g.fore_carried) p[kCarry2] = p[kCarry3] = env;
@@ -207,8 +207,13 @@ void evalAction(const QuadBody& body, const ActionInstance& a, double t, BodyPar
     lerpParams(p, from, to, smootherstep((t - (rising ? 0.0 : delay)) / trans));
     const double w_feet = rising ? smootherstep((t - 0.3 * trans) / (0.6 * trans))
                                  : smootherstep(t / (0.5 * trans + delay));
-    for (int i : {kFootDz0, kFootDz1, kFootDz2, kFootDz3, kFootSpread})
-      p[i] = from[i] + (to[i] - from[i]) * w_feet;
+    // Lying down, the fore feet go forward only once the chest is half way down (they cannot
+    // reach that far ahead of a standing shoulder).
+    const double w_fore = a.to == Posture::kLie
+                              ? smootherstep((t - delay - 0.45 * trans) / (0.5 * trans))
+                              : w_feet;
+    for (int i : {kFootDz0, kFootDz1, kFootSpread}) p[i] = from[i] + (to[i] - from[i]) * w_feet;
+    for (int i : {kFootDz2, kFootDz3}) p[i] = from[i] + (to[i] - from[i]) * w_fore;
   }
   const double env = envelope(t, d, 0.5);
   const double turn_rad = degToRad(a.spec.turn_deg);
@@ -239,6 +244,7 @@ void evalAction(const QuadBody& body, const ActionInstance& a, double t, BodyPar
       speed = a.creep_mps;
       gaitOverlay(body, a, t, env, p);
       p[kHeadDown] = 0.85 * envelope(t, d, 0.6);
+      p[kPitch] += 0.6 * body.graze_pitch_rad * envelope(t, d, 0.6);
       p[kPelvisDy] -= 0.04 * h * env;
       p[kNeckYaw] += env * 0.3 * std::sin(kTwoPi * 0.45 * t + var[1]);
       p[kHeadPitch] += env * 0.04 * std::sin(kTwoPi * 5.0 * t);
@@ -248,7 +254,7 @@ void evalAction(const QuadBody& body, const ActionInstance& a, double t, BodyPar
     case ActionKind::kGraze: {
       const double down = envelope(t, d, 0.7);
       p[kHeadDown] = down;
-      p[kPitch] -= 0.05 * down;
+      p[kPitch] += (body.graze_pitch_rad - 0.03) * down;
       p[kHeadPitch] += down * 0.06 * std::sin(kTwoPi * 1.6 * t);  // cropping and chewing
       p[kNeckYaw] += down * 0.25 * std::sin(kTwoPi * 0.2 * t + var[1]);
       p[kTailYaw] += 0.35 * std::sin(kTwoPi * 0.4 * t + var[0]);

@@ -238,11 +238,15 @@ QuadBody deriveBody(const Species& species) {
   // Stance sweep that both leg pairs reach at 97% extension with the trunk 4% of h higher than
   // standing (the bounce of a trot); 90% of it is used.
   {
+    // Sprawlers' feet are also out to the side, and their spine swings the girdles sideways.
     const double lift = 0.04 * body.hip_height_m;
-    const double hind_half = std::sqrt(std::max(
-        0.0, std::pow(0.97 * body.hind_leg_m, 2) - std::pow(hip_y + lift, 2)));
-    const double fore_half = std::sqrt(std::max(
-        0.0, std::pow(0.97 * body.fore_leg_m, 2) - std::pow(s_stand.y + lift, 2)));
+    const double side_h = body.sprawler ? 0.75 * femur : 0.0;
+    const double side_f = body.sprawler ? 0.75 * humerus : 0.0;
+    const double hind_half = std::sqrt(std::max(0.0, std::pow(0.97 * body.hind_leg_m, 2) -
+                                                         std::pow(hip_y + lift, 2) - side_h * side_h));
+    const double fore_half = std::sqrt(std::max(0.0, std::pow(0.97 * body.fore_leg_m, 2) -
+                                                         std::pow(s_stand.y + lift, 2) -
+                                                         side_f * side_f));
     body.max_sweep_m = std::max(0.1 * body.hip_height_m, 1.8 * std::min(hind_half, fore_half));
   }
 
@@ -259,6 +263,16 @@ QuadBody deriveBody(const Species& species) {
   const double neck = bone(b, kNeck);
   body.neck_elev0_rad = neck > 0.8 * body.trunk_m ? degToRad(60) : degToRad(40);
   body.head_pitch0_rad = degToRad(-25);
+  // Reaching the ground with the muzzle: what neck and head cannot reach from the withers is
+  // made up by pitching the front down (fore legs flexing), within what the legs allow.
+  {
+    const double withers_y = body.pelvis_y_m + body.trunk_m * std::sin(body.pitch0_rad);
+    const double deficit =
+        withers_y - 0.98 * neck - 0.91 * bone(b, kHead) - 0.03 * body.scale_m;
+    const double drop = std::clamp(deficit, 0.0, 0.35 * body.fore_leg_m);
+    body.graze_pitch_rad =
+        -std::min(0.45, drop / std::max(1e-6, body.trunk_m * std::cos(body.pitch0_rad)));
+  }
 
   // Sitting on the haunches: rump near the floor, fore legs straight and planted (the pelvis
   // rocks back under the withers), hind feet forward under the hips with the hocks on the floor.
@@ -347,7 +361,7 @@ void buildPose(const QuadBody& body, const Vec3& anchor, double heading_rad, con
     const TwoBoneResult r =
         solveLeg(pose[shoulder], humerus, forearm, target[s == 0 ? kLF : kRF], pole, side);
     placeBone(pose, b, elbow, r.mid - pose[shoulder]);
-    placeBone(pose, b, wrist, r.end - pose[elbow]);
+    placeAboveFloor(pose, b, wrist, r.end - pose[elbow], 0.0);
   }
   // Hind legs: metatarsus direction first (tilted back more as the foot trails the hip), then
   // hip -> stifle -> hock by IK with the stifle forward, then the foot along the metatarsus.
@@ -385,7 +399,7 @@ void buildPose(const QuadBody& body, const Vec3& anchor, double heading_rad, con
     const Vec3 pole = body.sprawler ? Vec3{side * 1.0, 0.3, 0.5} : Vec3{0, -0.1, 1};
     const TwoBoneResult r = solveLeg(pose[hip], femur, tibia, hock_target, pole, side);
     placeBone(pose, b, knee, r.mid - pose[hip]);
-    placeBone(pose, b, ankle, r.end - pose[knee]);
+    placeAboveFloor(pose, b, ankle, r.end - pose[knee], 0.0);
     Vec3 down = ft - pose[ankle];
     if (down.norm() < 1e-9) down = Vec3{0, -1, 0};
     // On target when the leg reaches; never through the floor when it does not.

@@ -30,6 +30,13 @@ double maxStrideHz(const QuadBody& body) {
 }
 
 
+// Stride frequency limit: the size limit above, and a swing of at least 3 frames at 20 fps
+// (a rat's 6 Hz trot cannot be drawn at 20 fps; its stride is lengthened instead).
+constexpr double kMinSwing_s = 0.15;
+double strideHzLimit(const QuadBody& body, double duty) {
+  return std::min(maxStrideHz(body), (1.0 - duty) / kMinSwing_s);
+}
+
 GaitKind kindFor(const Species& species, const QuadBody& body, ActionKind kind, double froude) {
   switch (kind) {
     case ActionKind::kWalk:
@@ -78,8 +85,8 @@ double maxStanceSweep(const QuadBody& body) {
 }
 
 bool isSprawler(const Species& s) {
-  return nameHas(s, {"komodo", "crocodil", "alligator", "caiman", "monitor", "lizard", "iguana",
-                     "reptil", "varan", "sprawl"});
+  return nameHas(s, {"komodo", "crocodil", "crocodyl", "alligator", "caiman", "monitor", "lizard",
+                     "iguana", "reptil", "varan", "sprawl"});
 }
 bool isHopper(const Species& s) {
   return nameHas(s, {"kangaroo", "wallaby", "wallaroo", "macropod", "hopper"});
@@ -88,7 +95,8 @@ bool usesRotaryGallop(const Species& s) {
   return nameHas(s, {"felid", "canid", "ursid", "cat", "lion", "tiger", "leopard", "cheetah",
                      "lynx", "jaguar", "puma", "cougar", "dog", "wolf", "fox", "coyote", "jackal",
                      "hyena", "bear", "panda", "rabbit", "hare", "squirrel", "rat", "mouse",
-                     "raccoon", "badger", "otter", "meerkat", "rodent", "lagomorph", "mustelid"});
+                     "raccoon", "badger", "otter", "meerkat", "rodent", "lagomorph", "mustelid",
+                     "leporid", "procyonid", "hyaenid", "herpestid"});
 }
 bool prefersPace(const Species& s) {
   if (nameHas(s, {"camel", "dromedary", "giraffe", "okapi", "llama", "alpaca"})) return true;
@@ -202,7 +210,7 @@ Gait gaitFor(const Species& species, const QuadBody& body, ActionKind kind, doub
   // Stride from the Froude number, then frequency, bounded by what the legs can do.
   const double sl = 2.3 * h * std::pow(std::max(fr, 0.005), 0.3);
   double f = v > 1e-6 ? v / sl : 0.8;
-  f = std::clamp(f, 0.5, maxStrideHz(body));
+  f = std::clamp(f, 0.5, strideHzLimit(body, std::max(g.duty[0], g.duty[2])));
   const double sweep = v * std::max(g.duty[0], g.duty[2]) / f;
   if (sweep > maxStanceSweep(body)) f = v * std::max(g.duty[0], g.duty[2]) / maxStanceSweep(body);
   g.freq_hz = f;
@@ -211,8 +219,21 @@ Gait gaitFor(const Species& species, const QuadBody& body, ActionKind kind, doub
 }
 
 double maxFeasibleSpeed(const Species& species, const QuadBody& body, ActionKind kind) {
-  const Gait g = gaitFor(species, body, kind, species.gait.top_speed_mps, false);
-  double v = maxStrideHz(body) * maxStanceSweep(body) / std::max(minDuty(g.kind), 0.2);
+  // Feasible: the stride frequency the legs' reach asks for stays within the frequency limit.
+  auto feasible = [&](double v) {
+    const Gait g = gaitFor(species, body, kind, v, false);
+    return g.freq_hz <= 1.001 * strideHzLimit(body, std::max(g.duty[0], g.duty[2]));
+  };
+  double lo = 0.05, hi = std::max(species.gait.top_speed_mps, 1.0);
+  if (feasible(hi)) {
+    lo = hi;
+  } else {
+    for (int i = 0; i < 24; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (feasible(mid) ? lo : hi) = mid;
+    }
+  }
+  double v = lo;
   if (kind == ActionKind::kWalk || kind == ActionKind::kWalkBackward)
     v = std::min(v, std::sqrt(0.8 * kGravity * body.hip_height_m));
   return v;

@@ -71,6 +71,7 @@ struct QuadBody {
   double hind_leg_m = 0;       // femur + tibia + metatarsus
   double fore_leg_m = 0;       // humerus + forearm/foot
   double max_sweep_m = 0;      // stance sweep (body travel over a planted foot) within reach
+  double graze_pitch_rad = 0;  // trunk pitch that brings a short-necked muzzle to the ground
   double neck_elev0_rad = 0;   // standing neck elevation
   double head_pitch0_rad = 0;  // standing head pitch (negative = nose down)
   // Nominal footholds in the anchor frame (x left, z forward, anchor = turning point).

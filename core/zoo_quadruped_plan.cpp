@@ -24,7 +24,8 @@ bool idHas(const Species& s, std::initializer_list<const char*> words) {
 bool isPredator(const Species& s) {
   return idHas(s, {"felid", "canid", "cat", "lion", "tiger", "leopard", "cheetah", "lynx",
                    "jaguar", "puma", "cougar", "dog", "wolf", "fox", "coyote", "jackal", "hyena",
-                   "meerkat", "otter", "badger", "raccoon", "mustelid"});
+                   "meerkat", "otter", "badger", "raccoon", "mustelid", "hyaenid", "herpestid",
+                   "procyonid"});
 }
 bool isCanidOrFelid(const Species& s) {
   return idHas(s, {"felid", "canid", "cat", "lion", "tiger", "leopard", "cheetah", "lynx",

@@ -384,7 +384,7 @@ MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionS
       // pair while the posture changes (both hind feet come forward to sit).
       const ActionInstance& a = acts[own];
       const double t_local = tau - a.first_frame * kDt;
-      const bool posture_change = a.from != a.to && t_local < 1.5;
+      const bool posture_change = a.from != a.to && t_local < 2.0;
       const bool turning = a.spec.kind == ActionKind::kTurnInPlace;
       int swinging = -1, n_swinging = 0;
       for (int f = 0; f < kNumFeet; ++f) {
@@ -427,7 +427,12 @@ MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionS
           s.mode = FootMode::kSwing;
           s.t0 = tau;
           s.t1 = tau + (turning ? turn_swing_s : reactive_swing_s);
-          s.to = tl.desired(best, s.t1 + look);
+          // Aim ahead (of the turn, of the posture) but land within reach of the body as it
+          // is at touchdown.
+          const Vec3 under = tl.desired(best, s.t1);
+          Vec3 ahead = tl.desired(best, s.t1 + look) - under;
+          if (ahead.norm() > 0.45 * reach) ahead = ahead.normalized() * (0.45 * reach);
+          s.to = under + ahead;
           s.lift_m = 0.08 * h;
         }
       }

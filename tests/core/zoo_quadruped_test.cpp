@@ -133,6 +133,12 @@ Species fromRow(const Row& r) {
 const std::vector<Species>& quadrupeds() {
   static const std::vector<Species> all = [] {
     std::vector<Species> out;
+    try {
+      for (const Species& s : builtinSpecies().all())
+        if (s.plan == BodyPlan::kQuadruped) out.push_back(s);
+    } catch (const std::exception& e) {
+      WARN("species table unavailable (" << e.what() << "); using CSV fallback rows");
+    }
     if (out.empty())
       for (const Row& r : kRows) out.push_back(fromRow(r));
     return out;
@@ -159,8 +165,11 @@ double stanceHeight(const Species& s) { return 0.005 + 0.02 * s.hip_height_m; }
 double stepBound(const Species& s, const std::vector<ActionSpec>& plan) {
   double v = 0;
   for (const ActionSpec& a : plan) {
-    const bool leap = a.kind == ActionKind::kJump || a.kind == ActionKind::kPounce;
+    const bool leap = a.kind == ActionKind::kJump || a.kind == ActionKind::kPounce ||
+                      a.kind == ActionKind::kRearUp;
     v = std::max(v, std::abs(a.speed_mps) * (leap ? 3.0 : 1.0));
+    // Take-off: the body leaves the floor at ~sqrt(2 g H) with H a fraction of the hip height.
+    if (leap) v = std::max(v, std::sqrt(9.81 * s.hip_height_m));
   }
   return (6.0 * v + 8.0 * s.hip_height_m + 0.3) / kFps;
 }
@@ -321,4 +330,299 @@ TEST_CASE("quadruped zoo: physically sane over many seeds and every species", "[
   CHECK(all.max_turn_err_deg < 10.0);
   CHECK(all.max_speed_err < 0.2);
   CHECK(kinds.size() >= 15);
+}
+
+namespace {
+
+ActionSpec spec(ActionKind kind, double duration_s, double speed_mps = 0, double turn_deg = 0,
+                int repeats = 1) {
+  ActionSpec a;
+  a.kind = kind;
+  a.duration_s = duration_s;
+  a.speed_mps = speed_mps;
+  a.turn_deg = turn_deg;
+  a.repeats = repeats;
+  return a;
+}
+
+MotionClip synth(const Species& s, const std::vector<ActionSpec>& plan, uint64_t seed = 7) {
+  Rng rng(seed);
+  return synthesizeQuadruped(s, plan, rng);
+}
+
+bool inContact(const Species& s, const MotionClip& c, int t, int joint) {
+  return c.joint(t, joint).y < stanceHeight(s);
+}
+
+// Share of frames in [from, to) where two feet agree on being on the ground or not.
+double contactAgreement(const Species& s, const MotionClip& c, int a, int b, int from, int to) {
+  int agree = 0;
+  for (int t = from; t < to; ++t) agree += inContact(s, c, t, a) == inContact(s, c, t, b);
+  return static_cast<double>(agree) / (to - from);
+}
+
+}  // namespace
+
+TEST_CASE("quadruped zoo: walking in circles turns more than 360 degrees", "[zoo][quadruped]") {
+  // Species small enough to circle 400+ degrees within 8 s at walking speed without a turning
+  // radius below their body length.
+  for (const char* id : {"dog_labrador", "domestic_cat", "red_fox", "gray_wolf"}) {
+    const Species& s = speciesById(id);
+    for (double turn : {420.0, -400.0}) {
+      const MotionClip c = synth(s, {spec(ActionKind::kWalk, 8.0, s.gait.walk_speed_mps, turn)});
+      const std::vector<double> h = unwrappedHeading(c);
+      INFO(id << " turn " << turn);
+      CHECK(radToDeg(h.back() - h.front()) == Approx(turn).margin(0.1 * std::abs(turn)));
+      Metrics m;
+      measure(s, {spec(ActionKind::kWalk, 8.0, s.gait.walk_speed_mps, turn)}, c, m);
+      CHECK(m.max_slide_m < 0.01);
+      CHECK(m.max_speed_err < 0.2);
+    }
+  }
+}
+
+TEST_CASE("quadruped zoo: turning on the spot stays on the spot", "[zoo][quadruped]") {
+  for (const char* id : {"dog_labrador", "horse", "red_kangaroo", "komodo_dragon"}) {
+    const Species& s = speciesById(id);
+    const MotionClip c = synth(s, {spec(ActionKind::kTurnInPlace, 4.0, 0, -150)});
+    const std::vector<double> h = unwrappedHeading(c);
+    INFO(id);
+    CHECK(radToDeg(h.back() - h.front()) == Approx(-150).margin(15));
+    const Vec3 p0 = c.joint(0, kPelvis), p1 = c.joint(c.frames - 1, kPelvis);
+    // The pelvis circles the mid-trunk: it may move by about a body length, never walk away.
+    CHECK(std::hypot(p1.x - p0.x, p1.z - p0.z) < 2.0 * s.hip_height_m + 0.3);
+    // Feet step: every foot leaves the ground at least once.
+    for (int j : kFeet) {
+      bool lifted = false;
+      for (int t = 0; t < c.frames; ++t) lifted |= !inContact(s, c, t, j);
+      CHECK(lifted);
+    }
+  }
+}
+
+TEST_CASE("quadruped zoo: walking backward goes backward", "[zoo][quadruped]") {
+  for (const char* id : {"dog_labrador", "horse", "cow", "brown_rat"}) {
+    const Species& s = speciesById(id);
+    const double v = 0.35 * s.gait.walk_speed_mps;
+    const MotionClip c = synth(s, {spec(ActionKind::kWalkBackward, 3.0, v)});
+    const auto f0 = c.frame(0);
+    const double heading = facingHeading(f0.data());
+    const Vec3 fwd = rotateY(Vec3{0, 0, 1}, heading);
+    const Vec3 d = c.joint(c.frames - 1, kPelvis) - c.joint(0, kPelvis);
+    INFO(id);
+    CHECK(dot(d, fwd) < -0.6 * v * 3.0);
+    CHECK(std::abs(radToDeg(facingHeading(c.frame(c.frames - 1).data()))) < 10);
+  }
+}
+
+TEST_CASE("quadruped zoo: jumps leave the floor with all four feet", "[zoo][quadruped]") {
+  for (const char* id : {"domestic_cat", "dog_labrador", "horse", "european_rabbit", "red_fox"}) {
+    const Species& s = speciesById(id);
+    for (double v : {0.0, 0.6 * s.gait.trot_speed_mps}) {
+      const int repeats = 2;
+      const MotionClip c = synth(s, {spec(ActionKind::kJump, 2 * 1.4, v, 0, repeats)});
+      // Count separate airborne phases (every foot above the floor).
+      int phases = 0;
+      bool air_prev = false;
+      for (int t = 0; t < c.frames; ++t) {
+        bool air = true;
+        for (int j : kFeet) air &= c.joint(t, j).y > 0.005;
+        phases += air && !air_prev;
+        air_prev = air;
+      }
+      INFO(id << " v " << v);
+      CHECK(phases == repeats);
+      const double dist = std::hypot(c.joint(c.frames - 1, kPelvis).x, c.joint(c.frames - 1, kPelvis).z);
+      CHECK(dist == Approx(v * 2.8).margin(0.15 * v * 2.8 + 0.1 * s.hip_height_m));
+    }
+  }
+}
+
+TEST_CASE("quadruped zoo: footfalls follow the gait", "[zoo][quadruped]") {
+  const int lh = kLeftFoot, rh = kRightFoot, lf = kLeftWrist, rf = kRightWrist;
+  SECTION("trot: diagonal pairs move together") {
+    const Species& s = speciesById("dog_labrador");
+    const MotionClip c = synth(s, {spec(ActionKind::kTrot, 4.0, s.gait.trot_speed_mps)});
+    CHECK(contactAgreement(s, c, lh, rf, 20, 80) > 0.8);
+    CHECK(contactAgreement(s, c, rh, lf, 20, 80) > 0.8);
+    CHECK(contactAgreement(s, c, lh, lf, 20, 80) < 0.6);
+  }
+  SECTION("pace: lateral pairs move together (camels, giraffes)") {
+    for (const char* id : {"dromedary", "giraffe"}) {
+      const Species& s = speciesById(id);
+      const MotionClip c = synth(s, {spec(ActionKind::kTrot, 4.0, s.gait.trot_speed_mps)});
+      INFO(id);
+      CHECK(contactAgreement(s, c, lh, lf, 20, 80) > 0.75);
+      CHECK(contactAgreement(s, c, lh, rf, 20, 80) < 0.6);
+    }
+  }
+  SECTION("walk: at least two feet always on the ground") {
+    const Species& s = speciesById("horse");
+    const MotionClip c = synth(s, {spec(ActionKind::kWalk, 4.0, s.gait.walk_speed_mps)});
+    for (int t = 10; t < 70; ++t) {
+      int down = 0;
+      for (int j : kFeet) down += inContact(s, c, t, j);
+      CHECK(down >= 2);
+    }
+  }
+  SECTION("gallop: a suspension phase with no foot down") {
+    for (const char* id : {"horse", "cheetah", "dog_labrador"}) {
+      const Species& s = speciesById(id);
+      const double v = 0.5 * (s.gait.trot_speed_mps + s.gait.top_speed_mps);
+      const MotionClip c = synth(s, {spec(ActionKind::kGallop, 3.0, v)});
+      int airborne = 0;
+      for (int t = 10; t < 50; ++t) {
+        bool air = true;
+        for (int j : kFeet) air &= !inContact(s, c, t, j);
+        airborne += air;
+      }
+      INFO(id);
+      CHECK(airborne > 0);
+    }
+  }
+  SECTION("kangaroo hop: bipedal, hind feet together, fore feet off the ground") {
+    const Species& s = speciesById("red_kangaroo");
+    const MotionClip c = synth(s, {spec(ActionKind::kHop, 4.0, 0.8 * s.gait.trot_speed_mps)});
+    CHECK(contactAgreement(s, c, lh, rh, 20, 60) > 0.9);
+    for (int t = 20; t < 60; ++t) {
+      CHECK_FALSE(inContact(s, c, t, lf));
+      CHECK_FALSE(inContact(s, c, t, rf));
+    }
+  }
+}
+
+TEST_CASE("quadruped zoo: postures and in-place actions do what they say", "[zoo][quadruped]") {
+  for (const char* id : {"dog_labrador", "domestic_cat", "horse", "cow"}) {
+    const Species& s = speciesById(id);
+    INFO(id);
+    const MotionClip stand = synth(s, {spec(ActionKind::kStandStill, 2.0)});
+    const double pelvis0 = stand.joint(0, kPelvis).y;
+    const double withers0 = stand.joint(0, kSpine3).y;
+    const MotionClip sit = synth(s, {spec(ActionKind::kSit, 3.0), spec(ActionKind::kStandUp, 2.0)});
+    CHECK(sit.joint(55, kPelvis).y < 0.6 * pelvis0);   // haunches down
+    CHECK(sit.joint(55, kSpine3).y > 0.75 * withers0);  // front up
+    CHECK(sit.joint(sit.frames - 1, kPelvis).y == Approx(pelvis0).margin(0.1 * pelvis0));
+    const MotionClip lie = synth(s, {spec(ActionKind::kLieDown, 3.0)});
+    CHECK(lie.joint(55, kPelvis).y < 0.45 * pelvis0);
+    CHECK(lie.joint(55, kSpine3).y < 0.7 * withers0);
+    const MotionClip rear = synth(s, {spec(ActionKind::kRearUp, 3.0)});
+    CHECK(rear.joint(30, kSpine3).y > 1.2 * withers0);
+    CHECK(rear.joint(30, kLeftWrist).y > 0.1 * s.hip_height_m);
+    const MotionClip graze = synth(s, {spec(ActionKind::kGraze, 4.0)});
+    double head_min = 1e9;
+    for (int t = 0; t < graze.frames; ++t) head_min = std::min(head_min, graze.joint(t, kHead).y);
+    CHECK(head_min < 0.35 * withers0);
+    const MotionClip look = synth(s, {spec(ActionKind::kLookAround, 3.0)});
+    double yaw_min = 0, yaw_max = 0;
+    for (int t = 0; t < look.frames; ++t) {
+      const Vec3 d = look.joint(t, kHead) - look.joint(t, kNeck);
+      const double yaw = radToDeg(std::atan2(d.x, d.z));
+      yaw_min = std::min(yaw_min, yaw);
+      yaw_max = std::max(yaw_max, yaw);
+    }
+    CHECK(yaw_max - yaw_min > 40);
+    const MotionClip shake = synth(s, {spec(ActionKind::kShake, 2.0)});
+    double roll_max = 0;
+    for (int t = 0; t < shake.frames; ++t) {
+      const Vec3 d = shake.joint(t, kLeftCollar) - shake.joint(t, kRightCollar);
+      roll_max = std::max(roll_max, std::abs(radToDeg(std::atan2(d.y, std::hypot(d.x, d.z)))));
+    }
+    CHECK(roll_max > 10);
+  }
+}
+
+TEST_CASE("quadruped zoo: same seed, same floats", "[zoo][quadruped]") {
+  const Species& s = speciesById("red_fox");
+  for (uint64_t seed : {1u, 2u, 3u}) {
+    Rng a = Rng::forStream(seed, 0), b = Rng::forStream(seed, 0);
+    const auto plan_a = planQuadrupedActions(s, a);
+    const auto plan_b = planQuadrupedActions(s, b);
+    REQUIRE(plan_a.size() == plan_b.size());
+    const MotionClip ca = synthesizeQuadruped(s, plan_a, a);
+    const MotionClip cb = synthesizeQuadruped(s, plan_b, b);
+    CHECK(ca.xyz == cb.xyz);
+  }
+}
+
+TEST_CASE("quadruped zoo: plans respect posture, species abilities and the clip length",
+          "[zoo][quadruped]") {
+  std::map<ActionKind, int> seen;
+  for (const Species& s : quadrupeds()) {
+    const std::vector<ActionKind> can = quadrupedActionsFor(s);
+    auto has = [&can](ActionKind k) { return std::find(can.begin(), can.end(), k) != can.end(); };
+    INFO(s.id);
+    if (!s.gait.can_jump) {
+      CHECK_FALSE(has(ActionKind::kJump));
+      CHECK_FALSE(has(ActionKind::kGallop));
+    }
+    if (s.family == "elephantid") CHECK_FALSE(has(ActionKind::kTrot));
+    for (uint64_t seed = 0; seed < 60; ++seed) {
+      Rng rng = Rng::forStream(seed, 0);
+      const auto plan = planQuadrupedActions(s, rng);
+      REQUIRE(!plan.empty());
+      REQUIRE(plan.size() <= 3);
+      double total = 0;
+      bool down = false;  // sitting or lying
+      for (const ActionSpec& a : plan) {
+        seen[a.kind]++;
+        total += a.duration_s;
+        CHECK(has(a.kind));
+        if (a.kind == ActionKind::kStandUp) CHECK(down);
+        if (down) {
+          CHECK((a.kind == ActionKind::kLookAround || a.kind == ActionKind::kStandStill ||
+                 a.kind == ActionKind::kStandUp));
+        }
+        if (a.kind == ActionKind::kSit || a.kind == ActionKind::kLieDown) down = true;
+        if (a.kind == ActionKind::kStandUp) down = false;
+        if (isLocomotion(a.kind)) {
+          CHECK(a.speed_mps > 0);
+          CHECK(a.speed_mps <= std::max(s.gait.top_speed_mps, 1.3 * s.gait.walk_speed_mps));
+        } else if (a.kind != ActionKind::kJump && a.kind != ActionKind::kPounce) {
+          CHECK(a.speed_mps == 0);
+        }
+        if (a.kind != ActionKind::kTurnInPlace && !isLocomotion(a.kind)) CHECK(a.turn_deg == 0);
+      }
+      CHECK(total >= 2.0 - 1e-9);
+      CHECK(total <= 10.0 + 1e-9);
+    }
+  }
+  CHECK(seen.size() >= 15);
+  const Species& rabbit = speciesById("european_rabbit");
+  const auto rabbit_can = quadrupedActionsFor(rabbit);
+  CHECK(std::count(rabbit_can.begin(), rabbit_can.end(), ActionKind::kHop) == 1);
+  const auto kangaroo_can = quadrupedActionsFor(speciesById("red_kangaroo"));
+  CHECK(std::count(kangaroo_can.begin(), kangaroo_can.end(), ActionKind::kHop) == 1);
+  CHECK(quadrupedActionsFor(speciesById("dog_labrador")).size() >= 15);
+}
+
+TEST_CASE("quadruped zoo: pace words give ordered speeds", "[zoo][quadruped]") {
+  const Species& s = speciesById("horse");
+  std::map<Pace, std::vector<double>> by_pace;
+  for (uint64_t seed = 0; seed < 300; ++seed) {
+    Rng rng = Rng::forStream(seed, 0);
+    for (const ActionSpec& a : planQuadrupedActions(s, rng))
+      if (a.kind == ActionKind::kTrot) by_pace[a.pace].push_back(a.speed_mps);
+  }
+  REQUIRE(!by_pace[Pace::kSlow].empty());
+  REQUIRE(!by_pace[Pace::kFast].empty());
+  CHECK(*std::max_element(by_pace[Pace::kSlow].begin(), by_pace[Pace::kSlow].end()) <=
+        *std::min_element(by_pace[Pace::kNormal].begin(), by_pace[Pace::kNormal].end()));
+  CHECK(*std::max_element(by_pace[Pace::kNormal].begin(), by_pace[Pace::kNormal].end()) <=
+        *std::min_element(by_pace[Pace::kFast].begin(), by_pace[Pace::kFast].end()));
+}
+
+TEST_CASE("quadruped zoo: synthesis takes a few milliseconds per clip", "[zoo][quadruped]") {
+  const Species& s = speciesById("horse");
+  const int n = 200;
+  const auto t0 = std::chrono::steady_clock::now();
+  size_t frames = 0;
+  for (int i = 0; i < n; ++i) {
+    Rng plan_rng = Rng::forStream(99, i * 3), motion_rng = Rng::forStream(99, i * 3 + 1);
+    frames += synthesizeQuadruped(s, planQuadrupedActions(s, plan_rng), motion_rng).frames;
+  }
+  const double ms = 1000 *
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() /
+                    n;
+  std::printf("quadruped zoo: %.3f ms per clip (plan + synthesis, %zu frames total)\n", ms, frames);
+  CHECK(ms < 15.0);  // 2,000 clips a minute leaves 30 ms per clip for everything
 }
