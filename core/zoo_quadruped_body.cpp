@@ -269,7 +269,9 @@ QuadBody deriveBody(const Species& species) {
     const double withers_y = body.pelvis_y_m + body.trunk_m * std::sin(body.pitch0_rad);
     const double deficit =
         withers_y - 0.98 * neck - 0.91 * bone(b, kHead) - 0.03 * body.scale_m;
-    const double drop = std::clamp(deficit, 0.0, 0.35 * body.fore_leg_m);
+    // The fore leg must stay well above its folded length (|humerus - forearm|).
+    const double fold_limit = s_stand.y - 1.25 * std::abs(humerus - forearm);
+    const double drop = std::clamp(deficit, 0.0, std::min(0.35 * body.fore_leg_m, fold_limit));
     body.graze_pitch_rad =
         -std::min(0.45, drop / std::max(1e-6, body.trunk_m * std::cos(body.pitch0_rad)));
   }

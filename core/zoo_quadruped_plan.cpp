@@ -97,14 +97,22 @@ std::vector<ActionKind> quadrupedActionsFor(const Species& s) {
   const bool heavy = s.mass_kg >= 1500;
   std::vector<ActionKind> out{ActionKind::kWalk, ActionKind::kWalkBackward,
                               ActionKind::kTurnInPlace, ActionKind::kLookAround,
-                              ActionKind::kStandStill, ActionKind::kSniff, ActionKind::kLieDown,
-                              ActionKind::kStandUp};
+                              ActionKind::kStandStill, ActionKind::kSniff};
   if (!hopper && (s.hasGait("trot") || s.hasGait("pace"))) out.push_back(ActionKind::kTrot);
   if (!hopper && !sprawler && s.hasGait("canter")) out.push_back(ActionKind::kCanter);
   if (!hopper && s.gait.can_jump && s.hasGait("gallop")) out.push_back(ActionKind::kGallop);
   if (canHop(s)) out.push_back(ActionKind::kHop);
   if (s.gait.can_jump && !sprawler) out.push_back(ActionKind::kJump);
-  if (!sprawler) out.push_back(ActionKind::kSit);
+  // Sitting and lying need legs that fold: the sternal postures built here do not exist for
+  // the heaviest animals (they lie on their side) or for giraffes, whose forearm is 3x the
+  // humerus and folds at the carpus, a joint this skeleton does not have.
+  const double fore_ratio = s.bones[kLeftWrist - 1] / std::max(1e-6, s.bones[kLeftElbow - 1]);
+  const bool folds = !heavy && fore_ratio < 3.0;
+  if (!sprawler && folds) out.push_back(ActionKind::kSit);
+  if (folds) {
+    out.push_back(ActionKind::kLieDown);
+    out.push_back(ActionKind::kStandUp);
+  }
   if (!heavy && (!sprawler || idHas(s, {"komodo", "monitor", "varan"})))
     out.push_back(ActionKind::kRearUp);
   if (!sprawler && !isPredator(s)) out.push_back(ActionKind::kGraze);
@@ -241,8 +249,14 @@ std::vector<ActionSpec> planQuadrupedActions(const Species& s, Rng& rng) {
     }
     // Fit into the 10 s clip: shorten what can be shortened, otherwise stop the chain here.
     if (a.duration_s > left) {
+      // Jumps and turns on the spot have their own timing; posture changes need their time.
       const bool rigid = kind == ActionKind::kJump || kind == ActionKind::kTurnInPlace;
-      if (rigid || left < 1.2) break;
+      const double min_s = kind == ActionKind::kLieDown                                  ? 2.5
+                           : (kind == ActionKind::kSit || kind == ActionKind::kRearUp ||
+                              kind == ActionKind::kPounce)                                ? 2.0
+                           : kind == ActionKind::kStandUp                                 ? 1.6
+                                                                                          : 1.2;
+      if (rigid || left < min_s) break;
       if (a.turn_deg != 0) a.turn_deg *= left / a.duration_s;
       if (kind == ActionKind::kPounce) a.speed_mps *= a.duration_s / left;
       a.duration_s = left;
