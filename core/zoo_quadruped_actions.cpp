@@ -47,7 +47,7 @@ void gaitOverlay(const QuadBody& body, const ActionInstance& a, double t, double
       // Rocking: the trunk pitches and the spine flexes and extends once per stride.
       const double s = std::sin(kTwoPi * (phi - hind_mid));
       const bool flexy = g.kind != GaitKind::kGallopTransverse && g.kind != GaitKind::kCanter;
-      p[kPitch] += env * 0.06 * s;
+      p[kPitch] += env * 0.035 * s;
       p[kFlex] += env * (flexy ? 0.1 : 0.04) * std::cos(kTwoPi * (phi - hind_mid));
       p[kPelvisDy] -= env * 0.04 * body.hip_height_m;
       p[kNeckPitch] -= env * 0.2;
@@ -104,8 +104,8 @@ JumpTiming jumpTiming(const QuadBody& body, const ActionInstance& a, double d) {
   return j;
 }
 
-void jumpAction(const QuadBody& body, const ActionInstance& a, double t, double d,
-                BodyParams& p, double* speed) {
+void jumpAction(const QuadBody& body, const ActionInstance& a, double t, double d, BodyParams& p,
+                double* speed) {
   const JumpTiming j = jumpTiming(body, a, d);
   const int n = std::max(1, a.spec.repeats);
   const int i = std::clamp(static_cast<int>(t / j.cycle_s), 0, n - 1);
@@ -137,8 +137,8 @@ void jumpAction(const QuadBody& body, const ActionInstance& a, double t, double 
   p[kCarry2] = p[kCarry3] = fore_air ? 1 : 0;
 }
 
-void pounceAction(const QuadBody& body, const ActionInstance& a, double t, double d,
-                  BodyParams& p, double* speed) {
+void pounceAction(const QuadBody& body, const ActionInstance& a, double t, double d, BodyParams& p,
+                  double* speed) {
   const double crouch_end = 0.4 * d;
   const double height = std::max(0.1, 0.3 * body.hip_height_m);
   const double flight = std::min(2.0 * std::sqrt(2.0 * height / kGravity), 0.35 * d);
@@ -209,9 +209,8 @@ void evalAction(const QuadBody& body, const ActionInstance& a, double t, BodyPar
                                  : smootherstep(t / (0.5 * trans + delay));
     // Lying down, the fore feet go forward only once the chest is half way down (they cannot
     // reach that far ahead of a standing shoulder).
-    const double w_fore = a.to == Posture::kLie
-                              ? smootherstep((t - delay - 0.45 * trans) / (0.5 * trans))
-                              : w_feet;
+    const double w_fore =
+        a.to == Posture::kLie ? smootherstep((t - delay - 0.45 * trans) / (0.5 * trans)) : w_feet;
     for (int i : {kFootDz0, kFootDz1, kFootSpread}) p[i] = from[i] + (to[i] - from[i]) * w_feet;
     for (int i : {kFootDz2, kFootDz3}) p[i] = from[i] + (to[i] - from[i]) * w_fore;
   }

@@ -7,8 +7,6 @@
 // fore: shoulder -> elbow -> foot). Bone lengths are therefore exact in every frame.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include "core/ik.h"
 #include "core/zoo_quadruped_internal.h"
@@ -187,7 +185,9 @@ double foldedFootAhead(double femur, double tibia, double meta, double hip_y, do
   const double knee_dz = std::sqrt(std::max(0.0, femur * femur - std::pow(hip_y - knee_y, 2)));
   const double drop = std::min(tibia, std::max(0.0, knee_y - hock_y));
   const double hock_dz = knee_dz - std::sqrt(std::max(0.0, tibia * tibia - drop * drop));
-  return hock_dz + meta * std::sin(meta_tilt);
+  // A margin of 15% of the femur keeps the folded stifle clear when the foot lands a little
+  // off its ideal place.
+  return hock_dz + meta * std::sin(meta_tilt) + 0.15 * femur;
 }
 
 }  // namespace
@@ -210,8 +210,8 @@ QuadBody deriveBody(const Species& species) {
   // hip sits at the species' hip height (crouched rodents and kangaroos get a flat metatarsus).
   const double ft = femur + tibia;
   const double ratio_lo = body.sprawler ? 0.55 : 0.45, ratio_hi = body.sprawler ? 0.72 : 0.95;
-  double hip_y = std::clamp(body.hip_height_m, ratio_lo * body.hind_leg_m,
-                            ratio_hi * body.hind_leg_m);
+  double hip_y =
+      std::clamp(body.hip_height_m, ratio_lo * body.hind_leg_m, ratio_hi * body.hind_leg_m);
   // Standing legs keep some flexion in reserve: stance sweep needs the extra reach.
   double ext = (body.sprawler ? 0.78 : 0.88) * ft;
   double c = (hip_y - ext) / std::max(meta, 1e-6);
@@ -239,15 +239,15 @@ QuadBody deriveBody(const Species& species) {
   // standing (the bounce of a trot); 90% of it is used.
   {
     // Sprawlers' feet are also out to the side, and their spine swings the girdles sideways.
-    const double lift = 0.04 * body.hip_height_m;
+    const double lift = 0.04 * body.hip_height_m;  // trunk bounce
     const double side_h = body.sprawler ? 0.75 * femur : 0.0;
     const double side_f = body.sprawler ? 0.75 * humerus : 0.0;
-    const double hind_half = std::sqrt(std::max(0.0, std::pow(0.97 * body.hind_leg_m, 2) -
-                                                         std::pow(hip_y + lift, 2) - side_h * side_h));
-    const double fore_half = std::sqrt(std::max(0.0, std::pow(0.97 * body.fore_leg_m, 2) -
-                                                         std::pow(s_stand.y + lift, 2) -
-                                                         side_f * side_f));
-    body.max_sweep_m = std::max(0.1 * body.hip_height_m, 1.8 * std::min(hind_half, fore_half));
+    const double hind_half = std::sqrt(std::max(
+        0.0, std::pow(0.97 * body.hind_leg_m, 2) - std::pow(hip_y + lift, 2) - side_h * side_h));
+    const double fore_half =
+        std::sqrt(std::max(0.0, std::pow(0.97 * body.fore_leg_m, 2) -
+                                    std::pow(s_stand.y + lift, 2) - side_f * side_f));
+    body.max_sweep_m = std::max(0.1 * body.hip_height_m, 1.7 * std::min(hind_half, fore_half));
   }
 
   const double spread_h = body.sprawler ? 0.6 * femur : 0.0;
@@ -267,8 +267,7 @@ QuadBody deriveBody(const Species& species) {
   // made up by pitching the front down (fore legs flexing), within what the legs allow.
   {
     const double withers_y = body.pelvis_y_m + body.trunk_m * std::sin(body.pitch0_rad);
-    const double deficit =
-        withers_y - 0.98 * neck - 0.91 * bone(b, kHead) - 0.03 * body.scale_m;
+    const double deficit = withers_y - 0.98 * neck - 0.91 * bone(b, kHead) - 0.03 * body.scale_m;
     // The fore leg must stay well above its folded length (|humerus - forearm|).
     const double fold_limit = s_stand.y - 1.25 * std::abs(humerus - forearm);
     const double drop = std::clamp(deficit, 0.0, std::min(0.35 * body.fore_leg_m, fold_limit));
@@ -281,7 +280,7 @@ QuadBody deriveBody(const Species& species) {
   {
     const double y_sit = std::max(0.3 * body.pelvis_y_m, hip_drop + 0.05 * body.scale_m);
     const double pitch_sit =
-        pitchForShoulder(body, y_sit, 0.95 * body.fore_leg_m, body.pitch0_rad, 1.05);
+        pitchForShoulder(body, y_sit, 0.92 * body.fore_leg_m, body.pitch0_rad, 1.05);
     const Vec3 s_sit = shoulderAt(body, y_sit, pitch_sit);
     const double back = s_stand.z - s_sit.z;
     BodyParams& sp = body.sit;
@@ -315,6 +314,18 @@ QuadBody deriveBody(const Species& species) {
     lp[kTailLift] = -0.4;
   }
   return body;
+}
+
+std::array<Vec3, kNumFeet> limbRoots(const QuadBody& body, const BodyParams& p) {
+  Pose pose{};
+  Trunk t;
+  buildTrunk(body, p, pose, &t);
+  placeShoulders(body, t, pose, 0, 0);
+  return {pose[kLeftHip], pose[kRightHip], pose[kLeftShoulder], pose[kRightShoulder]};
+}
+
+double legReach(const QuadBody& body, int foot) {
+  return 0.97 * (isFore(foot) ? body.fore_leg_m : body.hind_leg_m);
 }
 
 Vec3 carriedFootLocal(const QuadBody& body, const BodyParams& p, int foot) {
@@ -360,8 +371,16 @@ void buildPose(const QuadBody& body, const Vec3& anchor, double heading_rad, con
     const int wrist = s == 0 ? kLeftWrist : kRightWrist;
     // Elbow points back; sprawlers turn it out to the side.
     const Vec3 pole = body.sprawler ? Vec3{side * 1.0, 0.3, -0.5} : Vec3{0, -0.15, -1};
-    const TwoBoneResult r =
-        solveLeg(pose[shoulder], humerus, forearm, target[s == 0 ? kLF : kRF], pole, side);
+    // A lifting foot out of reach is lowered toward the floor rather than dragged sideways.
+    Vec3 ft = target[s == 0 ? kLF : kRF];
+    {
+      const double reach = 0.995 * (humerus + forearm);
+      const Vec3 d = ft - pose[shoulder];
+      const double horiz2 = d.x * d.x + d.z * d.z;
+      if (d.norm() > reach && horiz2 < reach * reach && ft.y > 0)
+        ft.y = std::max(0.0, pose[shoulder].y - std::sqrt(reach * reach - horiz2));
+    }
+    const TwoBoneResult r = solveLeg(pose[shoulder], humerus, forearm, ft, pole, side);
     placeBone(pose, b, elbow, r.mid - pose[shoulder]);
     placeAboveFloor(pose, b, wrist, r.end - pose[elbow], 0.0);
   }
@@ -398,11 +417,24 @@ void buildPose(const QuadBody& body, const Vec3& anchor, double heading_rad, con
       }
       hock_target = hockFor(alpha + (line - alpha) * hi);
     }
+    // Still out of reach (a foot lifting off at the end of a long stance): lower the swing
+    // target instead of dragging the foot toward the hip, so it does not scuff sideways.
+    Vec3 foot_target = ft;
+    const Vec3 to_hock = hock_target - pose[hip];
+    const double horiz2 = to_hock.x * to_hock.x + to_hock.z * to_hock.z;
+    if (to_hock.norm() > ft_reach && horiz2 < ft_reach * ft_reach && ft.y > 0) {
+      const double drop =
+          std::min(ft.y, (pose[hip].y - std::sqrt(ft_reach * ft_reach - horiz2)) - hock_target.y);
+      if (drop > 0) {
+        hock_target.y -= drop;
+        foot_target.y -= drop;
+      }
+    }
     const Vec3 pole = body.sprawler ? Vec3{side * 1.0, 0.3, 0.5} : Vec3{0, -0.1, 1};
     const TwoBoneResult r = solveLeg(pose[hip], femur, tibia, hock_target, pole, side);
     placeBone(pose, b, knee, r.mid - pose[hip]);
     placeAboveFloor(pose, b, ankle, r.end - pose[knee], 0.0);
-    Vec3 down = ft - pose[ankle];
+    Vec3 down = foot_target - pose[ankle];
     if (down.norm() < 1e-9) down = Vec3{0, -1, 0};
     // On target when the leg reaches; never through the floor when it does not.
     placeAboveFloor(pose, b, footj, down, 0.0);
@@ -436,16 +468,6 @@ void buildPose(const QuadBody& body, const Vec3& anchor, double heading_rad, con
                     Vec3{std::sin(yw) * std::cos(el), std::sin(el), -std::cos(yw) * std::cos(el)});
   }
 
-  if (getenv("QDBG")) {
-    for (int f = 0; f < 4; ++f) {
-      const double e = (pose[kFootJoint[f]] - target[f]).norm();
-      const int root = f == 0 ? kLeftHip : f == 1 ? kRightHip : f == 2 ? kLeftShoulder : kRightShoulder;
-      const double reach = f < 2 ? body.hind_leg_m : body.fore_leg_m;
-      if (e > 0.002)
-        fprintf(stderr, "foot %d miss %.3f target y %.3f dist %.3f reach %.3f\n", f, e, target[f].y,
-                (target[f] - pose[root]).norm(), reach);
-    }
-  }
   for (Vec3& v : pose) v = rotateY(v, heading_rad) + anchor;
 }
 

@@ -29,7 +29,6 @@ double maxStrideHz(const QuadBody& body) {
   return std::clamp(2.6 * std::pow(1.22 / std::max(body.hip_height_m, 0.02), 0.35), 2.0, 5.0);
 }
 
-
 // Stride frequency limit: the size limit above, and a swing of at least 3 frames at 20 fps
 // (a rat's 6 Hz trot cannot be drawn at 20 fps; its stride is lengthened instead).
 constexpr double kMinSwing_s = 0.15;
@@ -60,29 +59,9 @@ GaitKind kindFor(const Species& species, const QuadBody& body, ActionKind kind, 
   }
 }
 
-// Smallest duty factor a gait reaches (at its top speed).
-double minDuty(GaitKind k) {
-  switch (k) {
-    case GaitKind::kWalk: return 0.55;
-    case GaitKind::kPentapedal: return 0.55;
-    case GaitKind::kAmble: return 0.4;
-    case GaitKind::kPace: return 0.35;
-    case GaitKind::kTrot: return 0.3;
-    case GaitKind::kCanter: return 0.35;
-    case GaitKind::kGallopTransverse:
-    case GaitKind::kGallopRotary: return 0.2;
-    case GaitKind::kHalfBound:
-    case GaitKind::kBound: return 0.25;
-    case GaitKind::kBipedalHop: return 0.3;
-  }
-  return 0.3;
-}
-
 }  // namespace
 
-double maxStanceSweep(const QuadBody& body) {
-  return body.max_sweep_m;
-}
+double maxStanceSweep(const QuadBody& body) { return body.max_sweep_m; }
 
 bool isSprawler(const Species& s) {
   return nameHas(s, {"komodo", "crocodil", "crocodyl", "alligator", "caiman", "monitor", "lizard",
@@ -92,11 +71,12 @@ bool isHopper(const Species& s) {
   return nameHas(s, {"kangaroo", "wallaby", "wallaroo", "macropod", "hopper"});
 }
 bool usesRotaryGallop(const Species& s) {
-  return nameHas(s, {"felid", "canid", "ursid", "cat", "lion", "tiger", "leopard", "cheetah",
-                     "lynx", "jaguar", "puma", "cougar", "dog", "wolf", "fox", "coyote", "jackal",
-                     "hyena", "bear", "panda", "rabbit", "hare", "squirrel", "rat", "mouse",
-                     "raccoon", "badger", "otter", "meerkat", "rodent", "lagomorph", "mustelid",
-                     "leporid", "procyonid", "hyaenid", "herpestid"});
+  return nameHas(s, {"felid",     "canid",    "ursid",   "cat",       "lion",     "tiger",
+                     "leopard",   "cheetah",  "lynx",    "jaguar",    "puma",     "cougar",
+                     "dog",       "wolf",     "fox",     "coyote",    "jackal",   "hyena",
+                     "bear",      "panda",    "rabbit",  "hare",      "squirrel", "rat",
+                     "mouse",     "raccoon",  "badger",  "otter",     "meerkat",  "rodent",
+                     "lagomorph", "mustelid", "leporid", "procyonid", "hyaenid",  "herpestid"});
 }
 bool prefersPace(const Species& s) {
   if (nameHas(s, {"camel", "dromedary", "giraffe", "okapi", "llama", "alpaca"})) return true;
@@ -151,8 +131,10 @@ Gait gaitFor(const Species& species, const QuadBody& body, ActionKind kind, doub
       g.vaulting = false;
       break;
     case GaitKind::kCanter:  // 3-beat: trailing hind, diagonal pair, leading fore, suspension
-      if (left_lead) set(0.3, 0, 0.5, 0.3);
-      else set(0, 0.3, 0.3, 0.5);
+      if (left_lead)
+        set(0.3, 0, 0.5, 0.3);
+      else
+        set(0, 0.3, 0.3, 0.5);
       df = 0.4;
       g.lift_m = 0.16 * h;
       g.bounce_m = 0.04 * h;
@@ -160,8 +142,10 @@ Gait gaitFor(const Species& species, const QuadBody& body, ActionKind kind, doub
       bounces_per_stride = 1;
       break;
     case GaitKind::kGallopTransverse:  // LH, RH, LF, RF (right lead), one suspension
-      if (left_lead) set(0.1, 0, 0.5, 0.4);
-      else set(0, 0.1, 0.4, 0.5);
+      if (left_lead)
+        set(0.1, 0, 0.5, 0.4);
+      else
+        set(0, 0.1, 0.4, 0.5);
       df = lerpClamped(0.3, 0.2, fr, 2.5, 10.0);
       g.lift_m = 0.18 * h;
       g.bounce_m = 0.04 * h;
@@ -169,8 +153,10 @@ Gait gaitFor(const Species& species, const QuadBody& body, ActionKind kind, doub
       bounces_per_stride = 1;
       break;
     case GaitKind::kGallopRotary:  // LH, RH, RF, LF: two suspensions
-      if (left_lead) set(0.1, 0, 0.5, 0.6);
-      else set(0, 0.1, 0.6, 0.5);
+      if (left_lead)
+        set(0.1, 0, 0.5, 0.6);
+      else
+        set(0, 0.1, 0.6, 0.5);
       df = lerpClamped(0.3, 0.2, fr, 2.5, 10.0);
       g.lift_m = 0.18 * h;
       g.bounce_m = 0.04 * h;

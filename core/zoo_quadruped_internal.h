@@ -22,7 +22,7 @@
 
 namespace xmogen::quad {
 
-constexpr double kGravity = 9.81;  // m/s^2
+constexpr double kGravity = 9.81;   // m/s^2
 constexpr double kDt = 1.0 / 20.0;  // s per frame (kFps)
 
 // Feet in planner order. Joint indices: hind feet 10/11, fore feet (wrists) 20/21.
@@ -90,23 +90,39 @@ QuadBody deriveBody(const Species& species);
 void buildPose(const QuadBody& body, const Vec3& anchor, double heading_rad, const BodyParams& p,
                const std::array<Vec3, kNumFeet>& feet, Pose& out);
 
+// Hip and shoulder joints (the tops of the four legs, planner order) in the anchor frame.
+std::array<Vec3, kNumFeet> limbRoots(const QuadBody& body, const BodyParams& p);
+// Longest distance from limb root to foot that the leg reaches comfortably.
+double legReach(const QuadBody& body, int foot);
+
 // Carried-foot target (tucked under the body) in the anchor frame for the given parameters.
 Vec3 carriedFootLocal(const QuadBody& body, const BodyParams& p, int foot);
 
 // ---- gaits ----
-enum class GaitKind { kWalk, kAmble, kPace, kTrot, kCanter, kGallopTransverse, kGallopRotary,
-                      kHalfBound, kBound, kBipedalHop, kPentapedal };
+enum class GaitKind {
+  kWalk,
+  kAmble,
+  kPace,
+  kTrot,
+  kCanter,
+  kGallopTransverse,
+  kGallopRotary,
+  kHalfBound,
+  kBound,
+  kBipedalHop,
+  kPentapedal
+};
 
 struct Gait {
   GaitKind kind = GaitKind::kWalk;
-  double freq_hz = 1;                      // strides per second
-  std::array<double, kNumFeet> offset{};   // touchdown phase per foot (LH RH LF RF)
-  std::array<double, kNumFeet> duty{};     // stance fraction per foot
-  double lift_m = 0;                       // swing foot clearance
-  double bounce_m = 0;                     // trunk vertical amplitude
-  bool vaulting = true;                    // walk-like (COM high at midstance) vs bouncing
-  bool fore_carried = false;               // bipedal hop: fore feet never touch down
-  int bounces_per_stride = 2;              // 2 for symmetric gaits, 1 for canter/gallop/bound
+  double freq_hz = 1;                     // strides per second
+  std::array<double, kNumFeet> offset{};  // touchdown phase per foot (LH RH LF RF)
+  std::array<double, kNumFeet> duty{};    // stance fraction per foot
+  double lift_m = 0;                      // swing foot clearance
+  double bounce_m = 0;                    // trunk vertical amplitude
+  bool vaulting = true;                   // walk-like (COM high at midstance) vs bouncing
+  bool fore_carried = false;              // bipedal hop: fore feet never touch down
+  int bounces_per_stride = 2;             // 2 for symmetric gaits, 1 for canter/gallop/bound
 };
 
 // Gait for a locomotion kind at a ground speed (m/s, negative = backward).
@@ -130,10 +146,10 @@ struct ActionInstance {
   int first_frame = 0;
   int num_frames = 0;
   Posture from = Posture::kStand, to = Posture::kStand;
-  bool stepping = false;    // feet step on the gait clock (locomotion, sniff)
+  bool stepping = false;  // feet step on the gait clock (locomotion, sniff)
   Gait gait;
-  double phase0 = 0;        // gait phase at the action's start
-  double creep_mps = 0;     // sniff's creeping speed
+  double phase0 = 0;     // gait phase at the action's start
+  double creep_mps = 0;  // sniff's creeping speed
   // Random variation drawn once per action (look-around targets, amplitudes...).
   std::array<double, 8> var{};
 };

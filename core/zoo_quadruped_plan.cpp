@@ -22,14 +22,14 @@ bool idHas(const Species& s, std::initializer_list<const char*> words) {
 }
 
 bool isPredator(const Species& s) {
-  return idHas(s, {"felid", "canid", "cat", "lion", "tiger", "leopard", "cheetah", "lynx",
-                   "jaguar", "puma", "cougar", "dog", "wolf", "fox", "coyote", "jackal", "hyena",
-                   "meerkat", "otter", "badger", "raccoon", "mustelid", "hyaenid", "herpestid",
-                   "procyonid"});
+  return idHas(s, {"felid",    "canid",   "cat",       "lion",     "tiger", "leopard", "cheetah",
+                   "lynx",     "jaguar",  "puma",      "cougar",   "dog",   "wolf",    "fox",
+                   "coyote",   "jackal",  "hyena",     "meerkat",  "otter", "badger",  "raccoon",
+                   "mustelid", "hyaenid", "herpestid", "procyonid"});
 }
 bool isCanidOrFelid(const Species& s) {
-  return idHas(s, {"felid", "canid", "cat", "lion", "tiger", "leopard", "cheetah", "lynx",
-                   "jaguar", "puma", "cougar", "dog", "wolf", "fox", "coyote", "jackal"});
+  return idHas(s, {"felid", "canid", "cat", "lion", "tiger", "leopard", "cheetah", "lynx", "jaguar",
+                   "puma", "cougar", "dog", "wolf", "fox", "coyote", "jackal"});
 }
 bool canHop(const Species& s) {
   return isHopper(s) || s.hasGait("hop") || idHas(s, {"rabbit", "hare", "squirrel"});
@@ -43,9 +43,12 @@ struct Weighted {
 double pick3(Rng& rng, Pace pace, double lo, double mid, double hi) {
   // Disjoint bands so that slow < normal < fast for the same species and gait.
   switch (pace) {
-    case Pace::kSlow: return rng.uniform(lo, 0.5 * (lo + mid));
-    case Pace::kNormal: return rng.uniform(0.5 * (lo + mid), 0.5 * (mid + hi));
-    case Pace::kFast: return rng.uniform(0.5 * (mid + hi), hi);
+    case Pace::kSlow:
+      return rng.uniform(lo, 0.5 * (lo + mid));
+    case Pace::kNormal:
+      return rng.uniform(0.5 * (lo + mid), 0.5 * (mid + hi));
+    case Pace::kFast:
+      return rng.uniform(0.5 * (mid + hi), hi);
   }
   return mid;
 }
@@ -57,9 +60,15 @@ double speedFor(const Species& sp, const QuadBody& body, ActionKind kind, Pace p
   const double top = std::max(sp.gait.top_speed_mps, 1.2 * trot);
   double v = walk;
   switch (kind) {
-    case ActionKind::kWalk: v = pick3(rng, pace, 0.6 * walk, walk, 1.35 * walk); break;
-    case ActionKind::kWalkBackward: v = pick3(rng, pace, 0.2 * walk, 0.35 * walk, 0.5 * walk); break;
-    case ActionKind::kTrot: v = pick3(rng, pace, 0.7 * trot, trot, 1.3 * trot); break;
+    case ActionKind::kWalk:
+      v = pick3(rng, pace, 0.6 * walk, walk, 1.35 * walk);
+      break;
+    case ActionKind::kWalkBackward:
+      v = pick3(rng, pace, 0.2 * walk, 0.35 * walk, 0.5 * walk);
+      break;
+    case ActionKind::kTrot:
+      v = pick3(rng, pace, 0.7 * trot, trot, 1.3 * trot);
+      break;
     case ActionKind::kCanter:
       v = pick3(rng, pace, trot * 1.1, trot + 0.2 * (top - trot), trot + 0.35 * (top - trot));
       break;
@@ -67,15 +76,18 @@ double speedFor(const Species& sp, const QuadBody& body, ActionKind kind, Pace p
       v = pick3(rng, pace, trot + 0.3 * (top - trot), trot + 0.5 * (top - trot),
                 trot + 0.75 * (top - trot));
       break;
-    case ActionKind::kHop: v = pick3(rng, pace, 0.5 * trot, 0.8 * trot, 1.1 * trot); break;
-    default: break;
+    case ActionKind::kHop:
+      v = pick3(rng, pace, 0.5 * trot, 0.8 * trot, 1.1 * trot);
+      break;
+    default:
+      break;
   }
   const double cap = maxFeasibleSpeed(sp, body, kind);
   if (v > cap) {
     // Keep the pace bands ordered when the cap bites: slow 70%, normal 85%, fast 100% of it.
-    v = cap * (pace == Pace::kSlow ? rng.uniform(0.62, 0.72)
-                                   : pace == Pace::kNormal ? rng.uniform(0.78, 0.88)
-                                                           : rng.uniform(0.92, 1.0));
+    v = cap * (pace == Pace::kSlow     ? rng.uniform(0.62, 0.72)
+               : pace == Pace::kNormal ? rng.uniform(0.78, 0.88)
+                                       : rng.uniform(0.92, 1.0));
   }
   return std::max(v, 0.15 * walk);
 }
@@ -95,9 +107,9 @@ double signedTurn(Rng& rng, double lo, double hi) {
 std::vector<ActionKind> quadrupedActionsFor(const Species& s) {
   const bool sprawler = isSprawler(s), hopper = isHopper(s);
   const bool heavy = s.mass_kg >= 1500;
-  std::vector<ActionKind> out{ActionKind::kWalk, ActionKind::kWalkBackward,
+  std::vector<ActionKind> out{ActionKind::kWalk,        ActionKind::kWalkBackward,
                               ActionKind::kTurnInPlace, ActionKind::kLookAround,
-                              ActionKind::kStandStill, ActionKind::kSniff};
+                              ActionKind::kStandStill,  ActionKind::kSniff};
   if (!hopper && (s.hasGait("trot") || s.hasGait("pace"))) out.push_back(ActionKind::kTrot);
   if (!hopper && !sprawler && s.hasGait("canter")) out.push_back(ActionKind::kCanter);
   if (!hopper && s.gait.can_jump && s.hasGait("gallop")) out.push_back(ActionKind::kGallop);
@@ -212,13 +224,12 @@ std::vector<ActionSpec> planQuadrupedActions(const Species& s, Rng& rng) {
         // Big animals turn slower on the spot; the stepping (diagonal pairs, ~0.8 s a cycle)
         // must keep each fore foot within reach of its shoulder, which circles the mid-trunk.
         const double step_limit =
-            radToDeg(0.8 * body.max_sweep_m / (std::max(body.pivot_m, 0.05) * 0.8));
-        const double rate = std::min(
-            rng.uniform(40, 90) * std::clamp(std::sqrt(0.5 / h), 0.35, 1.2), step_limit);
+            radToDeg(0.6 * body.max_sweep_m / (std::max(body.pivot_m, 0.05) * 0.8));
+        const double rate =
+            std::min(rng.uniform(40, 90) * std::clamp(std::sqrt(0.5 / h), 0.35, 1.2), step_limit);
         a.turn_deg = signedTurn(rng, 60, 200);
         a.duration_s = std::clamp(std::abs(a.turn_deg) / rate, 1.5, 6.0);
-        a.turn_deg = std::copysign(std::min(std::abs(a.turn_deg), rate * a.duration_s),
-                                   a.turn_deg);
+        a.turn_deg = std::copysign(std::min(std::abs(a.turn_deg), rate * a.duration_s), a.turn_deg);
         break;
       }
       case ActionKind::kJump: {
@@ -235,27 +246,50 @@ std::vector<ActionSpec> planQuadrupedActions(const Species& s, Rng& rng) {
         a.speed_mps = rng.uniform(1.0, 2.0) * body.trunk_m / a.duration_s;
         break;
       }
-      case ActionKind::kSit: a.duration_s = rng.uniform(2.0, 4.0); break;
-      case ActionKind::kLieDown: a.duration_s = rng.uniform(2.5, 5.0); break;
-      case ActionKind::kStandUp: a.duration_s = rng.uniform(1.6, 2.5); break;
-      case ActionKind::kRearUp: a.duration_s = rng.uniform(2.0, 3.5); break;
-      case ActionKind::kLookAround: a.duration_s = rng.uniform(2.0, 4.0); break;
-      case ActionKind::kGraze: a.duration_s = rng.uniform(2.5, 6.0); break;
-      case ActionKind::kSniff: a.duration_s = rng.uniform(2.0, 5.0); break;
-      case ActionKind::kShake: a.duration_s = rng.uniform(1.2, 2.2); break;
-      case ActionKind::kStandStill: a.duration_s = rng.uniform(1.5, 4.0); break;
-      case ActionKind::kPlayBow: a.duration_s = rng.uniform(1.5, 3.0); break;
-      default: a.duration_s = 2.0; break;
+      case ActionKind::kSit:
+        a.duration_s = rng.uniform(2.0, 4.0);
+        break;
+      case ActionKind::kLieDown:
+        a.duration_s = rng.uniform(2.5, 5.0);
+        break;
+      case ActionKind::kStandUp:
+        a.duration_s = rng.uniform(1.6, 2.5);
+        break;
+      case ActionKind::kRearUp:
+        a.duration_s = rng.uniform(2.0, 3.5);
+        break;
+      case ActionKind::kLookAround:
+        a.duration_s = rng.uniform(2.0, 4.0);
+        break;
+      case ActionKind::kGraze:
+        a.duration_s = rng.uniform(2.5, 6.0);
+        break;
+      case ActionKind::kSniff:
+        a.duration_s = rng.uniform(2.0, 5.0);
+        break;
+      case ActionKind::kShake:
+        a.duration_s = rng.uniform(1.2, 2.2);
+        break;
+      case ActionKind::kStandStill:
+        a.duration_s = rng.uniform(1.5, 4.0);
+        break;
+      case ActionKind::kPlayBow:
+        a.duration_s = rng.uniform(1.5, 3.0);
+        break;
+      default:
+        a.duration_s = 2.0;
+        break;
     }
     // Fit into the 10 s clip: shorten what can be shortened, otherwise stop the chain here.
     if (a.duration_s > left) {
       // Jumps and turns on the spot have their own timing; posture changes need their time.
       const bool rigid = kind == ActionKind::kJump || kind == ActionKind::kTurnInPlace;
-      const double min_s = kind == ActionKind::kLieDown                                  ? 2.5
-                           : (kind == ActionKind::kSit || kind == ActionKind::kRearUp ||
-                              kind == ActionKind::kPounce)                                ? 2.0
-                           : kind == ActionKind::kStandUp                                 ? 1.6
-                                                                                          : 1.2;
+      const double min_s =
+          kind == ActionKind::kLieDown ? 2.5
+          : (kind == ActionKind::kSit || kind == ActionKind::kRearUp || kind == ActionKind::kPounce)
+              ? 2.0
+          : kind == ActionKind::kStandUp ? 1.6
+                                         : 1.2;
       if (rigid || left < min_s) break;
       if (a.turn_deg != 0) a.turn_deg *= left / a.duration_s;
       if (kind == ActionKind::kPounce) a.speed_mps *= a.duration_s / left;

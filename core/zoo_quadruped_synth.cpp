@@ -12,8 +12,6 @@
 //    the foot furthest from where the posture wants it steps, one foot at a time.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include "core/zoo_quadruped.h"
 #include "core/zoo_quadruped_internal.h"
@@ -29,12 +27,17 @@ constexpr double kMinLift_m = 0.015;   // swing clearance even for rat-sized fee
 
 Posture postureAfter(ActionKind kind, Posture from) {
   switch (kind) {
-    case ActionKind::kSit: return Posture::kSit;
-    case ActionKind::kLieDown: return Posture::kLie;
-    case ActionKind::kStandUp: return Posture::kStand;
+    case ActionKind::kSit:
+      return Posture::kSit;
+    case ActionKind::kLieDown:
+      return Posture::kLie;
+    case ActionKind::kStandUp:
+      return Posture::kStand;
     case ActionKind::kLookAround:
-    case ActionKind::kStandStill: return from;
-    default: return Posture::kStand;  // everything else is done standing
+    case ActionKind::kStandStill:
+      return from;
+    default:
+      return Posture::kStand;  // everything else is done standing
   }
 }
 
@@ -63,8 +66,8 @@ enum class FootMode { kPlanted, kSwing, kLift, kCarried, kDrop };
 
 struct FootState {
   FootMode mode = FootMode::kPlanted;
-  Vec3 hold;            // foothold (planted) or swing start
-  Vec3 to;              // swing end
+  Vec3 hold;              // foothold (planted) or swing start
+  Vec3 to;                // swing end
   double t0 = 0, t1 = 0;  // swing times (s)
   double lift_m = 0;
   double landed_s = -1e9;
@@ -171,7 +174,8 @@ MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionS
   for (int i = 1; i < n_acts; ++i) {
     centre[i] = acts[i].first_frame * kDt;
     const double va = std::abs(acts[i - 1].spec.speed_mps), vb = std::abs(acts[i].spec.speed_mps);
-    const bool loco_a = isLocomotion(acts[i - 1].spec.kind), loco_b = isLocomotion(acts[i].spec.kind);
+    const bool loco_a = isLocomotion(acts[i - 1].spec.kind),
+               loco_b = isLocomotion(acts[i].spec.kind);
     if (loco_a && loco_b && va > 2 * vb) centre[i] -= 0.9 * half[i];
     if (loco_a && loco_b && vb > 2 * va) centre[i] += 0.9 * half[i];
   }
@@ -341,6 +345,17 @@ MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionS
         s.lift_m = 0;
       }
     }
+    // Feet the body is about to leave out of reach must go now, whatever the clock says.
+    std::array<bool, kNumFeet> overreach{};
+    {
+      const int nx = std::min(fr + 1, frames - 1);
+      const std::array<Vec3, kNumFeet> roots = limbRoots(body, tl.params[nx]);
+      for (int f = 0; f < kNumFeet; ++f) {
+        const Vec3 root = rotateY(roots[f], tl.heading[nx]) + tl.anchor[nx];
+        overreach[f] =
+            feet[f].mode == FootMode::kPlanted && (feet[f].hold - root).norm() > legReach(body, f);
+      }
+    }
     const int so = stepOwner(tau, own);
     if (so >= 0) {
       const ActionInstance& a = acts[so];
@@ -358,13 +373,12 @@ MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionS
         if (s.mode != FootMode::kPlanted) continue;
         const double swing_s = (1 - g.duty[f]) / g.freq_hz;
         const double min_stance = 0.5 * g.duty[f] / g.freq_hz;
-        if (tau - s.landed_s < min_stance) continue;
+        if (tau - s.landed_s < min_stance && !overreach[f]) continue;
         double lift_at = -1;
         if (due) {
-          lift_at = a.first_frame * kDt +
-                    (cyc + g.offset[f] + g.duty[f] - a.phase0) / g.freq_hz;
+          lift_at = a.first_frame * kDt + (cyc + g.offset[f] + g.duty[f] - a.phase0) / g.freq_hz;
           lift_at = std::clamp(lift_at, tau - kDt, tau);
-        } else if ((s.hold - tl.desired(f, tau)).norm() > 0.5 * reach) {
+        } else if (overreach[f] || (s.hold - tl.desired(f, tau)).norm() > 0.5 * reach) {
           lift_at = tau;  // left behind by an accelerating body
         }
         if (lift_at < 0) continue;
@@ -398,7 +412,8 @@ MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionS
                                    a.spec.kind == ActionKind::kPounce ||
                                    a.spec.kind == ActionKind::kRearUp;
       if (n_swinging < 2 && !airborne_action) {
-        const double tol = (turning ? 0.04 : 0.1) * h;
+        // Folding legs need their feet where the posture puts them: a tighter tolerance.
+        const double tol = (turning ? 0.04 : (posture_change ? 0.05 : 0.1)) * h;
         // Look ahead to where the posture is going, so feet step early rather than overreach;
         // when turning, land ahead of the turn so a foot's lag swings from -x to +x.
         const double look =
@@ -407,13 +422,16 @@ MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionS
         double best_err = tol;
         for (int f = 0; f < kNumFeet; ++f) {
           const FootState& s = feet[f];
-          if (s.mode != FootMode::kPlanted || tau - s.landed_s < (turning ? 0.08 : 0.15))
-            continue;
+          if (overreach[f]) {  // must step, before anything else
+            best = f;
+            break;
+          }
+          if (s.mode != FootMode::kPlanted || tau - s.landed_s < (turning ? 0.08 : 0.15)) continue;
           if (n_swinging == 1) {
             const int diagonal = f == kLH ? kRF : f == kRF ? kLH : f == kRH ? kLF : kRH;
             const int pair = f ^ 1;  // LH<->RH, LF<->RF
-            const bool ok = (turning && swinging == diagonal) ||
-                            (posture_change && swinging == pair);
+            const bool ok =
+                (turning && swinging == diagonal) || (posture_change && swinging == pair);
             if (!ok || tau - feet[swinging].t0 > 0.12) continue;
           }
           const double err = (s.hold - tl.desired(f, tau + reactive_swing_s + look)).norm();
@@ -441,9 +459,15 @@ MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionS
     for (int f = 0; f < kNumFeet; ++f) {
       FootState& s = feet[f];
       switch (s.mode) {
-        case FootMode::kPlanted: pos[f] = s.hold; break;
-        case FootMode::kSwing: pos[f] = swingPoint(s, tau); break;
-        case FootMode::kCarried: pos[f] = tl.carried(f, fr); break;
+        case FootMode::kPlanted:
+          pos[f] = s.hold;
+          break;
+        case FootMode::kSwing:
+          pos[f] = swingPoint(s, tau);
+          break;
+        case FootMode::kCarried:
+          pos[f] = tl.carried(f, fr);
+          break;
         case FootMode::kLift: {
           // Up first, then along with the body: a foot still near the floor must not slide.
           const double u = std::clamp((tau - s.t0) / (s.t1 - s.t0), 0.0, 1.0);
@@ -460,10 +484,6 @@ MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionS
       }
       pos[f].y = std::max(pos[f].y, 0.0);
     }
-    if (getenv("QDBG2"))
-      for (int f = 0; f < kNumFeet; ++f)
-        fprintf(stderr, "fr %d foot %d mode %d pos %.3f %.3f %.3f carry %.2f\n", fr, f,
-                static_cast<int>(feet[f].mode), pos[f].x, pos[f].y, pos[f].z, p[kCarry0 + f]);
     buildPose(body, tl.anchor[fr], tl.heading[fr], p, pos, pose);
     clip.setFrame(fr, pose);
   }

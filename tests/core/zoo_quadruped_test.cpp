@@ -30,66 +30,124 @@ struct Row {
   const char* gaits;
 };
 const Row kRows[] = {
-    {"domestic_cat", 0.280, 0.202, 0.460, 0.300, 0.055, 0.078, 0.108, 0.099, 0.049, 0.127, 0.117, 0.079, 4.5, 0.703, 1.406, 13.300, "walk trot pace canter gallop bound"},
-    {"lion", 1.200, 0.864, 1.950, 0.950, 0.234, 0.332, 0.308, 0.283, 0.139, 0.363, 0.334, 0.225, 188.0, 1.456, 2.911, 16.500, "walk trot canter gallop bound"},
-    {"tiger", 1.000, 0.720, 1.950, 0.950, 0.234, 0.332, 0.305, 0.281, 0.137, 0.360, 0.331, 0.223, 221.0, 1.329, 2.658, 16.000, "walk trot canter gallop bound leap"},
-    {"leopard", 0.650, 0.468, 1.400, 0.850, 0.168, 0.238, 0.210, 0.193, 0.095, 0.248, 0.228, 0.154, 60.0, 1.071, 2.143, 16.000, "walk trot canter gallop bound"},
-    {"cheetah", 0.800, 0.576, 1.250, 0.720, 0.175, 0.188, 0.230, 0.242, 0.110, 0.258, 0.276, 0.170, 50.0, 1.189, 2.377, 29.000, "walk trot gallop canter"},
-    {"eurasian_lynx", 0.650, 0.585, 1.050, 0.180, 0.126, 0.179, 0.190, 0.180, 0.086, 0.237, 0.249, 0.154, 22.0, 1.198, 2.396, 13.400, "walk trot canter gallop bound"},
-    {"jaguar", 0.700, 0.504, 1.500, 0.600, 0.180, 0.255, 0.230, 0.212, 0.104, 0.271, 0.250, 0.168, 80.0, 1.112, 2.224, 17.000, "walk trot canter gallop bound"},
-    {"puma", 0.700, 0.504, 1.550, 0.750, 0.186, 0.264, 0.239, 0.220, 0.108, 0.282, 0.259, 0.175, 62.0, 1.112, 2.224, 17.000, "walk trot canter gallop bound leap"},
-    {"dog_labrador", 0.580, 0.418, 0.950, 0.400, 0.142, 0.209, 0.175, 0.178, 0.096, 0.193, 0.202, 0.125, 32.0, 1.012, 2.024, 12.000, "walk amble pace trot canter gallop"},
-    {"dog_terrier", 0.280, 0.202, 0.480, 0.180, 0.072, 0.106, 0.092, 0.094, 0.051, 0.102, 0.107, 0.066, 5.5, 0.703, 1.406, 10.000, "walk trot canter gallop bound"},
-    {"dog_great_dane", 0.800, 0.576, 1.350, 0.550, 0.203, 0.297, 0.264, 0.269, 0.145, 0.290, 0.305, 0.189, 62.0, 1.189, 2.377, 13.000, "walk pace trot canter gallop"},
-    {"gray_wolf", 0.780, 0.562, 1.300, 0.400, 0.195, 0.286, 0.197, 0.201, 0.108, 0.217, 0.228, 0.141, 40.0, 1.174, 2.800, 18.000, "walk trot pace canter gallop bound"},
-    {"red_fox", 0.380, 0.274, 0.680, 0.420, 0.102, 0.150, 0.129, 0.132, 0.071, 0.142, 0.149, 0.092, 6.5, 0.819, 1.638, 13.900, "walk trot canter gallop bound pounce"},
-    {"coyote", 0.620, 0.446, 0.810, 0.350, 0.121, 0.178, 0.159, 0.162, 0.087, 0.175, 0.184, 0.114, 14.0, 1.046, 2.093, 19.200, "walk trot canter gallop"},
-    {"golden_jackal", 0.450, 0.324, 0.780, 0.250, 0.117, 0.172, 0.149, 0.151, 0.082, 0.163, 0.172, 0.106, 10.0, 0.891, 4.400, 16.000, "walk trot canter gallop"},
-    {"horse", 1.630, 1.222, 2.400, 0.500, 0.672, 0.576, 0.310, 0.356, 0.450, 0.428, 0.376, 0.479, 500.0, 1.800, 3.600, 19.700, "walk trot canter gallop pace"},
-    {"pony", 1.320, 0.990, 1.950, 0.400, 0.546, 0.468, 0.251, 0.288, 0.364, 0.346, 0.305, 0.388, 300.0, 1.558, 3.116, 13.000, "walk trot canter gallop"},
-    {"donkey", 1.100, 0.825, 1.400, 0.430, 0.392, 0.336, 0.270, 0.310, 0.392, 0.373, 0.328, 0.417, 200.0, 1.422, 2.845, 13.000, "walk trot canter gallop"},
-    {"plains_zebra", 1.280, 0.960, 2.300, 0.470, 0.644, 0.552, 0.260, 0.299, 0.377, 0.359, 0.316, 0.402, 300.0, 1.534, 3.069, 17.800, "walk trot canter gallop"},
-    {"cow", 1.470, 1.058, 2.500, 0.900, 0.400, 0.500, 0.328, 0.312, 0.312, 0.394, 0.394, 0.335, 580.0, 1.611, 3.222, 11.000, "walk trot canter gallop"},
-    {"american_bison", 1.700, 1.156, 2.900, 0.450, 0.406, 0.580, 0.359, 0.341, 0.341, 0.431, 0.431, 0.366, 700.0, 1.684, 3.368, 16.700, "walk trot canter gallop"},
-    {"water_buffalo", 1.300, 0.936, 2.600, 0.800, 0.416, 0.520, 0.276, 0.262, 0.262, 0.331, 0.331, 0.282, 500.0, 1.515, 3.030, 13.300, "walk trot gallop"},
-    {"goat", 0.640, 0.525, 1.250, 0.120, 0.225, 0.250, 0.184, 0.184, 0.193, 0.212, 0.233, 0.212, 45.0, 1.134, 2.269, 11.000, "walk trot canter gallop bound"},
-    {"sheep", 0.800, 0.656, 1.300, 0.100, 0.234, 0.260, 0.205, 0.205, 0.215, 0.236, 0.259, 0.236, 70.0, 1.268, 2.537, 11.000, "walk trot canter gallop pronk"},
-    {"impala", 0.850, 0.637, 1.400, 0.350, 0.308, 0.252, 0.170, 0.196, 0.238, 0.196, 0.244, 0.264, 60.0, 1.250, 2.501, 22.200, "walk trot canter gallop leap stot"},
-    {"thomsons_gazelle", 0.650, 0.488, 1.000, 0.200, 0.220, 0.180, 0.126, 0.145, 0.176, 0.145, 0.181, 0.196, 25.0, 1.093, 2.187, 21.000, "walk trot canter gallop stot"},
-    {"blue_wildebeest", 1.300, 0.884, 2.000, 0.750, 0.340, 0.440, 0.204, 0.224, 0.326, 0.245, 0.282, 0.343, 220.0, 1.472, 2.945, 22.200, "walk trot canter gallop"},
-    {"red_deer", 1.200, 0.900, 2.000, 0.150, 0.440, 0.360, 0.246, 0.276, 0.307, 0.290, 0.325, 0.334, 190.0, 1.486, 2.971, 15.000, "walk trot canter gallop leap"},
-    {"white_tailed_deer", 0.950, 0.712, 1.800, 0.230, 0.396, 0.324, 0.188, 0.211, 0.235, 0.222, 0.248, 0.255, 80.0, 1.322, 2.644, 20.800, "walk trot canter gallop bound"},
-    {"moose", 1.850, 1.388, 2.800, 0.080, 0.476, 0.616, 0.379, 0.436, 0.493, 0.436, 0.488, 0.502, 500.0, 1.845, 3.689, 15.600, "walk trot pace gallop"},
-    {"reindeer", 1.100, 0.825, 1.900, 0.150, 0.418, 0.342, 0.226, 0.253, 0.282, 0.266, 0.298, 0.306, 170.0, 1.422, 2.845, 19.400, "walk trot canter gallop"},
-    {"elk_wapiti", 1.500, 1.125, 2.300, 0.150, 0.506, 0.414, 0.307, 0.344, 0.384, 0.363, 0.406, 0.417, 325.0, 1.661, 3.322, 20.000, "walk trot canter gallop"},
-    {"brown_bear", 1.050, 0.788, 2.100, 0.100, 0.252, 0.357, 0.346, 0.294, 0.190, 0.388, 0.310, 0.240, 250.0, 1.390, 2.779, 15.600, "walk amble trot gallop"},
-    {"polar_bear", 1.300, 0.975, 2.500, 0.100, 0.300, 0.425, 0.360, 0.306, 0.198, 0.403, 0.323, 0.250, 450.0, 1.546, 3.093, 11.000, "walk amble trot gallop"},
-    {"american_black_bear", 0.850, 0.637, 1.550, 0.120, 0.186, 0.264, 0.250, 0.212, 0.138, 0.280, 0.224, 0.174, 120.0, 1.250, 2.501, 13.900, "walk amble trot gallop"},
-    {"giant_panda", 0.750, 0.488, 1.500, 0.130, 0.150, 0.270, 0.217, 0.178, 0.120, 0.239, 0.187, 0.144, 110.0, 1.093, 2.187, 8.900, "walk amble gallop-like"},
-    {"african_bush_elephant", 3.200, 2.208, 6.000, 1.200, 0.300, 1.000, 1.000, 0.800, 0.300, 1.250, 0.750, 0.375, 6000.0, 1.396, 3.500, 6.800, "walk amble"},
-    {"asian_elephant", 2.750, 1.897, 5.500, 1.300, 0.300, 0.900, 0.797, 0.638, 0.239, 0.996, 0.598, 0.299, 4000.0, 1.294, 3.000, 6.800, "walk amble"},
-    {"giraffe", 3.000, 1.900, 4.300, 0.900, 2.000, 0.550, 0.500, 0.750, 0.900, 0.550, 0.700, 0.900, 1192.0, 2.159, 0.000, 16.700, "walk pace gallop"},
-    {"okapi", 1.500, 1.080, 2.500, 0.360, 0.550, 0.450, 0.300, 0.345, 0.375, 0.345, 0.362, 0.380, 250.0, 1.627, 3.255, 14.000, "walk trot gallop"},
-    {"dromedary", 1.900, 1.292, 3.000, 0.500, 0.990, 0.510, 0.408, 0.490, 0.490, 0.530, 0.477, 0.504, 500.0, 1.100, 4.700, 18.000, "walk pace main gallop"},
-    {"llama", 1.140, 0.821, 1.600, 0.220, 0.592, 0.256, 0.278, 0.320, 0.306, 0.348, 0.320, 0.330, 150.0, 1.419, 2.838, 15.600, "walk pace gallop"},
-    {"hippopotamus", 1.500, 0.930, 3.500, 0.450, 0.280, 0.700, 0.400, 0.320, 0.180, 0.460, 0.345, 0.207, 1500.0, 1.510, 3.020, 8.300, "walk trot gallop"},
-    {"white_rhinoceros", 1.780, 1.032, 3.900, 0.700, 0.390, 0.780, 0.407, 0.346, 0.224, 0.488, 0.366, 0.220, 2300.0, 1.591, 3.182, 13.400, "walk trot canter gallop"},
-    {"domestic_pig", 0.800, 0.624, 1.500, 0.250, 0.120, 0.375, 0.208, 0.177, 0.146, 0.239, 0.215, 0.179, 150.0, 1.237, 2.474, 4.900, "walk trot gallop"},
-    {"wild_boar", 0.780, 0.608, 1.500, 0.250, 0.120, 0.375, 0.203, 0.172, 0.142, 0.233, 0.210, 0.175, 88.0, 1.222, 2.443, 11.100, "walk trot gallop jump"},
-    {"european_rabbit", 0.170, 0.128, 0.400, 0.060, 0.032, 0.080, 0.061, 0.058, 0.037, 0.080, 0.091, 0.090, 1.8, 0.559, 1.118, 13.900, "walk hop bound gallop"},
-    {"european_hare", 0.250, 0.200, 0.600, 0.100, 0.048, 0.108, 0.085, 0.081, 0.051, 0.111, 0.127, 0.150, 4.0, 0.700, 1.401, 19.400, "walk hop bound gallop boxing"},
-    {"capybara", 0.570, 0.456, 1.200, 0.000, 0.072, 0.240, 0.175, 0.149, 0.096, 0.210, 0.210, 0.178, 49.0, 1.058, 2.115, 9.700, "walk trot gallop swim"},
-    {"eastern_gray_squirrel", 0.120, 0.102, 0.265, 0.220, 0.021, 0.058, 0.044, 0.044, 0.024, 0.055, 0.064, 0.050, 0.5, 0.500, 1.000, 7.000, "walk trot half-bound gallop leap"},
-    {"brown_rat", 0.070, 0.060, 0.230, 0.190, 0.016, 0.046, 0.029, 0.028, 0.013, 0.034, 0.039, 0.032, 0.3, 0.382, 0.764, 3.600, "walk trot gallop"},
-    {"raccoon", 0.270, 0.257, 0.550, 0.300, 0.055, 0.110, 0.092, 0.087, 0.051, 0.115, 0.115, 0.098, 8.0, 0.793, 1.586, 6.700, "walk trot gallop"},
-    {"european_badger", 0.280, 0.238, 0.750, 0.180, 0.060, 0.135, 0.110, 0.088, 0.066, 0.116, 0.098, 0.069, 12.0, 0.764, 1.528, 8.300, "walk trot gallop"},
-    {"eurasian_otter", 0.280, 0.238, 0.750, 0.420, 0.105, 0.105, 0.084, 0.071, 0.055, 0.101, 0.096, 0.091, 9.0, 0.764, 1.528, 8.000, "walk bound gallop swim"},
-    {"red_kangaroo", 1.200, 0.700, 1.450, 1.100, 0.170, 0.260, 0.170, 0.170, 0.100, 0.300, 0.550, 0.350, 85.0, 1.000, 6.300, 19.400, "walk hop"},
-    {"spotted_hyena", 0.800, 0.496, 1.400, 0.300, 0.224, 0.308, 0.224, 0.235, 0.123, 0.213, 0.202, 0.128, 55.0, 1.103, 2.206, 16.700, "walk canter gallop trot"},
-    {"meerkat", 0.100, 0.085, 0.290, 0.220, 0.035, 0.058, 0.040, 0.038, 0.022, 0.044, 0.044, 0.033, 0.8, 0.457, 0.913, 8.900, "walk trot gallop bipedal"},
-    {"komodo_dragon", 0.350, 0.350, 1.200, 1.400, 0.180, 0.264, 0.175, 0.140, 0.096, 0.201, 0.151, 0.141, 85.0, 0.800, 2.000, 5.600, "sprawling lateral sprawling tripod"},
-    {"nile_crocodile", 0.450, 0.430, 2.000, 2.000, 0.200, 0.500, 0.198, 0.149, 0.099, 0.247, 0.173, 0.173, 350.0, 0.900, 0.000, 4.200, "walk trot gallop"}
-};
+    {"domestic_cat", 0.280, 0.202, 0.460, 0.300, 0.055, 0.078, 0.108, 0.099, 0.049, 0.127, 0.117,
+     0.079, 4.5, 0.703, 1.406, 13.300, "walk trot pace canter gallop bound"},
+    {"lion", 1.200, 0.864, 1.950, 0.950, 0.234, 0.332, 0.308, 0.283, 0.139, 0.363, 0.334, 0.225,
+     188.0, 1.456, 2.911, 16.500, "walk trot canter gallop bound"},
+    {"tiger", 1.000, 0.720, 1.950, 0.950, 0.234, 0.332, 0.305, 0.281, 0.137, 0.360, 0.331, 0.223,
+     221.0, 1.329, 2.658, 16.000, "walk trot canter gallop bound leap"},
+    {"leopard", 0.650, 0.468, 1.400, 0.850, 0.168, 0.238, 0.210, 0.193, 0.095, 0.248, 0.228, 0.154,
+     60.0, 1.071, 2.143, 16.000, "walk trot canter gallop bound"},
+    {"cheetah", 0.800, 0.576, 1.250, 0.720, 0.175, 0.188, 0.230, 0.242, 0.110, 0.258, 0.276, 0.170,
+     50.0, 1.189, 2.377, 29.000, "walk trot gallop canter"},
+    {"eurasian_lynx", 0.650, 0.585, 1.050, 0.180, 0.126, 0.179, 0.190, 0.180, 0.086, 0.237, 0.249,
+     0.154, 22.0, 1.198, 2.396, 13.400, "walk trot canter gallop bound"},
+    {"jaguar", 0.700, 0.504, 1.500, 0.600, 0.180, 0.255, 0.230, 0.212, 0.104, 0.271, 0.250, 0.168,
+     80.0, 1.112, 2.224, 17.000, "walk trot canter gallop bound"},
+    {"puma", 0.700, 0.504, 1.550, 0.750, 0.186, 0.264, 0.239, 0.220, 0.108, 0.282, 0.259, 0.175,
+     62.0, 1.112, 2.224, 17.000, "walk trot canter gallop bound leap"},
+    {"dog_labrador", 0.580, 0.418, 0.950, 0.400, 0.142, 0.209, 0.175, 0.178, 0.096, 0.193, 0.202,
+     0.125, 32.0, 1.012, 2.024, 12.000, "walk amble pace trot canter gallop"},
+    {"dog_terrier", 0.280, 0.202, 0.480, 0.180, 0.072, 0.106, 0.092, 0.094, 0.051, 0.102, 0.107,
+     0.066, 5.5, 0.703, 1.406, 10.000, "walk trot canter gallop bound"},
+    {"dog_great_dane", 0.800, 0.576, 1.350, 0.550, 0.203, 0.297, 0.264, 0.269, 0.145, 0.290, 0.305,
+     0.189, 62.0, 1.189, 2.377, 13.000, "walk pace trot canter gallop"},
+    {"gray_wolf", 0.780, 0.562, 1.300, 0.400, 0.195, 0.286, 0.197, 0.201, 0.108, 0.217, 0.228,
+     0.141, 40.0, 1.174, 2.800, 18.000, "walk trot pace canter gallop bound"},
+    {"red_fox", 0.380, 0.274, 0.680, 0.420, 0.102, 0.150, 0.129, 0.132, 0.071, 0.142, 0.149, 0.092,
+     6.5, 0.819, 1.638, 13.900, "walk trot canter gallop bound pounce"},
+    {"coyote", 0.620, 0.446, 0.810, 0.350, 0.121, 0.178, 0.159, 0.162, 0.087, 0.175, 0.184, 0.114,
+     14.0, 1.046, 2.093, 19.200, "walk trot canter gallop"},
+    {"golden_jackal", 0.450, 0.324, 0.780, 0.250, 0.117, 0.172, 0.149, 0.151, 0.082, 0.163, 0.172,
+     0.106, 10.0, 0.891, 4.400, 16.000, "walk trot canter gallop"},
+    {"horse", 1.630, 1.222, 2.400, 0.500, 0.672, 0.576, 0.310, 0.356, 0.450, 0.428, 0.376, 0.479,
+     500.0, 1.800, 3.600, 19.700, "walk trot canter gallop pace"},
+    {"pony", 1.320, 0.990, 1.950, 0.400, 0.546, 0.468, 0.251, 0.288, 0.364, 0.346, 0.305, 0.388,
+     300.0, 1.558, 3.116, 13.000, "walk trot canter gallop"},
+    {"donkey", 1.100, 0.825, 1.400, 0.430, 0.392, 0.336, 0.270, 0.310, 0.392, 0.373, 0.328, 0.417,
+     200.0, 1.422, 2.845, 13.000, "walk trot canter gallop"},
+    {"plains_zebra", 1.280, 0.960, 2.300, 0.470, 0.644, 0.552, 0.260, 0.299, 0.377, 0.359, 0.316,
+     0.402, 300.0, 1.534, 3.069, 17.800, "walk trot canter gallop"},
+    {"cow", 1.470, 1.058, 2.500, 0.900, 0.400, 0.500, 0.328, 0.312, 0.312, 0.394, 0.394, 0.335,
+     580.0, 1.611, 3.222, 11.000, "walk trot canter gallop"},
+    {"american_bison", 1.700, 1.156, 2.900, 0.450, 0.406, 0.580, 0.359, 0.341, 0.341, 0.431, 0.431,
+     0.366, 700.0, 1.684, 3.368, 16.700, "walk trot canter gallop"},
+    {"water_buffalo", 1.300, 0.936, 2.600, 0.800, 0.416, 0.520, 0.276, 0.262, 0.262, 0.331, 0.331,
+     0.282, 500.0, 1.515, 3.030, 13.300, "walk trot gallop"},
+    {"goat", 0.640, 0.525, 1.250, 0.120, 0.225, 0.250, 0.184, 0.184, 0.193, 0.212, 0.233, 0.212,
+     45.0, 1.134, 2.269, 11.000, "walk trot canter gallop bound"},
+    {"sheep", 0.800, 0.656, 1.300, 0.100, 0.234, 0.260, 0.205, 0.205, 0.215, 0.236, 0.259, 0.236,
+     70.0, 1.268, 2.537, 11.000, "walk trot canter gallop pronk"},
+    {"impala", 0.850, 0.637, 1.400, 0.350, 0.308, 0.252, 0.170, 0.196, 0.238, 0.196, 0.244, 0.264,
+     60.0, 1.250, 2.501, 22.200, "walk trot canter gallop leap stot"},
+    {"thomsons_gazelle", 0.650, 0.488, 1.000, 0.200, 0.220, 0.180, 0.126, 0.145, 0.176, 0.145,
+     0.181, 0.196, 25.0, 1.093, 2.187, 21.000, "walk trot canter gallop stot"},
+    {"blue_wildebeest", 1.300, 0.884, 2.000, 0.750, 0.340, 0.440, 0.204, 0.224, 0.326, 0.245, 0.282,
+     0.343, 220.0, 1.472, 2.945, 22.200, "walk trot canter gallop"},
+    {"red_deer", 1.200, 0.900, 2.000, 0.150, 0.440, 0.360, 0.246, 0.276, 0.307, 0.290, 0.325, 0.334,
+     190.0, 1.486, 2.971, 15.000, "walk trot canter gallop leap"},
+    {"white_tailed_deer", 0.950, 0.712, 1.800, 0.230, 0.396, 0.324, 0.188, 0.211, 0.235, 0.222,
+     0.248, 0.255, 80.0, 1.322, 2.644, 20.800, "walk trot canter gallop bound"},
+    {"moose", 1.850, 1.388, 2.800, 0.080, 0.476, 0.616, 0.379, 0.436, 0.493, 0.436, 0.488, 0.502,
+     500.0, 1.845, 3.689, 15.600, "walk trot pace gallop"},
+    {"reindeer", 1.100, 0.825, 1.900, 0.150, 0.418, 0.342, 0.226, 0.253, 0.282, 0.266, 0.298, 0.306,
+     170.0, 1.422, 2.845, 19.400, "walk trot canter gallop"},
+    {"elk_wapiti", 1.500, 1.125, 2.300, 0.150, 0.506, 0.414, 0.307, 0.344, 0.384, 0.363, 0.406,
+     0.417, 325.0, 1.661, 3.322, 20.000, "walk trot canter gallop"},
+    {"brown_bear", 1.050, 0.788, 2.100, 0.100, 0.252, 0.357, 0.346, 0.294, 0.190, 0.388, 0.310,
+     0.240, 250.0, 1.390, 2.779, 15.600, "walk amble trot gallop"},
+    {"polar_bear", 1.300, 0.975, 2.500, 0.100, 0.300, 0.425, 0.360, 0.306, 0.198, 0.403, 0.323,
+     0.250, 450.0, 1.546, 3.093, 11.000, "walk amble trot gallop"},
+    {"american_black_bear", 0.850, 0.637, 1.550, 0.120, 0.186, 0.264, 0.250, 0.212, 0.138, 0.280,
+     0.224, 0.174, 120.0, 1.250, 2.501, 13.900, "walk amble trot gallop"},
+    {"giant_panda", 0.750, 0.488, 1.500, 0.130, 0.150, 0.270, 0.217, 0.178, 0.120, 0.239, 0.187,
+     0.144, 110.0, 1.093, 2.187, 8.900, "walk amble gallop-like"},
+    {"african_bush_elephant", 3.200, 2.208, 6.000, 1.200, 0.300, 1.000, 1.000, 0.800, 0.300, 1.250,
+     0.750, 0.375, 6000.0, 1.396, 3.500, 6.800, "walk amble"},
+    {"asian_elephant", 2.750, 1.897, 5.500, 1.300, 0.300, 0.900, 0.797, 0.638, 0.239, 0.996, 0.598,
+     0.299, 4000.0, 1.294, 3.000, 6.800, "walk amble"},
+    {"giraffe", 3.000, 1.900, 4.300, 0.900, 2.000, 0.550, 0.500, 0.750, 0.900, 0.550, 0.700, 0.900,
+     1192.0, 2.159, 0.000, 16.700, "walk pace gallop"},
+    {"okapi", 1.500, 1.080, 2.500, 0.360, 0.550, 0.450, 0.300, 0.345, 0.375, 0.345, 0.362, 0.380,
+     250.0, 1.627, 3.255, 14.000, "walk trot gallop"},
+    {"dromedary", 1.900, 1.292, 3.000, 0.500, 0.990, 0.510, 0.408, 0.490, 0.490, 0.530, 0.477,
+     0.504, 500.0, 1.100, 4.700, 18.000, "walk pace main gallop"},
+    {"llama", 1.140, 0.821, 1.600, 0.220, 0.592, 0.256, 0.278, 0.320, 0.306, 0.348, 0.320, 0.330,
+     150.0, 1.419, 2.838, 15.600, "walk pace gallop"},
+    {"hippopotamus", 1.500, 0.930, 3.500, 0.450, 0.280, 0.700, 0.400, 0.320, 0.180, 0.460, 0.345,
+     0.207, 1500.0, 1.510, 3.020, 8.300, "walk trot gallop"},
+    {"white_rhinoceros", 1.780, 1.032, 3.900, 0.700, 0.390, 0.780, 0.407, 0.346, 0.224, 0.488,
+     0.366, 0.220, 2300.0, 1.591, 3.182, 13.400, "walk trot canter gallop"},
+    {"domestic_pig", 0.800, 0.624, 1.500, 0.250, 0.120, 0.375, 0.208, 0.177, 0.146, 0.239, 0.215,
+     0.179, 150.0, 1.237, 2.474, 4.900, "walk trot gallop"},
+    {"wild_boar", 0.780, 0.608, 1.500, 0.250, 0.120, 0.375, 0.203, 0.172, 0.142, 0.233, 0.210,
+     0.175, 88.0, 1.222, 2.443, 11.100, "walk trot gallop jump"},
+    {"european_rabbit", 0.170, 0.128, 0.400, 0.060, 0.032, 0.080, 0.061, 0.058, 0.037, 0.080, 0.091,
+     0.090, 1.8, 0.559, 1.118, 13.900, "walk hop bound gallop"},
+    {"european_hare", 0.250, 0.200, 0.600, 0.100, 0.048, 0.108, 0.085, 0.081, 0.051, 0.111, 0.127,
+     0.150, 4.0, 0.700, 1.401, 19.400, "walk hop bound gallop boxing"},
+    {"capybara", 0.570, 0.456, 1.200, 0.000, 0.072, 0.240, 0.175, 0.149, 0.096, 0.210, 0.210, 0.178,
+     49.0, 1.058, 2.115, 9.700, "walk trot gallop swim"},
+    {"eastern_gray_squirrel", 0.120, 0.102, 0.265, 0.220, 0.021, 0.058, 0.044, 0.044, 0.024, 0.055,
+     0.064, 0.050, 0.5, 0.500, 1.000, 7.000, "walk trot half-bound gallop leap"},
+    {"brown_rat", 0.070, 0.060, 0.230, 0.190, 0.016, 0.046, 0.029, 0.028, 0.013, 0.034, 0.039,
+     0.032, 0.3, 0.382, 0.764, 3.600, "walk trot gallop"},
+    {"raccoon", 0.270, 0.257, 0.550, 0.300, 0.055, 0.110, 0.092, 0.087, 0.051, 0.115, 0.115, 0.098,
+     8.0, 0.793, 1.586, 6.700, "walk trot gallop"},
+    {"european_badger", 0.280, 0.238, 0.750, 0.180, 0.060, 0.135, 0.110, 0.088, 0.066, 0.116, 0.098,
+     0.069, 12.0, 0.764, 1.528, 8.300, "walk trot gallop"},
+    {"eurasian_otter", 0.280, 0.238, 0.750, 0.420, 0.105, 0.105, 0.084, 0.071, 0.055, 0.101, 0.096,
+     0.091, 9.0, 0.764, 1.528, 8.000, "walk bound gallop swim"},
+    {"red_kangaroo", 1.200, 0.700, 1.450, 1.100, 0.170, 0.260, 0.170, 0.170, 0.100, 0.300, 0.550,
+     0.350, 85.0, 1.000, 6.300, 19.400, "walk hop"},
+    {"spotted_hyena", 0.800, 0.496, 1.400, 0.300, 0.224, 0.308, 0.224, 0.235, 0.123, 0.213, 0.202,
+     0.128, 55.0, 1.103, 2.206, 16.700, "walk canter gallop trot"},
+    {"meerkat", 0.100, 0.085, 0.290, 0.220, 0.035, 0.058, 0.040, 0.038, 0.022, 0.044, 0.044, 0.033,
+     0.8, 0.457, 0.913, 8.900, "walk trot gallop bipedal"},
+    {"komodo_dragon", 0.350, 0.350, 1.200, 1.400, 0.180, 0.264, 0.175, 0.140, 0.096, 0.201, 0.151,
+     0.141, 85.0, 0.800, 2.000, 5.600, "sprawling lateral sprawling tripod"},
+    {"nile_crocodile", 0.450, 0.430, 2.000, 2.000, 0.200, 0.500, 0.198, 0.149, 0.099, 0.247, 0.173,
+     0.173, 350.0, 0.900, 0.000, 4.200, "walk trot gallop"}};
 
 Species fromRow(const Row& r) {
   Species s;
@@ -186,8 +244,10 @@ std::vector<double> unwrappedHeading(const MotionClip& c) {
   for (int t = 0; t < c.frames; ++t) {
     const auto f = c.frame(t);
     const double raw = facingHeading(f.data());
-    if (t == 0) acc = raw;
-    else acc += wrapAngle(raw - prev);
+    if (t == 0)
+      acc = raw;
+    else
+      acc += wrapAngle(raw - prev);
     prev = raw;
     h[t] = acc;
   }
@@ -200,7 +260,8 @@ void measure(const Species& s, const std::vector<ActionSpec>& plan, const Motion
   const double bound = stepBound(s, plan);
   std::vector<std::string> act_at;
   for (const ActionSpec& a : plan)
-    for (int k = 0; k < std::lround(a.duration_s * kFps); ++k) act_at.emplace_back(actionName(a.kind));
+    for (int k = 0; k < std::lround(a.duration_s * kFps); ++k)
+      act_at.emplace_back(actionName(a.kind));
   act_at.resize(c.frames, "?");
   std::array<double, kNumBones> sum{}, sum2{};
   for (int t = 0; t < c.frames; ++t) {
@@ -292,10 +353,10 @@ TEST_CASE("quadruped zoo: physically sane over many seeds and every species", "[
         for (const ActionSpec& a : plan)
           desc += std::string(actionName(a.kind)) + "(" + std::to_string(a.duration_s) + "s v" +
                   std::to_string(a.speed_mps) + " turn" + std::to_string(a.turn_deg) + ") ";
-        if (getenv("QUAD_DEBUG")) std::cout << s.id << " seed " << seed << ": " << desc << " slide " << one.max_slide_m
-                           << " min_y " << one.min_y_m << " step " << one.max_step_ratio
-                           << " turn " << one.max_turn_err_deg << " speed "
-                           << one.max_speed_err << one.where << "\n";
+        if (getenv("QUAD_DEBUG"))
+          std::cout << s.id << " seed " << seed << ": " << desc << " slide " << one.max_slide_m
+                    << " min_y " << one.min_y_m << " step " << one.max_step_ratio << " turn "
+                    << one.max_turn_err_deg << " speed " << one.max_speed_err << one.where << "\n";
       }
       m.max_slide_m = std::max(m.max_slide_m, one.max_slide_m);
       m.min_y_m = std::min(m.min_y_m, one.min_y_m);
@@ -314,8 +375,7 @@ TEST_CASE("quadruped zoo: physically sane over many seeds and every species", "[
     all.max_turn_err_deg = std::max(all.max_turn_err_deg, m.max_turn_err_deg);
     all.max_speed_err = std::max(all.max_speed_err, m.max_speed_err);
   }
-  const double secs =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf(
       "quadruped zoo: %d clips, %.2f ms/clip (plan+synth+checks); max foot slide %.4f m, min y "
       "%.4f m, bone std %.2e m, bone err %.2e m, step/bound %.2f, turn err (scaled, 10 = limit) "
@@ -432,7 +492,8 @@ TEST_CASE("quadruped zoo: jumps leave the floor with all four feet", "[zoo][quad
       }
       INFO(id << " v " << v);
       CHECK(phases == repeats);
-      const double dist = std::hypot(c.joint(c.frames - 1, kPelvis).x, c.joint(c.frames - 1, kPelvis).z);
+      const double dist =
+          std::hypot(c.joint(c.frames - 1, kPelvis).x, c.joint(c.frames - 1, kPelvis).z);
       CHECK(dist == Approx(v * 2.8).margin(0.15 * v * 2.8 + 0.1 * s.hip_height_m));
     }
   }
@@ -499,7 +560,7 @@ TEST_CASE("quadruped zoo: postures and in-place actions do what they say", "[zoo
     const double pelvis0 = stand.joint(0, kPelvis).y;
     const double withers0 = stand.joint(0, kSpine3).y;
     const MotionClip sit = synth(s, {spec(ActionKind::kSit, 3.0), spec(ActionKind::kStandUp, 2.0)});
-    CHECK(sit.joint(55, kPelvis).y < 0.6 * pelvis0);   // haunches down
+    CHECK(sit.joint(55, kPelvis).y < 0.6 * pelvis0);    // haunches down
     CHECK(sit.joint(55, kSpine3).y > 0.75 * withers0);  // front up
     CHECK(sit.joint(sit.frames - 1, kPelvis).y == Approx(pelvis0).margin(0.1 * pelvis0));
     const MotionClip lie = synth(s, {spec(ActionKind::kLieDown, 3.0)});
@@ -620,9 +681,8 @@ TEST_CASE("quadruped zoo: synthesis takes a few milliseconds per clip", "[zoo][q
     Rng plan_rng = Rng::forStream(99, i * 3), motion_rng = Rng::forStream(99, i * 3 + 1);
     frames += synthesizeQuadruped(s, planQuadrupedActions(s, plan_rng), motion_rng).frames;
   }
-  const double ms = 1000 *
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() /
-                    n;
+  const double ms =
+      1000 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / n;
   std::printf("quadruped zoo: %.3f ms per clip (plan + synthesis, %zu frames total)\n", ms, frames);
   CHECK(ms < 15.0);  // 2,000 clips a minute leaves 30 ms per clip for everything
 }
