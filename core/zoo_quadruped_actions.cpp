@@ -207,10 +207,10 @@ void evalAction(const QuadBody& body, const ActionInstance& a, double t, BodyPar
     lerpParams(p, from, to, smootherstep((t - (rising ? 0.0 : delay)) / trans));
     const double w_feet = rising ? smootherstep((t - 0.3 * trans) / (0.6 * trans))
                                  : smootherstep(t / (0.5 * trans + delay));
-    // Lying down, the fore feet go forward only once the chest is half way down (they cannot
+    // Lying down, the fore feet go forward once the chest is on its way down (they cannot
     // reach that far ahead of a standing shoulder).
     const double w_fore =
-        a.to == Posture::kLie ? smootherstep((t - delay - 0.45 * trans) / (0.5 * trans)) : w_feet;
+        a.to == Posture::kLie ? smootherstep((t - delay - 0.2 * trans) / (0.5 * trans)) : w_feet;
     for (int i : {kFootDz0, kFootDz1, kFootSpread}) p[i] = from[i] + (to[i] - from[i]) * w_feet;
     for (int i : {kFootDz2, kFootDz3}) p[i] = from[i] + (to[i] - from[i]) * w_fore;
   }
@@ -266,7 +266,10 @@ void evalAction(const QuadBody& body, const ActionInstance& a, double t, BodyPar
       double yaw_keys[3], pitch_keys[3];
       const double sign = var[2] > 0 ? 1.0 : -1.0;
       for (int k = 0; k < n; ++k) {
-        yaw_keys[k] = sign * ((k % 2) ? -1 : 1) * (0.6 + 0.4 * std::abs(var[4 + k]));
+        // Head turns of 35-57 degrees each way, slower than ~3 rad/s at the peak of a swing.
+        const double seg = d / (n + 1);
+        const double amp = std::min(0.6 + 0.4 * std::abs(var[4 + k]), 3.0 * seg / (1.875 * 2));
+        yaw_keys[k] = sign * ((k % 2) ? -1 : 1) * amp;
         pitch_keys[k] = 0.15 * var[5 + k % 2];
       }
       p[kNeckYaw] += keyed(t, d, yaw_keys, n);
@@ -287,14 +290,18 @@ void evalAction(const QuadBody& body, const ActionInstance& a, double t, BodyPar
     case ActionKind::kShake: {
       // Wet-dog shake: the trunk rolls back and forth at ~4-5 Hz (slower for big animals), the
       // head and tail whip in counter-phase.
-      const double f = std::clamp(4.5 * std::sqrt(0.42 / h), 2.5, 6.0);
+      // (At most 4.5 Hz: 20 fps draws a cycle with at least four frames.)
+      const double f = std::clamp(4.5 * std::sqrt(0.42 / h), 2.5, 4.5);
+      const double tail_len =
+          body.bones[kTail1 - 1] + body.bones[kTail2 - 1] + body.bones[kTail3 - 1];
+      const double tail_amp = 0.4 * std::min(1.0, 1.2 * h / std::max(tail_len, 1e-6));
       const double e = envelope(t, d, 0.35);
       const double s = std::sin(kTwoPi * f * t);
       p[kRoll] += 0.3 * e * s;
       p[kNeckYaw] -= 0.25 * e * s;
       p[kNeckPitch] -= 0.12 * e;
       p[kPelvisDy] -= 0.03 * h * e;
-      p[kTailYaw] += 0.4 * e * s;
+      p[kTailYaw] += tail_amp * e * s;  // long tails swing less far
       break;
     }
     case ActionKind::kTurnInPlace: {
@@ -335,7 +342,10 @@ void evalAction(const QuadBody& body, const ActionInstance& a, double t, BodyPar
       p[kNeckPitch] += 0.35 * w;
       p[kHeadPitch] += 0.2 * w;
       p[kTailLift] += 0.5 * w;
-      p[kTailYaw] += 0.5 * w * std::sin(kTwoPi * 3.0 * t);
+      const double tail_len =
+          body.bones[kTail1 - 1] + body.bones[kTail2 - 1] + body.bones[kTail3 - 1];
+      p[kTailYaw] += 0.5 * std::min(1.0, 1.2 * h / std::max(tail_len, 1e-6)) * w *
+                     std::sin(kTwoPi * 3.0 * t);  // wagging; long tails swing less far
       break;
     }
     case ActionKind::kJump:

@@ -379,6 +379,10 @@ void buildPose(const QuadBody& body, const Vec3& anchor, double heading_rad, con
       const double horiz2 = d.x * d.x + d.z * d.z;
       if (d.norm() > reach && horiz2 < reach * reach && ft.y > 0)
         ft.y = std::max(0.0, pose[shoulder].y - std::sqrt(reach * reach - horiz2));
+      // Too close for the folded leg (a low chest): a lifting foot stays low instead.
+      const double fold = 1.02 * std::abs(humerus - forearm);
+      if (d.norm() < fold && horiz2 < fold * fold && ft.y > 0)
+        ft.y = std::max(0.0, std::min(ft.y, pose[shoulder].y - std::sqrt(fold * fold - horiz2)));
     }
     const TwoBoneResult r = solveLeg(pose[shoulder], humerus, forearm, ft, pole, side);
     placeBone(pose, b, elbow, r.mid - pose[shoulder]);

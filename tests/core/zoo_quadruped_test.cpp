@@ -213,6 +213,10 @@ const Species& speciesById(const std::string& id) {
 
 constexpr int kFeet[4] = {kLeftFoot, kRightFoot, kLeftWrist, kRightWrist};
 
+// Seeds per species for the sanity sweep ($QUAD_SEEDS overrides, for long soak runs).
+const uint64_t kSeeds =
+    std::getenv("QUAD_SEEDS") ? std::strtoull(std::getenv("QUAD_SEEDS"), nullptr, 10) : 24;
+
 // A foot is "in stance" when it is within this height of the floor (metres).
 double stanceHeight(const Species& s) { return 0.005 + 0.02 * s.hip_height_m; }
 
@@ -332,7 +336,7 @@ TEST_CASE("quadruped zoo: physically sane over many seeds and every species", "[
   const auto t0 = std::chrono::steady_clock::now();
   for (const Species& s : quadrupeds()) {
     Metrics m;
-    for (uint64_t seed = 0; seed < 24; ++seed) {
+    for (uint64_t seed = 0; seed < kSeeds; ++seed) {
       Rng plan_rng = Rng::forStream(seed, 0);
       Rng motion_rng = Rng::forStream(seed, 1);
       const std::vector<ActionSpec> plan = planQuadrupedActions(s, plan_rng);
