@@ -56,7 +56,9 @@ void gaitOverlay(const QuadBody& body, const ActionInstance& a, double t, double
       break;
     }
     case GaitKind::kBipedalHop:
-      p[kPitch] += env * (0.1 + 0.05 * std::sin(kTwoPi * (phi - hind_mid)));
+      // The trunk comes up from the nose-down four-footed stance to about level.
+      p[kPitch] +=
+          env * (std::max(0.0, -body.pitch0_rad) + 0.05 * std::sin(kTwoPi * (phi - hind_mid)));
       p[kTailLift] += env * (0.35 + 0.1 * std::cos(kTwoPi * (phi - hind_mid)));
       break;
     case GaitKind::kTrot:

@@ -231,7 +231,10 @@ QuadBody deriveBody(const Species& species) {
 
   // Trunk pitch that puts the fore leg at a comparable extension.
   const double fore_ext = (body.sprawler ? 0.72 : 0.88) * body.fore_leg_m;
-  body.pitch0_rad = pitchForShoulder(body, body.pelvis_y_m, fore_ext, -0.45, 0.6);
+  // (A kangaroo's short forelimbs reach the ground only with the trunk well nose-down: its
+  // slow "pentapedal" stance.)
+  body.pitch0_rad =
+      pitchForShoulder(body, body.pelvis_y_m, fore_ext, body.hopper ? -0.9 : -0.45, 0.6);
   const Vec3 s_stand = shoulderAt(body, body.pelvis_y_m, body.pitch0_rad);
   body.pivot_m = 0.5 * s_stand.z;
 
@@ -335,7 +338,8 @@ Vec3 carriedFootLocal(const QuadBody& body, const BodyParams& p, int foot) {
   if (isFore(foot)) {
     placeShoulders(body, t, pose, 0, 0);
     const Vec3& s = pose[foot == kLF ? kLeftShoulder : kRightShoulder];
-    return s + t.withers_frame.apply({0, -0.6 * body.fore_leg_m, 0.3 * body.fore_leg_m});
+    // Paws tucked up under the chest (the elbow folds), as in a leap or when rearing.
+    return s + t.withers_frame.apply({0, -0.45 * body.fore_leg_m, 0.08 * body.fore_leg_m});
   }
   const Vec3& h = pose[foot == kLH ? kLeftHip : kRightHip];
   return h + t.pelvis_frame.apply({0, -0.58 * body.hind_leg_m, 0.15 * body.hind_leg_m});
@@ -356,7 +360,11 @@ void buildPose(const QuadBody& body, const Vec3& anchor, double heading_rad, con
     const Vec3 collar = pose[s == 0 ? kLeftCollar : kRightCollar];
     const Vec3& ft = target[s == 0 ? kLF : kRF];
     const double sweep = std::atan2(collar.z - ft.z, std::max(1e-6, collar.y - ft.y));
-    swing[s] = std::clamp(0.35 * sweep, -0.6, 0.6);
+    // A long scapula (the table gives kangaroos one that fills their upright withers height)
+    // would move the shoulder joint too far: its swing is scaled down.
+    const double scap = bone(b, kLeftShoulder);
+    const double gain = 0.35 * std::min(1.0, 0.4 * body.fore_leg_m / std::max(scap, 1e-6));
+    swing[s] = std::clamp(gain * sweep, -0.6, 0.6);
   }
   // Both scapulae take the mean swing: a left/right difference would move the shoulder joints
   // fore and aft and turn the facing direction (computed from the shoulders) with every stride.

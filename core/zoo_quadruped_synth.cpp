@@ -109,7 +109,7 @@ struct Timeline {
   // crouched to leap would otherwise tuck the feet into the ground).
   Vec3 carried(int foot, int frame) const {
     Vec3 p = rotateY(carriedFootLocal(*body, params[frame], foot), heading[frame]) + anchor[frame];
-    p.y = std::max(p.y, 0.06 * body->hip_height_m + 0.01);
+    p.y = std::max(p.y, std::max(0.06 * body->hip_height_m + 0.01, 0.03));
     return p;
   }
 };

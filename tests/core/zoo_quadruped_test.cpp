@@ -7,12 +7,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <iostream>
 #include <map>
 #include <string>
 
 #include <catch2/catch.hpp>
 
+#include "core/motion_quality.h"
 #include "core/species_table.h"
 #include "core/zoo_quadruped.h"
 #include "core/zoo_quadruped_internal.h"
@@ -331,6 +331,7 @@ void measure(const Species& s, const std::vector<ActionSpec>& plan, const Motion
 
 TEST_CASE("quadruped zoo: physically sane over many seeds and every species", "[zoo][quadruped]") {
   Metrics all;
+  double all_contact_slide = 0;
   int clips = 0;
   std::map<ActionKind, int> kinds;
   const auto t0 = std::chrono::steady_clock::now();
@@ -351,17 +352,23 @@ TEST_CASE("quadruped zoo: physically sane over many seeds and every species", "[
       CHECK(std::abs(radToDeg(facingHeading(f0.data()))) < 1.0);
       Metrics one;
       measure(s, plan, c, one);
-      if (one.max_slide_m > 0.01 || one.min_y_m < -0.01 || one.max_bone_std_m > 1e-4 ||
-          one.max_step_ratio > 1 || one.max_turn_err_deg > 10 || one.max_speed_err > 0.2) {
-        std::string desc;
-        for (const ActionSpec& a : plan)
-          desc += std::string(actionName(a.kind)) + "(" + std::to_string(a.duration_s) + "s v" +
-                  std::to_string(a.speed_mps) + " turn" + std::to_string(a.turn_deg) + ") ";
-        if (getenv("QUAD_DEBUG"))
-          std::cout << s.id << " seed " << seed << ": " << desc << " slide " << one.max_slide_m
-                    << " min_y " << one.min_y_m << " step " << one.max_step_ratio << " turn "
-                    << one.max_turn_err_deg << " speed " << one.max_speed_err << one.where << "\n";
-      }
+      std::string desc;
+      for (const ActionSpec& a : plan)
+        desc += std::string(actionName(a.kind)) + "(" + std::to_string(a.duration_s) + " s, " +
+                std::to_string(a.speed_mps) + " m/s, " + std::to_string(a.turn_deg) + " deg) ";
+      INFO(desc << one.where);
+      CHECK(one.max_slide_m < 0.01);
+      CHECK(one.min_y_m > -0.01);
+      CHECK(one.max_bone_std_m < 1e-4);
+      CHECK(one.max_step_ratio < 1.0);
+      CHECK(one.max_turn_err_deg < 10.0);
+      CHECK(one.max_speed_err < 0.2);
+      // The shared measure (core/motion_quality.h) agrees.
+      const MotionQuality q = measureMotionQuality(c, footJoints(BodyPlan::kQuadruped));
+      CHECK(q.max_penetration_m < 0.01);
+      CHECK(q.max_bone_std_m < 1e-4);
+      CHECK(q.max_contact_slide_m < 0.01);
+      all_contact_slide = std::max(all_contact_slide, q.max_contact_slide_m);
       m.max_slide_m = std::max(m.max_slide_m, one.max_slide_m);
       m.min_y_m = std::min(m.min_y_m, one.min_y_m);
       m.max_bone_std_m = std::max(m.max_bone_std_m, one.max_bone_std_m);
@@ -383,9 +390,10 @@ TEST_CASE("quadruped zoo: physically sane over many seeds and every species", "[
   std::printf(
       "quadruped zoo: %d clips, %.2f ms/clip (plan+synth+checks); max foot slide %.4f m, min y "
       "%.4f m, bone std %.2e m, bone err %.2e m, step/bound %.2f, turn err (scaled, 10 = limit) "
-      "%.2f, speed err %.3f\n",
+      "%.2f, speed err %.3f, motion_quality contact slide %.4f m\n",
       clips, 1000 * secs / clips, all.max_slide_m, all.min_y_m, all.max_bone_std_m,
-      all.max_bone_err_m, all.max_step_ratio, all.max_turn_err_deg, all.max_speed_err);
+      all.max_bone_err_m, all.max_step_ratio, all.max_turn_err_deg, all.max_speed_err,
+      all_contact_slide);
   CHECK(all.max_slide_m < 0.01);
   CHECK(all.min_y_m > -0.01);
   CHECK(all.max_bone_std_m < 1e-4);
