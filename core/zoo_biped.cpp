@@ -1,0 +1,229 @@
+// synthesizeBiped: lays the plan on the timeline, integrates the root, lets every action place
+// the feet, then builds each frame from root + cross-faded controls + feet (see the overview in
+// zoo_biped_internal.h). Randomness: eight uniforms per action from the caller's Rng, drawn in
+// plan order before anything else, so the same seed gives the same floats.
+#include "core/zoo_biped.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/zoo_biped_internal.h"
+
+namespace xmogen {
+
+namespace {
+
+using namespace biped;
+
+constexpr int kBlendFrames = 8;  // 0.4 s cross-fade between consecutive actions
+
+// Heading profile over an action: turn rate 1 - (1-2u)^n, zero at both ends (no angular-velocity
+// jumps at the boundaries), flat in the middle for large n. Normalised to S(1) = 1.
+double turnProfile(double u, int n) {
+  u = std::clamp(u, 0.0, 1.0);
+  const double s = u + (std::pow(1.0 - 2.0 * u, n + 1) - 1.0) / (2.0 * (n + 1));
+  return s * (n + 1) / n;
+}
+
+double rampSeconds(double speed_mps) { return std::clamp(0.35 + 0.12 * speed_mps, 0.4, 1.2); }
+
+bool appliesTurn(const ActionSlot& s) { return s.stepping || s.spec.kind == ActionKind::kJump; }
+
+bool usesFeet(ActionKind k) {
+  return isMoveAction(k) || isPostureAction(k) || k == ActionKind::kSquat ||
+         k == ActionKind::kCrouch || k == ActionKind::kBow;
+}
+
+// Root motion of a stepping segment slots[i..j].
+struct SegmentMotion {
+  const std::vector<ActionSlot>* slots;
+  int i, j;
+  bool from_start, to_end;
+
+  void cruise(int k, double* vf, double* vs) const {
+    cruiseVelocity((*slots)[k].motion_spec, vf, vs);
+  }
+
+  void operator()(double t, double* v_fwd, double* v_side, double* heading) const {
+    const auto& s = *slots;
+    int k = i;
+    while (k < j && t >= s[k].t1) ++k;
+    const ActionSlot& a = s[k];
+    // Heading.
+    double ws = k == i ? a.t_start : a.t0, we = a.t1;
+    int n = 6;
+    if (a.spec.kind == ActionKind::kTurnInPlace) {
+      // Turn on the spot: bell-shaped rate, finishing early so the last step can square up.
+      n = 2;
+      ws += 0.1;
+      we = std::max(ws + 0.5, we - 0.35);
+    }
+    *heading = a.heading_in + degToRad(a.spec.turn_deg) * turnProfile((t - ws) / (we - ws), n);
+    // Velocity, with ramps from/to standing at the segment ends and between actions.
+    double vf, vs;
+    cruise(k, &vf, &vs);
+    const double half = 0.25;
+    if (k > i && t < a.t0 + half) {
+      double pf, ps;
+      cruise(k - 1, &pf, &ps);
+      const double w = smoothstep((t - (a.t0 - half)) / (2 * half));
+      vf = lerpD(pf, vf, w);
+      vs = lerpD(ps, vs, w);
+    } else if (k < j && t >= a.t1 - half) {
+      double nf, ns;
+      cruise(k + 1, &nf, &ns);
+      const double w = smoothstep((t - (a.t1 - half)) / (2 * half));
+      vf = lerpD(vf, nf, w);
+      vs = lerpD(vs, ns, w);
+    }
+    double scale = 1;
+    if (k == i && !from_start) {
+      scale *= smoothstep((t - a.t_start) / rampSeconds(std::hypot(vf, vs)));
+    }
+    if (k == j && !to_end) {
+      scale *= smoothstep((a.t1 - t) / rampSeconds(std::hypot(vf, vs)));
+    }
+    *v_fwd = vf * scale;
+    *v_side = vs * scale;
+  }
+};
+
+Controls rawControls(const Dims& d, const ActionSlot& a, const BipedGait& g,
+                     const RootSample& root, const std::array<FootFrame, 2>& feet, double t) {
+  if (a.stepping) return locomotionControls(d, a, g, root, feet, t);
+  if (isMoveAction(a.spec.kind)) return moveControls(d, a, t);
+  if (isPostureAction(a.spec.kind)) return postureControls(d, a, t);
+  return gestureControls(d, a, t);
+}
+
+}  // namespace
+
+MotionClip synthesizeBiped(const Species& species, const std::vector<ActionSpec>& plan_in,
+                           Rng& rng) {
+  std::vector<ActionSpec> plan = plan_in;
+  if (plan.empty()) {
+    ActionSpec idle;
+    idle.kind = ActionKind::kStandStill;
+    idle.duration_s = 2.0;
+    plan.push_back(idle);
+  }
+  const Dims d = makeDims(species);
+  const int n = static_cast<int>(plan.size());
+
+  // 1. Timeline, postures, headings and per-action random variations.
+  std::vector<ActionSlot> slots(n);
+  int frame = 0;
+  Posture posture = Posture::kStanding;
+  double heading = 0;
+  for (int i = 0; i < n; ++i) {
+    ActionSlot& s = slots[i];
+    s.spec = s.motion_spec = plan[i];
+    s.f0 = frame;
+    s.f1 = frame + std::max(1, static_cast<int>(std::lround(plan[i].duration_s * kFps)));
+    frame = s.f1;
+    s.t0 = s.f0 * kDt_s;
+    s.t1 = s.f1 * kDt_s;
+    s.t_start = s.t0;
+    for (double& v : s.var) v = rng.uniform();
+    s.stepping = isLocomotion(s.spec.kind) || s.spec.kind == ActionKind::kTurnInPlace;
+    s.posture_in = posture;
+    if (s.spec.kind == ActionKind::kSit && posture == Posture::kStanding) posture = Posture::kSeated;
+    if (s.spec.kind == ActionKind::kLieDown) posture = Posture::kLying;
+    if (s.spec.kind == ActionKind::kStandUp) posture = Posture::kStanding;
+    s.posture_out = posture;
+    s.heading_in = heading;
+    if (appliesTurn(s)) heading += degToRad(s.spec.turn_deg);
+  }
+  const int total_frames = frame;
+  const double clip_s = total_frames * kDt_s;
+
+  // 2-3. Root track and foot contacts, action by action (a stepping segment at once).
+  RootTrack root;
+  root.reset(-3.0, clip_s + 3.0);
+  std::array<std::vector<Contact>, 2> contacts;
+  if (!slots[0].stepping) {
+    for (int f = 0; f < 2; ++f) contacts[f].push_back(standingContact(d, f, {0, 0, 0}, 0));
+  }
+  std::vector<BipedGait> gaits(n);
+  double feet_free = 0;
+  for (int i = 0; i < n;) {
+    if (slots[i].stepping) {
+      int j = i;
+      while (j + 1 < n && slots[j + 1].stepping) ++j;
+      const bool from_start = i == 0, to_end = j == n - 1;
+      slots[i].t_start =
+          from_start ? 0.0 : std::min(std::max(slots[i].t0, feet_free), slots[i].t0 + 0.6);
+      // Speed up the cruise so that the mean over each action still equals speed_mps despite
+      // accelerating from / braking to a standstill inside it.
+      for (int k = i; k <= j; ++k) {
+        ActionSlot& s = slots[k];
+        double vf, vs;
+        cruiseVelocity(s.spec, &vf, &vs);
+        const double v = std::hypot(vf, vs);
+        double lost = 0;
+        if (k == i && !from_start) lost += (s.t_start - s.t0) + 0.5 * rampSeconds(v);
+        if (k == j && !to_end) lost += 0.5 * rampSeconds(v);
+        const double dur = s.t1 - s.t0;
+        s.cruise_scale = std::min(1.4, dur / std::max(dur - lost, 0.1));
+        s.motion_spec.speed_mps = s.spec.speed_mps * s.cruise_scale;
+        gaits[k] = gaitFor(d, s.motion_spec);
+      }
+      const SegmentMotion motion{&slots, i, j, from_start, to_end};
+      root.integrate(from_start ? root.beginTime() : slots[i].t0,
+                     to_end ? clip_s + 3.0 : slots[j].t1, motion);
+      feet_free = scheduleSteps(d, root, slots, i, j, from_start, to_end, clip_s, &contacts);
+      i = j + 1;
+    } else {
+      ActionSlot& s = slots[i];
+      if (usesFeet(s.spec.kind)) {
+        s.t_start = std::min(std::max(s.t0, feet_free), s.t0 + 0.4 * (s.t1 - s.t0));
+      }
+      if (isMoveAction(s.spec.kind)) planMoveTimes(d, &s);
+      root.integrate(s.t0, s.t1, [&s](double t, double* vf, double* vs, double* h) {
+        *vs = 0;
+        moveRootMotion(s, t, vf, h);
+      });
+      if (isMoveAction(s.spec.kind)) {
+        feet_free = std::max(feet_free, addMoveContacts({&d, &root, &contacts}, s));
+      }
+      ++i;
+    }
+  }
+
+  // 4-5. Frames: feet, cross-faded controls, pose.
+  MotionClip clip(total_frames);
+  Pose pose;
+  size_t cursor[2] = {0, 0};
+  int k = 0;
+  for (int f = 0; f < total_frames; ++f) {
+    const double t = f * kDt_s;
+    while (k + 1 < n && f >= slots[k].f1) ++k;
+    const RootSample r = root.at(t);
+    std::array<FootFrame, 2> feet;
+    for (int s = 0; s < 2; ++s) feet[s] = evalFoot(d, contacts[s], root, s, t, &cursor[s]);
+    Controls c = rawControls(d, slots[k], gaits[k], r, feet, t);
+    const double half = kBlendFrames / 2.0;
+    if (k > 0 && f < slots[k].f0 + half) {
+      const double w = smoothstep((f - (slots[k].f0 - half) + 0.5) / kBlendFrames);
+      c = blend(rawControls(d, slots[k - 1], gaits[k - 1], r, feet, t), c, w);
+    } else if (k + 1 < n && f >= slots[k].f1 - half) {
+      const double w = smoothstep((f - (slots[k].f1 - half) + 0.5) / kBlendFrames);
+      c = blend(c, rawControls(d, slots[k + 1], gaits[k + 1], r, feet, t), w);
+    }
+    solvePose(d, r, c, feet, &pose);
+    clip.setFrame(f, pose);
+  }
+
+  // Frame 0: pelvis over the origin, facing +Z (a rigid motion, so nothing else changes).
+  const auto first = clip.frame(0);
+  const Vec3 origin{first[kPelvis].x, 0, first[kPelvis].z};
+  const double h0 = facingHeading(first.data());
+  for (int f = 0; f < total_frames; ++f) {
+    for (int j = 0; j < kNumJoints; ++j) {
+      clip.setJoint(f, j, rotateY(clip.joint(f, j) - origin, -h0));
+    }
+  }
+  return clip;
+}
+
+}  // namespace xmogen

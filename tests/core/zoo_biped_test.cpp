@@ -1,0 +1,408 @@
+// Tests of the biped (human) half of the procedural zoo: every human build, many random plans and
+// every action kind on its own, checked against the physical rules of issue 2 and the ActionSpec.
+#include "core/zoo_biped.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <catch2/catch.hpp>
+
+#include "core/skeleton.h"
+#include "core/species_table.h"
+
+using namespace xmogen;
+
+namespace {
+
+std::vector<const Species*> humans() {
+  std::vector<const Species*> out;
+  for (const Species& s : builtinSpecies().all())
+    if (s.plan == BodyPlan::kBiped) out.push_back(&s);
+  return out;
+}
+
+double legOf(const Species& s) { return s.bones[kLeftKnee - 1] + s.bones[kLeftAnkle - 1]; }
+double ankleFlatHeight(const Species& s) {
+  return -restDirections(BodyPlan::kBiped)[kLeftFoot - 1].y * s.bones[kLeftFoot - 1];
+}
+
+// Documented per-frame displacement bound for any joint: 2.6x the build's top speed (a swinging
+// foot moves at up to ~2x the body's speed) or 14 leg lengths per second for fast limb gestures
+// (a kick or a punch), whichever is larger.
+double stepBound_m(const Species& s) {
+  return std::max(2.6 * s.gait.top_speed_mps, 14.0 * legOf(s)) / kFps;
+}
+
+struct Metrics {
+  double max_slide_m = 0;        // planted foot joints, horizontal motion per frame
+  double min_y_m = 1e9;          // lowest joint over the clip
+  double max_bone_std_m = 0;     // std over time of any bone
+  double max_bone_err_m = 0;     // |length - species bone| in any frame
+  double max_step_m = 0;         // largest joint displacement between two frames
+  double frame0_offset_m = 0;    // pelvis x/z at frame 0
+  double frame0_heading_deg = 0;
+};
+
+Metrics measure(const Species& sp, const MotionClip& clip) {
+  Metrics m;
+  const int T = clip.frames;
+  const double flat[4] = {ankleFlatHeight(sp), ankleFlatHeight(sp), 0.0, 0.0};
+  const int feet[4] = {kLeftAnkle, kRightAnkle, kLeftFoot, kRightFoot};
+  std::vector<double> sum(kNumBones, 0), sum2(kNumBones, 0);
+  for (int t = 0; t < T; ++t) {
+    const auto p = clip.frame(t);
+    const BoneLengths b = boneLengthsOf(p.data());
+    for (int i = 0; i < kNumBones; ++i) {
+      sum[i] += b[i];
+      sum2[i] += b[i] * b[i];
+      m.max_bone_err_m = std::max(m.max_bone_err_m, std::abs(b[i] - sp.bones[i]));
+    }
+    for (const Vec3& v : p) m.min_y_m = std::min(m.min_y_m, v.y);
+    if (t + 1 < T) {
+      const auto q = clip.frame(t + 1);
+      for (int j = 0; j < kNumJoints; ++j) m.max_step_m = std::max(m.max_step_m, (q[j] - p[j]).norm());
+      for (int k = 0; k < 4; ++k) {
+        const int j = feet[k];
+        // Planted: within 1 cm of the joint's flat-foot height in both frames.
+        if (p[j].y < flat[k] + 0.01 && q[j].y < flat[k] + 0.01) {
+          m.max_slide_m = std::max(m.max_slide_m, std::hypot(q[j].x - p[j].x, q[j].z - p[j].z));
+        }
+      }
+    }
+  }
+  for (int i = 0; i < kNumBones; ++i) {
+    const double mean = sum[i] / T;
+    m.max_bone_std_m = std::max(m.max_bone_std_m, std::sqrt(std::max(0.0, sum2[i] / T - mean * mean)));
+  }
+  const auto f0 = clip.frame(0);
+  m.frame0_offset_m = std::hypot(f0[kPelvis].x, f0[kPelvis].z);
+  m.frame0_heading_deg = radToDeg(facingHeading(f0.data()));
+  return m;
+}
+
+// Unwrapped facing heading (degrees) of every frame.
+std::vector<double> headings(const MotionClip& clip) {
+  std::vector<double> h(clip.frames);
+  double prev = 0, acc = 0;
+  for (int t = 0; t < clip.frames; ++t) {
+    const auto p = clip.frame(t);
+    const double a = facingHeading(p.data());
+    acc += t == 0 ? a : wrapAngle(a - prev);
+    prev = a;
+    h[t] = radToDeg(acc);
+  }
+  return h;
+}
+
+struct Window {
+  int f0, f1;  // frames [f0, f1)
+};
+std::vector<Window> windows(const std::vector<ActionSpec>& plan) {
+  std::vector<Window> w;
+  int f = 0;
+  for (const ActionSpec& a : plan) {
+    const int n = std::max(1, static_cast<int>(std::lround(a.duration_s * kFps)));
+    w.push_back({f, f + n});
+    f += n;
+  }
+  return w;
+}
+
+Vec3 pelvisAt(const MotionClip& c, int t) { return c.joint(std::min(t, c.frames - 1), kPelvis); }
+
+// Mean ground speed of the pelvis over [f0, f1), measured on 0.25 s chords so that the lateral
+// sway of each step does not count as travel.
+double meanSpeed(const MotionClip& c, Window w) {
+  const int last = std::min(w.f1, c.frames - 1);
+  double path = 0;
+  for (int t = w.f0; t < last; t += 5) {
+    const Vec3 a = pelvisAt(c, t), b = pelvisAt(c, std::min(t + 5, last));
+    path += std::hypot(b.x - a.x, b.z - a.z);
+  }
+  return path / ((last - w.f0) / static_cast<double>(kFps));
+}
+
+bool turns(ActionKind k) {
+  return isLocomotion(k) || k == ActionKind::kTurnInPlace || k == ActionKind::kJump;
+}
+
+ActionSpec spec(ActionKind k, double dur, double speed = 0, double turn = 0, int reps = 1,
+                Side side = Side::kNone) {
+  ActionSpec s;
+  s.kind = k;
+  s.duration_s = dur;
+  s.speed_mps = speed;
+  s.turn_deg = turn;
+  s.repeats = reps;
+  s.side = side;
+  return s;
+}
+
+// Checks every spec-level promise of one clip; returns the worst relative speed error and the
+// worst turn error (degrees) it saw.
+void checkAgainstPlan(const Species& sp, const std::vector<ActionSpec>& plan, const MotionClip& clip,
+                      double* worst_speed_rel, double* worst_turn_deg) {
+  const auto w = windows(plan);
+  const auto h = headings(clip);
+  for (size_t i = 0; i < plan.size(); ++i) {
+    const ActionSpec& a = plan[i];
+    const int last = std::min(w[i].f1, clip.frames - 1);
+    INFO(sp.id << " action " << i << " " << actionName(a.kind) << " speed " << a.speed_mps
+                << " turn " << a.turn_deg << " dur " << a.duration_s);
+    const double turned = h[last] - h[w[i].f0];
+    const double want = turns(a.kind) ? a.turn_deg : 0.0;
+    const double turn_err = std::abs(turned - want);
+    *worst_turn_deg = std::max(*worst_turn_deg, turn_err);
+    CHECK(turn_err <= std::max(10.0, 0.15 * std::abs(want)));
+    if (isLocomotion(a.kind)) {
+      const double v = meanSpeed(clip, w[i]);
+      const double rel = std::abs(v - a.speed_mps) / a.speed_mps;
+      *worst_speed_rel = std::max(*worst_speed_rel, rel);
+      CHECK(rel <= 0.2);
+    }
+    if (a.kind == ActionKind::kWalkBackward || a.kind == ActionKind::kSidestep) {
+      // Direction of travel relative to the facing at the start of the action.
+      const Vec3 d = pelvisAt(clip, last) - pelvisAt(clip, w[i].f0);
+      const double h0 = degToRad(h[w[i].f0]);
+      const Vec3 fwd{std::sin(h0), 0, std::cos(h0)}, left{std::cos(h0), 0, -std::sin(h0)};
+      if (a.kind == ActionKind::kWalkBackward) {
+        CHECK(dot(d, fwd) < -0.5 * a.speed_mps * a.duration_s);
+      } else {
+        const double sign = a.side == Side::kRight ? -1.0 : 1.0;
+        CHECK(sign * dot(d, left) > 0.5 * a.speed_mps * a.duration_s);
+      }
+    }
+    if (a.kind == ActionKind::kJump) {
+      // Count flights: runs of frames with every foot joint clear of the floor.
+      int flights = 0;
+      bool in_air = false;
+      for (int t = w[i].f0; t < last; ++t) {
+        double lowest = 1e9;
+        for (int j : {kLeftAnkle, kRightAnkle, kLeftFoot, kRightFoot})
+          lowest = std::min(lowest, clip.joint(t, j).y);
+        const bool air = lowest > 0.02;
+        if (air && !in_air) ++flights;
+        in_air = air;
+      }
+      CHECK(flights == a.repeats);
+    }
+    if (a.kind == ActionKind::kWave) {
+      const int wrist = a.side == Side::kLeft ? kLeftWrist : kRightWrist;
+      int above = 0;
+      for (int t = w[i].f0; t < last; ++t)
+        if (clip.joint(t, wrist).y > clip.joint(t, kHead).y) ++above;
+      CHECK(above >= 0.3 * (last - w[i].f0));
+    }
+  }
+}
+
+}  // namespace
+
+TEST_CASE("biped zoo: every human build offers at least 20 action kinds", "[zoo][biped]") {
+  const auto hs = humans();
+  REQUIRE(hs.size() >= 6);
+  for (const Species* s : hs) {
+    INFO(s->id);
+    CHECK(bipedActionsFor(*s).size() >= 20);
+  }
+}
+
+TEST_CASE("biped zoo: random plans are 1-3 actions, 2-10 s, posture-consistent", "[zoo][biped]") {
+  std::map<ActionKind, int> seen;
+  for (const Species* s : humans()) {
+    for (uint64_t seed = 0; seed < 300; ++seed) {
+      Rng rng(seed);
+      const auto plan = planBipedActions(*s, rng);
+      REQUIRE(!plan.empty());
+      REQUIRE(plan.size() <= 3);
+      double total = 0;
+      bool down = false;  // seated or lying
+      for (const ActionSpec& a : plan) {
+        total += a.duration_s;
+        ++seen[a.kind];
+        if (a.kind == ActionKind::kStandUp) CHECK(down);
+        if (down) {
+          const bool ok = a.kind == ActionKind::kStandUp || a.kind == ActionKind::kLookAround ||
+                          a.kind == ActionKind::kWave || a.kind == ActionKind::kClap ||
+                          a.kind == ActionKind::kStandStill || a.kind == ActionKind::kLieDown;
+          CHECK(ok);
+        }
+        if (a.kind == ActionKind::kSit || a.kind == ActionKind::kLieDown) down = true;
+        if (a.kind == ActionKind::kStandUp) down = false;
+        if (isLocomotion(a.kind)) {
+          CHECK(a.speed_mps > 0);
+          CHECK(a.speed_mps <= s->gait.top_speed_mps + 1e-9);
+        }
+      }
+      CHECK(total >= 2.0 - 1e-9);
+      CHECK(total <= 10.0 + 1e-9);
+    }
+  }
+  CHECK(seen.size() >= 25);  // every kind the planner knows shows up
+}
+
+TEST_CASE("biped zoo: random clips are physically sane and do what the plan says",
+          "[zoo][biped]") {
+  Metrics worst;
+  double worst_speed = 0, worst_turn = 0;
+  for (const Species* s : humans()) {
+    for (uint64_t seed = 0; seed < 60; ++seed) {
+      Rng plan_rng(seed * 7 + 1), motion_rng(seed * 7 + 2);
+      const auto plan = planBipedActions(*s, plan_rng);
+      const MotionClip clip = synthesizeBiped(*s, plan, motion_rng);
+      INFO(s->id << " seed " << seed);
+      REQUIRE(clip.frames >= 40);
+      REQUIRE(clip.frames <= 200);
+      const Metrics m = measure(*s, clip);
+      CHECK(m.max_slide_m < 0.01);
+      CHECK(m.min_y_m > -0.01);
+      CHECK(m.max_bone_std_m < 1e-4);
+      CHECK(m.max_bone_err_m < 1e-4);
+      CHECK(m.max_step_m < stepBound_m(*s));
+      CHECK(m.frame0_offset_m < 1e-4);
+      CHECK(std::abs(m.frame0_heading_deg) < 1.0);
+      checkAgainstPlan(*s, plan, clip, &worst_speed, &worst_turn);
+      worst.max_slide_m = std::max(worst.max_slide_m, m.max_slide_m);
+      worst.min_y_m = std::min(worst.min_y_m, m.min_y_m);
+      worst.max_bone_std_m = std::max(worst.max_bone_std_m, m.max_bone_std_m);
+      worst.max_step_m = std::max(worst.max_step_m, m.max_step_m / stepBound_m(*s));
+    }
+  }
+  WARN("random clips: max slide " << worst.max_slide_m * 100 << " cm/frame, min y "
+                                  << worst.min_y_m * 100 << " cm, bone std "
+                                  << worst.max_bone_std_m << " m, max step/bound "
+                                  << worst.max_step_m << ", speed err " << worst_speed * 100
+                                  << " %, turn err " << worst_turn << " deg");
+}
+
+TEST_CASE("biped zoo: every action kind alone, on every build", "[zoo][biped]") {
+  for (const Species* s : humans()) {
+    const double walk = s->gait.walk_speed_mps, jog = s->gait.trot_speed_mps;
+    const double size = legOf(*s) / 0.859;
+    std::vector<std::vector<ActionSpec>> plans = {
+        {spec(ActionKind::kWalk, 4, walk)},
+        {spec(ActionKind::kWalk, 8, 0.9 * walk, 420)},  // walking in a circle, over 360 degrees
+        {spec(ActionKind::kTrot, 4, jog, -90)},
+        {spec(ActionKind::kRun, 3.5, 1.3 * jog)},
+        {spec(ActionKind::kWalkBackward, 3, 0.5 * walk)},
+        {spec(ActionKind::kSidestep, 3, 0.45 * size, 0, 1, Side::kLeft)},
+        {spec(ActionKind::kSidestep, 3, 0.45 * size, 0, 1, Side::kRight)},
+        {spec(ActionKind::kHop, 3, 0.6 * size, 0, 1, Side::kRight)},
+        {spec(ActionKind::kStandStill, 1.5), spec(ActionKind::kTurnInPlace, 3, 0, 180)},
+        {spec(ActionKind::kTurnInPlace, 4.5, 0, -300)},
+        {spec(ActionKind::kJump, 4.5, 0, 0, 3)},
+        {spec(ActionKind::kJump, 3.5, 0.5 * size, 0, 2)},
+        {spec(ActionKind::kSit, 3), spec(ActionKind::kLookAround, 3),
+         spec(ActionKind::kStandUp, 3)},
+        {spec(ActionKind::kLieDown, 5), spec(ActionKind::kWave, 2.5, 0, 0, 3, Side::kLeft),
+         spec(ActionKind::kStandUp, 2.5)},
+        {spec(ActionKind::kWave, 3, 0, 0, 4, Side::kRight), spec(ActionKind::kClap, 3, 0, 0, 5)},
+        {spec(ActionKind::kKick, 3.5, 0, 0, 2, Side::kLeft),
+         spec(ActionKind::kPunch, 3, 0, 0, 4, Side::kBoth)},
+        {spec(ActionKind::kCrouch, 3), spec(ActionKind::kBow, 3), spec(ActionKind::kSquat, 4, 0, 0, 2)},
+        {spec(ActionKind::kJumpingJacks, 4, 0, 0, 4), spec(ActionKind::kDance, 4)},
+        {spec(ActionKind::kRaiseArms, 2.5), spec(ActionKind::kStretch, 4),
+         spec(ActionKind::kShake, 2.5)},
+        {spec(ActionKind::kWalk, 3, walk, 60), spec(ActionKind::kRun, 3, 1.2 * jog),
+         spec(ActionKind::kWave, 2.5, 0, 0, 3, Side::kRight)},
+    };
+    if (s->hasGait("skip")) plans.push_back({spec(ActionKind::kSkip, 3.5, 1.6 * std::sqrt(size))});
+    if (s->gait.top_speed_mps > 1.4 * jog)
+      plans.push_back({spec(ActionKind::kGallop, 3, 0.9 * s->gait.top_speed_mps, 30)});
+    for (size_t p = 0; p < plans.size(); ++p) {
+      Rng rng(1000 + p);
+      const MotionClip clip = synthesizeBiped(*s, plans[p], rng);
+      INFO(s->id << " plan " << p << " (" << actionName(plans[p][0].kind) << ")");
+      const Metrics m = measure(*s, clip);
+      CHECK(m.max_slide_m < 0.01);
+      CHECK(m.min_y_m > -0.01);
+      CHECK(m.max_bone_std_m < 1e-4);
+      CHECK(m.max_step_m < stepBound_m(*s));
+      double ws = 0, wt = 0;
+      checkAgainstPlan(*s, plans[p], clip, &ws, &wt);
+    }
+  }
+}
+
+TEST_CASE("biped zoo: a walk has heel strike, double support and arms against legs",
+          "[zoo][biped]") {
+  const Species& man = builtinSpecies().at("human_adult_man");
+  Rng rng(5);
+  const MotionClip clip = synthesizeBiped(man, {spec(ActionKind::kWalk, 6, 1.4)}, rng);
+  const double flat = ankleFlatHeight(man);
+  int double_support = 0, single = 0, toe_up = 0, against = 0, counted = 0;
+  for (int t = 20; t < clip.frames - 20; ++t) {
+    const auto p = clip.frame(t);
+    const bool l = p[kLeftFoot].y < 0.01 || p[kLeftAnkle].y < flat + 0.01;
+    const bool r = p[kRightFoot].y < 0.01 || p[kRightAnkle].y < flat + 0.01;
+    if (l && r) ++double_support;
+    if (l != r) ++single;
+    // Heel strike: the ankle is down but the toes are up.
+    for (int s = 0; s < 2; ++s) {
+      const int a = s ? kRightAnkle : kLeftAnkle, f = s ? kRightFoot : kLeftFoot;
+      if (p[a].y < flat + 0.01 && p[f].y > 0.02) ++toe_up;
+    }
+    // Left wrist ahead of the pelvis when the right ankle is ahead of the left, and vice versa.
+    const double h = facingHeading(p.data());
+    const Vec3 fwd{std::sin(h), 0, std::cos(h)};
+    const double legs = dot(p[kRightAnkle] - p[kLeftAnkle], fwd);
+    const double arms = dot(p[kLeftWrist] - p[kRightWrist], fwd);
+    if (std::abs(legs) > 0.2) {
+      ++counted;
+      if (legs * arms > 0) ++against;
+    }
+  }
+  CHECK(double_support > 0.08 * (clip.frames - 40));
+  CHECK(single > 0.4 * (clip.frames - 40));
+  CHECK(toe_up > 0);
+  CHECK(against > 0.9 * counted);
+}
+
+TEST_CASE("biped zoo: a run has flight phases and a walk has none", "[zoo][biped]") {
+  const Species& man = builtinSpecies().at("human_adult_man");
+  auto airborne = [&](const MotionClip& c) {
+    int n = 0;
+    for (int t = 10; t < c.frames - 10; ++t) {
+      double lowest = 1e9;
+      for (int j : {kLeftAnkle, kRightAnkle, kLeftFoot, kRightFoot}) lowest = std::min(lowest, c.joint(t, j).y);
+      if (lowest > 0.015) ++n;
+    }
+    return n;
+  };
+  Rng r1(1), r2(2);
+  CHECK(airborne(synthesizeBiped(man, {spec(ActionKind::kRun, 4, 4.5)}, r1)) > 10);
+  CHECK(airborne(synthesizeBiped(man, {spec(ActionKind::kWalk, 4, 1.4)}, r2)) == 0);
+}
+
+TEST_CASE("biped zoo: the same seed gives identical floats", "[zoo][biped]") {
+  const Species& woman = builtinSpecies().at("human_adult_woman");
+  for (uint64_t seed : {3u, 77u}) {
+    Rng p1(seed), p2(seed), m1(seed + 1), m2(seed + 1);
+    const auto a = planBipedActions(woman, p1), b = planBipedActions(woman, p2);
+    REQUIRE(a.size() == b.size());
+    const MotionClip x = synthesizeBiped(woman, a, m1), y = synthesizeBiped(woman, b, m2);
+    REQUIRE(x.xyz.size() == y.xyz.size());
+    CHECK(std::memcmp(x.xyz.data(), y.xyz.data(), x.xyz.size() * sizeof(float)) == 0);
+  }
+}
+
+TEST_CASE("biped zoo: synthesis takes a few milliseconds per clip", "[zoo][biped]") {
+  const Species& man = builtinSpecies().at("human_adult_man");
+  const int n = 200;
+  long frames = 0;
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < n; ++i) {
+    Rng rng(i);
+    const auto plan = planBipedActions(man, rng);
+    frames += synthesizeBiped(man, plan, rng).frames;
+  }
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / n;
+  WARN("biped synthesis: " << ms << " ms per clip (" << frames / n << " frames on average)");
+  // 2,000 clips a minute on one core leaves 30 ms per clip for everything; motion gets a tenth.
+  CHECK(ms < 5.0);
+}
