@@ -43,6 +43,16 @@ struct SegmentMotion {
   void cruise(int k, double* vf, double* vs) const {
     cruiseVelocity((*slots)[k].motion_spec, vf, vs);
   }
+  // Speed change from slots[k] to slots[k+1], spread over a window centred on their boundary:
+  // about 3 m/s^2, as a person speeding up from a walk into a sprint over a few strides.
+  double betweenRamp(int k) const {
+    double af, as, bf, bs;
+    cruise(k, &af, &as);
+    cruise(k + 1, &bf, &bs);
+    const auto& s = *slots;
+    const double room = 0.8 * std::min(s[k].t1 - s[k].t0, s[k + 1].t1 - s[k + 1].t0);
+    return std::min(std::clamp(std::hypot(bf - af, bs - as) / 3.0, 0.5, 2.0), room);
+  }
 
   void operator()(double t, double* v_fwd, double* v_side, double* heading) const {
     const auto& s = *slots;
@@ -62,17 +72,18 @@ struct SegmentMotion {
     // Velocity, with ramps from/to standing at the segment ends and between actions.
     double vf, vs;
     cruise(k, &vf, &vs);
-    const double half = 0.25;
-    if (k > i && t < a.t0 + half) {
+    if (k > i && t < a.t0 + 0.5 * betweenRamp(k - 1)) {
       double pf, ps;
       cruise(k - 1, &pf, &ps);
-      const double w = smoothstep((t - (a.t0 - half)) / (2 * half));
+      const double r = betweenRamp(k - 1);
+      const double w = smoothstep((t - (a.t0 - 0.5 * r)) / r);
       vf = lerpD(pf, vf, w);
       vs = lerpD(ps, vs, w);
-    } else if (k < j && t >= a.t1 - half) {
+    } else if (k < j && t >= a.t1 - 0.5 * betweenRamp(k)) {
       double nf, ns;
       cruise(k + 1, &nf, &ns);
-      const double w = smoothstep((t - (a.t1 - half)) / (2 * half));
+      const double r = betweenRamp(k);
+      const double w = smoothstep((t - (a.t1 - 0.5 * r)) / r);
       vf = lerpD(vf, nf, w);
       vs = lerpD(vs, ns, w);
     }
@@ -88,8 +99,8 @@ struct SegmentMotion {
   }
 };
 
-Controls rawControls(const Dims& d, const ActionSlot& a, const BipedGait& g,
-                     const RootSample& root, const std::array<FootFrame, 2>& feet, double t) {
+Controls rawControls(const Dims& d, const ActionSlot& a, const BipedGait& g, const RootSample& root,
+                     const std::array<FootFrame, 2>& feet, double t) {
   if (a.stepping) return locomotionControls(d, a, g, root, feet, t);
   if (isMoveAction(a.spec.kind)) return moveControls(d, a, t);
   if (isPostureAction(a.spec.kind)) return postureControls(d, a, t);
@@ -127,7 +138,8 @@ MotionClip synthesizeBiped(const Species& species, const std::vector<ActionSpec>
     for (double& v : s.var) v = rng.uniform();
     s.stepping = isLocomotion(s.spec.kind) || s.spec.kind == ActionKind::kTurnInPlace;
     s.posture_in = posture;
-    if (s.spec.kind == ActionKind::kSit && posture == Posture::kStanding) posture = Posture::kSeated;
+    if (s.spec.kind == ActionKind::kSit && posture == Posture::kStanding)
+      posture = Posture::kSeated;
     if (s.spec.kind == ActionKind::kLieDown) posture = Posture::kLying;
     if (s.spec.kind == ActionKind::kStandUp) posture = Posture::kStanding;
     s.posture_out = posture;
@@ -155,20 +167,30 @@ MotionClip synthesizeBiped(const Species& species, const std::vector<ActionSpec>
           from_start ? 0.0 : std::min(std::max(slots[i].t0, feet_free), slots[i].t0 + 0.6);
       // Speed up the cruise so that the mean over each action still equals speed_mps despite
       // accelerating from / braking to a standstill inside it.
-      for (int k = i; k <= j; ++k) {
-        ActionSlot& s = slots[k];
-        double vf, vs;
-        cruiseVelocity(s.spec, &vf, &vs);
-        const double v = std::hypot(vf, vs);
-        double lost = 0;
-        if (k == i && !from_start) lost += (s.t_start - s.t0) + 0.5 * rampSeconds(v);
-        if (k == j && !to_end) lost += 0.5 * rampSeconds(v);
-        const double dur = s.t1 - s.t0;
-        s.cruise_scale = std::min(1.4, dur / std::max(dur - lost, 0.1));
-        s.motion_spec.speed_mps = s.spec.speed_mps * s.cruise_scale;
-        gaits[k] = gaitFor(d, s.motion_spec);
-      }
+      // The cruise speeds are found by a few fixed-point rounds on the actual speed profile.
       const SegmentMotion motion{&slots, i, j, from_start, to_end};
+      for (int round = 0; round < 3; ++round) {
+        for (int k = i; k <= j; ++k) {
+          ActionSlot& s = slots[k];
+          if (s.spec.speed_mps <= 0) continue;
+          double sum = 0;
+          int count = 0;
+          for (double t = s.t0 + 0.0125; t < s.t1; t += 0.025, ++count) {
+            double vf, vs, h;
+            motion(t, &vf, &vs, &h);
+            sum += std::hypot(vf, vs);
+          }
+          const double mean = sum / std::max(count, 1);
+          // Never faster than the build's top speed, whatever the ramps cost.
+          const double max_scale = std::max(1.0, d.top_mps / s.spec.speed_mps);
+          if (mean > 1e-6) {
+            s.cruise_scale =
+                std::clamp(s.cruise_scale * s.spec.speed_mps / mean, 1.0, std::min(1.5, max_scale));
+          }
+          s.motion_spec.speed_mps = s.spec.speed_mps * s.cruise_scale;
+        }
+      }
+      for (int k = i; k <= j; ++k) gaits[k] = gaitFor(d, slots[k].motion_spec);
       root.integrate(from_start ? root.beginTime() : slots[i].t0,
                      to_end ? clip_s + 3.0 : slots[j].t1, motion);
       feet_free = scheduleSteps(d, root, slots, i, j, from_start, to_end, clip_s, &contacts);

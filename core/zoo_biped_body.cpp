@@ -36,7 +36,8 @@ Dims makeDims(const Species& species) {
     const int collar = s == kLeft ? kLeftCollar : kRightCollar;
     const int shoulder = s == kLeft ? kLeftShoulder : kRightShoulder;
     d.hip_offset[s] = rest[hip - 1] * b[hip - 1];
-    d.shoulder_in_chest[s] = rest[collar - 1] * b[collar - 1] + rest[shoulder - 1] * b[shoulder - 1];
+    d.shoulder_in_chest[s] =
+        rest[collar - 1] * b[collar - 1] + rest[shoulder - 1] * b[shoulder - 1];
   }
   d.upper_arm_m = b[kLeftElbow - 1];
   d.forearm_m = b[kLeftWrist - 1];
@@ -155,13 +156,15 @@ FootFrame evalFoot(const Dims& d, const std::vector<Contact>& contacts, const Ro
   stancePose(d, n, n.t_on, &b_ankle, &b_dir, &b_pitch);
   f.stance = false;
   f.swing_phase = u;
-  const double s = smoothstep(u);
+  // The foot clears the floor before it travels and settles before it lands: horizontal
+  // transfer starts late and ends early, the lift peaks early (toe clearance after toe-off).
+  const double s = smoothstep((u - 0.05) / 0.85);
   Vec3 p = lerp(a_ankle, b_ankle, s);
   double yaw = lerpAngle(c.yaw, n.yaw, s);
   pitch = lerpD(a_pitch, b_pitch, s);
   switch (c.swing_after) {
     case Swing::kStep:
-      p.y = lerpD(a_ankle.y, b_ankle.y, u) + c.lift_m * std::sin(kPi * u);
+      p.y = lerpD(a_ankle.y, b_ankle.y, u) + c.lift_m * std::sin(kPi * std::pow(u, 0.75));
       break;
     case Swing::kTuck: {
       // The body is ballistic in flight; the feet ride with it (parabola) plus a small tuck.
@@ -178,8 +181,8 @@ FootFrame evalFoot(const Dims& d, const std::vector<Contact>& contacts, const Ro
                             -0.22 * d.leg_m};
       const double ramp = std::min(0.22, 0.4 * span);
       const double w = smoothstep((t - c.t_off) / ramp) * smoothstep((n.t_on - t) / ramp);
-      const Vec3 ground_path{p.x, lerpD(a_ankle.y, b_ankle.y, u) + 0.3 * c.lift_m * std::sin(kPi * u),
-                             p.z};
+      const Vec3 ground_path{
+          p.x, lerpD(a_ankle.y, b_ankle.y, u) + 0.3 * c.lift_m * std::sin(kPi * u), p.z};
       p = lerp(ground_path, bodyToWorldAt(r, hold_local), w);
       yaw = lerpAngle(yaw, r.heading + sx * 0.1, w);
       pitch = lerpD(pitch, -0.45, w);
@@ -202,8 +205,8 @@ FootFrame evalFoot(const Dims& d, const std::vector<Contact>& contacts, const Ro
         ys[i] = kp[i].y;
         zs[i] = kp[i].z;
       }
-      p = bodyToWorldAt(r, {keyframes(kt, xs, 5, u), keyframes(kt, ys, 5, u),
-                            keyframes(kt, zs, 5, u)});
+      p = bodyToWorldAt(
+          r, {keyframes(kt, xs, 5, u), keyframes(kt, ys, 5, u), keyframes(kt, zs, 5, u)});
       const double kpitch[5] = {a_pitch, -0.6, -0.15, -0.6, b_pitch};
       pitch = keyframes(kt, kpitch, 5, u);
       yaw = r.heading + sx * 0.05;

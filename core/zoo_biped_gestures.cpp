@@ -50,7 +50,8 @@ Controls gestureControls(const Dims& d, const ActionSlot& a, double t) {
       const double swing = std::sin(2 * kPi * ph);  // one side-to-side swing per repeat
       Controls up = c;
       for (int s = 0; s < 2; ++s) {
-        const bool waving = a.spec.side == Side::kBoth || (s == kLeft) == (a.spec.side == Side::kLeft);
+        const bool waving =
+            a.spec.side == Side::kBoth || (s == kLeft) == (a.spec.side == Side::kLeft);
         if (!waving) continue;
         // Hand above the head, forearm up, swinging side to side from the elbow. Lying on the
         // back, "up" is the chest's forward direction.
@@ -190,7 +191,9 @@ Controls gestureControls(const Dims& d, const ActionSlot& a, double t) {
         armFromAngles(d, s, 0.15 + 0.12 * std::sin(ph) * env, 0.25 + 0.1 * std::sin(ph * 0.5) * env,
                       0.35 + 0.3 * std::sin(ph + 1.0) * env, &c);
       }
-      if (standing) c.pelvis_offset.y -= 0.012 * d.leg_m * (0.5 - 0.5 * std::cos(2 * kPi * 2.2 * (t - t0))) * env;
+      if (standing)
+        c.pelvis_offset.y -=
+            0.012 * d.leg_m * (0.5 - 0.5 * std::cos(2 * kPi * 2.2 * (t - t0))) * env;
       c.head_lean = 0.05 * std::sin(2 * kPi * 1.3 * (t - t0)) * env;
       break;
     }
@@ -214,8 +217,8 @@ Controls gestureControls(const Dims& d, const ActionSlot& a, double t) {
       const double tt = t - t0;
       const double breath = std::sin(2 * kPi * tt / (3.2 + a.var[4]));
       c.spine_pitch += 0.015 * breath;
-      c.head_yaw += 0.12 * std::sin(2 * kPi * tt / 5.5 + 6.0 * a.var[5]) *
-                    envelope(t, t0, t1, 0.5, 0.5);
+      c.head_yaw +=
+          0.12 * std::sin(2 * kPi * tt / 5.5 + 6.0 * a.var[5]) * envelope(t, t0, t1, 0.5, 0.5);
       if (standing) {
         const double shift = std::sin(2 * kPi * tt / (3.5 + 2 * a.var[6]) + kPi * a.var[7]);
         const double env = envelope(t, t0, t1, 0.6, 0.6);

@@ -88,7 +88,7 @@ struct Dims {
   double stance_width_m = 0;    // lateral distance between the ankles standing
   double hip_height_m = 0;      // Froude leg length (species table)
   double walk_mps = 0, jog_mps = 0, top_mps = 0;
-  double size = 1;              // leg length relative to an adult man (0.86 m), for scaling
+  double size = 1;  // leg length relative to an adult man (0.86 m), for scaling
 };
 Dims makeDims(const Species& species);
 
@@ -183,9 +183,9 @@ struct Contact {
 };
 
 struct FootFrame {
-  Vec3 ankle;         // world ankle target
-  Vec3 dir;           // world unit direction ankle -> toe
-  double yaw = 0;     // world yaw of the foot
+  Vec3 ankle;      // world ankle target
+  Vec3 dir;        // world unit direction ankle -> toe
+  double yaw = 0;  // world yaw of the foot
   bool stance = false;
   double stance_phase = 0.5;  // 0 at touchdown, 1 at lift-off (0.5 for an open-ended contact)
   double swing_phase = 0;     // 0..1 while swinging
@@ -218,8 +218,7 @@ void armFromAngles(const Dims& d, int side, double swing_fwd, double abduct, dou
                    Controls* c);
 // Arm reaching a point given relative to its own shoulder in the chest frame (x mirrored for the
 // right arm, so +x is always outward); `pole` likewise (default: elbow back and out).
-void armToward(const Dims& d, int side, const Vec3& rel_to_shoulder, const Vec3& pole,
-               Controls* c);
+void armToward(const Dims& d, int side, const Vec3& rel_to_shoulder, const Vec3& pole, Controls* c);
 
 // Neutral controls of a posture (standing relaxed, seated knees up with hands on the floor,
 // lying on the back with the knees up).
@@ -239,16 +238,16 @@ void solvePose(const Dims& d, const RootSample& root, const Controls& c,
 // ---------------------------------------------------------------- actions on the timeline
 struct ActionSlot {
   ActionSpec spec;
-  ActionSpec motion_spec;   // spec as performed: speed scaled by cruise_scale
-  int f0 = 0, f1 = 0;       // frames [f0, f1)
-  double t0 = 0, t1 = 0;    // seconds
+  ActionSpec motion_spec;  // spec as performed: speed scaled by cruise_scale
+  int f0 = 0, f1 = 0;      // frames [f0, f1)
+  double t0 = 0, t1 = 0;   // seconds
   Posture posture_in = Posture::kStanding, posture_out = Posture::kStanding;
   bool stepping = false;    // uses the step scheduler (locomotion, turn in place)
   double cruise_scale = 1;  // speed boost compensating ramps so the mean speed matches
   double t_start = 0;       // when the action's own foot work starts (after the feet settle)
   // Random variations drawn once per action.
   std::array<double, 8> var{};
-  double heading_in = 0;     // body heading when the action starts (sum of earlier turns)
+  double heading_in = 0;  // body heading when the action starts (sum of earlier turns)
   // Event times of repeated actions (jump take-off/landing pairs, kick windows, beats).
   std::vector<double> events;
   double apex_m = 0, distance_m = 0, width_m = 0;  // jumps: rise and forward distance each
@@ -273,8 +272,7 @@ void cruiseVelocity(const ActionSpec& spec, double* v_fwd, double* v_side);
 
 // Locomotion / stepping body controls (arm swing and pelvis rotation from the actual feet).
 Controls locomotionControls(const Dims& d, const ActionSlot& a, const BipedGait& g,
-                            const RootSample& root, const std::array<FootFrame, 2>& feet,
-                            double t);
+                            const RootSample& root, const std::array<FootFrame, 2>& feet, double t);
 
 // Body controls of a non-stepping action at time t.
 Controls gestureControls(const Dims& d, const ActionSlot& a, double t);

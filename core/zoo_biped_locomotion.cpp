@@ -204,7 +204,7 @@ Controls locomotionControls(const Dims& d, const ActionSlot& a, const BipedGait&
       case ActionKind::kHop: {
         // Arms out for balance, pumping up as the hop leg pushes off.
         const int hop_foot = a.spec.side == Side::kRight ? kRight : kLeft;
-        const double pump = feet[hop_foot].stance ? 0.0 : 0.35;
+        const double pump = 0.35 * (1.0 - load[hop_foot]);
         armFromAngles(d, s, 0.25 + pump, 0.45, 0.9, &c);
         c.pelvis_offset.x = (hop_foot == kLeft ? 1 : -1) * 0.6 * std::abs(d.hip_offset[0].x);
         c.pelvis_lean = (hop_foot == kLeft ? 0.06 : -0.06);

@@ -71,8 +71,7 @@ void planMoveTimes(const Dims& d, ActionSlot* a) {
       const double start = a->t_start + std::max(0.0, avail - n * cycle) * 0.3;
       for (int r = 0; r < n; ++r) {
         const double c0 = start + r * cycle;
-        a->events.insert(a->events.end(),
-                         {c0, c0 + crouch, c0 + crouch + flight, c0 + cycle});
+        a->events.insert(a->events.end(), {c0, c0 + crouch, c0 + crouch + flight, c0 + cycle});
       }
       a->apex_m = apex;
       // Mean ground speed over the slot equals speed_mps: the distance is covered in the flights.
@@ -146,8 +145,8 @@ double addMoveContacts(const FootWork& w, const ActionSlot& a) {
       for (int r = 0; r < n; ++r) {
         const double c0 = a.events[4 * r], to = a.events[4 * r + 1], ld = a.events[4 * r + 2];
         for (int f = 0; f < 2; ++f) {
-          liftOff(&lists[f].back(), to, kTakeoffPitch, std::min(0.2, 0.6 * (to - c0)),
-                  Swing::kTuck, 0.1 * d.leg_m, a.apex_m);
+          liftOff(&lists[f].back(), to, kTakeoffPitch, std::min(0.2, 0.6 * (to - c0)), Swing::kTuck,
+                  0.1 * d.leg_m, a.apex_m);
           Contact c = contactAt(d, f, *w.root, ld, 0);
           c.pitch_on = kLandPitch;
           c.roll_on_s = 0.12 * rs;
@@ -219,24 +218,26 @@ Controls moveControls(const Dims& d, const ActionSlot& a, double t) {
       double y, pitch, swing;
       if (t < to) {
         // Counter-movement: sink with the arms back, then drive up with the arms forward.
-        const double kt[4] = {c0, c0 + 0.65 * (to - c0), to, to + 1e-6};
-        const double ky[4] = {stand, stand - dip, y_to, y_to};
-        const double kp[4] = {0.04, 0.5, 0.12, 0.12};
-        const double ks[4] = {0.05, -0.8, 2.2, 2.2};
+        const double kt[4] = {c0, c0 + 0.45 * (to - c0), c0 + 0.65 * (to - c0), to};
+        const double ky[4] = {stand, stand - 0.8 * dip, stand - dip, y_to};
+        const double kp[4] = {0.04, 0.4, 0.5, 0.12};
+        const double ks[4] = {0.05, -0.6, -0.3, 1.0};
         y = keyframes(kt, ky, 4, t);
         pitch = keyframes(kt, kp, 4, t);
-        swing = keyframes(kt, ks, 4, t);
+        // A squeezed crouch (many jumps in a short slot) swings the arms less.
+        swing = keyframes(kt, ks, 4, t) * std::min(1.0, (to - c0) / (0.45 * std::sqrt(d.size)));
       } else if (t < ld) {
         const double u = (t - to) / (ld - to);
         y = lerpD(y_to, y_ld, u) + 4.0 * u * (1.0 - u) * a.apex_m;
         pitch = lerpD(0.12, 0.25, u);
-        swing = lerpD(2.2, 1.0, smoothstep(u));
+        swing =
+            lerpD(1.0, 0.9, smoothstep(u)) * std::min(1.0, (to - c0) / (0.45 * std::sqrt(d.size)));
       } else {
         // Landing: absorb, then stand up again.
         const double kt[3] = {ld, ld + 0.4 * (re - ld), re};
         const double ky[3] = {y_ld, stand - 0.7 * dip, stand};
         const double kp[3] = {0.25, 0.45, 0.04};
-        const double ks[3] = {1.0, 0.8, 0.05};
+        const double ks[3] = {0.9, 0.7, 0.05};
         y = keyframes(kt, ky, 3, t);
         pitch = keyframes(kt, kp, 3, t);
         swing = keyframes(kt, ks, 3, t);
@@ -299,8 +300,8 @@ Controls moveControls(const Dims& d, const ActionSlot& a, double t) {
       c.pelvis_pitch = -0.5 * back_lean;
       Controls guard = c;
       for (int s = 0; s < 2; ++s) {
-        armToward(d, s, {-0.45 * std::abs(d.shoulder_in_chest[kLeft].x), -0.05 * d.arm_m,
-                         0.35 * d.arm_m},
+        armToward(d, s,
+                  {-0.45 * std::abs(d.shoulder_in_chest[kLeft].x), -0.05 * d.arm_m, 0.35 * d.arm_m},
                   {0.5, -1, -0.2}, &guard);
       }
       for (int s = 0; s < 2; ++s) {
@@ -316,14 +317,15 @@ Controls moveControls(const Dims& d, const ActionSlot& a, double t) {
       const double env = smoothstep((t - t_begin + 0.2) / 0.4) * smoothstep((t_end - t) / 0.4);
       const double ph = (t - t_begin) / beat;  // beats since the first step
       // Weight follows the stepping foot out and back (pattern L out, L in, R out, R in).
-      const int k = std::clamp(static_cast<int>(std::floor(ph)), 0,
-                               static_cast<int>(a.events.size()) - 1);
+      const int k =
+          std::clamp(static_cast<int>(std::floor(ph)), 0, static_cast<int>(a.events.size()) - 1);
       const double sx = (k / 2) % 2 == 0 ? 1.0 : -1.0;
       const double frac = std::clamp(ph - k, 0.0, 1.0);
       const double out_w = k % 2 == 0 ? smoothstep(frac / 0.6) : 1.0 - smoothstep(frac / 0.6);
       c.pelvis_offset.x = sx * 0.5 * a.width_m * out_w * env;
       c.pelvis_offset.y = d.stand_pelvis_y_m -
-                          0.04 * d.leg_m * (0.5 - 0.5 * std::cos(2 * kPi * ph)) * env - 0.01 * d.leg_m * env;
+                          0.04 * d.leg_m * (0.5 - 0.5 * std::cos(2 * kPi * ph)) * env -
+                          0.01 * d.leg_m * env;
       const double sway = std::sin(kPi * ph);
       c.pelvis_lean = 0.1 * sway * env;
       c.spine_lean = -0.14 * sway * env;

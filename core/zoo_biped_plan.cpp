@@ -77,8 +77,8 @@ ActionSpec makeSpec(ActionKind kind, const Species& sp, Posture posture, Rng& rn
       break;
     }
     case ActionKind::kGallop:  // sprint
-      s.speed_mps = std::min(top, top * byPace(s.pace, 0.82, 0.9, 0.97, rng));
-      s.duration_s = rng.uniform(2.8, 3.6);
+      s.speed_mps = std::min(top, top * byPace(s.pace, 0.8, 0.86, 0.92, rng));
+      s.duration_s = rng.uniform(3.0, 4.0);
       s.turn_deg = drawArc(rng, 0.2, 45, 0.0, &s.duration_s);
       break;
     case ActionKind::kHop:
@@ -203,13 +203,13 @@ bool hasRepeats(ActionKind k) {
 
 std::vector<ActionKind> bipedActionsFor(const Species& s) {
   std::vector<ActionKind> kinds = {
-      ActionKind::kWalk,      ActionKind::kWalkBackward, ActionKind::kSidestep,
-      ActionKind::kTurnInPlace, ActionKind::kSit,        ActionKind::kLieDown,
-      ActionKind::kStandUp,   ActionKind::kLookAround,   ActionKind::kShake,
-      ActionKind::kStandStill, ActionKind::kWave,        ActionKind::kKick,
-      ActionKind::kPunch,     ActionKind::kCrouch,       ActionKind::kDance,
-      ActionKind::kClap,      ActionKind::kRaiseArms,    ActionKind::kBow,
-      ActionKind::kSquat,     ActionKind::kStretch};
+      ActionKind::kWalk,        ActionKind::kWalkBackward, ActionKind::kSidestep,
+      ActionKind::kTurnInPlace, ActionKind::kSit,          ActionKind::kLieDown,
+      ActionKind::kStandUp,     ActionKind::kLookAround,   ActionKind::kShake,
+      ActionKind::kStandStill,  ActionKind::kWave,         ActionKind::kKick,
+      ActionKind::kPunch,       ActionKind::kCrouch,       ActionKind::kDance,
+      ActionKind::kClap,        ActionKind::kRaiseArms,    ActionKind::kBow,
+      ActionKind::kSquat,       ActionKind::kStretch};
   if (s.hasGait("run")) {
     kinds.push_back(ActionKind::kTrot);  // jog
     kinds.push_back(ActionKind::kRun);
@@ -227,7 +227,9 @@ std::vector<ActionKind> bipedActionsFor(const Species& s) {
 
 std::vector<ActionSpec> planBipedActions(const Species& species, Rng& rng) {
   const std::vector<ActionKind> allowed = bipedActionsFor(species);
-  auto can = [&](ActionKind k) { return std::find(allowed.begin(), allowed.end(), k) != allowed.end(); };
+  auto can = [&](ActionKind k) {
+    return std::find(allowed.begin(), allowed.end(), k) != allowed.end();
+  };
   const double u = rng.uniform();
   const int n = u < 0.3 ? 1 : (u < 0.7 ? 2 : 3);
   std::vector<ActionSpec> plan;
@@ -253,11 +255,11 @@ std::vector<ActionSpec> planBipedActions(const Species& species, Rng& rng) {
       add(ActionKind::kJumpingJacks, 1);
       add(ActionKind::kSit, 1.5);
       add(ActionKind::kLieDown, 0.8);
-      for (ActionKind k : {ActionKind::kLookAround, ActionKind::kShake, ActionKind::kStandStill,
-                           ActionKind::kWave, ActionKind::kKick, ActionKind::kPunch,
-                           ActionKind::kCrouch, ActionKind::kDance, ActionKind::kClap,
-                           ActionKind::kRaiseArms, ActionKind::kBow, ActionKind::kSquat,
-                           ActionKind::kStretch})
+      for (ActionKind k :
+           {ActionKind::kLookAround, ActionKind::kShake, ActionKind::kStandStill, ActionKind::kWave,
+            ActionKind::kKick, ActionKind::kPunch, ActionKind::kCrouch, ActionKind::kDance,
+            ActionKind::kClap, ActionKind::kRaiseArms, ActionKind::kBow, ActionKind::kSquat,
+            ActionKind::kStretch})
         add(k, 1);
     } else {
       // Seated or lying: only what makes sense there, standing up most often.
@@ -297,7 +299,8 @@ std::vector<ActionSpec> planBipedActions(const Species& species, Rng& rng) {
         if (room < minDuration(kind)) break;
         // Arcs keep their turn rate when shortened.
         if (isLocomotion(kind)) spec.turn_deg *= room / spec.duration_s;
-        if (kind == ActionKind::kTurnInPlace) spec.turn_deg *= std::max(0.5, (room - 1.0) / (spec.duration_s - 1.0));
+        if (kind == ActionKind::kTurnInPlace)
+          spec.turn_deg *= std::max(0.5, (room - 1.0) / (spec.duration_s - 1.0));
         spec.duration_s = room;
       }
     }

@@ -83,6 +83,7 @@ double scheduleSteps(const Dims& d, const RootTrack& root, const std::vector<Act
                      int i0, int i1, bool from_clip_start, bool to_clip_end, double clip_end_s,
                      std::array<std::vector<Contact>, 2>* contacts) {
   auto& lists = *contacts;
+  const size_t first_new[2] = {lists[0].size(), lists[1].size()};
   int foot = firstSteppingFoot(slots[i0]);
   const BipedGait g0 = gaitFor(d, slots[i0].spec);
   double tau;
@@ -166,7 +167,53 @@ double scheduleSteps(const Dims& d, const RootTrack& root, const std::vector<Act
     }
     if (hop) foot = 1 - lead;  // the free foot is due: it must come down next
   }
-  if (to_clip_end) return clip_end_s;
+  // Safety net for abrupt speed changes (walk into sprint): a foot lifts before the body
+  // outruns it and lands only once the body is within reach, so a planted foot is never dragged.
+  const double limit = 0.6 * d.leg_m;
+  for (int f = 0; f < 2; ++f) {
+    for (size_t k = first_new[f]; k < lists[f].size(); ++k) {
+      Contact& c = lists[f][k];
+      if (!std::isfinite(c.t_on) || !std::isfinite(c.t_off)) continue;
+      auto dist = [&](double t) {
+        const Vec3 g = root.ground(t);
+        return std::hypot(c.ankle.x - g.x, c.ankle.z - g.z);
+      };
+      // Closest approach of the body to the foot; the lateral offset there is allowed on top.
+      double t_min = c.t_on, d_min = dist(c.t_on);
+      for (double t = c.t_on; t <= c.t_off; t += 0.0125) {
+        if (dist(t) < d_min) {
+          d_min = dist(t);
+          t_min = t;
+        }
+      }
+      const double reach = std::hypot(limit, d_min);
+      for (double t = t_min; t < c.t_off; t += 0.0125) {
+        if (dist(t) > reach) {
+          c.t_off = std::max(t, c.t_on + 0.08);
+          break;
+        }
+      }
+      for (double t = t_min; t > c.t_on; t -= 0.0125) {
+        if (dist(t) > reach) {
+          c.t_on = std::min(t, c.t_off - 0.08);
+          break;
+        }
+      }
+    }
+  }
+  if (to_clip_end) {
+    // A foot still in the air at the end (hop's free leg) gets a landing after the clip, so its
+    // swing spans every remaining frame.
+    for (auto& list : lists) {
+      if (std::isfinite(list.back().t_off)) {
+        Contact later = list.back();
+        later.t_on = std::max(clip_end_s, list.back().t_off) + 5.0;
+        later.t_off = kInf;
+        list.push_back(later);
+      }
+    }
+    return clip_end_s;
+  }
 
   // Settle: after the root has stopped, bring each foot that is airborne or out of place to a
   // standing foothold with a quick step; the others simply stay planted.

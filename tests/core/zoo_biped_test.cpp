@@ -31,20 +31,20 @@ double ankleFlatHeight(const Species& s) {
   return -restDirections(BodyPlan::kBiped)[kLeftFoot - 1].y * s.bones[kLeftFoot - 1];
 }
 
-// Documented per-frame displacement bound for any joint: 2.6x the build's top speed (a swinging
-// foot moves at up to ~2x the body's speed) or 14 leg lengths per second for fast limb gestures
-// (a kick or a punch), whichever is larger.
+// Documented per-frame displacement bound for any joint: 3.2x the build's top speed (a swinging
+// foot's ground speed peaks at ~1.8 / (1 - duty factor) times the body's: 2.5-3.1x when running)
+// or 14 leg lengths per second for fast limb gestures (a kick, a punch), whichever is larger.
 double stepBound_m(const Species& s) {
-  return std::max(2.6 * s.gait.top_speed_mps, 14.0 * legOf(s)) / kFps;
+  return std::max(3.2 * s.gait.top_speed_mps, 14.0 * legOf(s)) / kFps;
 }
 
 struct Metrics {
-  double max_slide_m = 0;        // planted foot joints, horizontal motion per frame
-  double min_y_m = 1e9;          // lowest joint over the clip
-  double max_bone_std_m = 0;     // std over time of any bone
-  double max_bone_err_m = 0;     // |length - species bone| in any frame
-  double max_step_m = 0;         // largest joint displacement between two frames
-  double frame0_offset_m = 0;    // pelvis x/z at frame 0
+  double max_slide_m = 0;      // planted foot joints, horizontal motion per frame
+  double min_y_m = 1e9;        // lowest joint over the clip
+  double max_bone_std_m = 0;   // std over time of any bone
+  double max_bone_err_m = 0;   // |length - species bone| in any frame
+  double max_step_m = 0;       // largest joint displacement between two frames
+  double frame0_offset_m = 0;  // pelvis x/z at frame 0
   double frame0_heading_deg = 0;
 };
 
@@ -65,7 +65,8 @@ Metrics measure(const Species& sp, const MotionClip& clip) {
     for (const Vec3& v : p) m.min_y_m = std::min(m.min_y_m, v.y);
     if (t + 1 < T) {
       const auto q = clip.frame(t + 1);
-      for (int j = 0; j < kNumJoints; ++j) m.max_step_m = std::max(m.max_step_m, (q[j] - p[j]).norm());
+      for (int j = 0; j < kNumJoints; ++j)
+        m.max_step_m = std::max(m.max_step_m, (q[j] - p[j]).norm());
       for (int k = 0; k < 4; ++k) {
         const int j = feet[k];
         // Planted: within 1 cm of the joint's flat-foot height in both frames.
@@ -77,7 +78,8 @@ Metrics measure(const Species& sp, const MotionClip& clip) {
   }
   for (int i = 0; i < kNumBones; ++i) {
     const double mean = sum[i] / T;
-    m.max_bone_std_m = std::max(m.max_bone_std_m, std::sqrt(std::max(0.0, sum2[i] / T - mean * mean)));
+    m.max_bone_std_m =
+        std::max(m.max_bone_std_m, std::sqrt(std::max(0.0, sum2[i] / T - mean * mean)));
   }
   const auto f0 = clip.frame(0);
   m.frame0_offset_m = std::hypot(f0[kPelvis].x, f0[kPelvis].z);
@@ -145,15 +147,15 @@ ActionSpec spec(ActionKind k, double dur, double speed = 0, double turn = 0, int
 
 // Checks every spec-level promise of one clip; returns the worst relative speed error and the
 // worst turn error (degrees) it saw.
-void checkAgainstPlan(const Species& sp, const std::vector<ActionSpec>& plan, const MotionClip& clip,
-                      double* worst_speed_rel, double* worst_turn_deg) {
+void checkAgainstPlan(const Species& sp, const std::vector<ActionSpec>& plan,
+                      const MotionClip& clip, double* worst_speed_rel, double* worst_turn_deg) {
   const auto w = windows(plan);
   const auto h = headings(clip);
   for (size_t i = 0; i < plan.size(); ++i) {
     const ActionSpec& a = plan[i];
     const int last = std::min(w[i].f1, clip.frames - 1);
     INFO(sp.id << " action " << i << " " << actionName(a.kind) << " speed " << a.speed_mps
-                << " turn " << a.turn_deg << " dur " << a.duration_s);
+               << " turn " << a.turn_deg << " dur " << a.duration_s);
     const double turned = h[last] - h[w[i].f0];
     const double want = turns(a.kind) ? a.turn_deg : 0.0;
     const double turn_err = std::abs(turned - want);
@@ -246,8 +248,7 @@ TEST_CASE("biped zoo: random plans are 1-3 actions, 2-10 s, posture-consistent",
   CHECK(seen.size() >= 25);  // every kind the planner knows shows up
 }
 
-TEST_CASE("biped zoo: random clips are physically sane and do what the plan says",
-          "[zoo][biped]") {
+TEST_CASE("biped zoo: random clips are physically sane and do what the plan says", "[zoo][biped]") {
   Metrics worst;
   double worst_speed = 0, worst_turn = 0;
   for (const Species* s : humans()) {
@@ -274,10 +275,9 @@ TEST_CASE("biped zoo: random clips are physically sane and do what the plan says
     }
   }
   WARN("random clips: max slide " << worst.max_slide_m * 100 << " cm/frame, min y "
-                                  << worst.min_y_m * 100 << " cm, bone std "
-                                  << worst.max_bone_std_m << " m, max step/bound "
-                                  << worst.max_step_m << ", speed err " << worst_speed * 100
-                                  << " %, turn err " << worst_turn << " deg");
+                                  << worst.min_y_m * 100 << " cm, bone std " << worst.max_bone_std_m
+                                  << " m, max step/bound " << worst.max_step_m << ", speed err "
+                                  << worst_speed * 100 << " %, turn err " << worst_turn << " deg");
 }
 
 TEST_CASE("biped zoo: every action kind alone, on every build", "[zoo][biped]") {
@@ -304,7 +304,8 @@ TEST_CASE("biped zoo: every action kind alone, on every build", "[zoo][biped]") 
         {spec(ActionKind::kWave, 3, 0, 0, 4, Side::kRight), spec(ActionKind::kClap, 3, 0, 0, 5)},
         {spec(ActionKind::kKick, 3.5, 0, 0, 2, Side::kLeft),
          spec(ActionKind::kPunch, 3, 0, 0, 4, Side::kBoth)},
-        {spec(ActionKind::kCrouch, 3), spec(ActionKind::kBow, 3), spec(ActionKind::kSquat, 4, 0, 0, 2)},
+        {spec(ActionKind::kCrouch, 3), spec(ActionKind::kBow, 3),
+         spec(ActionKind::kSquat, 4, 0, 0, 2)},
         {spec(ActionKind::kJumpingJacks, 4, 0, 0, 4), spec(ActionKind::kDance, 4)},
         {spec(ActionKind::kRaiseArms, 2.5), spec(ActionKind::kStretch, 4),
          spec(ActionKind::kShake, 2.5)},
@@ -369,7 +370,8 @@ TEST_CASE("biped zoo: a run has flight phases and a walk has none", "[zoo][biped
     int n = 0;
     for (int t = 10; t < c.frames - 10; ++t) {
       double lowest = 1e9;
-      for (int j : {kLeftAnkle, kRightAnkle, kLeftFoot, kRightFoot}) lowest = std::min(lowest, c.joint(t, j).y);
+      for (int j : {kLeftAnkle, kRightAnkle, kLeftFoot, kRightFoot})
+        lowest = std::min(lowest, c.joint(t, j).y);
       if (lowest > 0.015) ++n;
     }
     return n;
@@ -401,7 +403,9 @@ TEST_CASE("biped zoo: synthesis takes a few milliseconds per clip", "[zoo][biped
     const auto plan = planBipedActions(man, rng);
     frames += synthesizeBiped(man, plan, rng).frames;
   }
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / n;
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() /
+      n;
   WARN("biped synthesis: " << ms << " ms per clip (" << frames / n << " frames on average)");
   // 2,000 clips a minute on one core leaves 30 ms per clip for everything; motion gets a tenth.
   CHECK(ms < 5.0);
