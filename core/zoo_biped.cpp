@@ -51,7 +51,16 @@ struct SegmentMotion {
     cruise(k + 1, &bf, &bs);
     const auto& s = *slots;
     const double room = 0.8 * std::min(s[k].t1 - s[k].t0, s[k + 1].t1 - s[k + 1].t0);
-    return std::min(std::clamp(std::hypot(bf - af, bs - as) / 3.0, 0.5, 2.0), room);
+    return std::min(std::clamp(std::hypot(bf - af, bs - as) / 4.0, 0.5, 1.6), room);
+  }
+  // Fraction of that window inside slots[k]: the faster action takes most of the change, so a
+  // walk before a sprint stays a walk (and keeps its mean speed).
+  double share(int k) const {
+    double af, as, bf, bs;
+    cruise(k, &af, &as);
+    cruise(k + 1, &bf, &bs);
+    const double a = std::hypot(af, as), b = std::hypot(bf, bs);
+    return std::clamp(a / std::max(a + b, 1e-6), 0.15, 0.85);
   }
 
   void operator()(double t, double* v_fwd, double* v_side, double* heading) const {
@@ -72,18 +81,18 @@ struct SegmentMotion {
     // Velocity, with ramps from/to standing at the segment ends and between actions.
     double vf, vs;
     cruise(k, &vf, &vs);
-    if (k > i && t < a.t0 + 0.5 * betweenRamp(k - 1)) {
+    if (k > i && t < a.t0 + (1.0 - share(k - 1)) * betweenRamp(k - 1)) {
       double pf, ps;
       cruise(k - 1, &pf, &ps);
       const double r = betweenRamp(k - 1);
-      const double w = smoothstep((t - (a.t0 - 0.5 * r)) / r);
+      const double w = smoothstep((t - (a.t0 - share(k - 1) * r)) / r);
       vf = lerpD(pf, vf, w);
       vs = lerpD(ps, vs, w);
-    } else if (k < j && t >= a.t1 - 0.5 * betweenRamp(k)) {
+    } else if (k < j && t >= a.t1 - share(k) * betweenRamp(k)) {
       double nf, ns;
       cruise(k + 1, &nf, &ns);
       const double r = betweenRamp(k);
-      const double w = smoothstep((t - (a.t1 - 0.5 * r)) / r);
+      const double w = smoothstep((t - (a.t1 - share(k) * r)) / r);
       vf = lerpD(vf, nf, w);
       vs = lerpD(vs, ns, w);
     }
@@ -185,7 +194,7 @@ MotionClip synthesizeBiped(const Species& species, const std::vector<ActionSpec>
           const double max_scale = std::max(1.0, d.top_mps / s.spec.speed_mps);
           if (mean > 1e-6) {
             s.cruise_scale =
-                std::clamp(s.cruise_scale * s.spec.speed_mps / mean, 1.0, std::min(1.5, max_scale));
+                std::clamp(s.cruise_scale * s.spec.speed_mps / mean, 0.7, std::min(1.5, max_scale));
           }
           s.motion_spec.speed_mps = s.spec.speed_mps * s.cruise_scale;
         }

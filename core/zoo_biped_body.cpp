@@ -196,7 +196,7 @@ FootFrame evalFoot(const Dims& d, const std::vector<Contact>& contacts, const Ro
       const Vec3 a_loc = worldToBodyAt(r, a_ankle), b_loc = worldToBodyAt(r, b_ankle);
       const double hx = std::abs(d.hip_offset[kLeft].x);
       const Vec3 chamber{sx * hx, d.ankle_height_m + 0.42 * d.leg_m, 0.25 * d.leg_m};
-      const Vec3 extend{sx * 0.5 * hx, d.ankle_height_m + 0.58 * d.leg_m, 0.80 * d.leg_m};
+      const Vec3 extend{sx * 0.5 * hx, d.ankle_height_m + 0.63 * d.leg_m, 0.9 * d.leg_m};
       const double kt[5] = {0.0, 0.32, 0.5, 0.66, 1.0};
       const Vec3 kp[5] = {a_loc, chamber, extend, chamber, b_loc};
       double xs[5], ys[5], zs[5];
@@ -421,8 +421,9 @@ void solvePose(const Dims& d, const RootSample& root, const Controls& c,
     const int ankle = s == kLeft ? kLeftAnkle : kRightAnkle;
     const int toe = s == kLeft ? kLeftFoot : kRightFoot;
     const double sx = s == kLeft ? 1.0 : -1.0;
-    // Knees bend forward over the foot, a little outward.
-    const Vec3 pole = rotateY({sx * 0.12, 0, 1}, feet[s].yaw);
+    // Knees bend forward over the foot, a little outward; the upward part only matters when the
+    // leg points forward (seated with the knees up, kicks), where "forward" lies along the leg.
+    const Vec3 pole = rotateY({sx * 0.12, 0.6, 1}, feet[s].yaw);
     const TwoBoneResult leg = solveTwoBone(p[hip], d.thigh_m, d.shank_m, feet[s].ankle, pole);
     placeBone(p, b, knee, leg.mid - p[hip]);
     placeBone(p, b, ankle, leg.end - p[knee]);

@@ -77,8 +77,10 @@ ActionSpec makeSpec(ActionKind kind, const Species& sp, Posture posture, Rng& rn
       break;
     }
     case ActionKind::kGallop:  // sprint
-      s.speed_mps = std::min(top, top * byPace(s.pace, 0.8, 0.86, 0.92, rng));
-      s.duration_s = rng.uniform(3.0, 4.0);
+      // Sprints stay below ~0.88 of the top speed so that the acceleration from a standstill
+      // still fits in the action at a mean of speed_mps.
+      s.speed_mps = top * std::min(0.88, byPace(s.pace, 0.76, 0.81, 0.86, rng));
+      s.duration_s = rng.uniform(3.4, 4.5);
       s.turn_deg = drawArc(rng, 0.2, 45, 0.0, &s.duration_s);
       break;
     case ActionKind::kHop:
@@ -262,13 +264,13 @@ std::vector<ActionSpec> planBipedActions(const Species& species, Rng& rng) {
             ActionKind::kStretch})
         add(k, 1);
     } else {
-      // Seated or lying: only what makes sense there, standing up most often.
+      // Seated or lying: only what makes sense there, standing up most often. (The synthesiser
+      // also handles sit -> lie down, but plans keep to the list the captions expect.)
       add(ActionKind::kStandUp, 3);
       add(ActionKind::kLookAround, 1);
       add(ActionKind::kWave, 1);
       add(ActionKind::kClap, 0.7);
       add(ActionKind::kStandStill, 1);
-      if (posture == Posture::kSeated) add(ActionKind::kLieDown, 1);
     }
     double sum = 0;
     for (const Choice& c : choices) sum += c.weight;

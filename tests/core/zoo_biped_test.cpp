@@ -231,7 +231,7 @@ TEST_CASE("biped zoo: random plans are 1-3 actions, 2-10 s, posture-consistent",
         if (down) {
           const bool ok = a.kind == ActionKind::kStandUp || a.kind == ActionKind::kLookAround ||
                           a.kind == ActionKind::kWave || a.kind == ActionKind::kClap ||
-                          a.kind == ActionKind::kStandStill || a.kind == ActionKind::kLieDown;
+                          a.kind == ActionKind::kStandStill;
           CHECK(ok);
         }
         if (a.kind == ActionKind::kSit || a.kind == ActionKind::kLieDown) down = true;
