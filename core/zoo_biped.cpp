@@ -25,7 +25,8 @@ double turnProfile(double u, int n) {
   return s * (n + 1) / n;
 }
 
-double rampSeconds(double speed_mps) { return std::clamp(0.35 + 0.12 * speed_mps, 0.4, 1.2); }
+// Time to reach / leave a speed from / to a standstill (about 5-6 m/s^2 at a sprint).
+double rampSeconds(double speed_mps) { return std::clamp(0.35 + 0.1 * speed_mps, 0.4, 1.0); }
 
 bool appliesTurn(const ActionSlot& s) { return s.stepping || s.spec.kind == ActionKind::kJump; }
 

@@ -181,9 +181,16 @@ FootFrame evalFoot(const Dims& d, const std::vector<Contact>& contacts, const Ro
                             -0.22 * d.leg_m};
       const double ramp = std::min(0.22, 0.4 * span);
       const double w = smoothstep((t - c.t_off) / ramp) * smoothstep((n.t_on - t) / ramp);
+      // Horizontally the foot leaves the floor point a little after lifting and is over its
+      // landing point a little before touching down, so it never drags along the floor.
+      const double margin = 0.25 * ramp;
+      const double w_h = smoothstep((t - c.t_off - margin) / (ramp - margin)) *
+                         smoothstep((n.t_on - t - margin) / (ramp - margin));
       const Vec3 ground_path{
           p.x, lerpD(a_ankle.y, b_ankle.y, u) + 0.3 * c.lift_m * std::sin(kPi * u), p.z};
-      p = lerp(ground_path, bodyToWorldAt(r, hold_local), w);
+      const Vec3 held = bodyToWorldAt(r, hold_local);
+      p = {lerpD(ground_path.x, held.x, w_h), lerpD(ground_path.y, held.y, w),
+           lerpD(ground_path.z, held.z, w_h)};
       yaw = lerpAngle(yaw, r.heading + sx * 0.1, w);
       pitch = lerpD(pitch, -0.45, w);
       break;

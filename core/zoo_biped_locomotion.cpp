@@ -132,6 +132,8 @@ BipedGait gaitFor(const Dims& d, const ActionSpec& spec) {
       break;
   }
   g.stride_m = v * g.cycle_s;
+  // Small people still clear the floor by a few centimetres.
+  g.lift_m = std::max(g.lift_m, 0.035);
   return g;
 }
 

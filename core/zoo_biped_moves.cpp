@@ -192,7 +192,7 @@ double addMoveContacts(const FootWork& w, const ActionSlot& a) {
         const bool out = k % 2 == 0;
         const double lo = a.events[k], td = lo + 0.6 * beat;
         Contact c = contactAt(d, f, *w.root, td, out ? 2.0 * a.width_m : 0.0);
-        pushContact(&lists[f], c, 0.6 * beat, Swing::kStep, 0.07 * d.leg_m);
+        pushContact(&lists[f], c, 0.6 * beat, Swing::kStep, std::max(0.07 * d.leg_m, 0.035));
       }
       return a.events.empty() ? a.t_start : a.events.back() + 0.6 * beat + 0.05;
     }
@@ -254,13 +254,14 @@ Controls moveControls(const Dims& d, const ActionSlot& a, double t) {
       const double y_to = stand + 0.6 * heelRise(d, -0.4), y_ld = stand + 0.6 * heelRise(d, -0.3);
       const double dip = 0.04 * d.leg_m;
       double y = stand, open = 0;
-      // Transitions in time order: the last one that has started decides the arm opening.
       for (int r = 0; r < n; ++r) {
         for (int half = 0; half < 2; ++half) {
           const double to = a.events[4 * r + 2 * half], ld = a.events[4 * r + 2 * half + 1];
-          if (t >= to - 0.05) {
-            const double w = smoothstep((t - to + 0.05) / (ld - to + 0.2));
-            open = half == 0 ? w : 1.0 - w;
+          if (half == 0) {
+            // Arms sweep up and down once per jack, widest in the middle of the wide stance.
+            const double period = a.events[4 * r + 2] - to + (a.events[4 * r + 2] - to);
+            const double ph = (t - to + 0.2 * period) / period;
+            if (ph > 0 && ph < 1) open = 0.5 - 0.5 * std::cos(2 * kPi * ph);
           }
           if (t >= to - 0.12 && t < to) {
             const double v = (t - to + 0.12) / 0.12;  // dip, then rise onto the toes

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/motion_clip.h"
 #include "core/zoo_biped.h"
 #include "core/zoo_biped_internal.h"
 
@@ -72,7 +73,7 @@ ActionSpec makeSpec(ActionKind kind, const Species& sp, Posture posture, Rng& rn
       const double fast = std::max(1.3 * jog, 0.7 * top);
       s.speed_mps = byPace(s.pace, 1.18 * jog, 0.5 * (1.18 * jog + fast), fast, rng);
       s.speed_mps = std::min(s.speed_mps, 0.85 * top);
-      s.duration_s = rng.uniform(2.8, 4.0);
+      s.duration_s = rng.uniform(3.2, 4.5);
       s.turn_deg = drawArc(rng, 0.3, 90, 0.0, &s.duration_s);
       break;
     }
@@ -284,7 +285,7 @@ std::vector<ActionSpec> planBipedActions(const Species& species, Rng& rng) {
       pick -= c.weight;
     }
     ActionSpec spec = makeSpec(kind, species, posture, rng);
-    const double room = kMaxClip_s - total;
+    const double room = std::round((kMaxClip_s - total) * kFps) / kFps;
     if (spec.duration_s > room) {
       if (hasRepeats(kind)) {
         // Drop repeats until it fits, keeping the per-repeat time.
@@ -298,7 +299,8 @@ std::vector<ActionSpec> planBipedActions(const Species& species, Rng& rng) {
           spec.speed_mps = per_jump_m * spec.repeats / std::min(spec.duration_s, room);
       }
       if (spec.duration_s > room) {
-        if (room < minDuration(kind)) break;
+        // Squeezing would make the repeats too fast to be natural.
+        if (room < minDuration(kind) || hasRepeats(kind)) break;
         // Arcs keep their turn rate when shortened.
         if (isLocomotion(kind)) spec.turn_deg *= room / spec.duration_s;
         if (kind == ActionKind::kTurnInPlace)
@@ -307,6 +309,8 @@ std::vector<ActionSpec> planBipedActions(const Species& species, Rng& rng) {
       }
     }
     spec.turn_deg = std::round(spec.turn_deg);
+    // Whole frames, so the clip length is exactly the sum of the durations.
+    spec.duration_s = std::min(std::round(spec.duration_s * kFps) / kFps, room);
     plan.push_back(spec);
     total += spec.duration_s;
     prev = kind;

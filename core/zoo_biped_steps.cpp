@@ -85,7 +85,7 @@ double scheduleSteps(const Dims& d, const RootTrack& root, const std::vector<Act
   auto& lists = *contacts;
   const size_t first_new[2] = {lists[0].size(), lists[1].size()};
   int foot = firstSteppingFoot(slots[i0]);
-  const BipedGait g0 = gaitFor(d, slots[i0].spec);
+  const BipedGait g0 = gaitFor(d, slots[i0].motion_spec);
   double tau;
   if (from_clip_start) {
     tau = -g0.cycle_s;  // start mid-stride: the first contacts lie before frame 0
@@ -95,11 +95,14 @@ double scheduleSteps(const Dims& d, const RootTrack& root, const std::vector<Act
   CycleEvent ev[4];
   for (int i = i0; i <= i1; ++i) {
     const ActionSlot& slot = slots[i];
-    const BipedGait g = gaitFor(d, slot.spec);
+    const BipedGait g = gaitFor(d, slot.motion_spec);
     const int n = cycleEvents(slot.spec, g, ev);
     const bool hop = slot.spec.kind == ActionKind::kHop;
     const double t_end = (i == i1 && to_clip_end) ? clip_end_s + 1.5 : slot.t1;
     const double T = g.cycle_s;
+    double cruise_f, cruise_s;
+    cruiseVelocity(slot.motion_spec, &cruise_f, &cruise_s);
+    const double cruise = std::hypot(cruise_f, cruise_s);
     int lead = foot;
     if (hop) {
       lead = hopFoot(slot.spec, foot);
@@ -123,7 +126,16 @@ double scheduleSteps(const Dims& d, const RootTrack& root, const std::vector<Act
           stop = true;
           break;
         }
-        const double dur = ev[e].dur * T;
+        double dur = ev[e].dur * T;
+        const bool runs = g.running && !hop && slot.spec.kind != ActionKind::kSkip;
+        if (runs) {
+          // Running slowly (starting, stopping) means longer contacts: no flight at a jog's
+          // first and last strides, double support instead.
+          const RootSample r = root.at(t_on);
+          const double k =
+              std::clamp(std::hypot(r.v_fwd, r.v_side) / std::max(cruise, 0.1), 0.0, 1.0);
+          dur = lerpD(0.62, ev[e].dur, k) * T;
+        }
         const double lift = g.lift_m * ev[e].lift_after;
         Contact c = foothold(d, root, g, f, t_on, dur, lift);
         if (slot.spec.kind == ActionKind::kSkip && (e == 1 || e == 3) && !lists[f].empty()) {
@@ -144,7 +156,8 @@ double scheduleSteps(const Dims& d, const RootTrack& root, const std::vector<Act
           pe = pe == 0 ? n - 1 : pe - 1;
           if (pe == n - 1) back += 1.0;
         } while (ev[pe].foot_rel != ev[e].foot_rel);
-        const double swing = std::max(0.05, ev[e].on + back - ev[pe].on - ev[pe].dur) * T;
+        const double swing =
+            runs ? T - dur : std::max(0.05, ev[e].on + back - ev[pe].on - ev[pe].dur) * T;
         pushContact(&lists[f], c, swing, Swing::kStep, g.lift_m);
         if (from_clip_start && lists[f].size() == 1) lists[f][0].t_on = -kInf;
         if (first_hop) {
@@ -165,7 +178,16 @@ double scheduleSteps(const Dims& d, const RootTrack& root, const std::vector<Act
         }
       }
     }
-    if (hop) foot = 1 - lead;  // the free foot is due: it must come down next
+    if (hop && !lists[lead].empty() && lists[lead].back().t_on >= tau0) {
+      // Leaving a hop: the hop foot stays down after its last landing and the free foot comes
+      // down beside it during that stance, so there is no last flight with both feet up.
+      Contact& last = lists[lead].back();
+      last.t_off = kInf;
+      tau = last.t_on + 0.3 * T;
+      foot = 1 - lead;
+    } else if (hop) {
+      foot = 1 - lead;
+    }
   }
   // Safety net for abrupt speed changes (walk into sprint): a foot lifts before the body
   // outruns it and lands only once the body is within reach, so a planted foot is never dragged.
@@ -221,10 +243,14 @@ double scheduleSteps(const Dims& d, const RootTrack& root, const std::vector<Act
   const RootSample r_end = root.at(t_stop);
   const Vec3 ground{r_end.x, 0, r_end.z};
   const double swing = 0.3 * std::sqrt(d.size), spacing = 0.32 * std::sqrt(d.size);
-  double t = std::max(tau, t_stop - 0.1);
+  // The foot that touched down last stays down (its next step was never scheduled), so the
+  // stop never ends on a flight; the other foot comes down first.
+  const int anchor = lists[kLeft].back().t_on >= lists[kRight].back().t_on ? kLeft : kRight;
+  if (lists[anchor].back().swing_after != Swing::kHold) lists[anchor].back().t_off = kInf;
+  double t = std::max({tau, t_stop - 0.1, lists[1 - anchor].back().t_on + 0.15});
   double settled = t_stop;
   for (int k = 0; k < 2; ++k) {
-    const int f = k == 0 ? foot : 1 - foot;
+    const int f = k == 0 ? 1 - anchor : anchor;
     Contact target = standingContact(d, f, ground, r_end.heading);
     Contact& last = lists[f].back();
     const bool airborne = last.t_off < t + 0.02;
@@ -232,7 +258,7 @@ double scheduleSteps(const Dims& d, const RootTrack& root, const std::vector<Act
                            std::abs(wrapAngle(last.yaw - target.yaw)) > 0.08;
     if (airborne || misplaced) {
       target.t_on = t;
-      pushContact(&lists[f], target, swing, Swing::kStep, 0.06 * d.leg_m);
+      pushContact(&lists[f], target, swing, Swing::kStep, std::max(0.06 * d.leg_m, 0.035));
       settled = t;
       t += spacing;
     } else {

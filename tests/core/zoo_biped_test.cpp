@@ -252,7 +252,7 @@ TEST_CASE("biped zoo: random clips are physically sane and do what the plan says
   Metrics worst;
   double worst_speed = 0, worst_turn = 0;
   for (const Species* s : humans()) {
-    for (uint64_t seed = 0; seed < 60; ++seed) {
+    for (uint64_t seed = 0; seed < 300; ++seed) {
       Rng plan_rng(seed * 7 + 1), motion_rng(seed * 7 + 2);
       const auto plan = planBipedActions(*s, plan_rng);
       const MotionClip clip = synthesizeBiped(*s, plan, motion_rng);
