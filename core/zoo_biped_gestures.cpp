@@ -67,8 +67,9 @@ Controls gestureControls(const Dims& d, const ActionSlot& a, double t) {
       const double ready = std::min(0.35, 0.2 * dur);
       const double env = envelope(t, t0, t1, ready, ready);
       const double ph = std::clamp((t - t0 - ready) / (dur - 2 * ready), 0.0, 1.0) * reps;
-      // Hands meet on the midline once per repeat (gap 0 at integer phases).
-      const double open = 0.5 - 0.5 * std::cos(2 * kPi * ph);
+      // Hands meet on the midline once per repeat (in the middle of each repeat), and are
+      // apart at the start and the end.
+      const double open = 0.5 + 0.5 * std::cos(2 * kPi * ph);
       const double half_gap = 0.02 * d.size + 0.16 * arm * std::sqrt(open);
       Controls clap = c;
       for (int s = 0; s < 2; ++s) {

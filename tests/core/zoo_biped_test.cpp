@@ -410,3 +410,170 @@ TEST_CASE("biped zoo: synthesis takes a few milliseconds per clip", "[zoo][biped
   // 2,000 clips a minute on one core leaves 30 ms per clip for everything; motion gets a tenth.
   CHECK(ms < 5.0);
 }
+
+namespace {
+
+double horiz(const Vec3& a, const Vec3& b) { return std::hypot(a.x - b.x, a.z - b.z); }
+
+// Frame t in the body frame of frame t: x left, z forward, relative to the pelvis.
+Vec3 local(const MotionClip& c, int t, int j) {
+  const auto p = c.frame(t);
+  const double h = facingHeading(p.data());
+  return rotateY(p[j] - Vec3{p[kPelvis].x, 0, p[kPelvis].z}, -h);
+}
+
+// Number of separate runs of frames where pred(t) holds.
+template <typename Pred>
+int runs(int f0, int f1, Pred pred) {
+  int n = 0;
+  bool on = false;
+  for (int t = f0; t < f1; ++t) {
+    const bool p = pred(t);
+    if (p && !on) ++n;
+    on = p;
+  }
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("biped zoo: walk cadence and duty factor follow speed and leg length", "[zoo][biped]") {
+  for (const char* id : {"human_adult_man", "human_toddler_2y"}) {
+    const Species& s = builtinSpecies().at(id);
+    Rng rng(9);
+    const double v = s.gait.walk_speed_mps;
+    const MotionClip c = synthesizeBiped(s, {spec(ActionKind::kWalk, 8, v)}, rng);
+    const double flat = ankleFlatHeight(s);
+    auto down = [&](int t, int side) {
+      return c.joint(t, side ? kRightFoot : kLeftFoot).y < 0.005 ||
+             c.joint(t, side ? kRightAnkle : kLeftAnkle).y < flat + 0.005;
+    };
+    int contacts = 0, strikes = 0;
+    for (int t = 20; t < c.frames - 20; ++t) {
+      contacts += down(t, 0) + down(t, 1);
+      strikes += down(t, 0) && !down(t - 1, 0);
+    }
+    const double seconds = (c.frames - 40) / static_cast<double>(kFps);
+    const double duty = contacts / (2.0 * (c.frames - 40));
+    const double stride_hz = strikes / seconds;
+    // Alexander: stride = 2.3 h Fr^0.3 with Fr = v^2 / (g h).
+    const double h = s.hip_height_m;
+    const double predicted_hz = v / (2.3 * h * std::pow(v * v / (9.81 * h), 0.3));
+    INFO(id << " duty " << duty << " stride " << stride_hz << " Hz, predicted " << predicted_hz);
+    CHECK(duty > 0.52);
+    CHECK(duty < 0.75);
+    CHECK(stride_hz == Approx(predicted_hz).epsilon(0.2));
+    // Vertical bob of a walk: a few centimetres, scaled with leg length.
+    double lo = 1e9, hi = -1e9;
+    for (int t = 20; t < c.frames - 20; ++t) {
+      lo = std::min(lo, c.joint(t, kPelvis).y);
+      hi = std::max(hi, c.joint(t, kPelvis).y);
+    }
+    CHECK(hi - lo > 0.015 * h);
+    CHECK(hi - lo < 0.12 * h);
+  }
+}
+
+TEST_CASE("biped zoo: gestures and postures do what their names say", "[zoo][biped]") {
+  for (const char* id : {"human_adult_man", "human_child_8y", "human_toddler_2y"}) {
+    const Species& s = builtinSpecies().at(id);
+    const double leg = legOf(s);
+    const double arm = s.bones[kLeftElbow - 1] + s.bones[kLeftWrist - 1];
+    INFO(id);
+    Rng rng(21);
+    {  // Kick with the left leg, twice: the foot goes up in front, twice; the right stays down.
+      const MotionClip c =
+          synthesizeBiped(s, {spec(ActionKind::kKick, 3.5, 0, 0, 2, Side::kLeft)}, rng);
+      const int kicks = runs(0, c.frames, [&](int t) {
+        const Vec3 a = local(c, t, kLeftAnkle);
+        return a.z > 0.5 * leg && a.y > 0.45 * leg;
+      });
+      CHECK(kicks == 2);
+      double right_max = 0;
+      for (int t = 0; t < c.frames; ++t) right_max = std::max(right_max, c.joint(t, kRightAnkle).y);
+      CHECK(right_max < ankleFlatHeight(s) + 0.01);
+    }
+    {  // Punches with both hands alternate: left, right, left.
+      const MotionClip c =
+          synthesizeBiped(s, {spec(ActionKind::kPunch, 3, 0, 0, 3, Side::kBoth)}, rng);
+      auto out = [&](int t, int wrist, int shoulder) {
+        const Vec3 w = local(c, t, wrist), sh = local(c, t, shoulder);
+        return w.z - sh.z > 0.8 * arm;
+      };
+      CHECK(runs(0, c.frames, [&](int t) { return out(t, kLeftWrist, kLeftShoulder); }) == 2);
+      CHECK(runs(0, c.frames, [&](int t) { return out(t, kRightWrist, kRightShoulder); }) == 1);
+    }
+    {  // Claps: the hands meet `repeats` times.
+      const MotionClip c = synthesizeBiped(s, {spec(ActionKind::kClap, 3, 0, 0, 4)}, rng);
+      const int claps = runs(0, c.frames, [&](int t) {
+        return (c.joint(t, kLeftWrist) - c.joint(t, kRightWrist)).norm() < 0.12 * arm;
+      });
+      CHECK(claps == 4);
+    }
+    {  // Squats: the pelvis goes down by more than a quarter leg `repeats` times.
+      const MotionClip c = synthesizeBiped(s, {spec(ActionKind::kSquat, 5, 0, 0, 3)}, rng);
+      const double stand = c.joint(0, kPelvis).y;
+      CHECK(runs(0, c.frames, [&](int t) { return c.joint(t, kPelvis).y < stand - 0.25 * leg; }) ==
+            3);
+    }
+    {  // Jumping jacks: feet wide and hands above the head, `repeats` times.
+      const MotionClip c = synthesizeBiped(s, {spec(ActionKind::kJumpingJacks, 4, 0, 0, 3)}, rng);
+      const double hips = (c.joint(0, kLeftHip) - c.joint(0, kRightHip)).norm();
+      const int jacks = runs(0, c.frames, [&](int t) {
+        return horiz(c.joint(t, kLeftAnkle), c.joint(t, kRightAnkle)) > hips + 0.3 * leg &&
+               c.joint(t, kLeftWrist).y > c.joint(t, kHead).y &&
+               c.joint(t, kRightWrist).y > c.joint(t, kHead).y;
+      });
+      CHECK(jacks == 3);
+    }
+    {  // Sit, lie down, stand up: pelvis on the floor, then the back on the floor, then standing.
+      const MotionClip c =
+          synthesizeBiped(s,
+                          {spec(ActionKind::kSit, 3), spec(ActionKind::kLieDown, 3),
+                           spec(ActionKind::kStandUp, 3.5)},
+                          rng);
+      const double stand = c.joint(0, kPelvis).y;
+      CHECK(c.joint(55, kPelvis).y < 0.3 * stand);
+      CHECK(c.joint(55, kSpine3).y > c.joint(55, kPelvis).y + 0.15 * leg);    // sitting up
+      CHECK(c.joint(115, kSpine3).y < c.joint(115, kPelvis).y + 0.15 * leg);  // lying back
+      CHECK(c.joint(115, kHead).y < 0.35 * stand);
+      CHECK(c.joint(c.frames - 1, kPelvis).y > 0.95 * stand);
+    }
+    {  // Turning on the spot: steps, but the pelvis stays put.
+      const MotionClip c = synthesizeBiped(s, {spec(ActionKind::kTurnInPlace, 3, 0, 180)}, rng);
+      double wander = 0, step = 0;
+      for (int t = 0; t < c.frames; ++t) {
+        wander = std::max(wander, horiz(c.joint(t, kPelvis), c.joint(0, kPelvis)));
+        step = std::max(step, horiz(c.joint(t, kLeftAnkle), c.joint(0, kLeftAnkle)));
+      }
+      CHECK(wander < 0.25 * leg);
+      CHECK(step > 0.1 * leg);
+    }
+    {  // Looking around: the head turns well to both sides relative to the shoulders.
+      const MotionClip c = synthesizeBiped(s, {spec(ActionKind::kLookAround, 4)}, rng);
+      double left = 0, right = 0;
+      for (int t = 0; t < c.frames; ++t) {
+        const Vec3 face = local(c, t, kHead) - local(c, t, kNeck);
+        const double yaw = radToDeg(std::atan2(face.x, face.z));
+        left = std::max(left, yaw);
+        right = std::min(right, yaw);
+      }
+      CHECK(left > 25);
+      CHECK(right < -25);
+    }
+    {  // Hopping on the right leg: the left foot stays off the floor in the middle of the hop.
+      const MotionClip c =
+          synthesizeBiped(s, {spec(ActionKind::kHop, 3, 0.5 * leg, 0, 1, Side::kRight)}, rng);
+      double lowest = 1e9;
+      for (int t = 15; t < c.frames - 15; ++t) lowest = std::min(lowest, c.joint(t, kLeftFoot).y);
+      CHECK(lowest > 0.05 * leg);
+    }
+    {  // A bow brings the head down and forward.
+      const MotionClip c = synthesizeBiped(s, {spec(ActionKind::kBow, 3)}, rng);
+      const double head0 = c.joint(0, kHead).y;
+      double lowest = 1e9;
+      for (int t = 0; t < c.frames; ++t) lowest = std::min(lowest, c.joint(t, kHead).y);
+      CHECK(lowest < head0 - 0.1 * leg);
+    }
+  }
+}
