@@ -119,6 +119,11 @@ Controls rawControls(const Dims& d, const ActionSlot& a, const BipedGait& g, con
 
 }  // namespace
 
+double bipedMaxJointStep_m(const Species& species) {
+  const double leg = species.bones[kLeftKnee - 1] + species.bones[kLeftAnkle - 1];
+  return std::max(3.2 * species.gait.top_speed_mps, 14.0 * leg) / kFps;
+}
+
 MotionClip synthesizeBiped(const Species& species, const std::vector<ActionSpec>& plan_in,
                            Rng& rng) {
   std::vector<ActionSpec> plan = plan_in;

@@ -31,12 +31,8 @@ double ankleFlatHeight(const Species& s) {
   return -restDirections(BodyPlan::kBiped)[kLeftFoot - 1].y * s.bones[kLeftFoot - 1];
 }
 
-// Documented per-frame displacement bound for any joint: 3.2x the build's top speed (a swinging
-// foot's ground speed peaks at ~1.8 / (1 - duty factor) times the body's: 2.5-3.1x when running)
-// or 14 leg lengths per second for fast limb gestures (a kick, a punch), whichever is larger.
-double stepBound_m(const Species& s) {
-  return std::max(3.2 * s.gait.top_speed_mps, 14.0 * legOf(s)) / kFps;
-}
+// The documented per-frame bound of zoo_biped.h.
+double stepBound_m(const Species& s) { return bipedMaxJointStep_m(s); }
 
 struct Metrics {
   double max_slide_m = 0;      // planted foot joints, horizontal motion per frame
@@ -214,6 +210,14 @@ TEST_CASE("biped zoo: every human build offers at least 20 action kinds", "[zoo]
   }
 }
 
+TEST_CASE("biped zoo: the joint-step bound scales with the build", "[zoo][biped]") {
+  const Species& man = builtinSpecies().at("human_adult_man");
+  const Species& toddler = builtinSpecies().at("human_toddler_2y");
+  CHECK(bipedMaxJointStep_m(toddler) < 0.5 * bipedMaxJointStep_m(man));
+  CHECK(bipedMaxJointStep_m(man) < 1.3);  // metres per frame: 26 m/s
+  CHECK(bipedMaxJointStep_m(toddler) > 14.0 * legOf(toddler) / kFps - 1e-12);
+}
+
 TEST_CASE("biped zoo: random plans are 1-3 actions, 2-10 s, posture-consistent", "[zoo][biped]") {
   std::map<ActionKind, int> seen;
   for (const Species* s : humans()) {
@@ -246,6 +250,51 @@ TEST_CASE("biped zoo: random plans are 1-3 actions, 2-10 s, posture-consistent",
     }
   }
   CHECK(seen.size() >= 25);  // every kind the planner knows shows up
+}
+
+TEST_CASE("biped zoo: plans vary pace, direction, repeats and sides", "[zoo][biped]") {
+  const Species& man = builtinSpecies().at("human_adult_man");
+  std::map<std::pair<ActionKind, Pace>, std::vector<double>> speeds;
+  int left = 0, right = 0, arcs_over_360 = 0, side_l = 0, side_r = 0, both = 0;
+  std::map<int, int> repeats;
+  for (uint64_t seed = 0; seed < 2000; ++seed) {
+    Rng rng(seed);
+    for (const ActionSpec& a : planBipedActions(man, rng)) {
+      if (isLocomotion(a.kind)) speeds[{a.kind, a.pace}].push_back(a.speed_mps);
+      if (a.turn_deg > 0) ++left;
+      if (a.turn_deg < 0) ++right;
+      if (std::abs(a.turn_deg) > 360) ++arcs_over_360;
+      side_l += a.side == Side::kLeft;
+      side_r += a.side == Side::kRight;
+      both += a.side == Side::kBoth;
+      if (a.kind == ActionKind::kClap) ++repeats[a.repeats];
+    }
+  }
+  auto mean = [](const std::vector<double>& v) {
+    double s = 0;
+    for (double x : v) s += x;
+    return v.empty() ? 0.0 : s / v.size();
+  };
+  for (ActionKind k : {ActionKind::kWalk, ActionKind::kTrot, ActionKind::kRun, ActionKind::kGallop,
+                       ActionKind::kWalkBackward, ActionKind::kSidestep, ActionKind::kSkip}) {
+    INFO(actionName(k));
+    const double slow = mean(speeds[{k, Pace::kSlow}]), normal = mean(speeds[{k, Pace::kNormal}]),
+                 fast = mean(speeds[{k, Pace::kFast}]);
+    CHECK(slow > 0);
+    CHECK(slow < normal);
+    CHECK(normal < fast);
+  }
+  // Walking pace brackets the build's typical walk; jogs and runs are faster than walks.
+  CHECK(mean(speeds[{ActionKind::kWalk, Pace::kNormal}]) ==
+        Approx(man.gait.walk_speed_mps).epsilon(0.1));
+  CHECK(mean(speeds[{ActionKind::kRun, Pace::kSlow}]) > man.gait.trot_speed_mps);
+  CHECK(left > 100);
+  CHECK(right > 100);
+  CHECK(arcs_over_360 > 10);
+  CHECK(side_l > 100);
+  CHECK(side_r > 100);
+  CHECK(both > 10);
+  CHECK(repeats.size() >= 4);
 }
 
 TEST_CASE("biped zoo: random clips are physically sane and do what the plan says", "[zoo][biped]") {
