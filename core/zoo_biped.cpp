@@ -41,15 +41,23 @@ struct SegmentMotion {
   int i, j;
   bool from_start, to_end;
 
-  void cruise(int k, double* vf, double* vs) const {
-    cruiseVelocity((*slots)[k].motion_spec, vf, vs);
+  // Cruise velocity of slots[k] at time t (a back-and-forth sidestep reverses half way).
+  void cruise(int k, double t, double* vf, double* vs) const {
+    const ActionSlot& a = (*slots)[k];
+    cruiseVelocity(a.motion_spec, vf, vs);
+    if (a.spec.kind == ActionKind::kSidestep && a.spec.side == Side::kBoth) {
+      const double u = (t - a.t0) / (a.t1 - a.t0);
+      *vs *= 1.0 - 2.0 * smoothstep((u - 0.38) / 0.24);
+    }
   }
+  void cruiseAtEnd(int k, double* vf, double* vs) const { cruise(k, (*slots)[k].t1, vf, vs); }
+  void cruiseAtStart(int k, double* vf, double* vs) const { cruise(k, (*slots)[k].t0, vf, vs); }
   // Speed change from slots[k] to slots[k+1], spread over a window centred on their boundary:
   // about 3 m/s^2, as a person speeding up from a walk into a sprint over a few strides.
   double betweenRamp(int k) const {
     double af, as, bf, bs;
-    cruise(k, &af, &as);
-    cruise(k + 1, &bf, &bs);
+    cruiseAtEnd(k, &af, &as);
+    cruiseAtStart(k + 1, &bf, &bs);
     const auto& s = *slots;
     const double room = 0.8 * std::min(s[k].t1 - s[k].t0, s[k + 1].t1 - s[k + 1].t0);
     return std::min(std::clamp(std::hypot(bf - af, bs - as) / 4.0, 0.5, 1.6), room);
@@ -58,8 +66,8 @@ struct SegmentMotion {
   // walk before a sprint stays a walk (and keeps its mean speed).
   double share(int k) const {
     double af, as, bf, bs;
-    cruise(k, &af, &as);
-    cruise(k + 1, &bf, &bs);
+    cruiseAtEnd(k, &af, &as);
+    cruiseAtStart(k + 1, &bf, &bs);
     const double a = std::hypot(af, as), b = std::hypot(bf, bs);
     return std::clamp(a / std::max(a + b, 1e-6), 0.15, 0.85);
   }
@@ -81,17 +89,17 @@ struct SegmentMotion {
     *heading = a.heading_in + degToRad(a.spec.turn_deg) * turnProfile((t - ws) / (we - ws), n);
     // Velocity, with ramps from/to standing at the segment ends and between actions.
     double vf, vs;
-    cruise(k, &vf, &vs);
+    cruise(k, t, &vf, &vs);
     if (k > i && t < a.t0 + (1.0 - share(k - 1)) * betweenRamp(k - 1)) {
       double pf, ps;
-      cruise(k - 1, &pf, &ps);
+      cruiseAtEnd(k - 1, &pf, &ps);
       const double r = betweenRamp(k - 1);
       const double w = smoothstep((t - (a.t0 - share(k - 1) * r)) / r);
       vf = lerpD(pf, vf, w);
       vs = lerpD(ps, vs, w);
     } else if (k < j && t >= a.t1 - share(k) * betweenRamp(k)) {
       double nf, ns;
-      cruise(k + 1, &nf, &ns);
+      cruiseAtStart(k + 1, &nf, &ns);
       const double r = betweenRamp(k);
       const double w = smoothstep((t - (a.t1 - share(k) * r)) / r);
       vf = lerpD(vf, nf, w);
@@ -153,8 +161,7 @@ MotionClip synthesizeBiped(const Species& species, const std::vector<ActionSpec>
     for (double& v : s.var) v = rng.uniform();
     s.stepping = isLocomotion(s.spec.kind) || s.spec.kind == ActionKind::kTurnInPlace;
     s.posture_in = posture;
-    if (s.spec.kind == ActionKind::kSit && posture == Posture::kStanding)
-      posture = Posture::kSeated;
+    if (s.spec.kind == ActionKind::kSit) posture = Posture::kSeated;  // from lying: sits up
     if (s.spec.kind == ActionKind::kLieDown) posture = Posture::kLying;
     if (s.spec.kind == ActionKind::kStandUp) posture = Posture::kStanding;
     s.posture_out = posture;

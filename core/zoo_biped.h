@@ -13,13 +13,13 @@
 //                 other leg is held up behind.
 //  kSkip          step-hop, step-hop with high knees and big arm swings.
 //  kWalkBackward  walks backwards (toe-first landings).
-//  kSidestep      steps sideways towards `side` (kRight = -x, anything else = +x), feet never
-//                 crossing.
+//  kSidestep      steps sideways towards `side` (kLeft = +x, kRight = -x), feet never crossing;
+//                 kBoth: to the left, then back to the right.
 //  kTurnInPlace   steps on the spot while turning by turn_deg.
 //  kJump          `repeats` two-footed jumps: counter-movement crouch, take-off, ballistic flight
 //                 (both feet leave the floor), landing and absorb; travels speed_mps * duration
 //                 in total (0 = on the spot); turn_deg is spread over the flights.
-//  kSit           lowers to the floor, knees up, forearms on the knees.
+//  kSit           lowers to the floor, knees up, forearms on the knees (from lying: sits up).
 //  kLieDown       lies on the back, knees up (sitting down first when standing).
 //  kStandUp       gets up from seated or lying.
 //  kLookAround    head and trunk turn to both sides (in any posture).

@@ -89,7 +89,15 @@ Controls postureControls(const Dims& d, const ActionSlot& a, double t) {
   const Controls lying = neutralControls(d, Posture::kLying);
   switch (a.spec.kind) {
     case ActionKind::kSit: {
-      if (a.posture_in != Posture::kStanding) return restAt(d, a.posture_in, t);
+      if (a.posture_in == Posture::kSeated) return restAt(d, Posture::kSeated, t);
+      if (a.posture_in == Posture::kLying) {
+        // Sitting up from lying on the back.
+        const double t_up = std::min(dur, 1.4 * rs);
+        if (t > t0 + t_up) return restAt(d, Posture::kSeated, t - t0 - t_up);
+        const Controls keys[3] = {lying, reclineKey(d), seated};
+        const double at[3] = {0.0, 0.5, 1.0};
+        return playKeys(keys, at, 3, t0, t0 + t_up, t);
+      }
       const double t_down = std::min(dur, 2.0 * rs);
       if (t > t0 + t_down) return restAt(d, Posture::kSeated, t - t0 - t_down);
       const Controls keys[4] = {stand, squatKey(d), lowerKey(d), seated};

@@ -170,6 +170,13 @@ void checkAgainstPlan(const Species& sp, const std::vector<ActionSpec>& plan,
       const Vec3 fwd{std::sin(h0), 0, std::cos(h0)}, left{std::cos(h0), 0, -std::sin(h0)};
       if (a.kind == ActionKind::kWalkBackward) {
         CHECK(dot(d, fwd) < -0.5 * a.speed_mps * a.duration_s);
+      } else if (a.side == Side::kBoth) {
+        // Back and forth: out to the left, then back near the start.
+        double out = 0;
+        for (int t = w[i].f0; t <= last; ++t)
+          out = std::max(out, dot(pelvisAt(clip, t) - pelvisAt(clip, w[i].f0), left));
+        CHECK(out > 0.25 * a.speed_mps * a.duration_s);
+        CHECK(std::abs(dot(d, left)) < 0.5 * out);
       } else {
         const double sign = a.side == Side::kRight ? -1.0 : 1.0;
         CHECK(sign * dot(d, left) > 0.5 * a.speed_mps * a.duration_s);
@@ -341,6 +348,9 @@ TEST_CASE("biped zoo: every action kind alone, on every build", "[zoo][biped]") 
         {spec(ActionKind::kWalkBackward, 3, 0.5 * walk)},
         {spec(ActionKind::kSidestep, 3, 0.45 * size, 0, 1, Side::kLeft)},
         {spec(ActionKind::kSidestep, 3, 0.45 * size, 0, 1, Side::kRight)},
+        {spec(ActionKind::kSidestep, 4, 0.4 * size, 0, 1, Side::kBoth)},
+        {spec(ActionKind::kLieDown, 4.5), spec(ActionKind::kSit, 2.5),
+         spec(ActionKind::kStandUp, 3)},  // lie down, sit up, stand up
         {spec(ActionKind::kHop, 3, 0.6 * size, 0, 1, Side::kRight)},
         {spec(ActionKind::kStandStill, 1.5), spec(ActionKind::kTurnInPlace, 3, 0, 180)},
         {spec(ActionKind::kTurnInPlace, 4.5, 0, -300)},
