@@ -175,7 +175,10 @@ MotionClip synthesizeBiped(const Species& species, const std::vector<ActionSpec>
   RootTrack root;
   root.reset(-3.0, clip_s + 3.0);
   std::array<std::vector<Contact>, 2> contacts;
-  if (!slots[0].stepping) {
+  // Clips start mid-stride when they start with locomotion, except a hop: a one-legged hop
+  // starts from standing so the free foot is seen on the floor before it lifts.
+  const bool mid_stride_start = slots[0].stepping && slots[0].spec.kind != ActionKind::kHop;
+  if (!mid_stride_start) {
     for (int f = 0; f < 2; ++f) contacts[f].push_back(standingContact(d, f, {0, 0, 0}, 0));
   }
   std::vector<BipedGait> gaits(n);
@@ -184,7 +187,7 @@ MotionClip synthesizeBiped(const Species& species, const std::vector<ActionSpec>
     if (slots[i].stepping) {
       int j = i;
       while (j + 1 < n && slots[j + 1].stepping) ++j;
-      const bool from_start = i == 0, to_end = j == n - 1;
+      const bool from_start = i == 0 && mid_stride_start, to_end = j == n - 1;
       slots[i].t_start =
           from_start ? 0.0 : std::min(std::max(slots[i].t0, feet_free), slots[i].t0 + 0.6);
       // Speed up the cruise so that the mean over each action still equals speed_mps despite

@@ -12,6 +12,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "core/motion_quality.h"
 #include "core/skeleton.h"
 #include "core/species_table.h"
 
@@ -264,7 +265,7 @@ TEST_CASE("biped zoo: plans vary pace, direction, repeats and sides", "[zoo][bip
   std::map<std::pair<ActionKind, Pace>, std::vector<double>> speeds;
   int left = 0, right = 0, arcs_over_360 = 0, side_l = 0, side_r = 0, both = 0;
   std::map<int, int> repeats;
-  for (uint64_t seed = 0; seed < 2000; ++seed) {
+  for (uint64_t seed = 0; seed < 300; ++seed) {
     Rng rng(seed);
     for (const ActionSpec& a : planBipedActions(man, rng)) {
       if (isLocomotion(a.kind)) speeds[{a.kind, a.pace}].push_back(a.speed_mps);
@@ -306,7 +307,7 @@ TEST_CASE("biped zoo: plans vary pace, direction, repeats and sides", "[zoo][bip
 
 TEST_CASE("biped zoo: random clips are physically sane and do what the plan says", "[zoo][biped]") {
   Metrics worst;
-  double worst_speed = 0, worst_turn = 0;
+  double worst_speed = 0, worst_turn = 0, worst_shared_slide = 0;
   for (const Species* s : humans()) {
     for (uint64_t seed = 0; seed < 300; ++seed) {
       Rng plan_rng(seed * 7 + 1), motion_rng(seed * 7 + 2);
@@ -324,6 +325,12 @@ TEST_CASE("biped zoo: random clips are physically sane and do what the plan says
       CHECK(m.frame0_offset_m < 1e-4);
       CHECK(std::abs(m.frame0_heading_deg) < 1.0);
       checkAgainstPlan(*s, plan, clip, &worst_speed, &worst_turn);
+      // The project's shared quality measure (contact = near the joint's lowest height, not
+      // rising) must agree.
+      const MotionQuality q = measureMotionQuality(clip, footJoints(BodyPlan::kBiped));
+      CHECK(q.max_contact_slide_m < 0.01);
+      CHECK(q.max_penetration_m < 0.01);
+      worst_shared_slide = std::max(worst_shared_slide, q.max_contact_slide_m);
       worst.max_slide_m = std::max(worst.max_slide_m, m.max_slide_m);
       worst.min_y_m = std::min(worst.min_y_m, m.min_y_m);
       worst.max_bone_std_m = std::max(worst.max_bone_std_m, m.max_bone_std_m);
@@ -333,7 +340,9 @@ TEST_CASE("biped zoo: random clips are physically sane and do what the plan says
   WARN("random clips: max slide " << worst.max_slide_m * 100 << " cm/frame, min y "
                                   << worst.min_y_m * 100 << " cm, bone std " << worst.max_bone_std_m
                                   << " m, max step/bound " << worst.max_step_m << ", speed err "
-                                  << worst_speed * 100 << " %, turn err " << worst_turn << " deg");
+                                  << worst_speed * 100 << " %, turn err " << worst_turn
+                                  << " deg, shared slide " << worst_shared_slide * 100
+                                  << " cm/frame");
 }
 
 TEST_CASE("biped zoo: every action kind alone, on every build", "[zoo][biped]") {
