@@ -168,8 +168,7 @@ FootFrame evalFoot(const Dims& d, const std::vector<Contact>& contacts, const Ro
       break;
     case Swing::kTuck: {
       // The body is ballistic in flight; the feet ride with it (parabola) plus a small tuck.
-      const double s_lin = lerpD(u, s, 0.5);
-      p = lerp(a_ankle, b_ankle, s_lin);
+      p = lerp(a_ankle, b_ankle, s);
       p.y = lerpD(a_ankle.y, b_ankle.y, u) + 4.0 * u * (1.0 - u) * c.apex_m + c.lift_m * bump(u);
       break;
     }
@@ -204,19 +203,20 @@ FootFrame evalFoot(const Dims& d, const std::vector<Contact>& contacts, const Ro
       const double hx = std::abs(d.hip_offset[kLeft].x);
       const Vec3 chamber{sx * hx, d.ankle_height_m + 0.42 * d.leg_m, 0.25 * d.leg_m};
       const Vec3 extend{sx * 0.5 * hx, d.ankle_height_m + 0.63 * d.leg_m, 0.9 * d.leg_m};
-      const double kt[5] = {0.0, 0.32, 0.5, 0.66, 1.0};
-      const Vec3 kp[5] = {a_loc, chamber, extend, chamber, b_loc};
-      double xs[5], ys[5], zs[5];
-      for (int i = 0; i < 5; ++i) {
+      // The foot first rises straight up off the floor and finally comes straight down onto it.
+      const Vec3 up{0, 0.08 * d.leg_m, 0};
+      const double kt[7] = {0.0, 0.1, 0.32, 0.5, 0.66, 0.9, 1.0};
+      const Vec3 kp[7] = {a_loc, a_loc + up, chamber, extend, chamber, b_loc + up, b_loc};
+      double xs[7], ys[7], zs[7];
+      for (int i = 0; i < 7; ++i) {
         xs[i] = kp[i].x;
         ys[i] = kp[i].y;
         zs[i] = kp[i].z;
       }
       p = bodyToWorldAt(
-          r, {keyframes(kt, xs, 5, u), keyframes(kt, ys, 5, u), keyframes(kt, zs, 5, u)});
-      const double kpitch[5] = {a_pitch, -0.6, -0.15, -0.6, b_pitch};
-      pitch = keyframes(kt, kpitch, 5, u);
-      yaw = r.heading + sx * 0.05;
+          r, {keyframes(kt, xs, 7, u), keyframes(kt, ys, 7, u), keyframes(kt, zs, 7, u)});
+      const double kpitch[7] = {a_pitch, a_pitch, -0.6, -0.15, -0.6, b_pitch, b_pitch};
+      pitch = keyframes(kt, kpitch, 7, u);
       break;
     }
   }

@@ -265,7 +265,7 @@ TEST_CASE("biped zoo: plans vary pace, direction, repeats and sides", "[zoo][bip
   std::map<std::pair<ActionKind, Pace>, std::vector<double>> speeds;
   int left = 0, right = 0, arcs_over_360 = 0, side_l = 0, side_r = 0, both = 0;
   std::map<int, int> repeats;
-  for (uint64_t seed = 0; seed < 300; ++seed) {
+  for (uint64_t seed = 0; seed < 2000; ++seed) {
     Rng rng(seed);
     for (const ActionSpec& a : planBipedActions(man, rng)) {
       if (isLocomotion(a.kind)) speeds[{a.kind, a.pace}].push_back(a.speed_mps);
