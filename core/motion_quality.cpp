@@ -15,7 +15,8 @@ MotionQuality measureMotionQuality(const MotionClip& clip, const std::vector<int
     for (int j = 0; j < kNumJoints; ++j) {
       const Vec3 p = clip.joint(t, j);
       q.max_penetration_m = std::max(q.max_penetration_m, -p.y);
-      if (t > 0) q.max_joint_step_m = std::max(q.max_joint_step_m, (p - clip.joint(t - 1, j)).norm());
+      if (t > 0)
+        q.max_joint_step_m = std::max(q.max_joint_step_m, (p - clip.joint(t - 1, j)).norm());
     }
   }
   // Bone-length spread.
@@ -27,7 +28,8 @@ MotionQuality measureMotionQuality(const MotionClip& clip, const std::vector<int
       sum_sq += l * l;
     }
     const double mean = sum / clip.frames;
-    q.max_bone_std_m = std::max(q.max_bone_std_m, std::sqrt(std::max(0.0, sum_sq / clip.frames - mean * mean)));
+    q.max_bone_std_m =
+        std::max(q.max_bone_std_m, std::sqrt(std::max(0.0, sum_sq / clip.frames - mean * mean)));
   }
   // Foot contact slide.
   double slide_sum = 0;

@@ -14,3 +14,15 @@ target_compile_definitions(xmogen_core_tests PRIVATE
   XMOGEN_XMOGEN_EXE="$<TARGET_FILE:xmogen>")
 catch_discover_tests(xmogen_core_tests
   PROPERTIES ENVIRONMENT "XMOGEN_RESOURCE_DIR=${XMOGEN_RESOURCE_DIR}")
+
+# End-to-end tests of the xmogen executable (exit codes, help, written datasets).
+file(GLOB XMOGEN_APP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
+add_executable(xmogen_app_tests ${XMOGEN_APP_TEST_SOURCES} $<TARGET_OBJECTS:xmogen_test_main>)
+target_link_libraries(xmogen_app_tests PRIVATE xmogen_core Catch2::Catch2)
+target_include_directories(xmogen_app_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(xmogen_app_tests PRIVATE
+  XMOGEN_SHARED_DIR="${XMOGEN_SHARED_DIR}"
+  XMOGEN_XMOGEN_EXE="$<TARGET_FILE:xmogen>")
+add_dependencies(xmogen_app_tests xmogen)
+catch_discover_tests(xmogen_app_tests
+  PROPERTIES ENVIRONMENT "XMOGEN_RESOURCE_DIR=${XMOGEN_RESOURCE_DIR}")

@@ -15,9 +15,8 @@ namespace {
 
 // Every verb, in the order `xmogen --help` lists them.
 const std::vector<const Command*> kCommands = {
-    &kDataStatsCommand,
-    &kSpeciesBuildCommand,
-    &kSpeciesConditionCommand,
+    &kDataSynthCommand,    &kDataStatsCommand,        &kBenchSynthCommand,
+    &kSpeciesBuildCommand, &kSpeciesConditionCommand,
 };
 
 void printOverview(std::ostream& os) {
