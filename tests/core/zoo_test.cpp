@@ -159,8 +159,9 @@ TEST_CASE("zoo: physically sane across species (shared quality measures)", "[zoo
                 << q.max_bone_std_m << " contact slide " << q.max_contact_slide_m);
       CHECK(q.max_penetration_m < 0.01);
       CHECK(q.max_bone_std_m < 1e-4);
-      // A generic contact detector (no knowledge of the planned stance) also counts feet that
-      // skim the floor at lift-off; the synthesisers' own tests check stance feet exactly.
+      // A generic contact detector (no knowledge of the planned stance, the one evaluation uses)
+      // agrees with the synthesisers' own stance tests: planted feet slide < 1 cm per frame.
+      CHECK(q.max_contact_slide_m < 0.01);
       CHECK(q.skating_share < 0.05);
       CHECK(q.mean_contact_slide_m < 0.003);
       worst_slide = std::max(worst_slide, q.max_contact_slide_m);
