@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/bvh_mapping.h"
+#include "core/clip_normalize.h"  // parseLengthUnit
 #include "core/motion_clip.h"
 
 namespace xmogen {
@@ -34,9 +35,6 @@ struct BvhImportReport {
   // inside one of our bones, e.g. the dog's carpus between elbow and fore paw).
   double max_rigidify_shift_m = 0;
 };
-
-// Parses `unit` names: m, cm, mm, in, cmu. Returns false for anything else.
-bool parseLengthUnit(const std::string& unit, double* metres_per_unit);
 
 MotionClip importBvh(const std::filesystem::path& path, const BvhImportOptions& options = {},
                      BvhImportReport* report = nullptr);

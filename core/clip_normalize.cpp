@@ -1,0 +1,156 @@
+#include "core/clip_normalize.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "core/resample.h"
+
+namespace xmogen {
+
+namespace {
+
+struct UnitCandidate {
+  const char* name;
+  double metres;
+};
+// CMU's own unit: the ASF/AMC "length" is 1/0.45 inch = 0.056444 m (mocap.cs.cmu.edu FAQ).
+constexpr UnitCandidate kUnits[] = {
+    {"m", 1.0}, {"cm", 0.01}, {"mm", 0.001}, {"in", 0.0254}, {"cmu", 0.056444}};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+}  // namespace
+
+std::string UpAxis::name() const { return std::string(sign > 0 ? "+" : "-") + "XYZ"[axis]; }
+
+UpAxis detectUpAxis(const JointFrames& frames, BodyPlan plan) {
+  Vec3 rise{};
+  for (const auto& p : frames) {
+    const Vec3 feet = (p[kLeftAnkle] + p[kRightAnkle]) * 0.5;
+    const Vec3 top = plan == BodyPlan::kBiped ? p[kNeck] : (p[kPelvis] + p[kSpine3]) * 0.5;
+    rise += top - feet;
+  }
+  const double comps[3] = {rise.x, rise.y, rise.z};
+  UpAxis up;
+  for (int a = 0; a < 3; ++a)
+    if (std::abs(comps[a]) > 2 * std::abs(comps[1]) &&
+        std::abs(comps[a]) > std::abs(comps[up.axis]))
+      up.axis = a;
+  up.sign = comps[up.axis] >= 0 ? 1 : -1;
+  return up;
+}
+
+Vec3 toYUp(const Vec3& v, const UpAxis& up) {
+  if (up.axis == 1) return up.sign > 0 ? v : Vec3{v.x, -v.y, -v.z};
+  if (up.axis == 2) return up.sign > 0 ? Vec3{v.x, v.z, -v.y} : Vec3{v.x, -v.z, v.y};
+  return up.sign > 0 ? Vec3{-v.y, v.x, v.z} : Vec3{v.y, -v.x, v.z};
+}
+
+double legLength(const Vec3* p) {
+  const double left = (p[kLeftKnee] - p[kLeftHip]).norm() + (p[kLeftAnkle] - p[kLeftKnee]).norm();
+  const double right =
+      (p[kRightKnee] - p[kRightHip]).norm() + (p[kRightAnkle] - p[kRightKnee]).norm();
+  return 0.5 * (left + right);
+}
+
+bool parseLengthUnit(const std::string& unit, double* metres) {
+  for (const UnitCandidate& u : kUnits) {
+    if (unit == u.name) {
+      *metres = u.metres;
+      return true;
+    }
+  }
+  return false;
+}
+
+double detectMetresPerUnit(double leg_units, double expected_leg_m) {
+  double best = std::numeric_limits<double>::infinity(), scale = 1;
+  for (const UnitCandidate& u : kUnits) {
+    const double miss = std::abs(std::log(leg_units * u.metres / expected_leg_m));
+    if (miss < best) {
+      best = miss;
+      scale = u.metres;
+    }
+  }
+  return scale;
+}
+
+MotionClip rigidifyFrames(const JointFrames& raw, double* max_shift_m) {
+  const int frames = static_cast<int>(raw.size());
+  BoneLengths lengths{};
+  for (int j = 1; j < kNumJoints; ++j) {
+    std::vector<double> l(frames);
+    for (int t = 0; t < frames; ++t) l[t] = (raw[t][j] - raw[t][parentOf(j)]).norm();
+    lengths[j - 1] = median(l);
+  }
+  MotionClip clip(frames);
+  *max_shift_m = 0;
+  for (int t = 0; t < frames; ++t) {
+    std::array<Vec3, kNumJoints> p;
+    p[kPelvis] = raw[t][kPelvis];
+    for (int j = 1; j < kNumJoints; ++j) {
+      const Vec3 dir = (raw[t][j] - raw[t][parentOf(j)]).normalized();
+      p[j] = p[parentOf(j)] + dir * lengths[j - 1];
+      *max_shift_m = std::max(*max_shift_m, (p[j] - raw[t][j]).norm());
+    }
+    clip.setFrame(t, p);
+  }
+  return clip;
+}
+
+MotionClip normalizeClip(JointFrames frames, const ClipNormalizeOptions& opt,
+                         const std::string& source, ClipNormalizeReport* report) {
+  if (frames.empty()) throw std::runtime_error(source + ": the clip has no frames");
+  for (const auto& f : frames)
+    if (f.size() != static_cast<size_t>(kNumJoints))
+      throw std::runtime_error(source + ": internal error: a frame does not have 25 joints");
+  if (!(opt.source_fps > 0))
+    throw std::runtime_error(source + ": source fps must be positive, got " +
+                             std::to_string(opt.source_fps));
+  const UpAxis up = opt.up ? *opt.up : detectUpAxis(frames, opt.plan);
+
+  const double leg_units = legLength(frames[0].data());
+  if (!(leg_units > 0)) throw std::runtime_error(source + ": the mapped legs have zero length");
+  double scale = 1;
+  if (opt.metres_per_unit) {
+    scale = *opt.metres_per_unit;
+  } else {
+    const double expected =
+        opt.expected_leg_m > 0 ? opt.expected_leg_m : (opt.plan == BodyPlan::kBiped ? 0.85 : 0.4);
+    scale = detectMetresPerUnit(leg_units, expected);
+  }
+
+  for (auto& f : frames)
+    for (Vec3& v : f) v = toYUp(v, up) * scale;
+  const JointFrames resampled = resampleFrames(frames, opt.source_fps, kFps);
+  double max_shift = 0;
+  MotionClip clip = rigidifyFrames(resampled, &max_shift);
+
+  // Face +Z at frame 0 with the root over the origin, floor at the lowest foot of the clip.
+  const auto f0 = clip.frame(0);
+  const double heading = facingHeading(f0.data());
+  const Vec3 origin{f0[kPelvis].x, 0, f0[kPelvis].z};
+  double floor_y = std::numeric_limits<double>::infinity();
+  for (int t = 0; t < clip.frames; ++t)
+    for (int j : footJoints(opt.plan)) floor_y = std::min(floor_y, clip.joint(t, j).y);
+  for (int t = 0; t < clip.frames; ++t) {
+    for (int j = 0; j < kNumJoints; ++j) {
+      Vec3 v = rotateY(clip.joint(t, j) - origin, -heading);
+      v.y -= floor_y;
+      clip.setJoint(t, j, v);
+    }
+  }
+  if (report) {
+    report->metres_per_unit = scale;
+    report->up = up;
+    report->max_rigidify_shift_m = max_shift;
+  }
+  return clip;
+}
+
+}  // namespace xmogen

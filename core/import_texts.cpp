@@ -1,0 +1,241 @@
+// Text side of the importers: source caption lines, split files, species names, BVH captions.
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <fstream>
+#include <regex>
+#include <stdexcept>
+
+#include "core/atomic_file.h"
+#include "core/csv_reader.h"
+#include "core/dataset_import.h"
+
+namespace xmogen {
+
+namespace {
+
+std::vector<std::string> splitOn(const std::string& s, char sep) {
+  std::vector<std::string> out(1);
+  for (char c : s) {
+    if (c == sep)
+      out.emplace_back();
+    else
+      out.back() += c;
+  }
+  return out;
+}
+
+std::string trim(const std::string& s) {
+  size_t a = 0, b = s.size();
+  while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
+  while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
+  return s.substr(a, b - a);
+}
+
+double parseSeconds(const std::string& field, const std::string& where, const char* name,
+                    const char* format) {
+  const std::string f = trim(field);
+  size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(f, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (f.empty() || used != f.size() || !std::isfinite(v) || v < 0)
+    throw std::runtime_error(where + ": field '" + name + "' is '" + f +
+                             "', expected a number of seconds >= 0 (" + format + ")");
+  return v;
+}
+
+// caption + times from fields[first..]: caption may itself contain '#', so the caption is
+// everything between the fixed leading fields and the last three (tokens, start, end).
+Caption captionFromFields(const std::vector<std::string>& f, size_t lead, const std::string& where,
+                          const char* format) {
+  Caption c;
+  for (size_t i = lead; i + 3 < f.size(); ++i) c.text += (i > lead ? "#" : "") + f[i];
+  c.text = trim(c.text);
+  c.start_s = parseSeconds(f[f.size() - 2], where, "start", format);
+  c.end_s = parseSeconds(f[f.size() - 1], where, "end", format);
+  if (c.text.empty()) throw std::runtime_error(where + ": the caption is empty (" + format + ")");
+  if (c.end_s > 0 && c.end_s < c.start_s)
+    throw std::runtime_error(where + ": end (" + f.back() + ") is before start (" +
+                             f[f.size() - 2] + "); expected start <= end or 0#0 (" + format + ")");
+  return c;
+}
+
+std::string foldName(const std::string& s) {
+  std::string out;
+  for (char ch : trim(s)) {
+    const unsigned char c = static_cast<unsigned char>(ch);
+    out += (c == ' ' || c == '-' || c == '_') ? '_' : static_cast<char>(std::tolower(c));
+  }
+  return out;
+}
+
+}  // namespace
+
+Caption parseHumanMl3dTextLine(const std::string& raw, const std::string& where) {
+  const char* format = "expected caption#tokens#start#end";
+  std::string line = raw;
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  const auto f = splitOn(line, '#');
+  if (f.size() < 4)
+    throw std::runtime_error(where + ": " + std::to_string(f.size()) + " '#'-separated field" +
+                             (f.size() == 1 ? "" : "s") + ", " + format);
+  return captionFromFields(f, 0, where, format);
+}
+
+AnimoTextLine parseAnimoTextLine(const std::string& raw, const std::string& where) {
+  const char* format = "expected species#gender#caption#tokens#start#end";
+  std::string line = raw;
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  const auto f = splitOn(line, '#');
+  if (f.size() < 6)
+    throw std::runtime_error(where + ": " + std::to_string(f.size()) + " '#'-separated field" +
+                             (f.size() == 1 ? "" : "s") + ", " + format);
+  AnimoTextLine a;
+  a.species = trim(f[0]);
+  a.gender = trim(f[1]);
+  if (a.species.empty())
+    throw std::runtime_error(where + ": the species field is empty (" + std::string(format) + ")");
+  a.caption = captionFromFields(f, 2, where, format);
+  return a;
+}
+
+std::map<std::string, int> readSourceSplits(const std::filesystem::path& src) {
+  std::map<std::string, int> out;
+  for (int k = 0; k < 3; ++k) {
+    const auto path = src / (std::string(kSplitNames[k]) + ".txt");
+    if (!std::filesystem::exists(path)) continue;
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error(path.string() + ": cannot open for reading");
+    std::string line;
+    while (std::getline(in, line)) {
+      line = trim(line);
+      // The first listing wins: an id in two split files is a source error we do not amplify.
+      if (!line.empty()) out.emplace(line, k);
+    }
+  }
+  return out;
+}
+
+const Species* resolveSpecies(const SpeciesTable& table, const std::string& name) {
+  const std::string key = foldName(name);
+  if (key.empty()) return nullptr;
+  for (const Species& s : table.all())
+    if (foldName(s.id) == key || foldName(s.display_name) == key ||
+        (!s.wordnet_lemma.empty() && foldName(s.wordnet_lemma) == key))
+      return &s;
+  return nullptr;
+}
+
+Species measuredSpecies(const std::string& name, const BoneLengths& bones) {
+  Species s;
+  for (char ch : foldName(name))
+    if (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_') s.id += ch;
+  if (s.id.empty())
+    throw std::runtime_error("species name '" + name + "' has no letters or digits");
+  s.display_name = trim(name);
+  std::transform(s.display_name.begin(), s.display_name.end(), s.display_name.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  s.wordnet_lemma = s.id;  // WordNet writes multi-word nouns with underscores
+  s.family = "unknown";
+  s.plan = BodyPlan::kQuadruped;
+  s.bones = bones;
+  // Tail bones are all zero exactly when the species has no tail (species.h rule 2).
+  const double tail = bones[kTail1 - 1] + bones[kTail2 - 1] + bones[kTail3 - 1];
+  s.has_tail = tail > 1e-3;
+  if (!s.has_tail) s.bones[kTail1 - 1] = s.bones[kTail2 - 1] = s.bones[kTail3 - 1] = 0;
+  for (int j = 1; j < kNumJoints; ++j)
+    if (j < kTail1 && !(s.bones[j - 1] > 0)) s.bones[j - 1] = 1e-3;  // rule 2: non-tail > 0
+  const auto rest = restPose(BodyPlan::kQuadruped, s.bones);
+  s.hip_height_m = rest[kLeftHip].y;
+  s.shoulder_height_m = rest[kLeftShoulder].y;
+  // Froude numbers v^2 / (g h): walk ~0.25, trot ~1, fast gallop ~3 for most quadrupeds
+  // (Alexander & Jayes 1983); only a first guess for the zoo, the clips carry the real motion.
+  const double gh = 9.81 * std::max(s.hip_height_m, 0.05);
+  s.gait.walk_speed_mps = std::sqrt(0.25 * gh);
+  s.gait.trot_speed_mps = std::sqrt(1.0 * gh);
+  s.gait.top_speed_mps = std::sqrt(3.0 * gh);
+  s.gait.gaits = {"walk", "trot", "gallop"};
+  s.source = "bone lengths measured from imported clips (median per bone)";
+  return s;
+}
+
+CaptionIndex CaptionIndex::load(const std::filesystem::path& path) {
+  CaptionIndex index;
+  const std::string text = readFile(path);
+  const size_t eol = text.find('\n');
+  const std::string first = text.substr(0, eol);
+  const bool tabs = first.find('\t') != std::string::npos;
+  std::string lower = first;
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (!tabs && lower.find("subject") != std::string::npos &&
+      lower.find("trial") != std::string::npos) {
+    const CsvTable csv = readCsv(path);
+    std::string subject, trial, description;
+    for (const std::string& h : csv.header) {
+      std::string l = foldName(h);
+      if (l.find("subject") != std::string::npos)
+        subject = h;
+      else if (l.find("trial") != std::string::npos)
+        trial = h;
+      else if (l.find("desc") != std::string::npos)
+        description = h;
+    }
+    if (subject.empty() || trial.empty() || description.empty())
+      throw std::runtime_error(path.string() +
+                               ":1: a CMU index needs Subject, Trial and Description columns");
+    index.cmu_ = true;
+    for (size_t r = 0; r < csv.rows.size(); ++r) {
+      const auto& row = csv.rows[r];
+      const std::string where = path.string() + ":" + std::to_string(csv.line_numbers[r]);
+      try {
+        const int s = std::stoi(row.at(subject)), t = std::stoi(row.at(trial));
+        const std::string d = trim(row.at(description));
+        if (!d.empty()) index.by_key_.emplace(std::to_string(s) + "_" + std::to_string(t), d);
+      } catch (const std::invalid_argument&) {
+        throw std::runtime_error(where + ": subject and trial must be integers");
+      }
+    }
+    return index;
+  }
+  // Two columns: file,caption (comma or tab); a header line naming the columns is skipped.
+  std::ifstream in(path);
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (trim(line).empty()) continue;
+    const size_t cut = line.find(tabs ? '\t' : ',');
+    if (cut == std::string::npos)
+      throw std::runtime_error(path.string() + ":" + std::to_string(n) +
+                               ": expected two columns file" + (tabs ? "<TAB>" : ",") + "caption");
+    const std::string file = trim(line.substr(0, cut));
+    std::string caption = trim(line.substr(cut + 1));
+    if (caption.size() >= 2 && caption.front() == '"' && caption.back() == '"')
+      caption = caption.substr(1, caption.size() - 2);
+    if (n == 1 && (foldName(file) == "file" || foldName(file) == "filename")) continue;
+    if (!caption.empty())
+      index.by_key_.emplace(std::filesystem::path(file).stem().string(), caption);
+  }
+  return index;
+}
+
+const std::string* CaptionIndex::find(const std::filesystem::path& bvh_file) const {
+  const std::string stem = bvh_file.stem().string();
+  std::string key = stem;
+  if (cmu_) {
+    static const std::regex cmu_name(R"(^0*(\d+)_0*(\d+)$)");
+    std::smatch m;
+    if (!std::regex_match(stem, m, cmu_name)) return nullptr;
+    key = m[1].str() + "_" + m[2].str();
+  }
+  auto it = by_key_.find(key);
+  return it == by_key_.end() ? nullptr : &it->second;
+}
+
+}  // namespace xmogen
