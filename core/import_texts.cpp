@@ -215,10 +215,16 @@ CaptionIndex CaptionIndex::load(const std::filesystem::path& path) {
       throw std::runtime_error(path.string() + ":" + std::to_string(n) +
                                ": expected two columns file" + (tabs ? "<TAB>" : ",") + "caption");
     const std::string file = trim(line.substr(0, cut));
-    std::string caption = trim(line.substr(cut + 1));
+    // A comma file's caption is the rest of the line (captions contain commas); a tab file's is
+    // its second column, so wider TSVs (the MANN dog's labels.tsv) work too.
+    std::string caption = line.substr(cut + 1);
+    if (tabs) caption = caption.substr(0, caption.find('\t'));
+    caption = trim(caption);
     if (caption.size() >= 2 && caption.front() == '"' && caption.back() == '"')
       caption = caption.substr(1, caption.size() - 2);
-    if (n == 1 && (foldName(file) == "file" || foldName(file) == "filename")) continue;
+    if (n == 1 &&
+        (foldName(file) == "file" || foldName(file) == "filename" || foldName(file) == "clip"))
+      continue;
     if (!caption.empty())
       index.by_key_.emplace(std::filesystem::path(file).stem().string(), caption);
   }

@@ -1,0 +1,172 @@
+// data merge: prefixed ids, merged species tables, species-level held-out split, fresh stats;
+// BVH caption indexes; the shared dataset writer's hash split.
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include <catch2/catch.hpp>
+
+#include "core/atomic_file.h"
+#include "core/dataset.h"
+#include "core/dataset_import.h"
+#include "core/dataset_merge.h"
+#include "core/dataset_writer.h"
+#include "core/zoo.h"
+
+namespace fs = std::filesystem;
+using namespace xmogen;
+
+namespace {
+
+// A small dataset of zoo clips of the given species (ids c0, c1, ...), every clip in `split`
+// except the first, which is always train.
+fs::path makeDataset(const std::string& name, const std::vector<std::string>& species,
+                     int clips_per_species, SplitIndex split) {
+  const fs::path dir = fs::temp_directory_path() / "xmogen_merge_test" / name;
+  fs::remove_all(dir);
+  DatasetWriter w(dir, true);
+  std::vector<Species> used;
+  int n = 0;
+  for (const std::string& id : species) {
+    const Species& s = builtinSpecies().at(id);
+    used.push_back(s);
+    for (int k = 0; k < clips_per_species; ++k, ++n) {
+      const ZooClip z = makeZooClip(s, 7, static_cast<uint64_t>(n));
+      const std::string cid = "c" + std::to_string(n);
+      w.addClip(cid, z.motion, {{z.captions.at(0), 0, 0}},
+                "{\"id\":\"" + cid + "\",\"species\":\"" + id +
+                    "\",\"source\":\"zoo\",\"frames\":" + std::to_string(z.motion.frames) +
+                    ",\"fps\":20}",
+                n == 0 ? kTrainSplit : split);
+    }
+  }
+  w.commit(SpeciesTable(used));
+  return dir;
+}
+
+}  // namespace
+
+TEST_CASE("merge: ids prefixed, species merged, K species held out, fresh stats", "[merge]") {
+  const fs::path a = makeDataset("alpha", {"human_adult_man", "tiger"}, 3, kTrainSplit);
+  const fs::path b = makeDataset("beta", {"tiger", "dog_labrador", "okapi"}, 2, kValSplit);
+  const fs::path out = fs::temp_directory_path() / "xmogen_merge_test" / "merged";
+  DatasetMergeOptions opt;
+  opt.inputs = {a, b};
+  opt.out = out;
+  opt.unseen = 2;
+  opt.seed = 5;
+  opt.force = true;
+  const DatasetMergeSummary s = mergeDatasets(opt);
+  CHECK(s.clips == 12);
+  REQUIRE(s.unseen.size() == 2);
+  CHECK(std::find(s.unseen.begin(), s.unseen.end(), "human_adult_man") == s.unseen.end());
+
+  const Dataset d = Dataset::open(out);
+  CHECK(d.clips().size() == 12);
+  CHECK(d.species().size() == 4);
+  std::set<std::string> ids;
+  std::map<std::string, std::string> species_of;
+  for (const ClipMeta& m : d.clips()) {
+    ids.insert(m.id);
+    species_of[m.id] = m.species;
+    CHECK((m.id.rfind("alpha_", 0) == 0 || m.id.rfind("beta_", 0) == 0));
+  }
+  CHECK(ids.size() == 12);
+  CHECK(ids.count("alpha_c0"));
+  CHECK(ids.count("beta_c0"));
+  // Held-out species wholly in test_unseen, nothing else there.
+  const std::set<std::string> unseen(s.unseen.begin(), s.unseen.end());
+  for (const std::string& id : d.split("test_unseen")) CHECK(unseen.count(species_of[id]));
+  for (const char* split : {"train", "val", "test"})
+    for (const std::string& id : d.split(split)) CHECK_FALSE(unseen.count(species_of[id]));
+  size_t total = 0;
+  for (const char* split : kSplitNames) total += d.split(split).size();
+  CHECK(total == 12);
+  // Seen clips keep their source split.
+  if (!unseen.count("dog_labrador")) {
+    const auto& val = d.split("val");
+    CHECK(std::find(val.begin(), val.end(), "beta_c3") != val.end());  // beta's second dog
+  }
+  CHECK(d.readCaptions("beta_c0").size() == 1);
+  CHECK(d.readClip("alpha_c1").frames > 0);
+  CHECK(d.readStats().std[10] > 0);
+
+  // Deterministic for a seed; another seed may choose differently but always 2 of the 3.
+  opt.out = out.string() + "_again";
+  CHECK(mergeDatasets(opt).unseen == s.unseen);
+  CHECK(chooseUnseenSpecies({"c", "a", "b"}, 2, 1).size() == 2);
+  CHECK(chooseUnseenSpecies({"c", "a", "b"}, 9, 1) == std::vector<std::string>{"a", "b", "c"});
+}
+
+TEST_CASE("merge: refuses conflicting body plans and too many unseen species", "[merge]") {
+  const fs::path a = makeDataset("one", {"tiger"}, 2, kTrainSplit);
+  const fs::path b = makeDataset("two", {"tiger"}, 2, kTrainSplit);
+  // Rewrite b's tiger as a biped.
+  std::string js = readFile(b / "species.json");
+  const size_t at = js.find("\"quadruped\"");
+  REQUIRE(at != std::string::npos);
+  js.replace(at, 11, "\"biped\"");
+  writeFileAtomically(b / "species.json", js);
+  DatasetMergeOptions opt;
+  opt.inputs = {a, b};
+  opt.out = fs::temp_directory_path() / "xmogen_merge_test" / "conflict";
+  opt.force = true;
+  CHECK_THROWS_WITH(mergeDatasets(opt), Catch::Contains("tiger") && Catch::Contains("body plan"));
+  opt.inputs = {a};
+  opt.unseen = 2;
+  CHECK_THROWS_WITH(mergeDatasets(opt), Catch::Contains("--unseen 2"));
+  CHECK_FALSE(fs::exists(opt.out));
+}
+
+TEST_CASE("merge: the same bones are kept from the first dataset with a warning", "[merge]") {
+  const fs::path a = makeDataset("first", {"okapi", "tiger"}, 1, kTrainSplit);
+  const fs::path b = makeDataset("second", {"okapi"}, 2, kTrainSplit);
+  std::string js = readFile(b / "species.json");
+  const size_t at = js.find("\"bones_m\"");
+  REQUIRE(at != std::string::npos);
+  const size_t num = js.find_first_of("0123456789", at);
+  js.insert(num, "1");  // a longer first bone
+  writeFileAtomically(b / "species.json", js);
+  DatasetMergeOptions opt;
+  opt.inputs = {a, b};
+  opt.out = fs::temp_directory_path() / "xmogen_merge_test" / "bones";
+  opt.force = true;
+  const DatasetMergeSummary s = mergeDatasets(opt);
+  REQUIRE(s.warnings.size() == 1);
+  CHECK_THAT(s.warnings[0], Catch::Contains("okapi"));
+  const Dataset d = Dataset::open(opt.out);
+  CHECK(d.species().at("okapi").bones == Dataset::open(a).species().at("okapi").bones);
+}
+
+TEST_CASE("dataset writer: hash split is stable and about 80/10/10", "[dataset]") {
+  int counts[3] = {0, 0, 0};
+  for (int i = 0; i < 2000; ++i) ++counts[hashSplit("clip" + std::to_string(i))];
+  CHECK(counts[0] > 1500);
+  CHECK(counts[0] < 1700);
+  CHECK(counts[1] > 130);
+  CHECK(counts[2] > 130);
+  CHECK(hashSplit("01_01") == hashSplit(std::string("01_01")));
+}
+
+TEST_CASE("import: BVH caption indexes (CMU and two-column)", "[import]") {
+  const fs::path dir = fs::temp_directory_path() / "xmogen_merge_test" / "captions";
+  fs::create_directories(dir);
+  writeFileAtomically(dir / "cmu.csv",
+                      "\"Subject\",\"Trial #\",\"Motion Description\",\"framerate\"\n"
+                      "1,1,\"playground - forward jumps, turn around\",120\n"
+                      "131,2,\"Start Walk Stop\",120\n");
+  const CaptionIndex cmu = CaptionIndex::load(dir / "cmu.csv");
+  REQUIRE(cmu.find("x/01_01.bvh"));
+  CHECK(*cmu.find("01_01.bvh") == "playground - forward jumps, turn around");
+  CHECK(*cmu.find("001_01.bvh") == "playground - forward jumps, turn around");
+  CHECK(*cmu.find("131_02.bvh") == "Start Walk Stop");
+  CHECK(cmu.find("13_102.bvh") == nullptr);
+  CHECK(cmu.find("walk.bvh") == nullptr);
+  writeFileAtomically(dir / "two.csv", "file,caption\nwalk.bvh,a dog walks, then sits\n");
+  CHECK(*CaptionIndex::load(dir / "two.csv").find("walk.bvh") == "a dog walks, then sits");
+  writeFileAtomically(dir / "two.tsv", "clip\tlabel\tframes\nD1_003\tdog sits\t952\n");
+  CHECK(*CaptionIndex::load(dir / "two.tsv").find("D1_003.bvh") == "dog sits");
+  writeFileAtomically(dir / "bad.csv", "walk.bvh\n");
+  CHECK_THROWS_WITH(CaptionIndex::load(dir / "bad.csv"),
+                    Catch::Contains("bad.csv:1") && Catch::Contains("two columns"));
+}
