@@ -170,3 +170,43 @@ TEST_CASE("import: BVH caption indexes (CMU and two-column)", "[import]") {
   CHECK_THROWS_WITH(CaptionIndex::load(dir / "bad.csv"),
                     Catch::Contains("bad.csv:1") && Catch::Contains("two columns"));
 }
+
+TEST_CASE("dataset writer: nothing half-written, old dataset replaced only on commit",
+          "[dataset]") {
+  const fs::path out = fs::temp_directory_path() / "xmogen_merge_test" / "writer";
+  fs::remove_all(out);
+  const Species& tiger = builtinSpecies().at("tiger");
+  const ZooClip z = makeZooClip(tiger, 1, 0);
+  const std::string meta = "{\"id\":\"a\",\"species\":\"tiger\",\"source\":\"zoo\",\"frames\":" +
+                           std::to_string(z.motion.frames) + ",\"fps\":20}";
+  {
+    DatasetWriter w(out, false);
+    w.addClip("a", z.motion, {}, meta, kTrainSplit);
+    CHECK(fs::exists(w.stagingDir() / "joints" / "a.npy"));
+    CHECK_FALSE(fs::exists(out));
+  }  // destroyed without commit: the staging folder goes, nothing appears at `out`
+  CHECK_FALSE(fs::exists(out));
+  for (const auto& e : fs::directory_iterator(out.parent_path()))
+    CHECK(e.path().filename().string().find("writer.partial-") == std::string::npos);
+  {
+    DatasetWriter w(out, false);
+    CHECK_THROWS_WITH(w.commit(SpeciesTable({tiger})), Catch::Contains("no clips"));
+    w.addClip("a", z.motion, {{"walks", 0, 0}}, meta, kTrainSplit);
+    w.commit(SpeciesTable({tiger}));
+  }
+  CHECK(Dataset::open(out).clips().size() == 1);
+  CHECK_THROWS_WITH(DatasetWriter(out, false), Catch::Contains("already exists"));
+  {
+    DatasetWriter w(out, true);
+    w.addClip("b", z.motion, {}, meta.substr(0, 7) + "b" + meta.substr(8), kValSplit);
+    // The old dataset stays readable until commit.
+    CHECK(Dataset::open(out).clips().at(0).id == "a");
+    bool from_all = false;
+    w.commit(SpeciesTable({tiger}), &from_all);
+    CHECK(from_all);  // no train clip: stats from every clip
+  }
+  const Dataset d = Dataset::open(out);
+  REQUIRE(d.clips().size() == 1);
+  CHECK(d.clips()[0].id == "b");
+  CHECK(d.split("val") == std::vector<std::string>{"b"});
+}
