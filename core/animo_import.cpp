@@ -76,7 +76,7 @@ AnimoTexts readAnimoTexts(const fs::path& path) {
     if (t.species.empty()) {
       t.species = a.species;
       species_line = n;
-    } else if (a.species != t.species) {
+    } else if (speciesIdFromName(a.species) != speciesIdFromName(t.species)) {
       throw std::runtime_error(where + ": species '" + a.species + "' differs from '" + t.species +
                                "' on line " + std::to_string(species_line) +
                                " (one clip shows one species)");
@@ -234,7 +234,7 @@ DatasetImportSummary importAnimoDataset(const fs::path& src, const DatasetImport
       if (known) {
         species_id = known->id;
       } else {
-        species_id = measuredSpecies(texts.species, BoneLengths{}).id;
+        species_id = speciesIdFromName(texts.species);
         new_names.emplace(species_id, texts.species);
         measured[species_id].push_back(boneLengthsOf(clip.frame(0).data()));
       }

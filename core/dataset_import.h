@@ -119,6 +119,9 @@ MotionClip importAnimoClip(const std::filesystem::path& npy, std::optional<doubl
 // Species by id, display name or WordNet lemma (case-insensitive; spaces, '-' and '_' alike);
 // nullptr when none matches.
 const Species* resolveSpecies(const SpeciesTable& table, const std::string& name);
+// Species id for a name: lower-case, spaces and '-' as '_', other characters dropped
+// ("Snow Leopard" -> "snow_leopard"). Throws when nothing is left.
+std::string speciesIdFromName(const std::string& name);
 // A species entry for a name the table lacks: id from the name ([a-z0-9_]), quadruped, family
 // "unknown", bones given (measured), gait speeds from the hip height by Froude numbers.
 Species measuredSpecies(const std::string& name, const BoneLengths& bones);

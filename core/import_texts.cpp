@@ -73,6 +73,14 @@ std::string foldName(const std::string& s) {
   return out;
 }
 
+// foldName with everything but [a-z0-9_] dropped: the form of a species id.
+std::string idKey(const std::string& s) {
+  std::string id;
+  for (char ch : foldName(s))
+    if (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_') id += ch;
+  return id;
+}
+
 }  // namespace
 
 Caption parseHumanMl3dTextLine(const std::string& raw, const std::string& where) {
@@ -121,21 +129,25 @@ std::map<std::string, int> readSourceSplits(const std::filesystem::path& src) {
 }
 
 const Species* resolveSpecies(const SpeciesTable& table, const std::string& name) {
-  const std::string key = foldName(name);
+  // Compared in id form, so a name resolves whenever its new id would clash with a known one.
+  const std::string key = idKey(name);
   if (key.empty()) return nullptr;
   for (const Species& s : table.all())
-    if (foldName(s.id) == key || foldName(s.display_name) == key ||
-        (!s.wordnet_lemma.empty() && foldName(s.wordnet_lemma) == key))
+    if (idKey(s.id) == key || idKey(s.display_name) == key ||
+        (!s.wordnet_lemma.empty() && idKey(s.wordnet_lemma) == key))
       return &s;
   return nullptr;
 }
 
+std::string speciesIdFromName(const std::string& name) {
+  const std::string id = idKey(name);
+  if (id.empty()) throw std::runtime_error("species name '" + name + "' has no letters or digits");
+  return id;
+}
+
 Species measuredSpecies(const std::string& name, const BoneLengths& bones) {
   Species s;
-  for (char ch : foldName(name))
-    if (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_') s.id += ch;
-  if (s.id.empty())
-    throw std::runtime_error("species name '" + name + "' has no letters or digits");
+  s.id = speciesIdFromName(name);
   s.display_name = trim(name);
   std::transform(s.display_name.begin(), s.display_name.end(), s.display_name.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });

@@ -96,6 +96,7 @@ TEST_CASE("import: species names resolve by id, display name or lemma", "[import
   REQUIRE(resolveSpecies(t, "Tiger"));
   CHECK(resolveSpecies(t, "Tiger")->id == "tiger");
   CHECK(resolveSpecies(t, "dog labrador")->id == "dog_labrador");
+  CHECK(resolveSpecies(t, "Dog-Labrador!")->id == "dog_labrador");
   CHECK(resolveSpecies(t, "glyptodont") == nullptr);
   const Species s = measuredSpecies("Glypto-Dont", t.at("tiger").bones);
   CHECK(s.id == "glypto_dont");
@@ -117,7 +118,8 @@ TEST_CASE("import: AniMo4D folder -> quadruped clips, resolved and measured spec
             "Tiger#male#a tiger walks forward#a/DET tiger/NOUN#0.0#0.0\n"
             "Tiger#male#it strides#it/PRON stride/VERB#0.5#1.5\n");
   writeText(src / "texts" / "a002.txt", "Glyptodont#female#an armoured beast walks#x/X#0#0\n");
-  writeText(src / "texts" / "a003.txt", "glyptodont#male#it walks#x/X#0#0\n");
+  writeText(src / "texts" / "a003.txt",
+            "glyptodont#male#it walks#x/X#0#0\nGlyptodont#male#it ambles#x/X#0#0\n");
   writeText(src / "texts" / "a004.txt", "Tiger#m#a#a/X#0#0\nLion#m#b#b/X#0#0\n");
   writeText(src / "train.txt", "a001\na002\n");
   writeText(src / "test.txt", "a003\n");

@@ -210,3 +210,17 @@ TEST_CASE("dataset writer: nothing half-written, old dataset replaced only on co
   CHECK(d.clips()[0].id == "b");
   CHECK(d.split("val") == std::vector<std::string>{"b"});
 }
+
+TEST_CASE("merge: a source's held-out clips return to test when not held out here", "[merge]") {
+  const fs::path a = makeDataset("gamma", {"okapi"}, 3, kTestUnseenSplit);
+  DatasetMergeOptions opt;
+  opt.inputs = {a};
+  opt.out = fs::temp_directory_path() / "xmogen_merge_test" / "gamma_merged";
+  opt.force = true;
+  const DatasetMergeSummary s = mergeDatasets(opt);
+  CHECK(s.unseen.empty());
+  const Dataset d = Dataset::open(opt.out);
+  CHECK(d.split("test_unseen").empty());
+  CHECK(d.split("test") == std::vector<std::string>{"gamma_c1", "gamma_c2"});
+  CHECK(d.split("train") == std::vector<std::string>{"gamma_c0"});
+}
