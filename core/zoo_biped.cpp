@@ -28,6 +28,38 @@ double turnProfile(double u, int n) {
 // Time to reach / leave a speed from / to a standstill (about 5-6 m/s^2 at a sprint).
 double rampSeconds(double speed_mps) { return std::clamp(0.35 + 0.1 * speed_mps, 0.4, 1.0); }
 
+// Quadruped-only kinds, if a plan ever carries them, become the nearest human action, and
+// out-of-range numbers are clamped, so any spec gives a sane clip.
+ActionSpec asHuman(ActionSpec a) {
+  switch (a.kind) {
+    case ActionKind::kCanter:
+      a.kind = ActionKind::kRun;
+      break;
+    case ActionKind::kGraze:
+    case ActionKind::kSniff:
+    case ActionKind::kPlayBow:
+      a.kind = ActionKind::kBow;
+      break;
+    case ActionKind::kPounce:
+      a.kind = ActionKind::kJump;
+      break;
+    case ActionKind::kRearUp:
+      a.kind = ActionKind::kRaiseArms;
+      break;
+    case ActionKind::kCount:
+      a.kind = ActionKind::kStandStill;
+      break;
+    default:
+      break;
+  }
+  if (!std::isfinite(a.speed_mps) || a.speed_mps < 0) a.speed_mps = 0;
+  if (!std::isfinite(a.turn_deg)) a.turn_deg = 0;
+  if (!std::isfinite(a.duration_s) || a.duration_s < kDt_s) a.duration_s = kDt_s;
+  a.repeats = std::clamp(a.repeats, 1, 12);
+  if (isLocomotion(a.kind) && a.speed_mps < 0.05) a.speed_mps = 0.05;
+  return a;
+}
+
 bool appliesTurn(const ActionSlot& s) { return s.stepping || s.spec.kind == ActionKind::kJump; }
 
 bool usesFeet(ActionKind k) {
@@ -151,7 +183,7 @@ MotionClip synthesizeBiped(const Species& species, const std::vector<ActionSpec>
   double heading = 0;
   for (int i = 0; i < n; ++i) {
     ActionSlot& s = slots[i];
-    s.spec = s.motion_spec = plan[i];
+    s.spec = s.motion_spec = asHuman(plan[i]);
     s.f0 = frame;
     s.f1 = frame + std::max(1, static_cast<int>(std::lround(plan[i].duration_s * kFps)));
     frame = s.f1;

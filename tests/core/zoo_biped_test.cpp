@@ -645,3 +645,42 @@ TEST_CASE("biped zoo: gestures and postures do what their names say", "[zoo][bip
     }
   }
 }
+
+TEST_CASE("biped zoo: odd specs still give sane clips", "[zoo][biped]") {
+  // Other planners (or a user) may hand over anything: quadruped-only kinds, tiny or long
+  // durations, extreme speeds and turns, zero repeats. Nothing may break physically.
+  for (const Species* s : humans()) {
+    for (uint64_t seed = 0; seed < 40; ++seed) {
+      Rng rng(seed + 500);
+      std::vector<ActionSpec> plan;
+      const int n = 1 + rng.below(3);
+      for (int i = 0; i < n; ++i) {
+        ActionSpec a;
+        a.kind = static_cast<ActionKind>(rng.below(static_cast<int>(ActionKind::kCount)));
+        a.duration_s = rng.uniform(0.3, 4.0);
+        a.speed_mps = rng.chance(0.3) ? 0.0 : rng.uniform(0.0, s->gait.top_speed_mps);
+        a.turn_deg = rng.uniform(-500, 500);
+        a.repeats = rng.below(7);
+        a.side = static_cast<Side>(rng.below(4));
+        a.pace = static_cast<Pace>(rng.below(3));
+        plan.push_back(a);
+      }
+      const MotionClip clip = synthesizeBiped(*s, plan, rng);
+      INFO(s->id << " seed " << seed);
+      int frames = 0;
+      for (const ActionSpec& a : plan)
+        frames += std::max(1, static_cast<int>(std::lround(a.duration_s * kFps)));
+      REQUIRE(clip.frames == frames);
+      bool finite = true;
+      for (float v : clip.xyz) finite = finite && std::isfinite(v);
+      REQUIRE(finite);
+      const Metrics m = measure(*s, clip);
+      CHECK(m.min_y_m > -0.01);
+      CHECK(m.max_bone_err_m < 1e-4);
+      CHECK(m.frame0_offset_m < 1e-4);
+      // Very short fast stepping actions (0.3 s of sprint) cannot plant every foot cleanly; a
+      // few centimetres at worst.
+      CHECK(m.max_slide_m < 0.05);
+    }
+  }
+}
