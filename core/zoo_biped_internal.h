@@ -250,7 +250,10 @@ struct ActionSlot {
   double heading_in = 0;  // body heading when the action starts (sum of earlier turns)
   // Event times of repeated actions (jump take-off/landing pairs, kick windows, beats).
   std::vector<double> events;
-  double apex_m = 0, distance_m = 0, width_m = 0;  // jumps: rise and forward distance each
+  double apex_m = 0;      // jump, jacks: body rise at the apex of each flight
+  double distance_m = 0;  // jump: forward distance of each jump
+  double width_m = 0;     // jacks, dance: extra stance width when the feet go out
+  double beat_s = 0;      // dance: one step
 };
 
 struct BipedGait {

@@ -15,6 +15,8 @@ double froude(const Dims& d, double v) { return v * v / (kGravity_mps2 * d.hip_h
 double alexanderStride(const Dims& d, double v) {
   return 2.3 * d.hip_height_m * std::pow(std::max(froude(d, v), 0.005), 0.3);
 }
+// 0 for children and adults, 1 for a two-year-old's leg length (0.35 m).
+double toddlerness(const Dims& d) { return std::clamp((0.55 - d.size) / 0.14, 0.0, 1.0); }
 
 }  // namespace
 
@@ -63,7 +65,8 @@ BipedGait gaitFor(const Dims& d, const ActionSpec& spec) {
         g.roll_on = 0.14;
         g.roll_off = 0.35;
       }
-      g.width_m = 0.8 * d.stance_width_m;
+      // Toddlers walk with a wide base (Bril & Breniere 1992).
+      g.width_m = (0.8 + 1.2 * toddlerness(d)) * d.stance_width_m;
       g.bob_m = 0.045 * d.hip_height_m * std::clamp(v / std::max(d.walk_mps, 0.3), 0.35, 1.2);
       break;
     }
@@ -216,9 +219,12 @@ Controls locomotionControls(const Dims& d, const ActionSlot& a, const BipedGait&
         armFromAngles(d, s, 0.1, 0.2 + 0.1 * load[1 - s], 0.5, &c);
         break;
       default: {
+        // Toddlers keep the arms out and up for balance ("high guard") and swing them less.
+        const double tod = toddlerness(d);
         const double speed_k = std::clamp(v / std::max(d.walk_mps, 0.3), 0.3, 1.5);
-        const double amp = (0.18 + 0.16 * speed_k) * k;
-        armFromAngles(d, s, 0.04 + amp * opp, 0.1, 0.25 + 0.25 * std::max(0.0, opp) * k, &c);
+        const double amp = (0.18 + 0.16 * speed_k) * k * (1.0 - 0.6 * tod);
+        armFromAngles(d, s, 0.04 + amp * opp, 0.1 + 0.35 * tod,
+                      0.25 + 0.7 * tod + 0.25 * std::max(0.0, opp) * k, &c);
         break;
       }
     }

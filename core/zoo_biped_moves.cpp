@@ -106,7 +106,7 @@ void planMoveTimes(const Dims& d, ActionSlot* a) {
       beats = std::max(2, beats - beats % 2);
       for (int k = 0; k < beats; ++k) a->events.push_back(a->t_start + 0.2 + k * beat);
       a->width_m = (0.22 + 0.12 * a->var[3]) * d.leg_m;
-      a->apex_m = beat;  // the beat length, reused by the controls
+      a->beat_s = beat;
       break;
     }
     default:
@@ -186,7 +186,7 @@ double addMoveContacts(const FootWork& w, const ActionSlot& a) {
       return a.events.empty() ? a.t_start : a.events.back() + 0.05;
     }
     case ActionKind::kDance: {
-      const double beat = a.apex_m;
+      const double beat = a.beat_s;
       for (size_t k = 0; k < a.events.size(); ++k) {
         const int f = (k / 2) % 2 == 0 ? kLeft : kRight;
         const bool out = k % 2 == 0;
@@ -313,7 +313,7 @@ Controls moveControls(const Dims& d, const ActionSlot& a, double t) {
     }
     case ActionKind::kDance: {
       if (a.events.empty()) return c;
-      const double beat = a.apex_m;
+      const double beat = a.beat_s;
       const double t_begin = a.events.front(), t_end = a.events.back() + beat;
       const double env = smoothstep((t - t_begin + 0.2) / 0.4) * smoothstep((t_end - t) / 0.4);
       const double ph = (t - t_begin) / beat;  // beats since the first step
