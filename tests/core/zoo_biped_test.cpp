@@ -113,6 +113,7 @@ std::vector<Window> windows(const std::vector<ActionSpec>& plan) {
 }
 
 Vec3 pelvisAt(const MotionClip& c, int t) { return c.joint(std::min(t, c.frames - 1), kPelvis); }
+double horizDist(const Vec3& a, const Vec3& b) { return std::hypot(a.x - b.x, a.z - b.z); }
 
 // Mean ground speed of the pelvis over [f0, f1), measured on 0.25 s chords so that the lateral
 // sway of each step does not count as travel.
@@ -196,6 +197,13 @@ void checkAgainstPlan(const Species& sp, const std::vector<ActionSpec>& plan,
         in_air = air;
       }
       CHECK(flights == a.repeats);
+      // Forward distance: speed_mps over the action (0 = on the spot).
+      const double moved = horizDist(pelvisAt(clip, last), pelvisAt(clip, w[i].f0));
+      if (a.speed_mps > 0) {
+        CHECK(moved == Approx(a.speed_mps * a.duration_s).epsilon(0.25));
+      } else {
+        CHECK(moved < 0.15);
+      }
     }
     if (a.kind == ActionKind::kWave) {
       const int wrist = a.side == Side::kLeft ? kLeftWrist : kRightWrist;
