@@ -55,6 +55,7 @@ ActionSpec asHuman(ActionSpec a) {
   if (!std::isfinite(a.speed_mps) || a.speed_mps < 0) a.speed_mps = 0;
   if (!std::isfinite(a.turn_deg)) a.turn_deg = 0;
   if (!std::isfinite(a.duration_s) || a.duration_s < kDt_s) a.duration_s = kDt_s;
+  a.duration_s = std::min(a.duration_s, 60.0);
   a.repeats = std::clamp(a.repeats, 1, 12);
   if (isLocomotion(a.kind) && a.speed_mps < 0.05) a.speed_mps = 0.05;
   return a;
@@ -185,7 +186,7 @@ MotionClip synthesizeBiped(const Species& species, const std::vector<ActionSpec>
     ActionSlot& s = slots[i];
     s.spec = s.motion_spec = asHuman(plan[i]);
     s.f0 = frame;
-    s.f1 = frame + std::max(1, static_cast<int>(std::lround(plan[i].duration_s * kFps)));
+    s.f1 = frame + std::max(1, static_cast<int>(std::lround(s.spec.duration_s * kFps)));
     frame = s.f1;
     s.t0 = s.f0 * kDt_s;
     s.t1 = s.f1 * kDt_s;
