@@ -174,8 +174,8 @@ enum class Swing {
 struct Contact {
   double t_on = -kInf, t_off = kInf;
   Vec3 ankle;
-  double yaw = 0;
-  double pitch_on = 0, pitch_off = 0;
+  double yaw = 0;                      // world yaw of the foot, radians
+  double pitch_on = 0, pitch_off = 0;  // radians
   double roll_on_s = 0, roll_off_s = 0;
   Swing swing_after = Swing::kStep;  // style of the swing that leaves this contact
   double lift_m = 0;                 // swing height (kStep/kHold) or tuck height (kTuck)
@@ -185,7 +185,7 @@ struct Contact {
 struct FootFrame {
   Vec3 ankle;      // world ankle target
   Vec3 dir;        // world unit direction ankle -> toe
-  double yaw = 0;  // world yaw of the foot
+  double yaw = 0;  // world yaw of the foot, radians
   bool stance = false;
   double stance_phase = 0.5;  // 0 at touchdown, 1 at lift-off (0.5 for an open-ended contact)
   double swing_phase = 0;     // 0..1 while swinging
@@ -261,11 +261,12 @@ struct BipedGait {
   double duty = 0.6;   // stance fraction of a stride
   double stride_m = 1;
   double lift_m = 0.1;
-  double pitch_on = 0, pitch_off = 0, roll_on = 0.1, roll_off = 0.3;  // rolls: fraction of stance
+  double pitch_on = 0, pitch_off = 0;    // radians, as in Contact
+  double roll_on = 0.1, roll_off = 0.3;  // fractions of the stance spent rolling
   double width_m = 0.15;
   double toe_out_rad = 0.1;
-  double place = 0.5;  // fraction of the stance at which the foot is under the hip
-  double bob_m = 0.02;
+  double place = 0.5;   // fraction of the stance at which the foot is under the hip
+  double bob_m = 0.02;  // pelvis bob: walk highest at midstance, run lowest
   bool running = false;
 };
 BipedGait gaitFor(const Dims& d, const ActionSpec& spec);
