@@ -43,7 +43,7 @@ Controls gestureControls(const Dims& d, const ActionSlot& a, double t) {
   const bool standing = posture == Posture::kStanding;
   switch (a.spec.kind) {
     case ActionKind::kWave: {
-      const double raise = std::min(0.4, 0.2 * dur);
+      const double raise = std::min(0.5, 0.25 * dur);
       const double env = envelope(t, t0, t1, raise, raise);
       const double active = dur - 2 * raise;
       const double ph = std::clamp((t - t0 - raise) / active, 0.0, 1.0) * reps;

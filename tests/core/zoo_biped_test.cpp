@@ -98,6 +98,12 @@ std::vector<double> headings(const MotionClip& clip) {
   return h;
 }
 
+// No pops where actions meet: the largest frame-to-frame acceleration (second difference) of any
+// body joint near a boundary, relative to 1 cm/frame^2 plus the largest one elsewhere in the
+// clip. Feet are left out: a step that starts or ends near a boundary is not a blend.
+struct Window;
+double boundaryPop(const std::vector<ActionSpec>& plan, const MotionClip& clip);
+
 struct Window {
   int f0, f1;  // frames [f0, f1)
 };
@@ -110,6 +116,22 @@ std::vector<Window> windows(const std::vector<ActionSpec>& plan) {
     f += n;
   }
   return w;
+}
+
+double boundaryPop(const std::vector<ActionSpec>& plan, const MotionClip& clip) {
+  const auto w = windows(plan);
+  double near = 0, far = 0;
+  for (int t = 1; t + 1 < clip.frames; ++t) {
+    bool at_boundary = false;
+    for (size_t i = 1; i < w.size(); ++i) at_boundary = at_boundary || std::abs(t - w[i].f0) <= 5;
+    for (int j = 0; j < 22; ++j) {
+      if (j == kLeftAnkle || j == kRightAnkle || j == kLeftFoot || j == kRightFoot) continue;
+      const double acc =
+          (clip.joint(t + 1, j) - clip.joint(t, j) * 2.0 + clip.joint(t - 1, j)).norm();
+      (at_boundary ? near : far) = std::max(at_boundary ? near : far, acc);
+    }
+  }
+  return near / (far + 0.01);
 }
 
 Vec3 pelvisAt(const MotionClip& c, int t) { return c.joint(std::min(t, c.frames - 1), kPelvis); }
@@ -333,6 +355,7 @@ TEST_CASE("biped zoo: random clips are physically sane and do what the plan says
       CHECK(m.frame0_offset_m < 1e-4);
       CHECK(std::abs(m.frame0_heading_deg) < 1.0);
       checkAgainstPlan(*s, plan, clip, &worst_speed, &worst_turn);
+      CHECK(boundaryPop(plan, clip) < 2.0);
       // The project's shared quality measure (contact = near the joint's lowest height, not
       // rising) must agree.
       const MotionQuality q = measureMotionQuality(clip, footJoints(BodyPlan::kBiped));
