@@ -98,12 +98,6 @@ std::vector<double> headings(const MotionClip& clip) {
   return h;
 }
 
-// No pops where actions meet: the largest frame-to-frame acceleration (second difference) of any
-// body joint near a boundary, relative to 1 cm/frame^2 plus the largest one elsewhere in the
-// clip. Feet are left out: a step that starts or ends near a boundary is not a blend.
-struct Window;
-double boundaryPop(const std::vector<ActionSpec>& plan, const MotionClip& clip);
-
 struct Window {
   int f0, f1;  // frames [f0, f1)
 };
@@ -118,6 +112,9 @@ std::vector<Window> windows(const std::vector<ActionSpec>& plan) {
   return w;
 }
 
+// No pops where actions meet: the largest frame-to-frame acceleration (second difference) of any
+// body joint near a boundary, relative to 1 cm/frame^2 plus the largest one elsewhere in the
+// clip. Feet are left out: a step that starts or ends near a boundary is not a blend.
 double boundaryPop(const std::vector<ActionSpec>& plan, const MotionClip& clip) {
   const auto w = windows(plan);
   double near = 0, far = 0;
@@ -337,7 +334,7 @@ TEST_CASE("biped zoo: plans vary pace, direction, repeats and sides", "[zoo][bip
 
 TEST_CASE("biped zoo: random clips are physically sane and do what the plan says", "[zoo][biped]") {
   Metrics worst;
-  double worst_speed = 0, worst_turn = 0, worst_shared_slide = 0;
+  double worst_speed = 0, worst_turn = 0, worst_shared_slide = 0, worst_pop = 0;
   for (const Species* s : humans()) {
     for (uint64_t seed = 0; seed < 300; ++seed) {
       Rng plan_rng(seed * 7 + 1), motion_rng(seed * 7 + 2);
@@ -355,7 +352,9 @@ TEST_CASE("biped zoo: random clips are physically sane and do what the plan says
       CHECK(m.frame0_offset_m < 1e-4);
       CHECK(std::abs(m.frame0_heading_deg) < 1.0);
       checkAgainstPlan(*s, plan, clip, &worst_speed, &worst_turn);
-      CHECK(boundaryPop(plan, clip) < 2.0);
+      const double pop = boundaryPop(plan, clip);
+      CHECK(pop < 2.0);
+      worst_pop = std::max(worst_pop, pop);
       // The project's shared quality measure (contact = near the joint's lowest height, not
       // rising) must agree.
       const MotionQuality q = measureMotionQuality(clip, footJoints(BodyPlan::kBiped));
@@ -373,7 +372,7 @@ TEST_CASE("biped zoo: random clips are physically sane and do what the plan says
                                   << " m, max step/bound " << worst.max_step_m << ", speed err "
                                   << worst_speed * 100 << " %, turn err " << worst_turn
                                   << " deg, shared slide " << worst_shared_slide * 100
-                                  << " cm/frame");
+                                  << " cm/frame, boundary acceleration ratio " << worst_pop);
 }
 
 TEST_CASE("biped zoo: every action kind alone, on every build", "[zoo][biped]") {
