@@ -123,6 +123,12 @@ double scheduleSteps(const Dims& d, const RootTrack& root, const std::vector<Act
         if (t_on >= t_end) {
           tau = t_on;
           foot = f;
+          if (slot.spec.kind == ActionKind::kSkip && e % 2 == 1) {
+            // Leaving a skip between a step and its hop: the other foot steps next instead of
+            // the hop turning into a rushed step.
+            tau = tau0 + (cyc + (e + 1 < n ? ev[e + 1].on : 1.0)) * T;
+            foot = 1 - f;
+          }
           stop = true;
           break;
         }
