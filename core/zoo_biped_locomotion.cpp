@@ -189,7 +189,10 @@ Controls locomotionControls(const Dims& d, const ActionSlot& a, const BipedGait&
   double lean_fwd = g.running ? 0.08 + 0.018 * v : 0.04 + 0.03 * v;
   if (kind == ActionKind::kWalkBackward) lean_fwd = -0.04;
   if (kind == ActionKind::kSidestep || kind == ActionKind::kTurnInPlace) lean_fwd = 0.04;
-  c.spine_pitch = lean_fwd;
+  // Personal style, drawn once per action: more or less upright, bigger or smaller arm swing.
+  const double style_lean = 0.06 * (a.var[6] - 0.5);
+  const double style_arms = 0.8 + 0.4 * a.var[5];
+  c.spine_pitch = lean_fwd + style_lean;
   c.head_pitch = -0.6 * lean_fwd;
 
   for (int s = 0; s < 2; ++s) {
@@ -199,7 +202,7 @@ Controls locomotionControls(const Dims& d, const ActionSlot& a, const BipedGait&
       case ActionKind::kTrot:
       case ActionKind::kRun:
       case ActionKind::kGallop: {
-        const double amp = (0.45 + 0.04 * v) * k;
+        const double amp = (0.45 + 0.04 * v) * k * style_arms;
         armFromAngles(d, s, 0.1 + amp * opp, 0.12, 1.2 + 0.35 * k + 0.2 * opp * k, &c);
         break;
       }
@@ -222,7 +225,7 @@ Controls locomotionControls(const Dims& d, const ActionSlot& a, const BipedGait&
         // Toddlers keep the arms out and up for balance ("high guard") and swing them less.
         const double tod = toddlerness(d);
         const double speed_k = std::clamp(v / std::max(d.walk_mps, 0.3), 0.3, 1.5);
-        const double amp = (0.18 + 0.16 * speed_k) * k * (1.0 - 0.6 * tod);
+        const double amp = (0.18 + 0.16 * speed_k) * k * (1.0 - 0.6 * tod) * style_arms;
         armFromAngles(d, s, 0.04 + amp * opp, 0.1 + 0.35 * tod,
                       0.25 + 0.7 * tod + 0.25 * std::max(0.0, opp) * k, &c);
         break;

@@ -95,7 +95,8 @@ double scheduleSteps(const Dims& d, const RootTrack& root, const std::vector<Act
   CycleEvent ev[4];
   for (int i = i0; i <= i1; ++i) {
     const ActionSlot& slot = slots[i];
-    const BipedGait g = gaitFor(d, slot.motion_spec);
+    BipedGait g = gaitFor(d, slot.motion_spec);
+    g.width_m *= 0.85 + 0.3 * slot.var[4];  // personal step width
     const int n = cycleEvents(slot.spec, g, ev);
     const bool hop = slot.spec.kind == ActionKind::kHop;
     const double t_end = (i == i1 && to_clip_end) ? clip_end_s + 1.5 : slot.t1;
