@@ -1,5 +1,6 @@
 // xmogen data stats: what is in a dataset folder.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -29,14 +30,15 @@ int run(const std::vector<std::string>& argv) {
   const Dataset d = Dataset::open(args.positionals()[0]);
   long frames = 0;
   std::map<std::string, int> per_species, per_action, per_plan;
-  std::map<int, int> per_second;  // clip length rounded down to whole seconds
+  std::map<int, int> per_second;  // bucket k holds clips lasting (k, k+1] seconds
   for (const ClipMeta& m : d.clips()) {
     frames += m.frames;
     ++per_species[m.species];
     for (const std::string& a : m.actions) ++per_action[a];
     const Species* s = d.species().find(m.species);
     ++per_plan[std::string(bodyPlanName(s->plan))];
-    ++per_second[m.frames / kFps];
+    const double duration_s = (m.frames - 1) / double(kFps);  // T frames span T-1 intervals
+    ++per_second[std::max(0, static_cast<int>(std::ceil(duration_s)) - 1)];
   }
   std::printf("%s: %zu clips, %ld frames (%.2f h at %d fps), %zu species\n",
               d.dir().string().c_str(), d.clips().size(), frames, frames / double(kFps) / 3600.0,
