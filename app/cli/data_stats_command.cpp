@@ -1,6 +1,5 @@
 // xmogen data stats: what is in a dataset folder.
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -30,15 +29,16 @@ int run(const std::vector<std::string>& argv) {
   const Dataset d = Dataset::open(args.positionals()[0]);
   long frames = 0;
   std::map<std::string, int> per_species, per_action, per_plan;
-  std::map<int, int> per_second;  // bucket k holds clips lasting (k, k+1] seconds
+  std::map<int, int> per_second;  // bucket k holds clips of [k, k+1) seconds (frames / fps)
   for (const ClipMeta& m : d.clips()) {
     frames += m.frames;
     ++per_species[m.species];
     for (const std::string& a : m.actions) ++per_action[a];
     const Species* s = d.species().find(m.species);
     ++per_plan[std::string(bodyPlanName(s->plan))];
-    const double duration_s = (m.frames - 1) / double(kFps);  // T frames span T-1 intervals
-    ++per_second[std::max(0, static_cast<int>(std::ceil(duration_s)) - 1)];
+    // A clip of 10 s sampled at both ends has 201 frames: count it with the 9-10 s clips.
+    const int whole_seconds = m.frames / kFps;
+    ++per_second[m.frames % kFps == 1 && whole_seconds > 0 ? whole_seconds - 1 : whole_seconds];
   }
   std::printf("%s: %zu clips, %ld frames (%.2f h at %d fps), %zu species\n",
               d.dir().string().c_str(), d.clips().size(), frames, frames / double(kFps) / 3600.0,
