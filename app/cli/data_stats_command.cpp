@@ -36,9 +36,9 @@ int run(const std::vector<std::string>& argv) {
     for (const std::string& a : m.actions) ++per_action[a];
     const Species* s = d.species().find(m.species);
     ++per_plan[std::string(bodyPlanName(s->plan))];
-    // A clip of 10 s sampled at both ends has 201 frames: count it with the 9-10 s clips.
+    // The zoo's longest clips are exactly 10 s (200 or 201 frames): shown with the 9-10 s ones.
     const int whole_seconds = m.frames / kFps;
-    ++per_second[m.frames % kFps == 1 && whole_seconds > 0 ? whole_seconds - 1 : whole_seconds];
+    ++per_second[whole_seconds == 10 && m.frames <= 10 * kFps + 1 ? 9 : whole_seconds];
   }
   std::printf("%s: %zu clips, %ld frames (%.2f h at %d fps), %zu species\n",
               d.dir().string().c_str(), d.clips().size(), frames, frames / double(kFps) / 3600.0,
