@@ -19,9 +19,11 @@ struct MotionQuality {
 };
 
 // A foot joint is in contact over a frame pair when, in both frames, it is within
-// `contact_height_m` of the lowest height that joint reaches in the clip and of the floor's
-// neighbourhood (its clip minimum + margin), and its vertical speed is below 1 cm/frame; this
-// ignores heel-strike and toe-off transitions, where the joint is lifting.
+// `contact_height_m` of the lowest height that joint reaches in the clip, and its vertical speed
+// is below 1 cm/frame (this ignores heel strike and toe-off, where the joint is lifting). Only
+// foot joints that come down near the clip's floor are judged: a foot held up for the whole clip
+// (a hop's free leg) or a joint that stays above the ground (a rig whose fore paw joint sits
+// 7 cm up) has no contacts.
 MotionQuality measureMotionQuality(const MotionClip& clip, const std::vector<int>& foot_joints,
                                    double contact_height_m = 0.01);
 
