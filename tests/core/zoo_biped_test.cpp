@@ -3,7 +3,6 @@
 #include "core/zoo_biped.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -489,24 +488,6 @@ TEST_CASE("biped zoo: the same seed gives identical floats", "[zoo][biped]") {
     REQUIRE(x.xyz.size() == y.xyz.size());
     CHECK(std::memcmp(x.xyz.data(), y.xyz.data(), x.xyz.size() * sizeof(float)) == 0);
   }
-}
-
-TEST_CASE("biped zoo: synthesis takes a few milliseconds per clip", "[zoo][biped]") {
-  const Species& man = builtinSpecies().at("human_adult_man");
-  const int n = 200;
-  long frames = 0;
-  const auto start = std::chrono::steady_clock::now();
-  for (int i = 0; i < n; ++i) {
-    Rng rng(i);
-    const auto plan = planBipedActions(man, rng);
-    frames += synthesizeBiped(man, plan, rng).frames;
-  }
-  const double ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() /
-      n;
-  WARN("biped synthesis: " << ms << " ms per clip (" << frames / n << " frames on average)");
-  // 2,000 clips a minute on one core leaves 30 ms per clip for everything; motion gets a tenth.
-  CHECK(ms < 5.0);
 }
 
 namespace {

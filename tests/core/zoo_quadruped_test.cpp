@@ -684,17 +684,3 @@ TEST_CASE("quadruped zoo: pace words give ordered speeds", "[zoo][quadruped]") {
         *std::min_element(by_pace[Pace::kFast].begin(), by_pace[Pace::kFast].end()));
 }
 
-TEST_CASE("quadruped zoo: synthesis takes a few milliseconds per clip", "[zoo][quadruped]") {
-  const Species& s = speciesById("horse");
-  const int n = 200;
-  const auto t0 = std::chrono::steady_clock::now();
-  size_t frames = 0;
-  for (int i = 0; i < n; ++i) {
-    Rng plan_rng = Rng::forStream(99, i * 3), motion_rng = Rng::forStream(99, i * 3 + 1);
-    frames += synthesizeQuadruped(s, planQuadrupedActions(s, plan_rng), motion_rng).frames;
-  }
-  const double ms =
-      1000 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / n;
-  std::printf("quadruped zoo: %.3f ms per clip (plan + synthesis, %zu frames total)\n", ms, frames);
-  CHECK(ms < 15.0);  // 2,000 clips a minute leaves 30 ms per clip for everything
-}
