@@ -34,7 +34,9 @@ void gaitOverlay(const QuadBody& body, const ActionInstance& a, double t, double
   const double n = g.bounces_per_stride;
   const double c = std::cos(kTwoPi * n * (phi - hind_mid));
   // Walks vault (trunk highest at midstance); trots, gallops and bounds compress at midstance.
-  p[kPelvisDy] += env * g.bounce_m * (g.vaulting ? c : -c);
+  // The crouch is held for the whole action (a clip may start mid-stride); blends with the
+  // neighbouring actions ease it in and out.
+  p[kPelvisDy] += env * g.bounce_m * (g.vaulting ? c : -c) - g.crouch_m;
   // Head: lowest during fore stance; 2 nods per stride at walk/trot, 1 pitch cycle at gallop.
   const double nod = g.vaulting ? 0.06 : (n == 2 ? 0.03 : 0.07);
   p[kNeckPitch] -= env * nod * std::cos(kTwoPi * n * (phi - fore_mid));
@@ -74,7 +76,8 @@ void gaitOverlay(const QuadBody& body, const ActionInstance& a, double t, double
   if (body.sprawler) p[kBend] += env * 0.15 * std::sin(kTwoPi * phi);
   p[kTailYaw] += env * 0.12 * std::sin(kTwoPi * phi + a.var[0]);
   // Carry the fore limbs during a bipedal hop.
-  if (g.fore_carried) p[kCarry2] = p[kCarry3] = env;
+  // (for the whole action: blends with the neighbours lift and set them down at the boundary)
+  if (g.fore_carried) p[kCarry2] = p[kCarry3] = 1.0;
 }
 
 // Piecewise smooth interpolation through keys spaced evenly in (0, d), starting and ending at 0.
@@ -244,8 +247,8 @@ void evalAction(const QuadBody& body, const ActionInstance& a, double t, BodyPar
     case ActionKind::kSniff: {
       speed = a.creep_mps;
       gaitOverlay(body, a, t, env, p);
-      p[kHeadDown] = 0.85 * envelope(t, d, 0.6);
-      p[kPitch] += 0.6 * body.graze_pitch_rad * envelope(t, d, 0.6);
+      p[kHeadDown] = 0.95 * envelope(t, d, 0.6);
+      p[kPitch] += 0.8 * body.graze_pitch_rad * envelope(t, d, 0.6);
       p[kPelvisDy] -= 0.04 * h * env;
       p[kNeckYaw] += env * 0.3 * std::sin(kTwoPi * 0.45 * t + var[1]);
       p[kHeadPitch] += env * 0.04 * std::sin(kTwoPi * 5.0 * t);

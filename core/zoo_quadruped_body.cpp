@@ -238,20 +238,13 @@ QuadBody deriveBody(const Species& species) {
   const Vec3 s_stand = shoulderAt(body, body.pelvis_y_m, body.pitch0_rad);
   body.pivot_m = 0.5 * s_stand.z;
 
-  // Stance sweep that both leg pairs reach at 97% extension with the trunk 4% of h higher than
-  // standing (the bounce of a trot); 90% of it is used.
-  {
-    // Sprawlers' feet are also out to the side, and their spine swings the girdles sideways.
-    const double lift = 0.04 * body.hip_height_m;  // trunk bounce
-    const double side_h = body.sprawler ? 0.75 * femur : 0.0;
-    const double side_f = body.sprawler ? 0.75 * humerus : 0.0;
-    const double hind_half = std::sqrt(std::max(
-        0.0, std::pow(0.97 * body.hind_leg_m, 2) - std::pow(hip_y + lift, 2) - side_h * side_h));
-    const double fore_half =
-        std::sqrt(std::max(0.0, std::pow(0.97 * body.fore_leg_m, 2) -
-                                    std::pow(s_stand.y + lift, 2) - side_f * side_f));
-    body.max_sweep_m = std::max(0.1 * body.hip_height_m, 1.7 * std::min(hind_half, fore_half));
-  }
+  // Stance sweep at standing height; gaits may crouch for more (stanceSweep).
+  body.stand_hip_y_m = hip_y;
+  body.stand_shoulder_y_m = s_stand.y;
+  // Sprawlers' feet are out to the side, and their spine swings the girdles sideways.
+  body.side_hind_m = body.sprawler ? 0.75 * femur : 0.0;
+  body.side_fore_m = body.sprawler ? 0.75 * humerus : 0.0;
+  body.max_sweep_m = stanceSweep(body, 0.0);
 
   const double spread_h = body.sprawler ? 0.6 * femur : 0.0;
   const double spread_f = body.sprawler ? 0.6 * humerus : 0.0;
@@ -273,7 +266,7 @@ QuadBody deriveBody(const Species& species) {
     const double deficit = withers_y - 0.98 * neck - 0.91 * bone(b, kHead) - 0.03 * body.scale_m;
     // The fore leg must stay well above its folded length (|humerus - forearm|).
     const double fold_limit = s_stand.y - 1.25 * std::abs(humerus - forearm);
-    const double drop = std::clamp(deficit, 0.0, std::min(0.35 * body.fore_leg_m, fold_limit));
+    const double drop = std::clamp(deficit, 0.0, std::min(0.25 * body.fore_leg_m, fold_limit));
     body.graze_pitch_rad =
         -std::min(0.45, drop / std::max(1e-6, body.trunk_m * std::cos(body.pitch0_rad)));
   }
@@ -317,6 +310,17 @@ QuadBody deriveBody(const Species& species) {
     lp[kTailLift] = -0.4;
   }
   return body;
+}
+
+double stanceSweep(const QuadBody& body, double crouch_m) {
+  const double lift = 0.04 * body.hip_height_m - crouch_m;  // trunk bounce minus the crouch
+  auto half = [](double reach, double y, double side) {
+    return std::sqrt(std::max(0.0, reach * reach - y * y - side * side));
+  };
+  const double hind = half(0.97 * body.hind_leg_m, body.stand_hip_y_m + lift, body.side_hind_m);
+  const double fore =
+      half(0.97 * body.fore_leg_m, body.stand_shoulder_y_m + lift, body.side_fore_m);
+  return std::max(0.1 * body.hip_height_m, 1.6 * std::min(hind, fore));
 }
 
 std::array<Vec3, kNumFeet> limbRoots(const QuadBody& body, const BodyParams& p) {

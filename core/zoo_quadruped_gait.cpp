@@ -197,8 +197,26 @@ Gait gaitFor(const Species& species, const QuadBody& body, ActionKind kind, doub
   const double sl = 2.3 * h * std::pow(std::max(fr, 0.005), 0.3);
   double f = v > 1e-6 ? v / sl : 0.8;
   f = std::clamp(f, 0.5, strideHzLimit(body, std::max(g.duty[0], g.duty[2])));
-  const double sweep = v * std::max(g.duty[0], g.duty[2]) / f;
-  if (sweep > maxStanceSweep(body)) f = v * std::max(g.duty[0], g.duty[2]) / maxStanceSweep(body);
+  // Reach: a long stance is first bought by lowering the trunk (legs more flexed, up to ~15%
+  // of the hip height, 20% in a gallop), and only then by a higher stride frequency.
+  const double duty = std::max(g.duty[0], g.duty[2]);
+  const double want = v * duty / f;
+  const bool galloping = g.kind == GaitKind::kGallopRotary || g.kind == GaitKind::kGallopTransverse;
+  const double max_crouch = (galloping ? 0.2 : 0.15) * h;
+  double crouch = 0;
+  if (stanceSweep(body, 0) < want) {
+    double lo = 0, hi = max_crouch;
+    if (stanceSweep(body, hi) > want) {
+      for (int i = 0; i < 16; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        (stanceSweep(body, mid) < want ? lo : hi) = mid;
+      }
+    }
+    crouch = hi;
+  }
+  g.crouch_m = crouch;
+  g.sweep_m = stanceSweep(body, crouch);
+  if (want > g.sweep_m) f = v * duty / g.sweep_m;
   g.freq_hz = f;
   g.bounces_per_stride = bounces_per_stride;
   return g;

@@ -62,15 +62,18 @@ using BodyParams = std::array<double, kNumParams>;
 // Standing geometry of one species, derived from its bone lengths.
 struct QuadBody {
   BoneLengths bones{};
-  double hip_height_m = 0;     // Froude leg length h (species value, for gait timing)
-  double pelvis_y_m = 0;       // standing pelvis height
-  double pitch0_rad = 0;       // standing trunk pitch (withers above rump is positive)
-  double meta_tilt0_rad = 0;   // standing metatarsus tilt from vertical (hock behind foot)
-  double pivot_m = 0;          // pelvis is this far behind the body's turning point (mid-trunk)
-  double trunk_m = 0;          // pelvis -> spine3 length
-  double hind_leg_m = 0;       // femur + tibia + metatarsus
-  double fore_leg_m = 0;       // humerus + forearm/foot
-  double max_sweep_m = 0;      // stance sweep (body travel over a planted foot) within reach
+  double hip_height_m = 0;        // Froude leg length h (species value, for gait timing)
+  double pelvis_y_m = 0;          // standing pelvis height
+  double pitch0_rad = 0;          // standing trunk pitch (withers above rump is positive)
+  double meta_tilt0_rad = 0;      // standing metatarsus tilt from vertical (hock behind foot)
+  double pivot_m = 0;             // pelvis is this far behind the body's turning point (mid-trunk)
+  double trunk_m = 0;             // pelvis -> spine3 length
+  double hind_leg_m = 0;          // femur + tibia + metatarsus
+  double fore_leg_m = 0;          // humerus + forearm/foot
+  double max_sweep_m = 0;         // stance sweep (body travel over a planted foot) within reach
+  double stand_hip_y_m = 0;       // hip joint height standing
+  double stand_shoulder_y_m = 0;  // shoulder joint height standing
+  double side_hind_m = 0, side_fore_m = 0;  // feet out to the side of hip/shoulder (sprawlers)
   double graze_pitch_rad = 0;  // trunk pitch that brings a short-necked muzzle to the ground
   double neck_elev0_rad = 0;   // standing neck elevation
   double head_pitch0_rad = 0;  // standing head pitch (negative = nose down)
@@ -84,6 +87,9 @@ struct QuadBody {
 };
 
 QuadBody deriveBody(const Species& species);
+// Stance sweep the legs reach with the trunk lowered by `crouch_m` (80% of the geometric limit
+// at 97% leg extension, allowing 4% of h of trunk bounce).
+double stanceSweep(const QuadBody& body, double crouch_m);
 
 // Shoulder joint (top of the fore leg) of the standing pose at pitch offset 0, pelvis frame.
 // Builds one frame of 25 joints in the world. `feet` are the foot targets in the world.
@@ -119,6 +125,8 @@ struct Gait {
   std::array<double, kNumFeet> offset{};  // touchdown phase per foot (LH RH LF RF)
   std::array<double, kNumFeet> duty{};    // stance fraction per foot
   double lift_m = 0;                      // swing foot clearance
+  double crouch_m = 0;                    // trunk lowered this much for a longer stance
+  double sweep_m = 0;                     // stance sweep the legs reach in this gait
   double bounce_m = 0;                    // trunk vertical amplitude
   bool vaulting = true;                   // walk-like (COM high at midstance) vs bouncing
   bool fore_carried = false;              // bipedal hop: fore feet never touch down

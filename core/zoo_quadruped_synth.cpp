@@ -216,6 +216,9 @@ MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionS
         double vq;
         evalAction(body, acts[j], tau - acts[j].first_frame * kDt, &q, &vq);
         for (int m = 0; m < kNumParams; ++m) p[m] += (q[m] - p[m]) * w;
+        // A foot carried by either action is carried through the blend: it leaves the ground
+        // before the body speeds up (kangaroo forelimbs) rather than being dragged.
+        for (int m = kCarry0; m <= kCarry3; ++m) p[m] = std::max(p[m], q[m] * std::min(1.0, 2 * w));
         other[f] = j;
         other_w[f] = w;
         other_v[f] = vq;
@@ -308,6 +311,10 @@ MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionS
       }
     }
   }
+  // Feet the first frame already carries (a clip that starts mid-hop) start in the air.
+  for (int f = 0; f < kNumFeet; ++f) {
+    if (tl.params[0][kCarry0 + f] >= 0.5) feet[f].mode = FootMode::kCarried;
+  }
   const double reactive_swing_s = std::clamp(0.25 + 0.15 * h, 0.25, 0.55);
   const double turn_swing_s = std::clamp(0.2 + 0.1 * h, 0.2, 0.4);
   const double reach = maxStanceSweep(body);
@@ -378,7 +385,8 @@ MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionS
         if (due) {
           lift_at = a.first_frame * kDt + (cyc + g.offset[f] + g.duty[f] - a.phase0) / g.freq_hz;
           lift_at = std::clamp(lift_at, tau - kDt, tau);
-        } else if (overreach[f] || (s.hold - tl.desired(f, tau)).norm() > 0.5 * reach) {
+        } else if (overreach[f] ||
+                   (s.hold - tl.desired(f, tau)).norm() > 0.5 * std::max(reach, g.sweep_m)) {
           lift_at = tau;  // left behind by an accelerating body
         }
         if (lift_at < 0) continue;
@@ -389,7 +397,8 @@ MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionS
         // (a slow gait's clock with an accelerating body would overreach).
         const Vec3 under = tl.desired(f, s.t1);
         Vec3 ahead = tl.desired(f, s.t1 + 0.5 * g.duty[f] / g.freq_hz) - under;
-        if (ahead.norm() > 0.45 * reach) ahead = ahead.normalized() * (0.45 * reach);
+        const double max_ahead = 0.45 * std::max(reach, g.sweep_m);
+        if (ahead.norm() > max_ahead) ahead = ahead.normalized() * max_ahead;
         s.to = under + ahead;
         s.lift_m = g.lift_m;
       }
@@ -456,6 +465,7 @@ MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionS
       }
     }
     // Foot positions for this frame.
+    const std::array<Vec3, kNumFeet> roots_now = limbRoots(body, p);
     for (int f = 0; f < kNumFeet; ++f) {
       FootState& s = feet[f];
       switch (s.mode) {
@@ -483,6 +493,14 @@ MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionS
         }
       }
       pos[f].y = std::max(pos[f].y, 0.0);
+      // A foot in the air stays within its leg's reach (a short swing under a fast body would
+      // otherwise arrive over its landing spot before the hip does, and be dragged down).
+      if (s.mode != FootMode::kPlanted) {
+        const Vec3 root = rotateY(roots_now[f], tl.heading[fr]) + tl.anchor[fr];
+        const Vec3 d = pos[f] - root;
+        const double reach = legReach(body, f);
+        if (d.norm() > reach) pos[f] = root + d * (reach / d.norm());
+      }
     }
     buildPose(body, tl.anchor[fr], tl.heading[fr], p, pos, pose);
     clip.setFrame(fr, pose);

@@ -364,7 +364,14 @@ TEST_CASE("quadruped zoo: physically sane over many seeds and every species", "[
       CHECK(one.max_turn_err_deg < 10.0);
       CHECK(one.max_speed_err < 0.2);
       // The shared measure (core/motion_quality.h) agrees.
-      const MotionQuality q = measureMotionQuality(c, footJoints(BodyPlan::kQuadruped));
+      // (Feet that never touch the floor, a kangaroo's carried forelimbs, are not contacts.)
+      std::vector<int> touching;
+      for (int j : kFeet) {
+        double lowest = 1e9;
+        for (int t = 0; t < c.frames; ++t) lowest = std::min(lowest, c.joint(t, j).y);
+        if (lowest < 0.01) touching.push_back(j);
+      }
+      const MotionQuality q = measureMotionQuality(c, touching);
       CHECK(q.max_penetration_m < 0.01);
       CHECK(q.max_bone_std_m < 1e-4);
       CHECK(q.max_contact_slide_m < 0.01);
@@ -581,10 +588,13 @@ TEST_CASE("quadruped zoo: postures and in-place actions do what they say", "[zoo
     const MotionClip rear = synth(s, {spec(ActionKind::kRearUp, 3.0)});
     CHECK(rear.joint(30, kSpine3).y > 1.2 * withers0);
     CHECK(rear.joint(30, kLeftWrist).y > 0.1 * s.hip_height_m);
-    const MotionClip graze = synth(s, {spec(ActionKind::kGraze, 4.0)});
+    // Grazing (offered to herbivores) and sniffing bring the head down near the ground.
+    const auto can = quadrupedActionsFor(s);
+    const bool grazer = std::count(can.begin(), can.end(), ActionKind::kGraze) == 1;
+    const MotionClip low = synth(s, {spec(grazer ? ActionKind::kGraze : ActionKind::kSniff, 4.0)});
     double head_min = 1e9;
-    for (int t = 0; t < graze.frames; ++t) head_min = std::min(head_min, graze.joint(t, kHead).y);
-    CHECK(head_min < 0.35 * withers0);
+    for (int t = 0; t < low.frames; ++t) head_min = std::min(head_min, low.joint(t, kHead).y);
+    CHECK(head_min < (grazer ? 0.35 : 0.5) * withers0);
     const MotionClip look = synth(s, {spec(ActionKind::kLookAround, 3.0)});
     double yaw_min = 0, yaw_max = 0;
     for (int t = 0; t < look.frames; ++t) {
