@@ -73,6 +73,8 @@ struct FootState {
   double landed_s = -1e9;
   long long last_cycle = 0;
   int cycle_owner = -1;
+  bool follow = false;  // a gait swing: the foot is carried along with the body as it lifts
+  Vec3 body0;           // anchor at lift-off, for `follow`
 };
 
 struct Timeline {
@@ -114,11 +116,18 @@ struct Timeline {
   }
 };
 
-Vec3 swingPoint(const FootState& s, double t) {
+// `anchor` is the body's anchor now. A gait swing starts out moving with the body (a foot left
+// standing in the air behind a galloping body would stretch the leg out flat) and blends into
+// the straight path to its landing spot.
+Vec3 swingPoint(const FootState& s, double t, const Vec3& anchor) {
   const double u = std::clamp((t - s.t0) / std::max(1e-6, s.t1 - s.t0), 0.0, 1.0);
   // Lift first and set down last: no horizontal motion in the first and last 15% of the swing,
   // and a height profile that rises quickly off the floor (a foot that scuffs would slide).
-  Vec3 p = lerp(s.hold, s.to, smoothstep((u - 0.15) / 0.7));
+  const double w = smoothstep((u - 0.15) / 0.7);
+  Vec3 p = lerp(s.hold, s.to, w);
+  // (The following eases in while the foot leaves the floor: a foot still touching it must not
+  // be dragged.)
+  if (s.follow) p += (anchor - s.body0) * ((1 - w) * smoothstep(u / 0.25));
   p.y += std::max(s.lift_m, kMinLift_m) * std::sqrt(std::sin(kPi * u));
   return p;
 }
@@ -339,7 +348,7 @@ MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionS
       FootState& s = feet[f];
       const bool carry = p[kCarry0 + f] >= 0.5;
       if (carry && (s.mode == FootMode::kPlanted || s.mode == FootMode::kSwing)) {
-        if (s.mode == FootMode::kSwing) s.hold = swingPoint(s, tau);  // a step cut short
+        if (s.mode == FootMode::kSwing) s.hold = swingPoint(s, tau, tl.anchor[fr]);  // cut short
         s.mode = FootMode::kLift;
         s.t0 = tau;
         s.t1 = tau + kCarrySwing_s;
@@ -401,6 +410,10 @@ MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionS
         if (ahead.norm() > max_ahead) ahead = ahead.normalized() * max_ahead;
         s.to = under + ahead;
         s.lift_m = g.lift_m;
+        // (Small feet stay within a centimetre of the floor for much of their swing: they go
+        // straight to the landing spot instead.)
+        s.follow = g.lift_m >= 0.04;
+        s.body0 = lerp(tl.anchor[std::max(fr - 1, 0)], tl.anchor[fr], 1.0 - (tau - lift_at) / kDt);
       }
     } else {
       // One foot at a time, or two that support each other: diagonal partners (turning), or a
@@ -461,6 +474,7 @@ MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionS
           if (ahead.norm() > 0.45 * reach) ahead = ahead.normalized() * (0.45 * reach);
           s.to = under + ahead;
           s.lift_m = 0.08 * h;
+          s.follow = false;
         }
       }
     }
@@ -473,7 +487,7 @@ MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionS
           pos[f] = s.hold;
           break;
         case FootMode::kSwing:
-          pos[f] = swingPoint(s, tau);
+          pos[f] = swingPoint(s, tau, tl.anchor[fr]);
           break;
         case FootMode::kCarried:
           pos[f] = tl.carried(f, fr);
