@@ -2,7 +2,8 @@
 //   zoo_quadruped_body.cpp    standing geometry of a species and the per-frame pose builder (IK)
 //   zoo_quadruped_gait.cpp    gait choice, footfall phases, duty factors, stride from speed
 //   zoo_quadruped_actions.cpp what every action does to the body over its own time
-//   zoo_quadruped_synth.cpp   the clip timeline: blends, root path, foot planner, output
+//   zoo_quadruped_synth.cpp   the clip timeline: blends, speeds, turns, root path
+//   zoo_quadruped_feet.cpp    the foot planner (plant, swing, carry) and the output frames
 //   zoo_quadruped_plan.cpp    which actions a species can do and the random action plans
 //
 // The motion is described per frame by a small vector of body parameters (offsets from the
@@ -15,6 +16,7 @@
 #include <array>
 #include <vector>
 
+#include "core/motion_clip.h"
 #include "core/rng.h"
 #include "core/species.h"
 #include "core/zoo_action.h"
@@ -91,8 +93,9 @@ QuadBody deriveBody(const Species& species);
 // at 97% leg extension, allowing 4% of h of trunk bounce).
 double stanceSweep(const QuadBody& body, double crouch_m);
 
-// Shoulder joint (top of the fore leg) of the standing pose at pitch offset 0, pelvis frame.
-// Builds one frame of 25 joints in the world. `feet` are the foot targets in the world.
+// Builds one frame of 25 joints in the world from the anchor (ground point under mid-trunk),
+// heading and body parameters. `feet` are the foot targets in the world; a target out of reach
+// is approached as closely as the leg allows, never through the floor.
 void buildPose(const QuadBody& body, const Vec3& anchor, double heading_rad, const BodyParams& p,
                const std::array<Vec3, kNumFeet>& feet, Pose& out);
 
@@ -167,5 +170,29 @@ struct ActionInstance {
 void evalAction(const QuadBody& body, const ActionInstance& a, double t_s, BodyParams* p,
                 double* speed_mps);
 BodyParams postureParams(const QuadBody& body, Posture posture);
+
+// The clip as synthesis lays it out: per-frame blended body parameters, ground speed, heading
+// and anchor (root path), and which action owns each frame.
+struct ClipTimeline {
+  const QuadBody* body = nullptr;
+  int frames = 0;
+  std::vector<BodyParams> params;
+  std::vector<double> speed, heading;  // m/s along the heading; rad
+  std::vector<Vec3> anchor;            // ground point under mid-trunk, world
+  std::vector<int> owner;              // action index per frame
+  // Per action, the time span (s) in which its gait clock drives the feet (an action's own
+  // span, extended into a neighbouring non-stepping action's half of the blend).
+  std::vector<double> win_lo, win_hi;
+
+  // Nominal foothold of `foot` for the posture at time t (s), on the floor, in the world.
+  // Outside the clip the body is extrapolated at its boundary speed.
+  Vec3 desired(int foot, double t) const;
+  // Where a carried foot is held at a frame: tucked under the body, clear of the floor.
+  Vec3 carried(int foot, int frame) const;
+};
+
+// Plans the four feet over the timeline (zoo_quadruped_feet.cpp) and writes every frame.
+void planFeetAndPose(const QuadBody& body, const std::vector<ActionInstance>& acts,
+                     const ClipTimeline& tl, MotionClip* clip);
 
 }  // namespace xmogen::quad
