@@ -238,8 +238,11 @@ double stepBound(const Species& s, const std::vector<ActionSpec>& plan) {
 
 struct Metrics {
   double max_slide_m = 0, min_y_m = 1e9, max_bone_std_m = 0, max_bone_err_m = 0, max_step_ratio = 0;
-  double max_turn_err_deg = 0, max_speed_err = 0;
-  std::string where;  // worst offender, for messages
+  double max_turn_err_deg = 0;  // |turned - turn_deg| over an action, measured from the facing
+  double max_turn_excess = 0;   // that error over its allowance max(10 deg, 15%): must be < 1
+  double max_speed_err = 0;     // |mean ground speed - speed_mps| / speed_mps per locomotion
+  double max_root_accel = 0;    // largest change of pelvis ground velocity between frames, m/s
+  std::string where;            // worst offender, for messages
 };
 
 std::vector<double> unwrappedHeading(const MotionClip& c) {
@@ -304,6 +307,12 @@ void measure(const Species& s, const std::vector<ActionSpec>& plan, const Motion
     const double var = std::max(0.0, sum2[i] / c.frames - mean * mean);
     m.max_bone_std_m = std::max(m.max_bone_std_m, std::sqrt(var));
   }
+  // Root (pelvis) ground velocity changes smoothly: no pops at blends.
+  for (int t = 2; t < c.frames; ++t) {
+    const Vec3 a = c.joint(t - 2, kPelvis), b = c.joint(t - 1, kPelvis), d = c.joint(t, kPelvis);
+    const double dvx = (d.x - 2 * b.x + a.x) * kFps, dvz = (d.z - 2 * b.z + a.z) * kFps;
+    m.max_root_accel = std::max(m.max_root_accel, std::hypot(dvx, dvz));
+  }
   // Per action: heading change and mean ground speed.
   const std::vector<double> head = unwrappedHeading(c);
   int first = 0;
@@ -313,7 +322,8 @@ void measure(const Species& s, const std::vector<ActionSpec>& plan, const Motion
     const double turned = radToDeg(head[last] - head[first]);
     const double err = std::abs(turned - a.turn_deg);
     const double allowed = std::max(10.0, 0.15 * std::abs(a.turn_deg));
-    m.max_turn_err_deg = std::max(m.max_turn_err_deg, err / allowed * 10.0);
+    m.max_turn_err_deg = std::max(m.max_turn_err_deg, err);
+    m.max_turn_excess = std::max(m.max_turn_excess, err / allowed);
     if (isLocomotion(a.kind) && a.speed_mps > 0 && last > first) {
       double path = 0;
       for (int t = first + 1; t <= last; ++t) {
@@ -361,8 +371,17 @@ TEST_CASE("quadruped zoo: physically sane over many seeds and every species", "[
       CHECK(one.min_y_m > -0.01);
       CHECK(one.max_bone_std_m < 1e-4);
       CHECK(one.max_step_ratio < 1.0);
-      CHECK(one.max_turn_err_deg < 10.0);
+      CHECK(one.max_turn_excess < 1.0);
       CHECK(one.max_speed_err < 0.2);
+      // Root velocity is blended, never popped: outside leaps it changes by less than
+      // 0.5 m/s + 30% of the plan's top speed per frame (measured worst: 0.4 of that).
+      bool leap = false;
+      double v_top = 0;
+      for (const ActionSpec& a : plan) {
+        leap |= a.kind == ActionKind::kJump || a.kind == ActionKind::kPounce;
+        v_top = std::max(v_top, std::abs(a.speed_mps));
+      }
+      if (!leap) CHECK(one.max_root_accel < 0.5 + 0.3 * v_top);
       // The shared measure (core/motion_quality.h) agrees.
       // (Feet that never touch the floor, a kangaroo's carried forelimbs, are not contacts.)
       std::vector<int> touching;
@@ -382,6 +401,7 @@ TEST_CASE("quadruped zoo: physically sane over many seeds and every species", "[
       m.max_bone_err_m = std::max(m.max_bone_err_m, one.max_bone_err_m);
       m.max_step_ratio = std::max(m.max_step_ratio, one.max_step_ratio);
       m.max_turn_err_deg = std::max(m.max_turn_err_deg, one.max_turn_err_deg);
+      m.max_turn_excess = std::max(m.max_turn_excess, one.max_turn_excess);
       m.max_speed_err = std::max(m.max_speed_err, one.max_speed_err);
       ++clips;
     }
@@ -391,22 +411,23 @@ TEST_CASE("quadruped zoo: physically sane over many seeds and every species", "[
     all.max_bone_err_m = std::max(all.max_bone_err_m, m.max_bone_err_m);
     all.max_step_ratio = std::max(all.max_step_ratio, m.max_step_ratio);
     all.max_turn_err_deg = std::max(all.max_turn_err_deg, m.max_turn_err_deg);
+    all.max_turn_excess = std::max(all.max_turn_excess, m.max_turn_excess);
     all.max_speed_err = std::max(all.max_speed_err, m.max_speed_err);
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf(
       "quadruped zoo: %d clips, %.2f ms/clip (plan+synth+checks); max foot slide %.4f m, min y "
-      "%.4f m, bone std %.2e m, bone err %.2e m, step/bound %.2f, turn err (scaled, 10 = limit) "
-      "%.2f, speed err %.3f, motion_quality contact slide %.4f m\n",
+      "%.4f m, bone std %.2e m, bone err %.2e m, step/bound %.2f, turn err %.2f deg "
+      "(%.2f of allowance), speed err %.3f, motion_quality contact slide %.4f m\n",
       clips, 1000 * secs / clips, all.max_slide_m, all.min_y_m, all.max_bone_std_m,
-      all.max_bone_err_m, all.max_step_ratio, all.max_turn_err_deg, all.max_speed_err,
-      all_contact_slide);
+      all.max_bone_err_m, all.max_step_ratio, all.max_turn_err_deg, all.max_turn_excess,
+      all.max_speed_err, all_contact_slide);
   CHECK(all.max_slide_m < 0.01);
   CHECK(all.min_y_m > -0.01);
   CHECK(all.max_bone_std_m < 1e-4);
   CHECK(all.max_bone_err_m < 1e-4);
   CHECK(all.max_step_ratio < 1.0);
-  CHECK(all.max_turn_err_deg < 10.0);
+  CHECK(all.max_turn_excess < 1.0);
   CHECK(all.max_speed_err < 0.2);
   CHECK(kinds.size() >= 15);
 }
