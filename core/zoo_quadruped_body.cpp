@@ -293,8 +293,14 @@ QuadBody deriveBody(const Species& species) {
   }
   // Lying down (sternal): belly on the floor, fore legs folded forward, hind legs tucked.
   {
-    const double y_lie = std::max(0.2 * body.pelvis_y_m, hip_drop + 0.03 * body.scale_m);
-    const double pitch_lie = pitchForShoulder(body, y_lie, 0.32 * body.fore_leg_m, -0.35, 0.45);
+    double y_lie = std::max(0.2 * body.pelvis_y_m, hip_drop + 0.03 * body.scale_m);
+    double pitch_lie = pitchForShoulder(body, y_lie, 0.32 * body.fore_leg_m, -0.35, 0.45);
+    // Keep the back nearly level (at most ~9 degrees): animals with a tall scapula (ungulates)
+    // lie with the rump as high as the chest allows, not sitting on it.
+    if (pitch_lie > 0.15) {
+      y_lie = std::min(0.6 * body.pelvis_y_m, y_lie + body.trunk_m * (std::sin(pitch_lie) - 0.15));
+      pitch_lie = pitchForShoulder(body, y_lie, 0.32 * body.fore_leg_m, -0.35, 0.45);
+    }
     const Vec3 s_lie = shoulderAt(body, y_lie, pitch_lie);
     BodyParams& lp = body.lie;
     lp.fill(0);
@@ -478,7 +484,9 @@ void buildPose(const QuadBody& body, const Vec3& anchor, double heading_rad, con
   const double tail_step = body.sprawler ? -0.05 : -0.3;
   const int tail[3] = {kTail1, kTail2, kTail3};
   for (int k = 0; k < 3; ++k) {
-    const double el = tail_base + tail_step * k + p[kTailLift] * (1 + 0.3 * k) + p[kPitch] * 0.8;
+        // (Never past straight down: beyond it the tail would swing under the body.)
+    const double el = std::clamp(
+        tail_base + tail_step * k + p[kTailLift] * (1 + 0.3 * k) + p[kPitch] * 0.8, -1.45, 1.3);
     const double yw = p[kTailYaw] * (k + 1) / 3.0 - p[kBend] * 0.5 * (k + 1) / 3.0;
     placeAboveFloor(pose, b, tail[k],
                     Vec3{std::sin(yw) * std::cos(el), std::sin(el), -std::cos(yw) * std::cos(el)});

@@ -120,7 +120,11 @@ std::vector<ActionKind> quadrupedActionsFor(const Species& s) {
   // humerus and folds at the carpus, a joint this skeleton does not have.
   const double fore_ratio = s.bones[kLeftWrist - 1] / std::max(1e-6, s.bones[kLeftElbow - 1]);
   const bool folds = !heavy && fore_ratio < 3.0;
-  if (!sprawler && folds) out.push_back(ActionKind::kSit);
+  // Sitting on the haunches is what carnivores, rodents, hares, pigs and kangaroos do, not
+  // hoofed grazers (a sitting horse or cow is a circus trick).
+  const bool hoofed = idHas(s, {"equid", "bovid", "cervid", "giraffid", "camelid", "hippopotamid",
+                                "rhinocerotid", "elephantid"});
+  if (!sprawler && folds && !hoofed) out.push_back(ActionKind::kSit);
   if (folds) {
     out.push_back(ActionKind::kLieDown);
     out.push_back(ActionKind::kStandUp);

@@ -596,22 +596,29 @@ TEST_CASE("quadruped zoo: postures and in-place actions do what they say", "[zoo
   for (const char* id : {"dog_labrador", "domestic_cat", "horse", "cow"}) {
     const Species& s = speciesById(id);
     INFO(id);
+    const auto can = quadrupedActionsFor(s);
+    auto can_do = [&can](ActionKind k) { return std::count(can.begin(), can.end(), k) == 1; };
     const MotionClip stand = synth(s, {spec(ActionKind::kStandStill, 2.0)});
     const double pelvis0 = stand.joint(0, kPelvis).y;
     const double withers0 = stand.joint(0, kSpine3).y;
-    const MotionClip sit = synth(s, {spec(ActionKind::kSit, 3.0), spec(ActionKind::kStandUp, 2.0)});
-    CHECK(sit.joint(55, kPelvis).y < 0.6 * pelvis0);    // haunches down
-    CHECK(sit.joint(55, kSpine3).y > 0.75 * withers0);  // front up
-    CHECK(sit.joint(sit.frames - 1, kPelvis).y == Approx(pelvis0).margin(0.1 * pelvis0));
+    if (can_do(ActionKind::kSit)) {
+      const MotionClip sit =
+          synth(s, {spec(ActionKind::kSit, 3.0), spec(ActionKind::kStandUp, 2.0)});
+      CHECK(sit.joint(55, kPelvis).y < 0.6 * pelvis0);    // haunches down
+      CHECK(sit.joint(55, kSpine3).y > 0.75 * withers0);  // front up
+      CHECK(sit.joint(sit.frames - 1, kPelvis).y == Approx(pelvis0).margin(0.1 * pelvis0));
+    }
     const MotionClip lie = synth(s, {spec(ActionKind::kLieDown, 3.0)});
-    CHECK(lie.joint(55, kPelvis).y < 0.45 * pelvis0);
+    CHECK(lie.joint(55, kPelvis).y < 0.6 * pelvis0);
     CHECK(lie.joint(55, kSpine3).y < 0.7 * withers0);
+    // Lying keeps the back roughly level (within 20 degrees).
+    const Vec3 back = lie.joint(55, kSpine3) - lie.joint(55, kPelvis);
+    CHECK(std::abs(radToDeg(std::atan2(back.y, std::hypot(back.x, back.z)))) < 20);
     const MotionClip rear = synth(s, {spec(ActionKind::kRearUp, 3.0)});
     CHECK(rear.joint(30, kSpine3).y > 1.2 * withers0);
     CHECK(rear.joint(30, kLeftWrist).y > 0.1 * s.hip_height_m);
     // Grazing (offered to herbivores) and sniffing bring the head down near the ground.
-    const auto can = quadrupedActionsFor(s);
-    const bool grazer = std::count(can.begin(), can.end(), ActionKind::kGraze) == 1;
+    const bool grazer = can_do(ActionKind::kGraze);
     const MotionClip low = synth(s, {spec(grazer ? ActionKind::kGraze : ActionKind::kSniff, 4.0)});
     double head_min = 1e9;
     for (int t = 0; t < low.frames; ++t) head_min = std::min(head_min, low.joint(t, kHead).y);
