@@ -316,7 +316,7 @@ void planFeetAndPose(const QuadBody& body, const std::vector<ActionInstance>& ac
       if (s.mode != FootMode::kPlanted) {
         const Vec3 root = rotateY(roots_now[f], tl.heading[fr]) + tl.anchor[fr];
         const Vec3 d = pos[f] - root;
-        const double reach = legReach(body, f);
+        const double reach = 1.025 * legReach(body, f);  // the IK limit, not the comfort limit
         if (d.norm() > reach) pos[f] = root + d * (reach / d.norm());
       }
     }
