@@ -29,14 +29,16 @@ int run(const std::vector<std::string>& argv) {
   const Dataset d = Dataset::open(args.positionals()[0]);
   long frames = 0;
   std::map<std::string, int> per_species, per_action, per_plan;
-  std::map<int, int> per_second;  // clip length rounded down to whole seconds
+  std::map<int, int> per_second;  // bucket k holds clips of [k, k+1) seconds (frames / fps)
   for (const ClipMeta& m : d.clips()) {
     frames += m.frames;
     ++per_species[m.species];
     for (const std::string& a : m.actions) ++per_action[a];
     const Species* s = d.species().find(m.species);
     ++per_plan[std::string(bodyPlanName(s->plan))];
-    ++per_second[m.frames / kFps];
+    // The zoo's longest clips are exactly 10 s (200 or 201 frames): shown with the 9-10 s ones.
+    const int whole_seconds = m.frames / kFps;
+    ++per_second[whole_seconds == 10 && m.frames <= 10 * kFps + 1 ? 9 : whole_seconds];
   }
   std::printf("%s: %zu clips, %ld frames (%.2f h at %d fps), %zu species\n",
               d.dir().string().c_str(), d.clips().size(), frames, frames / double(kFps) / 3600.0,
