@@ -2,7 +2,8 @@
 //   zoo_quadruped_body.cpp    standing geometry of a species and the per-frame pose builder (IK)
 //   zoo_quadruped_gait.cpp    gait choice, footfall phases, duty factors, stride from speed
 //   zoo_quadruped_actions.cpp what every action does to the body over its own time
-//   zoo_quadruped_synth.cpp   the clip timeline: blends, root path, foot planner, output
+//   zoo_quadruped_synth.cpp   the clip timeline: blends, speeds, turns, root path
+//   zoo_quadruped_feet.cpp    the foot planner (plant, swing, carry) and the output frames
 //   zoo_quadruped_plan.cpp    which actions a species can do and the random action plans
 //
 // The motion is described per frame by a small vector of body parameters (offsets from the
@@ -15,6 +16,7 @@
 #include <array>
 #include <vector>
 
+#include "core/motion_clip.h"
 #include "core/rng.h"
 #include "core/species.h"
 #include "core/zoo_action.h"
@@ -62,15 +64,18 @@ using BodyParams = std::array<double, kNumParams>;
 // Standing geometry of one species, derived from its bone lengths.
 struct QuadBody {
   BoneLengths bones{};
-  double hip_height_m = 0;     // Froude leg length h (species value, for gait timing)
-  double pelvis_y_m = 0;       // standing pelvis height
-  double pitch0_rad = 0;       // standing trunk pitch (withers above rump is positive)
-  double meta_tilt0_rad = 0;   // standing metatarsus tilt from vertical (hock behind foot)
-  double pivot_m = 0;          // pelvis is this far behind the body's turning point (mid-trunk)
-  double trunk_m = 0;          // pelvis -> spine3 length
-  double hind_leg_m = 0;       // femur + tibia + metatarsus
-  double fore_leg_m = 0;       // humerus + forearm/foot
-  double max_sweep_m = 0;      // stance sweep (body travel over a planted foot) within reach
+  double hip_height_m = 0;        // Froude leg length h (species value, for gait timing)
+  double pelvis_y_m = 0;          // standing pelvis height
+  double pitch0_rad = 0;          // standing trunk pitch (withers above rump is positive)
+  double meta_tilt0_rad = 0;      // standing metatarsus tilt from vertical (hock behind foot)
+  double pivot_m = 0;             // pelvis is this far behind the body's turning point (mid-trunk)
+  double trunk_m = 0;             // pelvis -> spine3 length
+  double hind_leg_m = 0;          // femur + tibia + metatarsus
+  double fore_leg_m = 0;          // humerus + forearm/foot
+  double max_sweep_m = 0;         // stance sweep (body travel over a planted foot) within reach
+  double stand_hip_y_m = 0;       // hip joint height standing
+  double stand_shoulder_y_m = 0;  // shoulder joint height standing
+  double side_hind_m = 0, side_fore_m = 0;  // feet out to the side of hip/shoulder (sprawlers)
   double graze_pitch_rad = 0;  // trunk pitch that brings a short-necked muzzle to the ground
   double neck_elev0_rad = 0;   // standing neck elevation
   double head_pitch0_rad = 0;  // standing head pitch (negative = nose down)
@@ -84,9 +89,13 @@ struct QuadBody {
 };
 
 QuadBody deriveBody(const Species& species);
+// Stance sweep the legs reach with the trunk lowered by `crouch_m` (80% of the geometric limit
+// at 97% leg extension, allowing 4% of h of trunk bounce).
+double stanceSweep(const QuadBody& body, double crouch_m);
 
-// Shoulder joint (top of the fore leg) of the standing pose at pitch offset 0, pelvis frame.
-// Builds one frame of 25 joints in the world. `feet` are the foot targets in the world.
+// Builds one frame of 25 joints in the world from the anchor (ground point under mid-trunk),
+// heading and body parameters. `feet` are the foot targets in the world; a target out of reach
+// is approached as closely as the leg allows, never through the floor.
 void buildPose(const QuadBody& body, const Vec3& anchor, double heading_rad, const BodyParams& p,
                const std::array<Vec3, kNumFeet>& feet, Pose& out);
 
@@ -119,6 +128,8 @@ struct Gait {
   std::array<double, kNumFeet> offset{};  // touchdown phase per foot (LH RH LF RF)
   std::array<double, kNumFeet> duty{};    // stance fraction per foot
   double lift_m = 0;                      // swing foot clearance
+  double crouch_m = 0;                    // trunk lowered this much for a longer stance
+  double sweep_m = 0;                     // stance sweep the legs reach in this gait
   double bounce_m = 0;                    // trunk vertical amplitude
   bool vaulting = true;                   // walk-like (COM high at midstance) vs bouncing
   bool fore_carried = false;              // bipedal hop: fore feet never touch down
@@ -159,5 +170,29 @@ struct ActionInstance {
 void evalAction(const QuadBody& body, const ActionInstance& a, double t_s, BodyParams* p,
                 double* speed_mps);
 BodyParams postureParams(const QuadBody& body, Posture posture);
+
+// The clip as synthesis lays it out: per-frame blended body parameters, ground speed, heading
+// and anchor (root path), and which action owns each frame.
+struct ClipTimeline {
+  const QuadBody* body = nullptr;
+  int frames = 0;
+  std::vector<BodyParams> params;
+  std::vector<double> speed, heading;  // m/s along the heading; rad
+  std::vector<Vec3> anchor;            // ground point under mid-trunk, world
+  std::vector<int> owner;              // action index per frame
+  // Per action, the time span (s) in which its gait clock drives the feet (an action's own
+  // span, extended into a neighbouring non-stepping action's half of the blend).
+  std::vector<double> win_lo, win_hi;
+
+  // Nominal foothold of `foot` for the posture at time t (s), on the floor, in the world.
+  // Outside the clip the body is extrapolated at its boundary speed.
+  Vec3 desired(int foot, double t) const;
+  // Where a carried foot is held at a frame: tucked under the body, clear of the floor.
+  Vec3 carried(int foot, int frame) const;
+};
+
+// Plans the four feet over the timeline (zoo_quadruped_feet.cpp) and writes every frame.
+void planFeetAndPose(const QuadBody& body, const std::vector<ActionInstance>& acts,
+                     const ClipTimeline& tl, MotionClip* clip);
 
 }  // namespace xmogen::quad
