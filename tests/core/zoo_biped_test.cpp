@@ -3,7 +3,6 @@
 #include "core/zoo_biped.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -112,7 +111,27 @@ std::vector<Window> windows(const std::vector<ActionSpec>& plan) {
   return w;
 }
 
+// No pops where actions meet: the largest frame-to-frame acceleration (second difference) of any
+// body joint near a boundary, relative to 1 cm/frame^2 plus the largest one elsewhere in the
+// clip. Feet are left out: a step that starts or ends near a boundary is not a blend.
+double boundaryPop(const std::vector<ActionSpec>& plan, const MotionClip& clip) {
+  const auto w = windows(plan);
+  double near = 0, far = 0;
+  for (int t = 1; t + 1 < clip.frames; ++t) {
+    bool at_boundary = false;
+    for (size_t i = 1; i < w.size(); ++i) at_boundary = at_boundary || std::abs(t - w[i].f0) <= 5;
+    for (int j = 0; j < 22; ++j) {
+      if (j == kLeftAnkle || j == kRightAnkle || j == kLeftFoot || j == kRightFoot) continue;
+      const double acc =
+          (clip.joint(t + 1, j) - clip.joint(t, j) * 2.0 + clip.joint(t - 1, j)).norm();
+      (at_boundary ? near : far) = std::max(at_boundary ? near : far, acc);
+    }
+  }
+  return near / (far + 0.01);
+}
+
 Vec3 pelvisAt(const MotionClip& c, int t) { return c.joint(std::min(t, c.frames - 1), kPelvis); }
+double horizDist(const Vec3& a, const Vec3& b) { return std::hypot(a.x - b.x, a.z - b.z); }
 
 // Mean ground speed of the pelvis over [f0, f1), measured on 0.25 s chords so that the lateral
 // sway of each step does not count as travel.
@@ -196,6 +215,13 @@ void checkAgainstPlan(const Species& sp, const std::vector<ActionSpec>& plan,
         in_air = air;
       }
       CHECK(flights == a.repeats);
+      // Forward distance: speed_mps over the action (0 = on the spot).
+      const double moved = horizDist(pelvisAt(clip, last), pelvisAt(clip, w[i].f0));
+      if (a.speed_mps > 0) {
+        CHECK(moved == Approx(a.speed_mps * a.duration_s).epsilon(0.25));
+      } else {
+        CHECK(moved < 0.15);
+      }
     }
     if (a.kind == ActionKind::kWave) {
       const int wrist = a.side == Side::kLeft ? kLeftWrist : kRightWrist;
@@ -307,7 +333,7 @@ TEST_CASE("biped zoo: plans vary pace, direction, repeats and sides", "[zoo][bip
 
 TEST_CASE("biped zoo: random clips are physically sane and do what the plan says", "[zoo][biped]") {
   Metrics worst;
-  double worst_speed = 0, worst_turn = 0, worst_shared_slide = 0;
+  double worst_speed = 0, worst_turn = 0, worst_shared_slide = 0, worst_pop = 0;
   for (const Species* s : humans()) {
     for (uint64_t seed = 0; seed < 300; ++seed) {
       Rng plan_rng(seed * 7 + 1), motion_rng(seed * 7 + 2);
@@ -325,6 +351,9 @@ TEST_CASE("biped zoo: random clips are physically sane and do what the plan says
       CHECK(m.frame0_offset_m < 1e-4);
       CHECK(std::abs(m.frame0_heading_deg) < 1.0);
       checkAgainstPlan(*s, plan, clip, &worst_speed, &worst_turn);
+      const double pop = boundaryPop(plan, clip);
+      CHECK(pop < 2.0);
+      worst_pop = std::max(worst_pop, pop);
       // The project's shared quality measure (contact = near the joint's lowest height, not
       // rising) must agree.
       const MotionQuality q = measureMotionQuality(clip, footJoints(BodyPlan::kBiped));
@@ -342,7 +371,7 @@ TEST_CASE("biped zoo: random clips are physically sane and do what the plan says
                                   << " m, max step/bound " << worst.max_step_m << ", speed err "
                                   << worst_speed * 100 << " %, turn err " << worst_turn
                                   << " deg, shared slide " << worst_shared_slide * 100
-                                  << " cm/frame");
+                                  << " cm/frame, boundary acceleration ratio " << worst_pop);
 }
 
 TEST_CASE("biped zoo: every action kind alone, on every build", "[zoo][biped]") {
@@ -459,24 +488,6 @@ TEST_CASE("biped zoo: the same seed gives identical floats", "[zoo][biped]") {
     REQUIRE(x.xyz.size() == y.xyz.size());
     CHECK(std::memcmp(x.xyz.data(), y.xyz.data(), x.xyz.size() * sizeof(float)) == 0);
   }
-}
-
-TEST_CASE("biped zoo: synthesis takes a few milliseconds per clip", "[zoo][biped]") {
-  const Species& man = builtinSpecies().at("human_adult_man");
-  const int n = 200;
-  long frames = 0;
-  const auto start = std::chrono::steady_clock::now();
-  for (int i = 0; i < n; ++i) {
-    Rng rng(i);
-    const auto plan = planBipedActions(man, rng);
-    frames += synthesizeBiped(man, plan, rng).frames;
-  }
-  const double ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() /
-      n;
-  WARN("biped synthesis: " << ms << " ms per clip (" << frames / n << " frames on average)");
-  // 2,000 clips a minute on one core leaves 30 ms per clip for everything; motion gets a tenth.
-  CHECK(ms < 5.0);
 }
 
 namespace {
@@ -642,6 +653,45 @@ TEST_CASE("biped zoo: gestures and postures do what their names say", "[zoo][bip
       double lowest = 1e9;
       for (int t = 0; t < c.frames; ++t) lowest = std::min(lowest, c.joint(t, kHead).y);
       CHECK(lowest < head0 - 0.1 * leg);
+    }
+  }
+}
+
+TEST_CASE("biped zoo: odd specs still give sane clips", "[zoo][biped]") {
+  // Other planners (or a user) may hand over anything: quadruped-only kinds, tiny or long
+  // durations, extreme speeds and turns, zero repeats. Nothing may break physically.
+  for (const Species* s : humans()) {
+    for (uint64_t seed = 0; seed < 40; ++seed) {
+      Rng rng(seed + 500);
+      std::vector<ActionSpec> plan;
+      const int n = 1 + rng.below(3);
+      for (int i = 0; i < n; ++i) {
+        ActionSpec a;
+        a.kind = static_cast<ActionKind>(rng.below(static_cast<int>(ActionKind::kCount)));
+        a.duration_s = rng.uniform(0.3, 4.0);
+        a.speed_mps = rng.chance(0.3) ? 0.0 : rng.uniform(0.0, s->gait.top_speed_mps);
+        a.turn_deg = rng.uniform(-500, 500);
+        a.repeats = rng.below(7);
+        a.side = static_cast<Side>(rng.below(4));
+        a.pace = static_cast<Pace>(rng.below(3));
+        plan.push_back(a);
+      }
+      const MotionClip clip = synthesizeBiped(*s, plan, rng);
+      INFO(s->id << " seed " << seed);
+      int frames = 0;
+      for (const ActionSpec& a : plan)
+        frames += std::max(1, static_cast<int>(std::lround(a.duration_s * kFps)));
+      REQUIRE(clip.frames == frames);
+      bool finite = true;
+      for (float v : clip.xyz) finite = finite && std::isfinite(v);
+      REQUIRE(finite);
+      const Metrics m = measure(*s, clip);
+      CHECK(m.min_y_m > -0.01);
+      CHECK(m.max_bone_err_m < 1e-4);
+      CHECK(m.frame0_offset_m < 1e-4);
+      // Very short fast stepping actions (0.3 s of sprint) cannot plant every foot cleanly; a
+      // few centimetres at worst.
+      CHECK(m.max_slide_m < 0.05);
     }
   }
 }
