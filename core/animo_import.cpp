@@ -127,16 +127,24 @@ std::array<Vec3, kNumJoints> animoToSkeleton(const Vec3* a) {
 
 std::vector<std::vector<Vec3>> animoClipToSkeleton(const std::vector<std::vector<Vec3>>& animo) {
   std::vector<std::vector<Vec3>> out(animo.size());
-  double floor_y = std::numeric_limits<double>::infinity();
-  double hock_y = std::numeric_limits<double>::infinity();
+  double top_root = -std::numeric_limits<double>::infinity();
   double leg = 0;
   for (size_t t = 0; t < animo.size(); ++t) {
     const auto& a = animo[t];
-    floor_y = std::min({floor_y, a[kAFrontFootL].y, a[kAFrontFootR].y});
-    hock_y = std::min({hock_y, a[kARearFootL].y, a[kARearFootR].y});
+    top_root = std::max(top_root, a[kARoot].y);
     leg = std::max(leg, hindLeg(a.data()));
     const auto p = animoToSkeleton(a.data());
     out[t].assign(p.begin(), p.end());
+  }
+  // Hock and fore-foot heights are measured in the standing frames only (root within 10% of the
+  // leg of its highest): a clip that lies down or sits would otherwise bring the hocks to the
+  // ground and shrink the foot.
+  double floor_y = std::numeric_limits<double>::infinity();
+  double hock_y = std::numeric_limits<double>::infinity();
+  for (const auto& a : animo) {
+    if (a[kARoot].y < top_root - 0.1 * leg) continue;
+    floor_y = std::min({floor_y, a[kAFrontFootL].y, a[kAFrontFootR].y});
+    hock_y = std::min({hock_y, a[kARearFootL].y, a[kARearFootR].y});
   }
   // The hind foot goes straight down from the hock (the metatarsus stands nearly vertical) by the
   // height the hocks keep over the fore feet's floor in stance, so both pairs of feet reach one

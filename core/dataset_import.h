@@ -107,7 +107,7 @@ constexpr int kAnimoJoints = 30;
 std::array<Vec3, kNumJoints> animoToSkeleton(const Vec3* animo30);
 // Whole clip (frames x 30, any units, y-up) -> frames x 25: the hind foot goes straight below
 // the hock by the height the hocks keep above the fore feet's floor in stance (the lowest hock
-// over the clip, measured from the lowest fore foot), at least 2% of the leg.
+// over the standing frames, measured from the lowest fore foot there), at least 2% of the leg.
 std::vector<std::vector<Vec3>> animoClipToSkeleton(const std::vector<std::vector<Vec3>>& animo);
 
 // One AniMo4D npy (T, 30, 3) -> our quadruped clip, normalised from `source_fps`. Units:

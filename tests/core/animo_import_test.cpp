@@ -186,3 +186,24 @@ TEST_CASE("import: AniMo4D units and fps options", "[import]") {
   CHECK_THROWS_WITH(importAnimoClip(src / "missing.npy", std::nullopt, 30),
                     Catch::Contains("missing.npy"));
 }
+
+TEST_CASE("import: AniMo4D hind foot length comes from the standing frames", "[import]") {
+  // Standing, then lying: the body drops 30 cm and the hocks rest on the ground.
+  std::vector<std::vector<Vec3>> frames;
+  for (int t = 0; t < 10; ++t) frames.push_back(animoFrame(0, false));
+  for (int t = 0; t < 10; ++t) {
+    std::vector<Vec3> lying = animoFrame(0, false);
+    for (int j = 0; j < kAnimoJoints; ++j)
+      if (j != 14 && j != 18) lying[j].y -= 30;  // fore feet stay on the ground
+    lying[22].y = lying[27].y = 2;               // hocks down
+    frames.push_back(lying);
+  }
+  const auto mapped = animoClipToSkeleton(frames);
+  REQUIRE(mapped.size() == frames.size());
+  for (const auto& p : mapped) {
+    CHECK((p[kLeftAnkle] - p[kLeftFoot]).norm() == Approx(13.0).margin(1e-4));  // cm
+    CHECK(p[kLeftFoot].x == p[kLeftAnkle].x);
+  }
+  // Standing frame: the hind foot reaches the fore feet's floor.
+  CHECK(mapped[0][kLeftFoot].y == Approx(mapped[0][kLeftWrist].y).margin(0.05));
+}
