@@ -59,7 +59,12 @@ const Species& humanSpecies(const DatasetImportOptions& opt) {
   const SpeciesTable& table = builtinSpecies();
   if (opt.species.empty()) return table.at("human_adult_man");
   const Species* s = resolveSpecies(table, opt.species);
-  return s ? *s : table.at(opt.species);  // at() throws with suggestions
+  if (!s) s = &table.at(opt.species);  // at() throws with suggestions
+  if (s->plan != BodyPlan::kBiped)
+    throw std::runtime_error("--species " + opt.species + ": " + s->id + " is a " +
+                             std::string(bodyPlanName(s->plan)) +
+                             "; HumanML3D and KIT-ML clips are human (biped) motion");
+  return *s;
 }
 
 enum class Layout { kHumanMl3d, kKit };

@@ -112,3 +112,39 @@ TEST_CASE("data import reports files it cannot import and skips them", "[import]
   CHECK(runCommand(xmogenExe() + " data merge --out " + none.string() + " --unseen 1").exit_code ==
         2);
 }
+
+TEST_CASE("data import humanml3d on the real folder uses its split files", "[import]") {
+  const fs::path src = xmogen::test::sharedPath("realdata/human/humanml3d");
+  if (src.empty()) return;
+  const fs::path out = scratch("hml");
+  const auto r = runCommand(xmogenExe() + " data import --format humanml3d " + src.string() +
+                            " --out " + out.string());
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const xmogen::Dataset d = xmogen::Dataset::open(out);
+  size_t npy = 0;
+  for (const auto& e : fs::directory_iterator(src / "new_joints"))
+    npy += e.path().extension() == ".npy";
+  REQUIRE(d.clips().size() == npy);
+  // 012314 is listed in the source's train.txt.
+  if (npy == 1 && d.clips()[0].id == "012314")
+    CHECK(d.split("train") == std::vector<std::string>{"012314"});
+  CHECK(d.clips()[0].source == "humanml3d");
+  // --species picks another human build; an unknown one is refused with suggestions.
+  const auto w = runCommand(xmogenExe() + " data import --format humanml3d " + src.string() +
+                            " --out " + out.string() + " --force --species human_adult_woman");
+  CHECK(w.exit_code == 0);
+  CHECK(xmogen::Dataset::open(out).clips()[0].species == "human_adult_woman");
+  const auto bad = runCommand(xmogenExe() + " data import --format humanml3d " + src.string() +
+                              " --out " + scratch("hml_bad").string() + " --species humna");
+  CHECK(bad.exit_code == 1);
+  CHECK(bad.output.find("humna") != std::string::npos);
+  const auto quad = runCommand(xmogenExe() + " data import --format humanml3d " + src.string() +
+                               " --out " + scratch("hml_quad").string() + " --species tiger");
+  CHECK(quad.exit_code == 1);
+  CHECK(quad.output.find("biped") != std::string::npos);
+  // Options that do not apply to the format are usage errors.
+  CHECK(runCommand(xmogenExe() + " data import --format humanml3d " + src.string() + " --out " +
+                   scratch("hml_fps").string() + " --fps 30")
+            .exit_code == 2);
+}
