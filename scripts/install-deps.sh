@@ -7,6 +7,8 @@ packages=(
   build-essential cmake ninja-build ccache pkg-config
   catch2 nlohmann-json3-dev
   wordnet-base wordnet-dev
+  # glTF export (core/gltf_export.cpp); Debian ships it as a shared library.
+  libtinygltf-dev
   # Debian's LibTorch links libblas.so.3; without OpenBLAS it falls back to reference BLAS (10x slower).
   libopenblas0
 )
@@ -18,9 +20,13 @@ for p in "${packages[@]}"; do
   fi
 done
 
-if [ ${#missing[@]} -eq 0 ]; then
-  echo "install-deps: all ${#packages[@]} packages present"
-  exit 0
+# The Khronos glTF validator for the export tests runs on node; take Debian's nodejs/npm only
+# when no node is installed (a nodesource node already brings its own npm).
+if ! command -v node >/dev/null 2>&1; then
+  missing+=(nodejs)
+fi
+if ! command -v npm >/dev/null 2>&1; then
+  missing+=(npm)
 fi
 
 if [ "$(id -u)" -ne 0 ]; then
@@ -28,7 +34,22 @@ if [ "$(id -u)" -ne 0 ]; then
 else
   SUDO=
 fi
-echo "install-deps: installing ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+else
+  echo "install-deps: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+# npm gltf-validator (pinned in tests/tools/package-lock.json) into tests/tools/node_modules,
+# where tests/tools/validate_gltf.mjs finds it. Skipped when already installed; the glTF tests
+# skip with a warning when it is absent, so a machine without network still runs every other test.
+tools_dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/tests/tools"
+if [ -d "$tools_dir/node_modules/gltf-validator" ]; then
+  echo "install-deps: gltf-validator present"
+elif command -v npm >/dev/null 2>&1; then
+  echo "install-deps: npm ci gltf-validator into $tools_dir/node_modules"
+  npm ci --prefix "$tools_dir" --no-audit --no-fund || echo "install-deps: warning: npm ci failed; glTF validation tests will be skipped"
+fi

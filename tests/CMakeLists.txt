@@ -11,6 +11,7 @@ target_link_libraries(xmogen_core_tests PRIVATE xmogen_core Catch2::Catch2)
 target_include_directories(xmogen_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(xmogen_core_tests PRIVATE
   XMOGEN_SHARED_DIR="${XMOGEN_SHARED_DIR}"
-  XMOGEN_XMOGEN_EXE="$<TARGET_FILE:xmogen>")
+  XMOGEN_XMOGEN_EXE="$<TARGET_FILE:xmogen>"
+  XMOGEN_TEST_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tools")
 catch_discover_tests(xmogen_core_tests
   PROPERTIES ENVIRONMENT "XMOGEN_RESOURCE_DIR=${XMOGEN_RESOURCE_DIR}")
