@@ -1,0 +1,49 @@
+#include "core/clip_export.h"
+
+#include <cctype>
+#include <stdexcept>
+
+#include "core/clip_io.h"
+#include "core/gltf_export.h"
+#include "core/resample.h"
+
+namespace xmogen {
+
+namespace {
+std::string lowerExtension(const std::filesystem::path& path) {
+  std::string e = path.extension().string();
+  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+}  // namespace
+
+bool isExportableExtension(const std::filesystem::path& path) {
+  const std::string e = lowerExtension(path);
+  return e == ".glb" || e == ".bvh" || e == ".npy";
+}
+
+void exportClip(const std::filesystem::path& path, BodyPlan plan, const MotionClip& clip,
+                double clip_fps, const ClipExportOptions& options) {
+  const std::string e = lowerExtension(path);
+  if (options.fps < 0) throw std::invalid_argument("export: fps must be > 0");
+  const double fps = options.fps > 0 ? options.fps : (e == ".npy" ? clip_fps : 30.0);
+  if (e == ".glb") {
+    GltfExportOptions o;
+    o.fps = fps;
+    const std::string name = options.take_name.empty() ? path.stem().string() : options.take_name;
+    exportGltf(path, plan, {{name, clip, clip_fps}}, o);
+  } else if (e == ".bvh") {
+    BvhExportOptions o;
+    o.fps = fps;
+    o.rotation_order = options.rotation_order;
+    o.unit = options.bvh_unit;
+    exportBvh(path, plan, clip, clip_fps, o);
+  } else if (e == ".npy") {
+    writeClipNpy(path, fps == clip_fps ? clip : resampleClip(clip, clip_fps, fps));
+  } else {
+    throw std::runtime_error(path.string() +
+                             ": cannot export to this file type (expected .glb, .bvh or .npy)");
+  }
+}
+
+}  // namespace xmogen
