@@ -211,3 +211,19 @@ TEST_CASE("gltf export refuses empty input", "[gltf][export]") {
   const MotionClip c = test::zooLikeClip(*test::zooTestSpecies()[0], 5);
   CHECK_THROWS_AS(gltfBinary(BodyPlan::kBiped, {{"x", c, kFps}}, {0}), std::invalid_argument);
 }
+
+TEST_CASE("gltf export validator check fails on a broken file", "[gltf][export]") {
+  // The validation above must be able to fail: an unknown interpolation name is an error.
+  const MotionClip c = test::zooLikeClip(*test::zooTestSpecies()[0], 5);
+  std::string bytes = gltfBinary(BodyPlan::kBiped, {{"x", c, kFps}});
+  const auto at = bytes.find("\"LINEAR\"");
+  REQUIRE(at != std::string::npos);
+  bytes.replace(at, 8, "\"LINEAX\"");
+  const fs::path file = tempDir() / "broken.glb";
+  writeFileAtomically(file, bytes);
+  if (test::runCommand("node --version").exit_code != 0) return;
+  const fs::path script = fs::path(XMOGEN_TEST_TOOLS_DIR) / "validate_gltf.mjs";
+  const auto r = test::runCommand("node " + script.string() + " " + file.string());
+  if (r.exit_code == 2) return;  // validator absent: skipped above with a WARN
+  CHECK(r.exit_code == 1);
+}
