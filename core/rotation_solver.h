@@ -22,8 +22,10 @@
 //  - Leaves (head, feet, wrists, tail tip) and joints whose bones have zero length (the tail of a
 //    tailless species): local identity.
 //  - Quaternions are sign-continuous over time (q or -q, whichever is nearer the previous frame).
-// The root (pelvis) rotation comes from its children; its yaw therefore follows the hips. When
-// the pelvis children are degenerate in a frame (collinear), the yaw comes from facingHeading.
+// The root (pelvis) rotation comes from its children (hips, spine, tail); its yaw therefore
+// follows the hips. A branching joint whose children are collinear in a frame falls back to the
+// one-child rule on its longest bone; a pelvis degenerate on the first frame takes its yaw from
+// the facing direction (facingHeading), later frames continue from the previous one.
 #pragma once
 
 #include <array>
