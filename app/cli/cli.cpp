@@ -16,7 +16,8 @@ namespace {
 // Every verb, in the order `xmogen --help` lists them.
 const std::vector<const Command*> kCommands = {
     &kDataSynthCommand,    &kDataStatsCommand,        &kBenchSynthCommand,
-    &kSpeciesBuildCommand, &kSpeciesConditionCommand,
+    &kSpeciesBuildCommand, &kSpeciesConditionCommand, &kExportCommand,
+    &kConvertCommand,
 };
 
 void printOverview(std::ostream& os) {

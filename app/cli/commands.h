@@ -21,5 +21,7 @@ extern const Command kDataStatsCommand;
 extern const Command kBenchSynthCommand;
 extern const Command kSpeciesBuildCommand;
 extern const Command kSpeciesConditionCommand;
+extern const Command kExportCommand;
+extern const Command kConvertCommand;
 
 }  // namespace xmogen::cli
