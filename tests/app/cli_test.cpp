@@ -11,7 +11,8 @@ TEST_CASE("cli: help for the tool and for every verb", "[cli]") {
   const auto overview = runCommand(xmogenExe() + " --help");
   CHECK(overview.exit_code == 0);
   for (const char* verb :
-       {"data synth", "data stats", "bench synth", "species build", "species condition"}) {
+       {"data synth", "data stats", "bench synth", "species build", "species condition", "export",
+        "convert"}) {
     INFO(verb);
     CHECK(overview.output.find(verb) != std::string::npos);
     const auto help = runCommand(xmogenExe() + " " + verb + " --help");
