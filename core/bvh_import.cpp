@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "core/resample.h"
+#include "core/rotation_fit.h"
 
 namespace xmogen {
 
@@ -63,31 +64,97 @@ double median(std::vector<double> v) {
   return v.empty() ? 0 : v[v.size() / 2];
 }
 
-// Our skeleton has fixed bone lengths; a rig can bend inside one of our bones (the dog's carpus
-// lies between our elbow and fore foot; CMU's Neck1 between our neck and head). Each bone keeps
-// the rig's direction and gets its median length over the clip, placed from its parent down.
-MotionClip rigidify(const std::vector<std::vector<Vec3>>& raw, double* max_shift_m) {
-  const int frames = static_cast<int>(raw.size());
-  BoneLengths lengths{};
-  for (int j = 1; j < kNumJoints; ++j) {
-    std::vector<double> l(frames);
-    for (int t = 0; t < frames; ++t) l[t] = (raw[t][j] - raw[t][parentOf(j)]).norm();
-    lengths[j - 1] = median(l);
-  }
-  MotionClip clip(frames);
-  *max_shift_m = 0;
-  for (int t = 0; t < frames; ++t) {
-    std::array<Vec3, kNumJoints> p;
-    p[kPelvis] = raw[t][kPelvis];
+// Children of the two branching joints whose bones form one rigid piece in our skeleton.
+constexpr int kPelvisChildren[] = {kLeftHip, kRightHip, kSpine1, kTail1};
+constexpr int kChestChildren[] = {kNeck, kLeftCollar, kRightCollar};
+
+// Our skeleton is rigid: fixed bone lengths, and at a branching joint (pelvis, spine3) fixed
+// angles between the children. A rig can bend inside one of our bones (the dog's carpus lies
+// between our elbow and fore paw; CMU's Neck1 between our neck and head) or move its children
+// relative to each other (CMU's LHipJoint/RHipJoint rotate under Hips). Each bone keeps the rig's
+// direction and gets its median length; a branching joint's children keep one shape (their mean
+// in the joint's best-fit frame) turned by the per-frame least-squares rotation. Joints are placed
+// from the parent down, so the result is exactly representable by rotations of one skeleton.
+class Rigidifier {
+ public:
+  explicit Rigidifier(const std::vector<std::vector<Vec3>>& raw) : raw_(raw) {
     for (int j = 1; j < kNumJoints; ++j) {
-      const Vec3 dir = (raw[t][j] - raw[t][parentOf(j)]).normalized();
-      p[j] = p[parentOf(j)] + dir * lengths[j - 1];
-      *max_shift_m = std::max(*max_shift_m, (p[j] - raw[t][j]).norm());
+      std::vector<double> l(raw.size());
+      for (size_t t = 0; t < raw.size(); ++t) l[t] = (raw[t][j] - raw[t][parentOf(j)]).norm();
+      lengths_[j - 1] = median(l);
     }
-    clip.setFrame(t, p);
+    fitShape(kPelvisChildren, &pelvis_);
+    fitShape(kChestChildren, &chest_);
   }
-  return clip;
-}
+
+  MotionClip run(double* max_shift_m) const {
+    MotionClip clip(static_cast<int>(raw_.size()));
+    *max_shift_m = 0;
+    for (size_t t = 0; t < raw_.size(); ++t) {
+      std::array<Vec3, kNumJoints> p;
+      p[kPelvis] = raw_[t][kPelvis];
+      std::array<bool, kNumJoints> placed{};
+      if (pelvis_.valid) placeShape(t, kPelvis, pelvis_, p, placed);
+      for (int j = 1; j < kNumJoints; ++j) {
+        if (!placed[j]) p[j] = p[parentOf(j)] + direction(t, j) * lengths_[j - 1];
+        if (j == kSpine3 && chest_.valid) placeShape(t, kSpine3, chest_, p, placed);
+        *max_shift_m = std::max(*max_shift_m, (p[j] - raw_[t][j]).norm());
+      }
+      clip.setFrame(static_cast<int>(t), p);
+    }
+    return clip;
+  }
+
+ private:
+  struct Shape {
+    bool valid = false;
+    std::vector<int> children;
+    std::vector<Vec3> offsets;  // rigid child offsets in the shape's own frame
+    std::vector<Quat> frames;   // per clip frame: shape frame -> world
+  };
+
+  Vec3 direction(size_t t, int j) const { return (raw_[t][j] - raw_[t][parentOf(j)]).normalized(); }
+  Vec3 offset(size_t t, int j) const { return direction(t, j) * lengths_[j - 1]; }
+
+  template <size_t N>
+  void fitShape(const int (&candidates)[N], Shape* shape) {
+    for (int c : candidates)
+      if (lengths_[c - 1] > 1e-6) shape->children.push_back(c);
+    const size_t n = shape->children.size();
+    if (n < 2) return;
+    const std::vector<double> w(n, 1.0);
+    // Start from frame 0's shape, then refit it as the mean of the frames seen from the fitted
+    // rotations (two refinements are plenty: the shapes barely change).
+    shape->offsets.resize(n);
+    for (size_t k = 0; k < n; ++k) shape->offsets[k] = offset(0, shape->children[k]);
+    shape->frames.assign(raw_.size(), Quat{});
+    for (int pass = 0; pass < 3; ++pass) {
+      std::vector<Vec3> sum(n);
+      std::vector<Vec3> now(n);
+      for (size_t t = 0; t < raw_.size(); ++t) {
+        for (size_t k = 0; k < n; ++k) now[k] = offset(t, shape->children[k]);
+        if (!fitRotation(shape->offsets, now, w, &shape->frames[t])) return;
+        for (size_t k = 0; k < n; ++k) sum[k] += shape->frames[t].conjugate().rotate(now[k]);
+      }
+      if (pass == 2) break;
+      for (size_t k = 0; k < n; ++k)
+        shape->offsets[k] = sum[k].normalized() * lengths_[shape->children[k] - 1];
+    }
+    shape->valid = true;
+  }
+
+  static void placeShape(size_t t, int joint, const Shape& s, std::array<Vec3, kNumJoints>& p,
+                         std::array<bool, kNumJoints>& placed) {
+    for (size_t k = 0; k < s.children.size(); ++k) {
+      p[s.children[k]] = p[joint] + s.frames[t].rotate(s.offsets[k]);
+      placed[s.children[k]] = true;
+    }
+  }
+
+  const std::vector<std::vector<Vec3>>& raw_;
+  BoneLengths lengths_{};
+  Shape pelvis_, chest_;
+};
 
 }  // namespace
 
@@ -174,7 +241,7 @@ MotionClip importBvh(const BvhFile& bvh, const std::string& source, const BvhImp
     for (Vec3& v : f) v = toYUp(v, up_axis, up_sign) * scale;
   const auto resampled = resampleFrames(frames, bvh.fps(), kFps);
   double max_shift = 0;
-  MotionClip clip = rigidify(resampled, &max_shift);
+  MotionClip clip = Rigidifier(resampled).run(&max_shift);
 
   // Face +Z at frame 0 with the root over the origin, floor at the lowest foot of the clip.
   const auto f0 = clip.frame(0);

@@ -132,8 +132,7 @@ TEST_CASE("bvh export of imported real clips reads back", "[bvh][export][realdat
         "source frames, largest Euler step %.1f deg\n",
         rel, r.max_error_m * 1000, r.max_source_error_m * 1000, r.max_euler_step_deg);
     CHECK(r.max_error_m < 1e-3);
-    // The CMU pelvis is not rigid (rotation_solver_test); the dog's is.
-    CHECK(r.max_source_error_m < (rep.plan == BodyPlan::kBiped ? 2.5e-3 : 1e-3));
+    CHECK(r.max_source_error_m < 1e-3);
   }
 }
 

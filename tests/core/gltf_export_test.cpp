@@ -199,8 +199,7 @@ TEST_CASE("gltf export of imported BVH clips validates and re-imports",
     const GltfPosed back = readBack(readFile(out));
     const double e = test::maxJointError(back.clips[0], clip);
     std::printf("gltf export: %s re-imported, max error %.4f mm\n", rel, e * 1000);
-    // The CMU pelvis is not rigid (see rotation_solver_test); the dog's is.
-    CHECK(e < (rep.plan == BodyPlan::kBiped ? 2.5e-3 : 1e-3));
+    CHECK(e < 1e-3);
   }
 }
 

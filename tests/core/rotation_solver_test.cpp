@@ -103,10 +103,9 @@ TEST_CASE("rotation solver on real motion: HumanML3D, CMU and MANN dog", "[rotat
   if (!cmu.empty()) {
     BvhImportReport rep;
     const MotionClip c = importBvh(cmu, {}, &rep);
-    // CMU's LHipJoint/RHipJoint rotate between Hips and our hips, so the pelvis triad (hips,
-    // spine) is not rigid in this rig and no rotation of a rigid pelvis fits it exactly: the
-    // least-squares residual (about 1 deg, 2.1 mm at the hips) is what is left.
-    checkStats(solveAndMeasure(c, rep.plan), "CMU 02_01 (importBvh)", 2.5e-3);
+    // CMU's LHipJoint/RHipJoint rotate between Hips and our hips; the importer makes the pelvis
+    // a rigid piece (core/bvh_import.cpp), so a rigid skeleton reproduces the clip exactly.
+    checkStats(solveAndMeasure(c, rep.plan), "CMU 02_01 (importBvh)", 1e-3);
   }
   const auto dog = test::sharedPath("realdata/animals/dog_mann_bvh/D1_010_KAN01_004.bvh");
   if (!dog.empty()) {
