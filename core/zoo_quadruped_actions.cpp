@@ -49,7 +49,9 @@ void gaitOverlay(const QuadBody& body, const ActionInstance& a, double t, double
       // Rocking: the trunk pitches and the spine flexes and extends once per stride.
       const double s = std::sin(kTwoPi * (phi - hind_mid));
       const bool flexy = g.kind != GaitKind::kGallopTransverse && g.kind != GaitKind::kCanter;
-      p[kPitch] += env * 0.035 * s;
+      // (Rocking moves the withers by at most 2% of h: a long trunk rocks less.)
+      const double rock = std::min(0.035, 0.02 * body.hip_height_m / (0.5 * body.trunk_m));
+      p[kPitch] += env * rock * s;
       p[kFlex] += env * (flexy ? 0.1 : 0.04) * std::cos(kTwoPi * (phi - hind_mid));
       p[kPelvisDy] -= env * 0.04 * body.hip_height_m;
       p[kNeckPitch] -= env * 0.2;

@@ -329,11 +329,12 @@ double stanceSweep(const QuadBody& body, double crouch_m) {
   return std::max(0.1 * body.hip_height_m, 1.6 * std::min(hind, fore));
 }
 
-std::array<Vec3, kNumFeet> limbRoots(const QuadBody& body, const BodyParams& p) {
+std::array<Vec3, kNumFeet> limbRoots(const QuadBody& body, const BodyParams& p,
+                                     double scapula_swing_rad) {
   Pose pose{};
   Trunk t;
   buildTrunk(body, p, pose, &t);
-  placeShoulders(body, t, pose, 0, 0);
+  placeShoulders(body, t, pose, scapula_swing_rad, scapula_swing_rad);
   return {pose[kLeftHip], pose[kRightHip], pose[kLeftShoulder], pose[kRightShoulder]};
 }
 
@@ -356,7 +357,7 @@ Vec3 carriedFootLocal(const QuadBody& body, const BodyParams& p, int foot) {
 }
 
 void buildPose(const QuadBody& body, const Vec3& anchor, double heading_rad, const BodyParams& p,
-               const std::array<Vec3, kNumFeet>& feet, Pose& out) {
+               const std::array<Vec3, kNumFeet>& feet, Pose& out, double* scapula_swing_rad) {
   const BoneLengths& b = body.bones;
   Pose& pose = out;
   Trunk t;
@@ -380,6 +381,7 @@ void buildPose(const QuadBody& body, const Vec3& anchor, double heading_rad, con
   // fore and aft and turn the facing direction (computed from the shoulders) with every stride.
   const double common = 0.5 * (swing[0] + swing[1]);
   placeShoulders(body, t, pose, common, common);
+  if (scapula_swing_rad != nullptr) *scapula_swing_rad = common;
   const double humerus = bone(b, kLeftElbow), forearm = bone(b, kLeftWrist);
   const double femur = bone(b, kLeftKnee), tibia = bone(b, kLeftAnkle), meta = bone(b, kLeftFoot);
   for (int s = 0; s < 2; ++s) {
@@ -484,7 +486,7 @@ void buildPose(const QuadBody& body, const Vec3& anchor, double heading_rad, con
   const double tail_step = body.sprawler ? -0.05 : -0.3;
   const int tail[3] = {kTail1, kTail2, kTail3};
   for (int k = 0; k < 3; ++k) {
-        // (Never past straight down: beyond it the tail would swing under the body.)
+    // (Never past straight down: beyond it the tail would swing under the body.)
     const double el = std::clamp(
         tail_base + tail_step * k + p[kTailLift] * (1 + 0.3 * k) + p[kPitch] * 0.8, -1.45, 1.3);
     const double yw = p[kTailYaw] * (k + 1) / 3.0 - p[kBend] * 0.5 * (k + 1) / 3.0;

@@ -25,6 +25,7 @@ struct FootState {
   long long last_cycle = 0;
   int cycle_owner = -1;
   bool follow = false;  // a gait swing: the foot is carried along with the body as it lifts
+  bool pulled = false;  // lifted at the end of its reach: it moves with the body at once
   Vec3 body0;           // anchor at lift-off, for `follow`
 };
 
@@ -39,7 +40,8 @@ Vec3 swingPoint(const FootState& s, double t, const Vec3& anchor) {
   Vec3 p = lerp(s.hold, s.to, w);
   // (The following eases in while the foot leaves the floor: a foot still touching it must not
   // be dragged.)
-  if (s.follow) p += (anchor - s.body0) * ((1 - w) * smoothstep(u / 0.25));
+  // A foot lifted because the leg ran out of reach follows at once (it would be dragged).
+  if (s.follow) p += (anchor - s.body0) * ((1 - w) * (s.pulled ? 1.0 : smoothstep(u / 0.25)));
   p.y += std::max(s.lift_m, kMinLift_m) * std::sqrt(std::sin(kPi * u));
   return p;
 }
@@ -132,6 +134,7 @@ void planFeetAndPose(const QuadBody& body, const std::vector<ActionInstance>& ac
   const double turn_swing_s = std::clamp(0.2 + 0.1 * h, 0.2, 0.4);
   const double reach = maxStanceSweep(body);
   std::array<Vec3, kNumFeet> pos;
+  double last_swing = 0;  // scapula swing of the previous frame (for the reach checks)
   Pose pose;
   for (int fr = 0; fr < frames; ++fr) {
     const double tau = fr * kDt;
@@ -169,7 +172,7 @@ void planFeetAndPose(const QuadBody& body, const std::vector<ActionInstance>& ac
     std::array<bool, kNumFeet> overreach{};
     {
       const int nx = std::min(fr + 1, frames - 1);
-      const std::array<Vec3, kNumFeet> roots = limbRoots(body, tl.params[nx]);
+      const std::array<Vec3, kNumFeet> roots = limbRoots(body, tl.params[nx], last_swing);
       for (int f = 0; f < kNumFeet; ++f) {
         const Vec3 root = rotateY(roots[f], tl.heading[nx]) + tl.anchor[nx];
         overreach[f] =
@@ -195,12 +198,14 @@ void planFeetAndPose(const QuadBody& body, const std::vector<ActionInstance>& ac
         const double min_stance = 0.5 * g.duty[f] / g.freq_hz;
         if (tau - s.landed_s < min_stance && !overreach[f]) continue;
         double lift_at = -1;
+        s.pulled = false;
         if (due) {
           lift_at = a.first_frame * kDt + (cyc + g.offset[f] + g.duty[f] - a.phase0) / g.freq_hz;
           lift_at = std::clamp(lift_at, tau - kDt, tau);
         } else if (overreach[f] ||
                    (s.hold - tl.desired(f, tau)).norm() > 0.5 * std::max(reach, g.sweep_m)) {
           lift_at = tau;  // left behind by an accelerating body
+          s.pulled = overreach[f];
         }
         if (lift_at < 0) continue;
         s.mode = FootMode::kSwing;
@@ -283,7 +288,7 @@ void planFeetAndPose(const QuadBody& body, const std::vector<ActionInstance>& ac
       }
     }
     // Foot positions for this frame.
-    const std::array<Vec3, kNumFeet> roots_now = limbRoots(body, p);
+    const std::array<Vec3, kNumFeet> roots_now = limbRoots(body, p, last_swing);
     for (int f = 0; f < kNumFeet; ++f) {
       FootState& s = feet[f];
       switch (s.mode) {
@@ -320,7 +325,7 @@ void planFeetAndPose(const QuadBody& body, const std::vector<ActionInstance>& ac
         if (d.norm() > reach) pos[f] = root + d * (reach / d.norm());
       }
     }
-    buildPose(body, tl.anchor[fr], tl.heading[fr], p, pos, pose);
+    buildPose(body, tl.anchor[fr], tl.heading[fr], p, pos, pose, &last_swing);
     clip.setFrame(fr, pose);
   }
 }

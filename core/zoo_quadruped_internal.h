@@ -96,11 +96,15 @@ double stanceSweep(const QuadBody& body, double crouch_m);
 // Builds one frame of 25 joints in the world from the anchor (ground point under mid-trunk),
 // heading and body parameters. `feet` are the foot targets in the world; a target out of reach
 // is approached as closely as the leg allows, never through the floor.
+// `scapula_swing_rad`, when given, receives the scapula swing the fore legs took.
 void buildPose(const QuadBody& body, const Vec3& anchor, double heading_rad, const BodyParams& p,
-               const std::array<Vec3, kNumFeet>& feet, Pose& out);
+               const std::array<Vec3, kNumFeet>& feet, Pose& out,
+               double* scapula_swing_rad = nullptr);
 
-// Hip and shoulder joints (the tops of the four legs, planner order) in the anchor frame.
-std::array<Vec3, kNumFeet> limbRoots(const QuadBody& body, const BodyParams& p);
+// Hip and shoulder joints (the tops of the four legs, planner order) in the anchor frame, with
+// the scapulae swung back by `scapula_swing_rad` (as buildPose reports it).
+std::array<Vec3, kNumFeet> limbRoots(const QuadBody& body, const BodyParams& p,
+                                     double scapula_swing_rad);
 // Longest distance from limb root to foot that the leg reaches comfortably.
 double legReach(const QuadBody& body, int foot);
 

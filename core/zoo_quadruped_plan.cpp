@@ -82,7 +82,8 @@ double speedFor(const Species& sp, const QuadBody& body, ActionKind kind, Pace p
     default:
       break;
   }
-  const double cap = maxFeasibleSpeed(sp, body, kind);
+  // 90% of what the legs can do: a margin for the bounce, rocking and leaning of real strides.
+  const double cap = 0.9 * maxFeasibleSpeed(sp, body, kind);
   if (v > cap) {
     // Keep the pace bands ordered when the cap bites: slow 70%, normal 85%, fast 100% of it.
     v = cap * (pace == Pace::kSlow     ? rng.uniform(0.62, 0.72)
@@ -112,7 +113,9 @@ std::vector<ActionKind> quadrupedActionsFor(const Species& s) {
                               ActionKind::kStandStill,  ActionKind::kSniff};
   if (!hopper && (s.hasGait("trot") || s.hasGait("pace"))) out.push_back(ActionKind::kTrot);
   if (!hopper && !sprawler && s.hasGait("canter")) out.push_back(ActionKind::kCanter);
-  if (!hopper && s.gait.can_jump && s.hasGait("gallop")) out.push_back(ActionKind::kGallop);
+  // Galloping is in the species' gaits (giraffes, hippos and rhinos gallop without jumping;
+  // elephants never do).
+  if (!hopper && s.hasGait("gallop") && !idHas(s, {"elephant"})) out.push_back(ActionKind::kGallop);
   if (canHop(s)) out.push_back(ActionKind::kHop);
   if (s.gait.can_jump && !sprawler) out.push_back(ActionKind::kJump);
   // Sitting and lying need legs that fold: the sternal postures built here do not exist for

@@ -196,10 +196,11 @@ MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionS
     const double step = 0.5 * (tl.speed[f - 1] + tl.speed[f]) * kDt;
     tl.anchor[f] = tl.anchor[f - 1] + rotateY(Vec3{0, 0, step}, mid);
   }
-  // Lean into curves (tan(lean) = v * omega / g), capped.
+  // Lean into curves (tan(lean) = v * omega / g), capped at 7 degrees: horses lean a little
+  // less than the physics says (gait_facts §11), and a rolled girdle lifts the outer leg.
   for (int f = 0; f < frames; ++f) {
     const double omega = (f > 0 ? dyaw[f] : (frames > 1 ? dyaw[1] : 0.0)) / kDt;
-    tl.params[f][kRoll] += std::clamp(std::atan(tl.speed[f] * omega / kGravity), -0.25, 0.25);
+    tl.params[f][kRoll] += std::clamp(std::atan(tl.speed[f] * omega / kGravity), -0.12, 0.12);
   }
 
   // ---- stepping windows: which gait clock drives the feet at each time ----

@@ -662,11 +662,14 @@ TEST_CASE("quadruped zoo: plans respect posture, species abilities and the clip 
     const std::vector<ActionKind> can = quadrupedActionsFor(s);
     auto has = [&can](ActionKind k) { return std::find(can.begin(), can.end(), k) != can.end(); };
     INFO(s.id);
-    if (!s.gait.can_jump) {
-      CHECK_FALSE(has(ActionKind::kJump));
+    if (!s.gait.can_jump) CHECK_FALSE(has(ActionKind::kJump));
+    if (!s.gait.can_jump) CHECK_FALSE(has(ActionKind::kPounce));
+    if (has(ActionKind::kGallop)) CHECK(s.hasGait("gallop"));
+    if (s.family == "elephantid") {  // walk and amble only (gait_facts §8)
+      CHECK_FALSE(has(ActionKind::kTrot));
+      CHECK_FALSE(has(ActionKind::kCanter));
       CHECK_FALSE(has(ActionKind::kGallop));
     }
-    if (s.family == "elephantid") CHECK_FALSE(has(ActionKind::kTrot));
     for (uint64_t seed = 0; seed < 60; ++seed) {
       Rng rng = Rng::forStream(seed, 0);
       const auto plan = planQuadrupedActions(s, rng);
