@@ -135,7 +135,8 @@ std::vector<ActionKind> quadrupedActionsFor(const Species& s) {
   if (!heavy && (!sprawler || idHas(s, {"komodo", "monitor", "varan"})))
     out.push_back(ActionKind::kRearUp);
   if (!sprawler && !isPredator(s)) out.push_back(ActionKind::kGraze);
-  if (!sprawler) out.push_back(ActionKind::kShake);
+  // (Kangaroos do not shake like wet dogs; their short forelimbs could not stay planted.)
+  if (!sprawler && !hopper) out.push_back(ActionKind::kShake);
   if (isCanidOrFelid(s)) out.push_back(ActionKind::kPlayBow);
   if (s.gait.can_jump && isPredator(s)) out.push_back(ActionKind::kPounce);
   return out;
