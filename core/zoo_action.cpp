@@ -1,5 +1,7 @@
 #include "core/zoo_action.h"
 
+#include "core/rng.h"
+
 namespace xmogen {
 
 std::string_view actionName(ActionKind kind) {
@@ -91,6 +93,17 @@ bool isLocomotion(ActionKind kind) {
     default:
       return false;
   }
+}
+
+ActionKind pickWeighted(const std::vector<WeightedAction>& options, Rng& rng) {
+  double sum = 0;
+  for (const WeightedAction& o : options) sum += o.weight;
+  double pick = rng.uniform(0, sum);
+  for (const WeightedAction& o : options) {
+    if (pick < o.weight) return o.kind;
+    pick -= o.weight;
+  }
+  return options.back().kind;
 }
 
 }  // namespace xmogen

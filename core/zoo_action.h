@@ -9,6 +9,8 @@
 
 namespace xmogen {
 
+class Rng;
+
 enum class ActionKind {
   // Locomotion (speed > 0, may curve by turn_deg over the action).
   kWalk,          // both plans
@@ -61,6 +63,16 @@ struct ActionSpec {
   int repeats = 1;          // jumps, waves, kicks, punches, claps, squats, jacks
   Side side = Side::kNone;  // limb for wave/kick/punch, direction for kSidestep
 };
+
+// One candidate of a planner's random choice of the next action.
+struct WeightedAction {
+  ActionKind kind;
+  double weight;  // relative, > 0
+};
+
+// Picks one candidate with probability proportional to its weight, using one draw of `rng`
+// (the last candidate when rounding leaves the draw past the end). `options` must be non-empty.
+ActionKind pickWeighted(const std::vector<WeightedAction>& options, Rng& rng);
 
 // Stable lower-case names ("walk", "turn_in_place", ...) used in meta.jsonl and `data stats`.
 std::string_view actionName(ActionKind kind);

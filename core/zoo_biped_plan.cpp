@@ -16,11 +16,6 @@ using biped::Posture;
 
 constexpr double kMaxClip_s = 10.0, kMinClip_s = 2.0;
 
-struct Choice {
-  ActionKind kind;
-  double weight;
-};
-
 double legSize(const Species& s) {
   return (s.bones[kLeftKnee - 1] + s.bones[kLeftAnkle - 1]) / 0.859;
 }
@@ -240,7 +235,7 @@ std::vector<ActionSpec> planBipedActions(const Species& species, Rng& rng) {
   double total = 0;
   ActionKind prev = ActionKind::kCount;
   for (int i = 0; i < n; ++i) {
-    std::vector<Choice> choices;
+    std::vector<WeightedAction> choices;
     auto add = [&](ActionKind k, double w) {
       if (can(k) && k != prev) choices.push_back({k, w});
     };
@@ -273,17 +268,7 @@ std::vector<ActionSpec> planBipedActions(const Species& species, Rng& rng) {
       add(ActionKind::kClap, 0.7);
       add(ActionKind::kStandStill, 1);
     }
-    double sum = 0;
-    for (const Choice& c : choices) sum += c.weight;
-    double pick = rng.uniform(0, sum);
-    ActionKind kind = choices.back().kind;
-    for (const Choice& c : choices) {
-      if (pick < c.weight) {
-        kind = c.kind;
-        break;
-      }
-      pick -= c.weight;
-    }
+    const ActionKind kind = pickWeighted(choices, rng);
     ActionSpec spec = makeSpec(kind, species, posture, rng);
     const double room = std::round((kMaxClip_s - total) * kFps) / kFps;
     if (spec.duration_s > room) {

@@ -35,11 +35,6 @@ bool canHop(const Species& s) {
   return isHopper(s) || s.hasGait("hop") || idHas(s, {"rabbit", "hare", "squirrel"});
 }
 
-struct Weighted {
-  ActionKind kind;
-  double weight;
-};
-
 double pick3(Rng& rng, Pace pace, double lo, double mid, double hi) {
   // Disjoint bands so that slow < normal < fast for the same species and gait.
   switch (pace) {
@@ -156,7 +151,7 @@ std::vector<ActionSpec> planQuadrupedActions(const Species& s, Rng& rng) {
   double total = 0;
   ActionKind last = ActionKind::kCount;
   for (int i = 0; i < n; ++i) {
-    std::vector<Weighted> options;
+    std::vector<WeightedAction> options;
     auto add = [&](ActionKind k, double w) {
       if (has(k) && k != last) options.push_back({k, w});
     };
@@ -185,16 +180,7 @@ std::vector<ActionSpec> planQuadrupedActions(const Species& s, Rng& rng) {
       add(ActionKind::kPlayBow, 0.7);
       add(ActionKind::kPounce, 0.8);
     }
-    double sum = 0;
-    for (const Weighted& w : options) sum += w.weight;
-    double pickv = rng.uniform(0, sum);
-    ActionKind kind = options.back().kind;
-    for (const Weighted& w : options) {
-      if ((pickv -= w.weight) < 0) {
-        kind = w.kind;
-        break;
-      }
-    }
+    const ActionKind kind = pickWeighted(options, rng);
     ActionSpec a;
     a.kind = kind;
     a.pace = randomPace(rng);
