@@ -39,9 +39,11 @@ bool parseLengthUnit(const std::string& unit, double* metres_per_unit);
 // the one that brings `leg_units` closest to `expected_leg_m` on a log scale.
 double detectMetresPerUnit(double leg_units, double expected_leg_m);
 
-// Each bone keeps the source's direction and gets its median length over the clip, placed from
-// its parent down (sources bend inside our bones, and resampling shortens bones a little).
-// `max_shift_m` receives the largest distance a joint moved.
+// Our skeleton is rigid: each bone keeps the source's direction and gets its median length over
+// the clip (sources bend inside our bones, and resampling shortens bones a little), and the
+// children of the two branching joints (pelvis, spine3) keep one shape turned by the per-frame
+// least-squares rotation (core/rotation_fit.h). `max_shift_m` receives the largest distance a
+// joint moved.
 MotionClip rigidifyFrames(const JointFrames& frames, double* max_shift_m);
 
 struct ClipNormalizeOptions {

@@ -35,11 +35,6 @@ bool canHop(const Species& s) {
   return isHopper(s) || s.hasGait("hop") || idHas(s, {"rabbit", "hare", "squirrel"});
 }
 
-struct Weighted {
-  ActionKind kind;
-  double weight;
-};
-
 double pick3(Rng& rng, Pace pace, double lo, double mid, double hi) {
   // Disjoint bands so that slow < normal < fast for the same species and gait.
   switch (pace) {
@@ -82,7 +77,8 @@ double speedFor(const Species& sp, const QuadBody& body, ActionKind kind, Pace p
     default:
       break;
   }
-  const double cap = maxFeasibleSpeed(sp, body, kind);
+  // 90% of what the legs can do: a margin for the bounce, rocking and leaning of real strides.
+  const double cap = 0.9 * maxFeasibleSpeed(sp, body, kind);
   if (v > cap) {
     // Keep the pace bands ordered when the cap bites: slow 70%, normal 85%, fast 100% of it.
     v = cap * (pace == Pace::kSlow     ? rng.uniform(0.62, 0.72)
@@ -112,7 +108,9 @@ std::vector<ActionKind> quadrupedActionsFor(const Species& s) {
                               ActionKind::kStandStill,  ActionKind::kSniff};
   if (!hopper && (s.hasGait("trot") || s.hasGait("pace"))) out.push_back(ActionKind::kTrot);
   if (!hopper && !sprawler && s.hasGait("canter")) out.push_back(ActionKind::kCanter);
-  if (!hopper && s.gait.can_jump && s.hasGait("gallop")) out.push_back(ActionKind::kGallop);
+  // Galloping is in the species' gaits (giraffes, hippos and rhinos gallop without jumping;
+  // elephants never do).
+  if (!hopper && s.hasGait("gallop") && !idHas(s, {"elephant"})) out.push_back(ActionKind::kGallop);
   if (canHop(s)) out.push_back(ActionKind::kHop);
   if (s.gait.can_jump && !sprawler) out.push_back(ActionKind::kJump);
   // Sitting and lying need legs that fold: the sternal postures built here do not exist for
@@ -132,7 +130,8 @@ std::vector<ActionKind> quadrupedActionsFor(const Species& s) {
   if (!heavy && (!sprawler || idHas(s, {"komodo", "monitor", "varan"})))
     out.push_back(ActionKind::kRearUp);
   if (!sprawler && !isPredator(s)) out.push_back(ActionKind::kGraze);
-  if (!sprawler) out.push_back(ActionKind::kShake);
+  // (Kangaroos do not shake like wet dogs; their short forelimbs could not stay planted.)
+  if (!sprawler && !hopper) out.push_back(ActionKind::kShake);
   if (isCanidOrFelid(s)) out.push_back(ActionKind::kPlayBow);
   if (s.gait.can_jump && isPredator(s)) out.push_back(ActionKind::kPounce);
   return out;
@@ -152,7 +151,7 @@ std::vector<ActionSpec> planQuadrupedActions(const Species& s, Rng& rng) {
   double total = 0;
   ActionKind last = ActionKind::kCount;
   for (int i = 0; i < n; ++i) {
-    std::vector<Weighted> options;
+    std::vector<WeightedAction> options;
     auto add = [&](ActionKind k, double w) {
       if (has(k) && k != last) options.push_back({k, w});
     };
@@ -181,16 +180,7 @@ std::vector<ActionSpec> planQuadrupedActions(const Species& s, Rng& rng) {
       add(ActionKind::kPlayBow, 0.7);
       add(ActionKind::kPounce, 0.8);
     }
-    double sum = 0;
-    for (const Weighted& w : options) sum += w.weight;
-    double pickv = rng.uniform(0, sum);
-    ActionKind kind = options.back().kind;
-    for (const Weighted& w : options) {
-      if ((pickv -= w.weight) < 0) {
-        kind = w.kind;
-        break;
-      }
-    }
+    const ActionKind kind = pickWeighted(options, rng);
     ActionSpec a;
     a.kind = kind;
     a.pace = randomPace(rng);
