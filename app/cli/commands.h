@@ -18,6 +18,8 @@ struct Command {
 
 extern const Command kDataSynthCommand;
 extern const Command kDataStatsCommand;
+extern const Command kDataImportCommand;
+extern const Command kDataMergeCommand;
 extern const Command kBenchSynthCommand;
 extern const Command kSpeciesBuildCommand;
 extern const Command kSpeciesConditionCommand;

@@ -10,9 +10,8 @@ using xmogen::test::xmogenExe;
 TEST_CASE("cli: help for the tool and for every verb", "[cli]") {
   const auto overview = runCommand(xmogenExe() + " --help");
   CHECK(overview.exit_code == 0);
-  for (const char* verb :
-       {"data synth", "data stats", "bench synth", "species build", "species condition", "export",
-        "convert"}) {
+  for (const char* verb : {"data synth", "data stats", "data import", "data merge", "bench synth",
+                           "species build", "species condition", "export", "convert"}) {
     INFO(verb);
     CHECK(overview.output.find(verb) != std::string::npos);
     const auto help = runCommand(xmogenExe() + " " + verb + " --help");
