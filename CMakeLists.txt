@@ -28,6 +28,19 @@ set(XMOGEN_RESOURCE_DIR "${CMAKE_SOURCE_DIR}/resources")
 set(XMOGEN_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Folder holding realdata/ and species/")
 
 add_subdirectory(core)
+
+# LibTorch (Debian's libtorch-dev, or a CUDA build through CMAKE_PREFIX_PATH) for models/.
+find_package(Torch QUIET)
+if(Torch_FOUND)
+  # TORCH_CXX_FLAGS carries -D_GLIBCXX_USE_CXX11_ABI; split it into a list for targets.
+  separate_arguments(XMOGEN_TORCH_CXX_FLAGS UNIX_COMMAND "${TORCH_CXX_FLAGS}")
+  set(XMOGEN_HAVE_TORCH ON)
+  add_subdirectory(models)
+else()
+  set(XMOGEN_HAVE_TORCH OFF)
+  message(STATUS "LibTorch not found: building core and the data CLI only (install libtorch-dev)")
+endif()
+
 add_subdirectory(app)
 
 include(CTest)

@@ -9,8 +9,9 @@ packages=(
   wordnet-base wordnet-dev
   # glTF export (core/gltf_export.cpp); Debian ships it as a shared library.
   libtinygltf-dev
-  # Debian's LibTorch links libblas.so.3; without OpenBLAS it falls back to reference BLAS (10x slower).
-  libopenblas0
+  # The models (LibTorch, CPU build). It links libblas.so.3; without OpenBLAS it falls back to
+  # reference BLAS, ten times slower.
+  libtorch-dev libopenblas0
 )
 
 missing=()

@@ -27,3 +27,17 @@ target_compile_definitions(xmogen_app_tests PRIVATE
 add_dependencies(xmogen_app_tests xmogen)
 catch_discover_tests(xmogen_app_tests
   PROPERTIES ENVIRONMENT "XMOGEN_RESOURCE_DIR=${XMOGEN_RESOURCE_DIR}")
+
+# Tests of the LibTorch models (one binary, with its own precompiled LibTorch header).
+if(XMOGEN_HAVE_TORCH)
+  file(GLOB XMOGEN_MODELS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/models/*.cpp)
+  add_executable(xmogen_models_tests ${XMOGEN_MODELS_TEST_SOURCES} $<TARGET_OBJECTS:xmogen_test_main>)
+  target_link_libraries(xmogen_models_tests PRIVATE xmogen_models Catch2::Catch2)
+  target_include_directories(xmogen_models_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(xmogen_models_tests PRIVATE
+    XMOGEN_SHARED_DIR="${XMOGEN_SHARED_DIR}"
+    XMOGEN_XMOGEN_EXE="$<TARGET_FILE:xmogen>")
+  target_precompile_headers(xmogen_models_tests PRIVATE <torch/torch.h>)
+  catch_discover_tests(xmogen_models_tests
+    PROPERTIES ENVIRONMENT "XMOGEN_RESOURCE_DIR=${XMOGEN_RESOURCE_DIR}")
+endif()

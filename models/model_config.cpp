@@ -1,0 +1,235 @@
+#include "models/model_config.h"
+
+#include <cmath>
+#include <functional>
+#include <map>
+#include <set>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "core/atomic_file.h"
+#include "core/species_table.h"
+
+namespace xmogen {
+
+namespace {
+
+using nlohmann::json;
+
+// One section of the file ("ae", "train", ...): fields are optional (the struct holds the
+// defaults) but must be known, typed and in range; an unknown key is a typo and is refused.
+class Section {
+ public:
+  Section(const json& doc, const std::string& name, const std::string& file)
+      : where_(file + ": " + name) {
+    if (!doc.contains(name)) return;
+    j_ = &doc.at(name);
+    if (!j_->is_object()) throw std::runtime_error(where_ + ": expected an object");
+  }
+  ~Section() noexcept(false) {
+    if (!j_ || std::uncaught_exceptions() > 0) return;
+    for (const auto& [key, value] : j_->items())
+      if (!used_.count(key))
+        throw std::runtime_error(where_ + "." + key + ": unknown field");
+  }
+
+  Section& positive(const char* key, int* out) {
+    if (const json* v = get(key)) {
+      if (!v->is_number_integer() || v->get<long>() <= 0)
+        throw std::runtime_error(where_ + "." + key + ": expected a positive integer");
+      *out = v->get<int>();
+    }
+    return *this;
+  }
+  Section& nonNegative(const char* key, double* out, double max_exclusive = INFINITY) {
+    if (const json* v = get(key)) {
+      if (!v->is_number() || !std::isfinite(v->get<double>()) || v->get<double>() < 0 ||
+          v->get<double>() >= max_exclusive)
+        throw std::runtime_error(where_ + "." + key + ": expected a finite number >= 0" +
+                                 (std::isfinite(max_exclusive)
+                                      ? " and < " + std::to_string(max_exclusive)
+                                      : std::string()));
+      *out = v->get<double>();
+    }
+    return *this;
+  }
+  Section& oneOf(const char* key, std::string* out, const std::set<std::string>& allowed) {
+    if (const json* v = get(key)) {
+      if (!v->is_string() || !allowed.count(v->get<std::string>())) {
+        std::string list;
+        for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        throw std::runtime_error(where_ + "." + key + ": expected one of " + list);
+      }
+      *out = v->get<std::string>();
+    }
+    return *this;
+  }
+  void divisible(const char* width_key, int width, const char* heads_key, int heads) const {
+    if (width % heads != 0)
+      throw std::runtime_error(where_ + ": " + width_key + " (" + std::to_string(width) +
+                               ") must be divisible by " + heads_key + " (" +
+                               std::to_string(heads) + ")");
+  }
+
+ private:
+  const json* get(const char* key) {
+    used_.insert(key);
+    return j_ && j_->contains(key) ? &j_->at(key) : nullptr;
+  }
+  std::string where_;
+  const json* j_ = nullptr;
+  std::set<std::string> used_;
+};
+
+}  // namespace
+
+ModelConfig loadModelConfig(const std::filesystem::path& path) {
+  json doc;
+  try {
+    doc = json::parse(readFile(path));
+  } catch (const json::parse_error& e) {
+    throw std::runtime_error(path.string() + ": not valid JSON: " + e.what());
+  }
+  const std::string f = path.string();
+  if (!doc.is_object() || !doc.contains("name") || !doc["name"].is_string())
+    throw std::runtime_error(f + ": name: expected the config's name as a string");
+  static const std::set<std::string> kSections{"name", "text",  "cgae",  "ae",    "mcm",
+                                               "mtrans", "flow", "train", "sample"};
+  for (const auto& [key, value] : doc.items())
+    if (!kSections.count(key)) throw std::runtime_error(f + ": " + key + ": unknown section");
+  ModelConfig c;
+  c.name = doc["name"].get<std::string>();
+  {
+    Section s(doc, "text", f);
+    s.positive("width", &c.text.width).positive("layers", &c.text.layers);
+    s.positive("heads", &c.text.heads).positive("max_words", &c.text.max_words);
+    s.positive("min_word_count", &c.text.min_word_count).nonNegative("dropout", &c.text.dropout, 1);
+    s.divisible("width", c.text.width, "heads", c.text.heads);
+  }
+  {
+    Section s(doc, "cgae", f);
+    s.positive("hidden", &c.cgae.hidden).positive("layers", &c.cgae.layers);
+    s.positive("latent", &c.cgae.latent).nonNegative("beta", &c.cgae.beta);
+  }
+  {
+    Section s(doc, "ae", f);
+    s.positive("width", &c.ae.width).positive("latent", &c.ae.latent);
+    s.positive("res_blocks", &c.ae.res_blocks).positive("dilation_growth", &c.ae.dilation_growth);
+    s.nonNegative("morph_weight", &c.ae.morph_weight);
+    s.oneOf("bottleneck", &c.ae.bottleneck, {"none", "vq", "fsq", "rvq"});
+    s.positive("codebook_size", &c.ae.codebook_size).positive("rvq_levels", &c.ae.rvq_levels);
+    s.positive("fsq_levels", &c.ae.fsq_levels);
+  }
+  {
+    Section s(doc, "mcm", f);
+    s.positive("hidden", &c.mcm.hidden);
+  }
+  {
+    Section s(doc, "mtrans", f);
+    s.positive("width", &c.mtrans.width).positive("layers", &c.mtrans.layers);
+    s.positive("heads", &c.mtrans.heads).positive("ffn", &c.mtrans.ffn);
+    s.nonNegative("dropout", &c.mtrans.dropout, 1).nonNegative("cond_drop", &c.mtrans.cond_drop, 1);
+    s.divisible("width", c.mtrans.width, "heads", c.mtrans.heads);
+  }
+  {
+    Section s(doc, "flow", f);
+    s.positive("width", &c.flow.width).positive("blocks", &c.flow.blocks);
+    s.positive("draws", &c.flow.draws).nonNegative("guide_weight", &c.flow.guide_weight);
+  }
+  {
+    Section s(doc, "train", f);
+    s.positive("batch", &c.train.batch).nonNegative("lr", &c.train.lr);
+    s.positive("warmup_steps", &c.train.warmup_steps);
+    s.nonNegative("weight_decay", &c.train.weight_decay).nonNegative("grad_clip", &c.train.grad_clip);
+    s.nonNegative("ema_decay", &c.train.ema_decay, 1);
+    s.positive("log_every", &c.train.log_every).positive("checkpoint_every", &c.train.checkpoint_every);
+    s.positive("window_frames", &c.train.window_frames);
+    s.positive("textenc_steps", &c.train.textenc_steps).positive("cgae_steps", &c.train.cgae_steps);
+    s.positive("ae_steps", &c.train.ae_steps).positive("mcm_steps", &c.train.mcm_steps);
+    s.positive("gen_steps", &c.train.gen_steps);
+    if (c.train.window_frames % 4 != 0)
+      throw std::runtime_error(f + ": train.window_frames: must be a multiple of 4 (two "
+                                   "stride-2 stages)");
+  }
+  {
+    Section s(doc, "sample", f);
+    s.positive("iterations", &c.sample.iterations).positive("ode_steps", &c.sample.ode_steps);
+    s.nonNegative("guidance", &c.sample.guidance).oneOf("solver", &c.sample.solver, {"euler", "heun"});
+  }
+  return c;
+}
+
+ModelConfig builtinModelConfig(const std::string& name) {
+  const auto dir = resourceDir() / "configs";
+  const auto path = dir / (name + ".json");
+  if (!std::filesystem::exists(path)) {
+    std::string have;
+    if (std::filesystem::is_directory(dir))
+      for (const auto& e : std::filesystem::directory_iterator(dir))
+        if (e.path().extension() == ".json") have += " " + e.path().stem().string();
+    throw std::runtime_error("unknown config '" + name + "' (have:" + have + ")");
+  }
+  return loadModelConfig(path);
+}
+
+std::string modelConfigJson(const ModelConfig& c) {
+  const json j{
+      {"name", c.name},
+      {"text",
+       {{"width", c.text.width},
+        {"layers", c.text.layers},
+        {"heads", c.text.heads},
+        {"max_words", c.text.max_words},
+        {"min_word_count", c.text.min_word_count},
+        {"dropout", c.text.dropout}}},
+      {"cgae",
+       {{"hidden", c.cgae.hidden}, {"layers", c.cgae.layers}, {"latent", c.cgae.latent},
+        {"beta", c.cgae.beta}}},
+      {"ae",
+       {{"width", c.ae.width},
+        {"latent", c.ae.latent},
+        {"res_blocks", c.ae.res_blocks},
+        {"dilation_growth", c.ae.dilation_growth},
+        {"morph_weight", c.ae.morph_weight},
+        {"bottleneck", c.ae.bottleneck},
+        {"codebook_size", c.ae.codebook_size},
+        {"rvq_levels", c.ae.rvq_levels},
+        {"fsq_levels", c.ae.fsq_levels}}},
+      {"mcm", {{"hidden", c.mcm.hidden}}},
+      {"mtrans",
+       {{"width", c.mtrans.width},
+        {"layers", c.mtrans.layers},
+        {"heads", c.mtrans.heads},
+        {"ffn", c.mtrans.ffn},
+        {"dropout", c.mtrans.dropout},
+        {"cond_drop", c.mtrans.cond_drop}}},
+      {"flow",
+       {{"width", c.flow.width},
+        {"blocks", c.flow.blocks},
+        {"draws", c.flow.draws},
+        {"guide_weight", c.flow.guide_weight}}},
+      {"train",
+       {{"batch", c.train.batch},
+        {"lr", c.train.lr},
+        {"warmup_steps", c.train.warmup_steps},
+        {"weight_decay", c.train.weight_decay},
+        {"grad_clip", c.train.grad_clip},
+        {"ema_decay", c.train.ema_decay},
+        {"log_every", c.train.log_every},
+        {"checkpoint_every", c.train.checkpoint_every},
+        {"window_frames", c.train.window_frames},
+        {"textenc_steps", c.train.textenc_steps},
+        {"cgae_steps", c.train.cgae_steps},
+        {"ae_steps", c.train.ae_steps},
+        {"mcm_steps", c.train.mcm_steps},
+        {"gen_steps", c.train.gen_steps}}},
+      {"sample",
+       {{"iterations", c.sample.iterations},
+        {"ode_steps", c.sample.ode_steps},
+        {"guidance", c.sample.guidance},
+        {"solver", c.sample.solver}}}};
+  return j.dump(1);
+}
+
+}  // namespace xmogen
