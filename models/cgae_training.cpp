@@ -1,0 +1,211 @@
+#include "models/cgae_training.h"
+
+#include <ATen/CPUGeneratorImpl.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "core/zoo_dataset.h"
+
+namespace xmogen {
+
+namespace {
+
+struct TrainingSpecies {
+  const Species* species;
+  std::vector<float> condition;  // c of its WordNet lemma
+};
+
+torch::Tensor bonesTensor(const std::vector<BoneLengths>& rows) {
+  auto t = torch::empty({static_cast<int64_t>(rows.size()), kNumBones}, torch::kFloat32);
+  auto a = t.accessor<float, 2>();
+  for (size_t i = 0; i < rows.size(); ++i)
+    for (int j = 0; j < kNumBones; ++j) a[i][j] = static_cast<float>(rows[i][j]);
+  return t;
+}
+
+double maeOf(const BoneLengths& a, const BoneLengths& b) {
+  double s = 0;
+  for (int j = 0; j < kNumBones; ++j) s += std::abs(a[j] - b[j]);
+  return s / kNumBones;
+}
+
+double relOf(const BoneLengths& predicted, const BoneLengths& truth) {
+  double s = 0;
+  int n = 0;
+  for (int j = 0; j < kNumBones; ++j) {
+    if (truth[j] <= 0) continue;
+    s += std::abs(predicted[j] - truth[j]) / truth[j];
+    ++n;
+  }
+  return n ? s / n : 0.0;
+}
+
+BoneLengths meanBones(const std::vector<const Species*>& rows) {
+  BoneLengths m{};
+  for (const Species* s : rows)
+    for (int j = 0; j < kNumBones; ++j) m[j] += s->bones[j] / rows.size();
+  return m;
+}
+
+}  // namespace
+
+BoneLengths sampleIndividual(const Species& species, Rng& rng, double scale_sd, double bone_sd) {
+  const double scale = std::max(0.5, rng.normal(1.0, scale_sd));
+  BoneLengths b{};
+  // Mirror pairs share one factor: draw for the left/midline bone, copy to its mirror.
+  std::array<double, kNumBones> factor{};
+  factor.fill(-1.0);
+  for (int j = 1; j < kNumJoints; ++j) {
+    const int m = jointTable()[j].mirror;
+    factor[j - 1] = factor[m - 1] > 0 ? factor[m - 1] : std::max(0.5, rng.normal(1.0, bone_sd));
+  }
+  for (int i = 0; i < kNumBones; ++i) b[i] = species.bones[i] * scale * factor[i];
+  return b;
+}
+
+CgaeTrainingHistory trainCgae(Cgae& model, const SpeciesTable& table,
+                              const CgaeTrainingOptions& options) {
+  if (options.steps < 1 || options.batch < 1)
+    throw std::invalid_argument("trainCgae: expected steps >= 1 and batch >= 1");
+  std::vector<std::string> held_out = options.held_out;
+  if (held_out.empty() && options.use_default_held_out) held_out = kDefaultUnseenSpecies;
+  for (const std::string& id : held_out)
+    if (!table.find(id))
+      throw std::invalid_argument("trainCgae: held-out species '" + id +
+                                  "' is not in the species table");
+
+  CgaeTrainingHistory history;
+  std::vector<TrainingSpecies> data;
+  for (const Species& s : table.all()) {
+    if (std::find(held_out.begin(), held_out.end(), s.id) != held_out.end()) continue;
+    data.push_back({&s, speciesCondition(s.wordnet_lemma)});
+    history.species.push_back(s.id);
+  }
+  if (data.empty()) throw std::invalid_argument("trainCgae: no species left to train on");
+
+  Rng rng(options.seed);
+  // Bone statistics from a fixed pool of individuals (8 per species), bones that exist only.
+  {
+    std::vector<BoneLengths> pool;
+    for (const TrainingSpecies& d : data)
+      for (int k = 0; k < 8; ++k)
+        pool.push_back(sampleIndividual(*d.species, rng, options.scale_sd, options.bone_sd));
+    const auto b = bonesTensor(pool);
+    const auto exists = existingBoneMask(b);
+    const auto log_b = torch::log(b.clamp_min(1e-6)) * exists;
+    const auto n = exists.sum(0).clamp_min(1);
+    const auto mean = log_b.sum(0) / n;
+    const auto var = ((log_b - mean) * exists).pow(2).sum(0) / n;
+    model->setBoneStatistics(mean, var.sqrt().clamp_min(0.05));
+  }
+
+  {
+    std::vector<torch::Tensor> anchors;
+    std::vector<BoneLengths> reference;
+    for (const TrainingSpecies& d : data) {
+      anchors.push_back(torch::tensor(d.condition, torch::kFloat32));
+      reference.push_back(d.species->bones);
+    }
+    model->setConditionAnchors(torch::stack(anchors), bonesTensor(reference), options.kernel_tau);
+  }
+  model->train();
+  torch::optim::AdamW optimizer(
+      model->parameters(),
+      torch::optim::AdamWOptions(options.lr).weight_decay(options.weight_decay));
+  at::Generator noise = at::detail::createCPUGenerator(options.seed ^ 0x5DEECE66Dull);
+  const auto start = std::chrono::steady_clock::now();
+  // All conditions as one table, so a batch is one index_select (building 64 small tensors per
+  // step cost more than the model's forward pass).
+  std::vector<torch::Tensor> condition_rows;
+  for (const TrainingSpecies& d : data)
+    condition_rows.push_back(torch::tensor(d.condition, torch::kFloat32));
+  const auto table_c = torch::stack(condition_rows);
+  std::vector<BoneLengths> bones(options.batch);
+  std::vector<int64_t> c_rows(options.batch);
+  std::vector<float> tail_flags(options.batch);
+  for (int step = 0; step < options.steps; ++step) {
+    for (int i = 0; i < options.batch; ++i) {
+      const int k = rng.below(static_cast<int>(data.size()));
+      bones[i] = sampleIndividual(*data[k].species, rng, options.scale_sd, options.bone_sd);
+      c_rows[i] = k;
+      tail_flags[i] = data[k].species->has_tail ? 1.0f : 0.0f;
+    }
+    const auto b = bonesTensor(bones);
+    const auto c = table_c.index_select(0, torch::tensor(c_rows, torch::kInt64));
+    const auto has_tail = torch::tensor(tail_flags, torch::kFloat32);
+    // Cosine-annealed learning rate: fast early progress, a settled model at the end.
+    const double lr =
+        options.lr * 0.5 * (1.0 + std::cos(M_PI * step / static_cast<double>(options.steps)));
+    for (auto& group : optimizer.param_groups())
+      static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
+    const CgaeForward out = model->forward(b, c, noise);
+    const CgaeLossTerms loss = cgaeLoss(out, b, has_tail, options.beta, options.tail_weight);
+    auto total = loss.total;
+    double typical_term = 0;
+    if (options.typical_weight > 0) {
+      const auto typical = model->decode(torch::zeros_like(out.mu), c);
+      const auto err = (typical.log_bones - torch::log(b.clamp_min(1e-6))) * existingBoneMask(b);
+      const auto term = err.pow(2).sum(1).mean();
+      typical_term = term.item<double>();
+      total = total + options.typical_weight * term;
+    }
+    optimizer.zero_grad();
+    total.backward();
+    torch::nn::utils::clip_grad_norm_(model->parameters(), options.grad_clip);
+    optimizer.step();
+    history.loss.push_back(loss.total.item<double>());
+    history.typical.push_back(typical_term);
+    history.recon.push_back(loss.recon.item<double>());
+    history.kl.push_back(loss.kl.item<double>());
+  }
+  history.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  model->eval();
+  return history;
+}
+
+std::vector<CgaeSpeciesError> evaluateCgae(Cgae& model, const SpeciesTable& table,
+                                           const std::vector<std::string>& trained,
+                                           const std::vector<std::string>& evaluated) {
+  std::vector<const Species*> seen;
+  for (const std::string& id : trained) seen.push_back(&table.at(id));
+  if (seen.empty()) throw std::invalid_argument("evaluateCgae: expected trained species");
+  const BoneLengths mean_all = meanBones(seen);
+  model->eval();
+  std::vector<CgaeSpeciesError> out;
+  for (const std::string& id : evaluated) {
+    const Species& s = table.at(id);
+    const std::vector<float> c = speciesCondition(s.wordnet_lemma);
+    CgaeSpeciesError e;
+    e.id = id;
+    const BoneLengths predicted = model->sampleBones(c);
+    e.cgae_mae_m = maeOf(predicted, s.bones);
+    e.cgae_rel = relOf(predicted, s.bones);
+    e.mean_species_mae_m = maeOf(mean_all, s.bones);
+    e.mean_species_rel = relOf(mean_all, s.bones);
+    std::vector<const Species*> same_plan;
+    for (const Species* t : seen)
+      if (t->plan == s.plan) same_plan.push_back(t);
+    const BoneLengths plan_mean = same_plan.empty() ? mean_all : meanBones(same_plan);
+    e.same_plan_mae_m = maeOf(plan_mean, s.bones);
+    e.same_plan_rel = relOf(plan_mean, s.bones);
+    double best = -2;
+    const Species* nearest = seen.front();
+    for (const Species* t : seen) {
+      const double sim = conditionSimilarity(c, speciesCondition(t->wordnet_lemma));
+      if (sim > best) {
+        best = sim;
+        nearest = t;
+      }
+    }
+    e.nearest_id = nearest->id;
+    e.nearest_mae_m = maeOf(nearest->bones, s.bones);
+    e.nearest_rel = relOf(nearest->bones, s.bones);
+    out.push_back(e);
+  }
+  return out;
+}
+
+}  // namespace xmogen

@@ -1,0 +1,79 @@
+// Training and evaluation of the CGAE (models/cgae.h) on the species table.
+//
+// The data are species rows, one reference skeleton each; a VAE needs a distribution, so every
+// draw is an individual of a species (sampleIndividual): overall size ~ N(1, scale_sd) and each
+// bone (mirror pairs together, individuals stay symmetric) ~ N(1, bone_sd) around the reference.
+// Everything is deterministic for a seed: data from core Rng, initialisation and reparameterisation
+// noise from private torch generators.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/rng.h"
+#include "core/species_table.h"
+#include "models/cgae.h"
+
+namespace xmogen {
+
+struct CgaeTrainingOptions {
+  int steps = 300;
+  int batch = 64;    // individuals per step
+  double lr = 5e-3;  // AdamW, cosine-annealed to 0
+  double weight_decay = 1e-4;
+  double grad_clip = 1.0;    // global norm
+  double beta = 1e-3;        // KL weight (pass CgaeConfig::beta to follow the config)
+  double tail_weight = 0.1;  // weight of the tail gate's BCE
+  // Weight of the typical-member term: the decoder at z = 0 is also fitted to the individual
+  // (log-space squared error), so z = 0 decodes the species' geometric-mean member. Without it
+  // the encoder is free to put species identity into z (it sees the bones) and z = 0 decodes
+  // some average animal rather than the species asked for.
+  double typical_weight = 1.0;
+  double scale_sd = 0.05;   // within-species overall size variation (fraction)
+  double bone_sd = 0.03;    // within-species per-bone variation (fraction)
+  double kernel_tau = 8.0;  // width of the decoder's species kernel (Cgae::setConditionAnchors)
+  uint64_t seed = 1;
+  // Species left out of training (ids); default: the five unseen species of the zoo split.
+  std::vector<std::string> held_out;
+  bool use_default_held_out = true;
+};
+
+struct CgaeTrainingHistory {
+  std::vector<double> loss;          // VAE loss per step: recon + tail_weight * BCE + beta * KL
+  std::vector<double> typical;       // typical-member term per step (added to the optimised loss)
+  std::vector<double> recon;         // reconstruction term per step
+  std::vector<double> kl;            // KL term per step (before beta)
+  std::vector<std::string> species;  // ids trained on
+  double seconds = 0;                // wall time of the training loop
+};
+
+// One individual of `species`: reference bones scaled as described above; tail bones of a
+// tailless species stay 0. All lengths > 0 otherwise (factors are clamped to >= 0.5).
+BoneLengths sampleIndividual(const Species& species, Rng& rng, double scale_sd, double bone_sd);
+
+// Trains `model` in place on the table minus the held-out species: sets its bone statistics from
+// the training individuals, then `steps` AdamW steps. Uses options.beta (pass config.beta to
+// follow the config). Throws std::invalid_argument when a held-out id is not in the table or no
+// species is left to train on.
+CgaeTrainingHistory trainCgae(Cgae& model, const SpeciesTable& table,
+                              const CgaeTrainingOptions& options);
+
+// Errors of the typical member (z = 0) against a species' reference bones, and of the baselines a
+// prior must beat. Mean absolute error over the 24 bones, metres; rel = mean |b̂ - b| / b over the
+// bones that exist.
+struct CgaeSpeciesError {
+  std::string id;
+  double cgae_mae_m = 0, cgae_rel = 0;
+  double mean_species_mae_m = 0, mean_species_rel = 0;  // mean bones of the training species
+  double same_plan_mae_m = 0, same_plan_rel = 0;        // mean of the training species of its plan
+  double nearest_mae_m = 0, nearest_rel = 0;            // training species nearest in c (cosine)
+  std::string nearest_id;
+};
+
+// For every id of `evaluated`, compared against baselines built from `trained` ids only.
+std::vector<CgaeSpeciesError> evaluateCgae(Cgae& model, const SpeciesTable& table,
+                                           const std::vector<std::string>& trained,
+                                           const std::vector<std::string>& evaluated);
+
+}  // namespace xmogen

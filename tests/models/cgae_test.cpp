@@ -1,0 +1,241 @@
+// CGAE (models/cgae.h): the skeleton graph, training, held-out species against the baselines,
+// tails, sampling, determinism and T-poses. Each training run is the tiny config for a few
+// hundred steps (seconds).
+#include "models/cgae.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <catch2/catch.hpp>
+
+#include "core/zoo_dataset.h"
+#include "models/cgae_training.h"
+#include "models/model_config.h"
+
+using namespace xmogen;
+
+namespace {
+
+struct Trained {
+  Cgae model{nullptr};
+  CgaeTrainingHistory history;
+};
+
+Trained trainTiny(uint64_t seed, int steps) {
+  const CgaeConfig config = builtinModelConfig("tiny").cgae;
+  Trained t{Cgae(config, seed), {}};
+  CgaeTrainingOptions options;
+  options.seed = seed;
+  options.steps = steps;
+  options.beta = config.beta;
+  t.history = trainCgae(t.model, builtinSpecies(), options);
+  return t;
+}
+
+double tailLength(const BoneLengths& b) { return b[kTail1 - 1] + b[kTail2 - 1] + b[kTail3 - 1]; }
+
+std::vector<float> zOf(float value, int n) { return std::vector<float>(n, value); }
+
+}  // namespace
+
+TEST_CASE("cgae: skeleton graph is the normalised joint tree with self loops", "[cgae]") {
+  const auto a = skeletonAdjacency();
+  REQUIRE(a.sizes() == torch::IntArrayRef({kNumJoints, kNumJoints}));
+  CHECK(torch::allclose(a, a.t()));
+  // D^-1/2 (A+I) D^-1/2: entry (i, j) = 1 / sqrt(d_i d_j) on edges and the diagonal, 0 elsewhere.
+  int edges = 0;
+  for (int i = 0; i < kNumJoints; ++i)
+    for (int j = 0; j < kNumJoints; ++j) {
+      const bool linked = i == j || parentOf(i) == j || parentOf(j) == i;
+      if (linked && i != j) ++edges;
+      CHECK((a[i][j].item<float>() > 0) == linked);
+    }
+  CHECK(edges == 2 * kNumBones);
+  // Pelvis has 4 neighbours (hips, spine1, tail1) + itself; left_foot 1 + itself.
+  CHECK(a[kPelvis][kPelvis].item<float>() == Approx(1.0 / 5.0));
+  CHECK(a[kLeftFoot][kLeftAnkle].item<float>() == Approx(1.0 / std::sqrt(2.0 * 3.0)));
+  // The largest eigenvalue of the normalised adjacency is 1: stacked layers stay bounded.
+  CHECK(torch::linalg_eigvalsh(a, "L").max().item<float>() == Approx(1.0).epsilon(1e-4));
+
+  // Identity features: mirror joints share their kind and differ in side; no two joints of the
+  // same side share a row.
+  const auto f = jointIdentityFeatures();
+  REQUIRE(f.size(1) == jointIdentityDim());
+  const int kinds = jointKindCount();
+  CHECK(torch::equal(f[kLeftHip].slice(0, 0, kinds), f[kRightHip].slice(0, 0, kinds)));
+  CHECK(f[kLeftHip][kinds].item<float>() == 1.0f);
+  CHECK(f[kRightHip][kinds].item<float>() == -1.0f);
+  CHECK(f[kSpine1][kinds].item<float>() == 0.0f);
+  for (int i = 0; i < kNumJoints; ++i)
+    for (int j = i + 1; j < kNumJoints; ++j) CHECK_FALSE(torch::equal(f[i], f[j]));
+
+  const auto bones = torch::arange(1, kNumBones + 1, torch::kFloat32).unsqueeze(0);
+  const auto nodes = bonesToNodes(bones);
+  CHECK(nodes[0][0].item<float>() == 0.0f);
+  CHECK(nodes[0][kTail3].item<float>() == 24.0f);
+  CHECK(torch::equal(nodesToBones(nodes), bones));
+}
+
+TEST_CASE("cgae: training halves the loss; the same seed gives the same model", "[cgae]") {
+  Trained t = trainTiny(3, 300);
+  const auto& loss = t.history.loss;
+  REQUIRE(loss.size() == 300);
+  const auto mean = [](auto begin, auto end) {
+    double s = 0;
+    for (auto it = begin; it != end; ++it) s += *it;
+    return s / std::distance(begin, end);
+  };
+  const double first = mean(loss.begin(), loss.begin() + 10);
+  const double last = mean(loss.end() - 20, loss.end());
+  WARN("CGAE loss " << first << " -> " << last << " in " << t.history.seconds << " s; KL "
+                    << t.history.kl.back() << " nats");
+  CHECK(last < 0.5 * first);
+  CHECK(t.history.species.size() == builtinSpecies().size() - kDefaultUnseenSpecies.size());
+  for (const std::string& id : kDefaultUnseenSpecies)
+    CHECK(std::count(t.history.species.begin(), t.history.species.end(), id) == 0);
+
+  Trained a = trainTiny(11, 40);
+  Trained b = trainTiny(11, 40);
+  Trained c = trainTiny(12, 40);
+  CHECK(a.history.loss == b.history.loss);
+  CHECK(a.history.loss != c.history.loss);
+  const auto cond = torch::tensor(speciesCondition("okapi"));
+  const auto z = torch::full({builtinModelConfig("tiny").cgae.latent}, 0.7f);
+  CHECK(torch::equal(a.model->sample(cond, z), b.model->sample(cond, z)));
+}
+
+TEST_CASE("cgae: held-out species at z = 0 beat the mean seen species and the nearest one",
+          "[cgae]") {
+  Trained t = trainTiny(5, 300);
+  const auto errors =
+      evaluateCgae(t.model, builtinSpecies(), t.history.species, kDefaultUnseenSpecies);
+  REQUIRE(errors.size() == kDefaultUnseenSpecies.size());
+  double cgae = 0, mean = 0, plan = 0, nearest = 0;
+  std::ostringstream table;
+  table << "held-out MAE (m): species cgae | mean-species | same-plan mean | nearest-in-c\n";
+  for (const CgaeSpeciesError& e : errors) {
+    table << "  " << e.id << " " << e.cgae_mae_m << " | " << e.mean_species_mae_m << " | "
+          << e.same_plan_mae_m << " | " << e.nearest_mae_m << " (" << e.nearest_id << ")\n";
+    // Every one of the five, not only on average: the prior has to place each new name.
+    CHECK(e.cgae_mae_m < e.mean_species_mae_m);
+    cgae += e.cgae_mae_m / errors.size();
+    mean += e.mean_species_mae_m / errors.size();
+    plan += e.same_plan_mae_m / errors.size();
+    nearest += e.nearest_mae_m / errors.size();
+  }
+  table << "  mean " << cgae << " | " << mean << " | " << plan << " | " << nearest;
+  WARN(table.str());
+  CHECK(cgae < 0.6 * mean);
+  CHECK(cgae < plan);
+  CHECK(cgae < nearest);
+
+  // Seen species come back as themselves.
+  const auto seen = evaluateCgae(t.model, builtinSpecies(), t.history.species,
+                                 {"tiger", "human_adult_man", "giraffe"});
+  for (const CgaeSpeciesError& e : seen) CHECK(e.cgae_rel < 0.03);
+}
+
+TEST_CASE("cgae: tailless species get no tail, tailed ones keep theirs", "[cgae]") {
+  Trained t = trainTiny(7, 200);
+  const int latent = t.model->latentDim();
+  // Seen tailless species, an unseen person name through WordNet, and a few draws of z.
+  for (const char* name : {"human_adult_man", "capybara", "girl"}) {
+    const ResolvedSpecies s = resolveSpecies(name);
+    for (float z : {0.0f, 1.5f, -1.5f}) {
+      INFO(name << " z=" << z);
+      CHECK(tailLength(t.model->sampleBones(s.condition, zOf(z, latent))) < 0.01);
+    }
+  }
+  for (const char* name : {"tiger", "okapi", "golden_jackal", "dog"}) {
+    INFO(name);
+    CHECK(tailLength(t.model->sampleBones(resolveSpecies(name).condition)) > 0.05);
+  }
+}
+
+TEST_CASE("cgae: different z give different, positive, plausible individuals", "[cgae]") {
+  Trained t = trainTiny(9, 300);
+  const std::vector<float> c = speciesCondition("lion");
+  const BoneLengths typical = t.model->sampleBones(c);
+  const auto samples = sampleTposes(t.model, "lion", 8, 21);
+  REQUIRE(samples.size() == 8);
+  CHECK(samples[0].bones == typical);  // the typical member first
+  double spread = 0;
+  for (size_t k = 1; k < samples.size(); ++k) {
+    const BoneLengths& b = samples[k].bones;
+    CHECK(b != typical);
+    CHECK(b != samples[k == 1 ? 2 : 1].bones);
+    for (int j = 0; j < kNumBones; ++j) {
+      INFO("sample " << k << " bone " << j);
+      REQUIRE(b[j] > 0);
+      // Within-species variation was trained at 5% overall and 3% per bone.
+      CHECK(std::abs(b[j] / typical[j] - 1.0) < 0.3);
+      spread += std::abs(b[j] / typical[j] - 1.0) / (kNumBones * (samples.size() - 1));
+    }
+  }
+  WARN("lion: mean relative deviation of z ~ N(0, I) draws from z = 0: " << spread);
+  CHECK(spread > 0.005);
+  // Same seed, same poses; another seed, others.
+  const auto again = sampleTposes(t.model, "lion", 8, 21);
+  const auto other = sampleTposes(t.model, "lion", 8, 22);
+  CHECK(again[5].bones == samples[5].bones);
+  CHECK(other[5].bones != samples[5].bones);
+}
+
+TEST_CASE("cgae: tpose of the never-trained okapi stands on four feet at the floor", "[cgae]") {
+  Trained t = trainTiny(13, 200);
+  const ResolvedSpecies s = resolveSpecies("okapi");
+  REQUIRE(s.plan == BodyPlan::kQuadruped);
+  const auto pose = t.model->tpose("okapi");
+  double lowest = 1e9;
+  for (const Vec3& p : pose) lowest = std::min(lowest, p.y);
+  CHECK(lowest == Approx(0.0).margin(1e-9));
+  // Fore feet on the floor. The hind feet: core's quadruped rest directions do not bring the
+  // hind feet of the table's own skeletons down to the floor (the reference okapi's rest pose has
+  // them 0.45 m up, the median quadruped 25% of its withers height), so the bar is "no higher
+  // than the okapi's reference rest pose", not 0.
+  const auto reference = restPose(BodyPlan::kQuadruped, s.table_entry->bones);
+  for (int foot : {kLeftWrist, kRightWrist}) CHECK(pose[foot].y < 0.03);
+  for (int foot : {kLeftFoot, kRightFoot}) CHECK(pose[foot].y < reference[foot].y + 0.05);
+  // Standing, spine along +Z: withers ahead of the rump, head ahead of the withers, and a
+  // withers height near the okapi's (1.5 m in the table, never seen in training).
+  CHECK(pose[kSpine3].z > pose[kPelvis].z + 0.3);
+  CHECK(pose[kHead].z > pose[kSpine3].z);
+  CHECK(pose[kSpine3].y == Approx(s.table_entry->shoulder_height_m).epsilon(0.25));
+  // Left legs on the +x side.
+  CHECK(pose[kLeftFoot].x > 0);
+  CHECK(pose[kLeftWrist].x > 0);
+
+  // A human name gives a biped T-pose.
+  const auto human = t.model->tpose("woman");
+  CHECK(resolveSpecies("woman").plan == BodyPlan::kBiped);
+  CHECK(human[kHead].y > 1.3);
+  CHECK(human[kLeftWrist].x > 0.5);
+}
+
+TEST_CASE("cgae: names are resolved or refused with suggestions; bad inputs say what is expected",
+          "[cgae]") {
+  const ResolvedSpecies lynx = resolveSpecies("Eurasian Lynx");
+  REQUIRE(lynx.table_entry != nullptr);
+  CHECK(lynx.table_entry->id == "eurasian_lynx");
+  const ResolvedSpecies fox = resolveSpecies("arctic fox");  // not in the table
+  CHECK(fox.table_entry == nullptr);
+  CHECK(fox.plan == BodyPlan::kQuadruped);
+  CHECK(fox.plan_source == "red_fox");
+
+  Cgae model(builtinModelConfig("tiny").cgae, 1);
+  try {
+    sampleTposes(model, "tigre", 2, 1);
+    FAIL("expected UnknownSpeciesName");
+  } catch (const UnknownSpeciesName& e) {
+    CHECK(std::count(e.suggestions().begin(), e.suggestions().end(), "tiger") == 1);
+  }
+  CHECK_THROWS_AS(sampleTposes(model, "xyzzyq", 2, 1), UnknownSpeciesName);
+  CHECK_THROWS_WITH(sampleTposes(model, "lion", 0, 1), Catch::Contains("--samples >= 1"));
+  CHECK_THROWS_WITH(model->sampleBones(speciesCondition("lion"), {1.0f, 2.0f}),
+                    Catch::Contains("expected z of 8 floats"));
+  CHECK_THROWS_WITH(model->sampleBones({1.0f}), Catch::Contains("256 floats"));
+  // Untrained: no anchors, every species decodes to the same (mean) skeleton, all positive.
+  const BoneLengths b = model->sampleBones(speciesCondition("lion"));
+  CHECK(b == model->sampleBones(speciesCondition("mouse")));
+}
