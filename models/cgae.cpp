@@ -10,8 +10,8 @@ namespace xmogen {
 
 namespace {
 
-// The root node carries no bone; its length channel is 0 and its "exists" flag 0.
-// Encoder node channels: normalised log-length, exists flag, deviation from the species prior.
+// Encoder node channels: normalised log-length, exists flag, deviation from the species prior
+// (all 0 at the root, which carries no bone).
 constexpr int kEncoderNodeChannels = 3;
 // Within-species deviations are a few percent of log-length; dividing by this scale makes them
 // O(1) inputs, so the encoder finds "this individual is 6% larger" without first having to learn
@@ -60,7 +60,7 @@ torch::Tensor conditionTensor(const std::vector<float>& c) {
 
 }  // namespace
 
-CgaeImpl::CgaeImpl(const CgaeConfig& config, uint64_t seed) : config_(config), seed_(seed) {
+CgaeImpl::CgaeImpl(const CgaeConfig& config, uint64_t seed) : config_(config) {
   if (config.hidden < 1 || config.layers < 1 || config.latent < 1)
     throw std::invalid_argument("Cgae: expected hidden, layers and latent >= 1");
   const int h = config.hidden;
@@ -127,7 +127,8 @@ void CgaeImpl::setConditionAnchors(const torch::Tensor& anchors, const torch::Te
   const auto b = anchor_bones.to(torch::kFloat32);
   const auto exists = existingBoneMask(b);
   const auto normalised = exists * (torch::log(b.clamp_min(1e-6)) - log_mean_) / log_std_;
-  const auto tail = (b.index_select(1, torch::tensor({kTail1 - 1})) > 0).to(torch::kFloat32);
+  const auto tail =
+      (b.index_select(1, torch::tensor({int64_t{kTail1 - 1}})) > 0).to(torch::kFloat32);
   // set_data keeps the registered tensors' identity, so the module's parameter and buffer lists
   // see the new shapes.
   anchors_.set_data(anchors.to(torch::kFloat32).contiguous().clone());

@@ -1,9 +1,11 @@
 // CGAE: the conditional graph VAE of X-MoGen Stage 1 (DESIGN §4), the species T-pose prior.
 // q(z | b, c) and p(b | z, c) are graph convolutions over the 25-joint skeleton graph
 // (models/skeleton_graph.h) with the bone lengths b as node features and the WordNet species
-// vector c (core/species_condition.h, 256-d) projected and added to every node. Sampling z ~ N(0,
-// I) gives an individual of the species, z = 0 its typical member; forward kinematics of the body
-// plan's rest directions scaled by b̂ (core restPose) gives the T-pose.
+// vector c (core/species_condition.h, 256-d) given to every node: the encoder adds a projection
+// of c (and the deviation of b from the species prior), the decoder reads c through a species
+// kernel over the training species (setConditionAnchors: the part that makes unseen names work).
+// Sampling z ~ N(0, I) gives an individual of the species, z = 0 its typical member; forward
+// kinematics of the body plan's rest directions scaled by b̂ (core restPose) gives the T-pose.
 //
 // Units and parameterisation (why: bone lengths span 0.02 m to 2 m across the zoo, and tailless
 // species have tail bones of exactly 0):
@@ -12,7 +14,8 @@
 //     length is positive and a 5 cm error on a cat weighs as much as a 50 cm error on an elephant.
 //  2. Mirror bones (left/right) are averaged in log space: every individual is symmetric.
 //  3. Tail presence is a separate gate: one logit per sample, trained with binary cross-entropy on
-//     has_tail. Lengths in metres use a hard gate (tail bones are exactly 0 when p(tail) < 0.5),
+//     has_tail, starting from the log-odds of the kernel-weighted share of tailed anchors.
+//     Lengths in metres use a hard gate (tail bones are exactly 0 when p(tail) < 0.5),
 //     matching the species table's rule that tail bones are 0 exactly for tailless species.
 //  4. Loss (cgaeLoss): squared error of log-lengths summed over the bones that exist (a relative
 //     error: (log b̂ - log b)^2 ≈ ((b̂ - b) / b)^2), plus tail_weight * BCE, plus beta * KL.
@@ -109,7 +112,6 @@ struct CgaeImpl : torch::nn::Module {
   const CgaeConfig& config() const { return config_; }
 
   CgaeConfig config_;
-  uint64_t seed_ = 0;
   torch::nn::Linear enc_input_{nullptr}, enc_cond_{nullptr}, enc_out_{nullptr};
   torch::nn::ModuleList enc_layers_{nullptr};
   torch::nn::Linear dec_identity_{nullptr}, dec_latent_{nullptr};
