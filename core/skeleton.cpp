@@ -1,6 +1,7 @@
 #include "core/skeleton.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace xmogen {
@@ -123,11 +124,52 @@ const std::array<Vec3, kNumBones>& restDirections(BodyPlan plan) {
   return plan == BodyPlan::kBiped ? biped : quadruped;
 }
 
-std::array<Vec3, kNumJoints> restPose(BodyPlan plan, const BoneLengths& bones) {
+namespace {
+
+// FK of the rest directions, with the trunk (spine, neck, head) pitched by `pitch_rad` about the
+// pelvis; the legs (collars included) and the tail keep their rest directions in the world.
+std::array<Vec3, kNumJoints> pitchedRest(BodyPlan plan, const BoneLengths& bones,
+                                         double pitch_rad) {
   const auto& dirs = restDirections(plan);
+  const double c = std::cos(pitch_rad), s = std::sin(pitch_rad);
+  auto pitch = [&](const Vec3& d) { return Vec3{d.x, c * d.y + s * d.z, -s * d.y + c * d.z}; };
   std::array<Vec3, kNumJoints> p{};
   // Parents precede children in the table, so one forward pass is FK.
-  for (int j = 1; j < kNumJoints; ++j) p[j] = p[parentOf(j)] + dirs[j - 1] * bones[j - 1];
+  for (int j = 1; j < kNumJoints; ++j) {
+    const bool trunk = j == kSpine1 || j == kSpine2 || j == kSpine3 || j == kNeck || j == kHead;
+    p[j] = p[parentOf(j)] + (trunk ? pitch(dirs[j - 1]) : dirs[j - 1]) * bones[j - 1];
+  }
+  return p;
+}
+
+double lowest(const std::array<Vec3, kNumJoints>& p, int a, int b) {
+  return std::min(p[a].y, p[b].y);
+}
+
+}  // namespace
+
+std::array<Vec3, kNumJoints> restPose(BodyPlan plan, const BoneLengths& bones) {
+  std::array<Vec3, kNumJoints> p = pitchedRest(plan, bones, 0);
+  if (plan == BodyPlan::kQuadruped) {
+    // Legs of different lengths would leave one pair of feet in the air with a level spine; the
+    // standing rest pose pitches the trunk (within +-35 deg) so that fore and hind feet both
+    // stand on the floor. Fore minus hind foot height falls as the front rises: bisect.
+    auto gap = [&](double pitch) {
+      const auto q = pitchedRest(plan, bones, pitch);
+      return lowest(q, kLeftWrist, kRightWrist) - lowest(q, kLeftFoot, kRightFoot);
+    };
+    constexpr double kMaxPitch = 0.61;       // 35 deg
+    double lo = -kMaxPitch, hi = kMaxPitch;  // negative pitch raises the front (y' = c y + s z)
+    if (gap(lo) * gap(hi) < 0) {
+      for (int i = 0; i < 50; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        (gap(mid) * gap(lo) > 0 ? lo : hi) = mid;
+      }
+      p = pitchedRest(plan, bones, 0.5 * (lo + hi));
+    } else {
+      p = pitchedRest(plan, bones, std::abs(gap(lo)) < std::abs(gap(hi)) ? lo : hi);
+    }
+  }
   double min_y = std::numeric_limits<double>::infinity();
   for (const Vec3& v : p) min_y = std::min(min_y, v.y);
   for (Vec3& v : p) v.y -= min_y;

@@ -87,6 +87,8 @@ const std::array<Vec3, kNumBones>& restDirections(BodyPlan plan);
 
 // Rest pose (25 joints) by forward kinematics of the rest directions scaled by `bones`.
 // The pelvis sits at x = z = 0 and the whole pose is lifted so that its lowest joint is at y = 0.
+// Quadrupeds: the trunk (spine, neck, head) is pitched about the pelvis, within +-35 deg, so that
+// fore and hind feet both reach the floor whatever the leg lengths (legs keep their directions).
 std::array<Vec3, kNumJoints> restPose(BodyPlan plan, const BoneLengths& bones);
 
 // B(x): bone lengths of one frame of 25 joint positions.

@@ -1,5 +1,7 @@
 #include "core/skeleton.h"
 
+#include "core/species_table.h"
+
 #include <catch2/catch.hpp>
 
 using namespace xmogen;
@@ -60,5 +62,16 @@ TEST_CASE("facing heading follows a yaw rotation of the pose", "[skeleton]") {
     std::array<Vec3, kNumJoints> turned;
     for (int j = 0; j < kNumJoints; ++j) turned[j] = rotateY(pose[j], degToRad(deg));
     CHECK(facingHeading(turned.data()) == Approx(degToRad(deg)).margin(1e-9));
+  }
+}
+
+TEST_CASE("rest pose: every quadruped of the table stands on all four feet", "[skeleton]") {
+  for (const Species& s : builtinSpecies().all()) {
+    if (s.plan != BodyPlan::kQuadruped) continue;
+    const auto p = restPose(s.plan, s.bones);
+    INFO(s.id << " feet at " << p[kLeftFoot].y << " (hind), " << p[kLeftWrist].y << " (fore)");
+    // Within 2% of the withers height, unless the trunk would have to pitch more than 35 deg.
+    CHECK(std::abs(p[kLeftFoot].y - p[kLeftWrist].y) < 0.02 * s.shoulder_height_m);
+    CHECK(p[kSpine3].z > p[kPelvis].z);
   }
 }
