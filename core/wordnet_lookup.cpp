@@ -2,6 +2,7 @@
 
 #include <wn.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
@@ -67,6 +68,29 @@ std::string stripParentheses(const char* defn) {
   while (!g.empty() && std::isspace(static_cast<unsigned char>(g.back()))) g.pop_back();
   if (g.size() >= 2 && g.front() == '(' && g.back() == ')') g = g.substr(1, g.size() - 2);
   return g;
+}
+
+// The synset offsets of every sense of `key` as `pos` (WordNet's order); the lock must be held.
+std::vector<long> sensesLocked(const std::string& key, int pos) {
+  char buf[WORDBUF];
+  if (!toBuffer(key, buf)) return {};
+  IndexPtr idx = index_lookup(buf, pos);
+  if (!idx) return {};
+  std::vector<long> offsets(idx->offset, idx->offset + idx->off_cnt);
+  free_index(idx);
+  return offsets;
+}
+
+// Appends the lower-cased words of the synset at `offset` that are not `skip` and not in `out`.
+void appendSynsetWordsLocked(int pos, long offset, const std::string& skip,
+                             std::vector<std::string>& out) {
+  SynsetPtr s = read_synset(pos, offset, nullptr);
+  if (!s) return;  // a dangling pointer in the data files: nothing to add
+  for (int i = 0; i < s->wcount; ++i) {
+    const std::string w = normaliseLemma(s->words[i]);
+    if (w != skip && std::find(out.begin(), out.end(), w) == out.end()) out.push_back(w);
+  }
+  free_synset(s);
 }
 
 }  // namespace
@@ -178,6 +202,40 @@ std::vector<PartOfSpeech> partsOfSpeech(std::string_view word) {
       free_index(idx);
     }
   }
+  return out;
+}
+
+std::vector<std::string> synonyms(std::string_view lemma, PartOfSpeech pos) {
+  const std::string key = normaliseLemma(lemma);
+  std::lock_guard<std::mutex> lock(libraryMutex());
+  ensureOpenLocked();
+  std::vector<std::string> out;
+  for (long offset : sensesLocked(key, static_cast<int>(pos)))
+    appendSynsetWordsLocked(static_cast<int>(pos), offset, key, out);
+  return out;
+}
+
+std::vector<std::string> hypernymLemmas(std::string_view lemma, PartOfSpeech pos) {
+  const std::string key = normaliseLemma(lemma);
+  std::lock_guard<std::mutex> lock(libraryMutex());
+  ensureOpenLocked();
+  const int p = static_cast<int>(pos);
+  // Satellite adjectives point at their cluster head with SIMPTR; that head plays the role of the
+  // more general word. Nouns and verbs use hypernym (and instance-hypernym) pointers.
+  std::vector<std::pair<int, long>> targets;
+  for (long offset : sensesLocked(key, p)) {
+    SynsetPtr s = read_synset(p, offset, nullptr);
+    if (!s) continue;
+    for (int i = 0; i < s->ptrcount; ++i) {
+      const int type = s->ptrtyp[i];
+      const bool up = pos == PartOfSpeech::kAdjective ? type == SIMPTR && s->sstype == SATELLITE
+                                                      : type == HYPERPTR || type == INSTANCE;
+      if (up && s->ppos[i] == p) targets.emplace_back(p, s->ptroff[i]);
+    }
+    free_synset(s);
+  }
+  std::vector<std::string> out;
+  for (const auto& [tp, offset] : targets) appendSynsetWordsLocked(tp, offset, key, out);
   return out;
 }
 

@@ -6,8 +6,9 @@
 // default /usr/share/wordnet. A failed open is not remembered: the next call tries again, so a
 // caller that fixes the environment can retry.
 //
-// Only what the species condition needs is exposed: noun senses of a lemma, noun synsets with
-// their hypernym pointers, morphological base forms and the parts of speech a word has.
+// Only what the species condition and the caption tokenizer need is exposed: noun senses of a
+// lemma, noun synsets with their hypernym pointers, morphological base forms, the parts of speech a
+// word has, and the synonyms and hypernym lemmas of a word in any part of speech.
 #pragma once
 
 #include <stdexcept>
@@ -58,6 +59,16 @@ std::vector<std::string> baseForms(std::string_view word, PartOfSpeech pos);
 
 // Every part of speech for which `word` is in WordNet's index.
 std::vector<PartOfSpeech> partsOfSpeech(std::string_view word);
+
+// The other words of every synset of `lemma` as `pos`, sense by sense in WordNet's order (most
+// frequent sense first), each once, lower-cased, WordNet spelling (multi-word lemmas keep their
+// underscores: "walk_around"). Empty when the lemma is not in WordNet as `pos`.
+std::vector<std::string> synonyms(std::string_view lemma, PartOfSpeech pos);
+
+// The words of the synsets one step more general than each sense of `lemma` as `pos`, sense by
+// sense, each once, lower-cased: hypernyms for nouns and verbs ("stroll" -> "walk"), the head of
+// the similar-to cluster for adjective satellites; adverbs have none. Empty when not in WordNet.
+std::vector<std::string> hypernymLemmas(std::string_view lemma, PartOfSpeech pos);
 
 // The folder the library searches for its files (see the top of this file).
 std::string dictionaryDir();

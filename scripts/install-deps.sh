@@ -12,6 +12,9 @@ packages=(
   # The models (LibTorch, CPU build). It links libblas.so.3; without OpenBLAS it falls back to
   # reference BLAS, ten times slower.
   libtorch-dev libopenblas0
+  # Writes the tiny TorchScript text tower the models tests load (tests/tools/make_text_tower.py,
+  # run with Debian's /usr/bin/python3); those tests skip with a warning without it.
+  python3-torch
 )
 
 missing=()
