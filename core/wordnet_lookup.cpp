@@ -205,6 +205,13 @@ std::vector<PartOfSpeech> partsOfSpeech(std::string_view word) {
   return out;
 }
 
+int senseCount(std::string_view lemma, PartOfSpeech pos) {
+  const std::string key = normaliseLemma(lemma);
+  std::lock_guard<std::mutex> lock(libraryMutex());
+  ensureOpenLocked();
+  return static_cast<int>(sensesLocked(key, static_cast<int>(pos)).size());
+}
+
 std::vector<std::string> synonyms(std::string_view lemma, PartOfSpeech pos) {
   const std::string key = normaliseLemma(lemma);
   std::lock_guard<std::mutex> lock(libraryMutex());

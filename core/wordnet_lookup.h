@@ -60,6 +60,11 @@ std::vector<std::string> baseForms(std::string_view word, PartOfSpeech pos);
 // Every part of speech for which `word` is in WordNet's index.
 std::vector<PartOfSpeech> partsOfSpeech(std::string_view word);
 
+// How many senses `lemma` has as `pos` (0 when it is not in WordNet as `pos`). WordNet orders
+// senses by frequency but does not ship counts here; the number of senses is a usable stand-in
+// for how common a lemma is ("swing" has many verb senses, "swinge" two).
+int senseCount(std::string_view lemma, PartOfSpeech pos);
+
 // The other words of every synset of `lemma` as `pos`, sense by sense in WordNet's order (most
 // frequent sense first), each once, lower-cased, WordNet spelling (multi-word lemmas keep their
 // underscores: "walk_around"). Empty when the lemma is not in WordNet as `pos`.

@@ -65,6 +65,10 @@ bool isFunctionWord(const std::string& w) {
 // "flies" -> "fly", "moving" -> "move"), false for WordNet's irregular exception forms ("left"
 // -> "leave", "ground" -> "grind").
 bool isSuffixInflection(const std::string& word, const std::string& base) {
+  // "lying" -> "lie", "tying" -> "tie": the one suffix rule that changes two letters.
+  if (word.size() > 4 && word.compare(word.size() - 4, 4, "ying") == 0 &&
+      base == word.substr(0, word.size() - 4) + "ie")
+    return true;
   size_t p = 0;
   while (p < word.size() && p < base.size() && word[p] == base[p]) ++p;
   return p >= 1 && p + 1 >= base.size();
@@ -84,10 +88,27 @@ std::string lemmatiseUncached(const std::string& word) {
   // Verbs first: captions describe actions, so "walks" and "leaves" read as verbs.
   for (wn::PartOfSpeech pos : {wn::PartOfSpeech::kVerb, wn::PartOfSpeech::kNoun,
                                wn::PartOfSpeech::kAdjective, wn::PartOfSpeech::kAdverb}) {
-    for (const std::string& base : wn::baseForms(word, pos)) {
+    // Several rules can apply ("swinging" -> "swinge" or "swing"): take the base form with the
+    // most senses, the common word rather than the rare one.
+    std::string best;
+    int best_senses = 0;
+    std::vector<std::string> bases = wn::baseForms(word, pos);
+    // morphstr stops at its first matching rule, so "swinging" only yields "swinge"; the plain
+    // "-ing"/"-ed" strip is offered as well and the sense count decides.
+    if (pos == wn::PartOfSpeech::kVerb)
+      for (const char* suffix : {"ing", "ed"}) {
+        const size_t n = std::char_traits<char>::length(suffix);
+        if (word.size() > n + 1 && word.compare(word.size() - n, n, suffix) == 0)
+          bases.push_back(word.substr(0, word.size() - n));
+      }
+    for (const std::string& base : bases) {
       if (base.find('_') != std::string::npos) continue;
-      if (!known || isSuffixInflection(word, base)) return base;
+      if (known && !isSuffixInflection(word, base)) continue;
+      const int senses = wn::senseCount(base, pos);
+      if (senses == 0) continue;  // a stripped form that is not a word
+      if (best.empty() || senses > best_senses) best = base, best_senses = senses;
     }
+    if (!best.empty()) return best;
   }
   return word;
 }

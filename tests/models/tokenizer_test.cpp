@@ -63,6 +63,8 @@ TEST_CASE("tokenizer: WordNet lemmatisation of caption words", "[token]") {
   CHECK(lemmatiseWord("grazing") == "graze");
   CHECK(lemmatiseWord("feet") == "foot");
   CHECK(lemmatiseWord("ran") == "run");
+  CHECK(lemmatiseWord("lying") == "lie");
+  CHECK(lemmatiseWord("swinging") == "swing");  // not the rarer "swinge"
   // Words that are directions or places in a motion caption keep their spelling instead of
   // WordNet's exception-list readings (leave, grind), and function words are left alone.
   CHECK(lemmatiseWord("left") == "left");
