@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -23,6 +24,16 @@ double LrSchedule::at(int step) const {
   const double progress = std::min(1.0, double(step - warmup_steps) / decay_steps);
   const double cosine = 0.5 * (1.0 + std::cos(M_PI * progress));
   return peak * (min_fraction + (1.0 - min_fraction) * cosine);
+}
+
+std::string formatRunningLosses(const TrainProgress& progress) {
+  std::string out;
+  char buf[64];
+  for (const auto& [name, value] : progress.running_losses) {
+    std::snprintf(buf, sizeof buf, "%.4g", value);
+    out += (out.empty() ? "" : "  ") + name + " " + buf;
+  }
+  return out;
 }
 
 Ema::Ema(const torch::nn::Module& module, double decay) : decay_(decay) {
@@ -189,6 +200,15 @@ struct LossTracker {
 
 void TrainLoop::run(const StepFunction& step_fn) {
   fs::create_directories(options_.run_dir);
+  // A process killed inside writeFileAtomically leaves its temporary file behind; the
+  // checkpoint itself is whole (old or new), so the leftovers are only clutter.
+  for (const auto& entry : fs::directory_iterator(options_.run_dir)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(checkpointPath().filename().string() + ".tmp.", 0) == 0) {
+      std::error_code ec;
+      fs::remove(entry.path(), ec);
+    }
+  }
   buildOptimizer();
   DistributedContext* dist = options_.distributed;
   const bool rank0 = !dist || dist->rank() == 0;

@@ -99,6 +99,9 @@ struct TrainProgress {
   bool logged = false;                           // true on steps that also wrote a JSONL line
 };
 
+// "loss 0.0123  grad_norm 0.81": the running losses in name order, for a progress line.
+std::string formatRunningLosses(const TrainProgress& progress);
+
 using StepFunction = std::function<std::map<std::string, double>(int step)>;
 using ProgressCallback = std::function<void(const TrainProgress&)>;
 

@@ -12,6 +12,9 @@ packages=(
   # The models (LibTorch, CPU build). It links libblas.so.3; without OpenBLAS it falls back to
   # reference BLAS, ten times slower.
   libtorch-dev libopenblas0
+  # c10d Gloo for data-parallel training (models/distributed.cpp): LibTorch's c10d headers
+  # include <gloo/...>; without it training is single-process only.
+  libgloo-dev
 )
 
 missing=()

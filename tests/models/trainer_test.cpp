@@ -11,6 +11,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include "core/atomic_file.h"
 #include "core/safetensors.h"
 #include "models/tensor_file.h"
 #include "tests/models/child_process.h"
@@ -158,6 +159,8 @@ TEST_CASE("trainer: the loop lowers the loss, logs every N steps and reports pro
   CHECK(progress.back().eta_s == 0);
   CHECK(progress[30].eta_s > 0);
   CHECK(progress[30].running_losses.count("loss"));
+  CHECK_THAT(formatRunningLosses(progress[30]),
+             Catch::StartsWith("grad_norm ") && Catch::Contains("  loss "));
   CHECK(progress[9].logged);
   CHECK_FALSE(progress[10].logged);
   CHECK(checkpointStep(dir / "checkpoint.safetensors") == kSteps);
@@ -225,7 +228,10 @@ TEST_CASE("trainer: a run killed with SIGKILL and resumed ends with the same wei
   const int killed_at = checkpointStep(dir / "checkpoint.safetensors");
   REQUIRE(killed_at < kSteps);  // really interrupted
   // The killed run logged past its checkpoint; the resumed log must not repeat those steps.
+  // A kill inside writeFileAtomically leaves a temporary file; resuming tidies it away.
+  writeFileAtomically(dir / "checkpoint.safetensors.tmp.999999", "partial");
   const TinyResult resumed = trainTiny(dir, true);
+  CHECK_FALSE(fs::exists(dir / "checkpoint.safetensors.tmp.999999"));
   CHECK(resumed.start_step == killed_at);
   const double diff = maxDifference(reference.weights, resumed.weights);
   const double ema_diff = maxDifference(reference.ema, resumed.ema);
