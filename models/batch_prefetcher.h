@@ -1,7 +1,16 @@
 // Prepares the next training batch on a second thread while the current step runs, so the data
-// work (cropping, normalising, masking) overlaps LibTorch's forward/backward. Measured on the
-// 2-core machine (tests/models/trainer_test.cpp, "[.bench]"), see docs in the report: prefetch
-// keeps both cores busy when batch preparation is a sizeable part of a step.
+// work (cropping, encoding features, normalising, masking) overlaps LibTorch's forward/backward.
+//
+// Measured here (tests/models/batch_prefetcher_test.cpp "[.bench]": crops of 32 x 64 frames
+// encoded by core's feature encoder, a 4-layer conv AE step; the 2-core machine shared with
+// other builds, load average 5): the loader makes ~900-1300 batches/s on one thread (~1 ms),
+// the step takes ~20 ms. Steps/s: 1 intra-op thread 41-64, 2 intra-op threads 5-8 (20 with
+// OMP_WAIT_POLICY=PASSIVE), 1 thread + prefetch 32-44, 2 threads + prefetch 4-23. OpenMP's
+// barriers stall whenever a peer thread is descheduled, so on a busy 2-core machine a second
+// intra-op thread costs far more than it gives. Choice: defaultTrainThreads() (trainer.h) leaves
+// one core to this prefetch thread and gives LibTorch the rest (1 intra-op thread on 2 cores);
+// prefetching pays off once batch preparation is a sizeable share of a step (masking, on-the-fly
+// feature encoding of long clips), and costs little when it is not.
 //
 // Exact --resume needs the batch of step s to depend on s alone, not on how far a background
 // thread ran ahead: `make(step)` must draw from stepGenerator(seed, step) (or be otherwise pure),

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -24,6 +25,11 @@ double LrSchedule::at(int step) const {
   const double progress = std::min(1.0, double(step - warmup_steps) / decay_steps);
   const double cosine = 0.5 * (1.0 + std::cos(M_PI * progress));
   return peak * (min_fraction + (1.0 - min_fraction) * cosine);
+}
+
+int defaultTrainThreads() {
+  const unsigned cores = std::thread::hardware_concurrency();
+  return cores > 2 ? int(cores) - 1 : 1;
 }
 
 std::string formatRunningLosses(const TrainProgress& progress) {

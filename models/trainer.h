@@ -102,6 +102,11 @@ struct TrainProgress {
 // "loss 0.0123  grad_norm 0.81": the running losses in name order, for a progress line.
 std::string formatRunningLosses(const TrainProgress& progress);
 
+// Intra-op threads for training: all cores but one, which is left to the batch prefetch thread
+// (models/batch_prefetcher.h has the measurements); at least 1. Call torch::set_num_threads with
+// it unless the user asked for a count.
+int defaultTrainThreads();
+
 using StepFunction = std::function<std::map<std::string, double>(int step)>;
 using ProgressCallback = std::function<void(const TrainProgress&)>;
 
