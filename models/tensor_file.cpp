@@ -137,4 +137,12 @@ void loadModuleTensors(torch::nn::Module& module, const TensorMap& tensors,
   for (auto& [dst, src] : copies) dst.copy_(src);
 }
 
+void saveModule(const std::filesystem::path& path, const torch::nn::Module& module) {
+  saveTensors(path, moduleTensors(module));
+}
+
+void loadModule(const std::filesystem::path& path, torch::nn::Module& module) {
+  loadModuleTensors(module, loadTensors(path), path.string());
+}
+
 }  // namespace xmogen

@@ -37,6 +37,10 @@ TensorMap moduleTensors(const torch::nn::Module& module);
 void loadModuleTensors(torch::nn::Module& module, const TensorMap& tensors,
                        const std::string& where);
 
+// A module <-> one safetensors file (its parameters and buffers; the load checks as above).
+void saveModule(const std::filesystem::path& path, const torch::nn::Module& module);
+void loadModule(const std::filesystem::path& path, torch::nn::Module& module);
+
 std::string shapeString(c10::IntArrayRef shape);  // "[2, 3]"
 
 }  // namespace xmogen

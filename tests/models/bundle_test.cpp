@@ -170,3 +170,21 @@ TEST_CASE(
   }
   fs::remove_all(dir);
 }
+
+TEST_CASE("bundle: a module round-trips through one safetensors file; bad dtypes are refused",
+          "[bundle]") {
+  torch::manual_seed(4);
+  SmallNet net, other;
+  const fs::path path = fs::temp_directory_path() / "xmogen_bundle_test_module.safetensors";
+  saveModule(path, net);
+  loadModule(path, other);
+  for (const auto& [name, t] : moduleTensors(net))
+    CHECK(torch::equal(t, moduleTensors(other).at(name)));
+  SmallNet wide(16);
+  CHECK_THROWS_WITH(
+      loadModule(path, wide),
+      Catch::Contains("xmogen_bundle_test_module.safetensors") && Catch::Contains("'fc1.weight'"));
+  CHECK_THROWS_WITH(encodeTensors({{"h", torch::zeros({2}, torch::kFloat16)}}),
+                    Catch::Contains("tensor 'h'") && Catch::Contains("cannot be stored"));
+  fs::remove(path);
+}
