@@ -15,6 +15,9 @@ packages=(
   # Writes the tiny TorchScript text tower the models tests load (tests/tools/make_text_tower.py,
   # run with Debian's /usr/bin/python3); those tests skip with a warning without it.
   python3-torch
+  # c10d Gloo for data-parallel training (models/distributed.cpp): LibTorch's c10d headers
+  # include <gloo/...>; without it training is single-process only.
+  libgloo-dev
 )
 
 missing=()
