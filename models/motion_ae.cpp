@@ -1,0 +1,135 @@
+#include "models/motion_ae.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include "core/motion_features.h"
+
+namespace xmogen {
+
+namespace {
+
+namespace nn = torch::nn;
+
+nn::Conv1d conv(int in, int out, int kernel, int stride = 1, int padding = 0, int dilation = 1) {
+  return nn::Conv1d(
+      nn::Conv1dOptions(in, out, kernel).stride(stride).padding(padding).dilation(dilation));
+}
+
+// Dilations 1, g, g^2, ... for `blocks` blocks (the receptive field grows geometrically).
+std::vector<int> dilations(int blocks, int growth) {
+  std::vector<int> d;
+  int v = 1;
+  for (int i = 0; i < blocks; ++i, v *= growth) d.push_back(v);
+  return d;
+}
+
+void checkConfig(const MotionAeConfig& c) {
+  if (c.width <= 0 || c.latent <= 0 || c.res_blocks <= 0 || c.dilation_growth <= 0)
+    throw std::runtime_error(
+        "MotionAe: expected positive ae.width, ae.latent, ae.res_blocks and ae.dilation_growth");
+}
+
+}  // namespace
+
+DilatedResBlockImpl::DilatedResBlockImpl(int channels, int dilation)
+    : dilated_(register_module("dilated", conv(channels, channels, 3, 1, dilation, dilation))),
+      project_(register_module("project", conv(channels, channels, 1))) {}
+
+torch::Tensor DilatedResBlockImpl::forward(const torch::Tensor& x) {
+  return x + project_->forward(torch::relu(dilated_->forward(torch::relu(x))));
+}
+
+MotionEncoderImpl::MotionEncoderImpl(const MotionAeConfig& c) {
+  checkConfig(c);
+  nn::Sequential net;
+  net->push_back(conv(kFeatureDim, c.width, 3, 1, 1));
+  net->push_back(nn::ReLU());
+  for (int stage = 0; stage < 2; ++stage) {
+    // Kernel 4, stride 2, padding 1 halves T exactly for even T.
+    net->push_back(conv(c.width, c.width, 4, 2, 1));
+    for (int d : dilations(c.res_blocks, c.dilation_growth))
+      net->push_back(DilatedResBlock(c.width, d));
+  }
+  net->push_back(conv(c.width, c.latent, 3, 1, 1));
+  net_ = register_module("net", net);
+}
+
+torch::Tensor MotionEncoderImpl::forward(const torch::Tensor& x) { return net_->forward(x); }
+
+MotionDecoderImpl::MotionDecoderImpl(const MotionAeConfig& c) {
+  checkConfig(c);
+  nn::Sequential net;
+  net->push_back(conv(c.latent, c.width, 3, 1, 1));
+  net->push_back(nn::ReLU());
+  std::vector<int> reversed = dilations(c.res_blocks, c.dilation_growth);
+  std::reverse(reversed.begin(), reversed.end());  // mirror the encoder: wide first
+  for (int stage = 0; stage < 2; ++stage) {
+    for (int d : reversed) net->push_back(DilatedResBlock(c.width, d));
+    // Nearest upsampling + conv rather than a transposed conv: no checkerboard artefacts.
+    net->push_back(nn::Upsample(
+        nn::UpsampleOptions().scale_factor(std::vector<double>{2.0}).mode(torch::kNearest)));
+    net->push_back(conv(c.width, c.width, 3, 1, 1));
+  }
+  net->push_back(nn::ReLU());
+  net->push_back(conv(c.width, c.width, 3, 1, 1));
+  net->push_back(nn::ReLU());
+  net->push_back(conv(c.width, kFeatureDim, 3, 1, 1));
+  net_ = register_module("net", net);
+}
+
+torch::Tensor MotionDecoderImpl::forward(const torch::Tensor& z) { return net_->forward(z); }
+
+MotionAeImpl::MotionAeImpl(const MotionAeConfig& config, const FeatureStats& stats)
+    : config_(config),
+      mean_(register_buffer("feature_mean", FeatureDecoder(stats).mean())),
+      std_(register_buffer("feature_std", FeatureDecoder(stats).std())),
+      decoder_features_(mean_, std_) {
+  encoder_ = register_module("encoder", MotionEncoder(config));
+  bottleneck_ = register_module("bottleneck", makeBottleneck(config));
+  decoder_ = register_module("decoder", MotionDecoder(config));
+}
+
+torch::Tensor MotionAeImpl::encodeContinuous(const torch::Tensor& x) {
+  if (x.dim() != 3 || x.size(2) != kFeatureDim || x.size(1) <= 0 || x.size(1) % kDownsampling != 0)
+    throw std::runtime_error(
+        "MotionAe::encode: expected features (B, T, 76) with T a positive multiple of 4, got " +
+        c10::str(x.sizes()));
+  return encoder_->forward(x.transpose(1, 2)).transpose(1, 2);
+}
+
+torch::Tensor MotionAeImpl::encode(const torch::Tensor& x) {
+  return bottleneck_->forward(encodeContinuous(x)).z;
+}
+
+torch::Tensor MotionAeImpl::decode(const torch::Tensor& z) {
+  if (z.dim() != 3 || z.size(2) != config_.latent)
+    throw std::runtime_error("MotionAe::decode: expected latents (B, L, " +
+                             std::to_string(config_.latent) + "), got " + c10::str(z.sizes()));
+  return decoder_->forward(z.transpose(1, 2)).transpose(1, 2);
+}
+
+AeOutput MotionAeImpl::forward(const torch::Tensor& x) {
+  AeOutput out;
+  BottleneckOutput b = bottleneck_->forward(encodeContinuous(x));
+  out.z = b.z;
+  out.codes = b.codes;
+  out.commitment = b.loss;
+  out.x_hat = decode(b.z);
+  out.recon = torch::mse_loss(out.x_hat, x);
+  out.morph = morphLoss(decoder_features_, out.x_hat, x);
+  out.loss = out.recon + config_.morph_weight * out.morph + out.commitment;
+  return out;
+}
+
+torch::Tensor morphLoss(const FeatureDecoder& decoder, const torch::Tensor& a,
+                        const torch::Tensor& b) {
+  // Bone lengths are invariant to the per-frame heading and root translation, so the local
+  // (facing-frame) decoding suffices: same value and gradient as the world positions, without
+  // the cumulative sums that would couple every frame's gradient to all earlier frames.
+  const torch::Tensor diff = featureBoneLengths(decoder, a) - featureBoneLengths(decoder, b);
+  return diff.pow(2).sum(-1).mean();
+}
+
+}  // namespace xmogen

@@ -1,0 +1,105 @@
+// The motion autoencoder of X-MoGen stage 1 (DESIGN §4): a Conv1d encoder with two stride-2
+// stages maps (B, T, 76) normalised features to T/4 latent tokens of width d; a decoder with
+// nearest-neighbour upsampling and convolutions maps them back. Dilated residual blocks widen
+// the receptive field without more downsampling (MARDM / T2M-GPT backbone).
+//
+// Loss = MSE(x_hat, x) + morph_weight * mean_t ||B(x_hat_t) - B(x_t)||^2 (+ the bottleneck's
+// commitment term for VQ/RVQ), where B reads bone lengths through the differentiable feature
+// decoder: the morph term is what keeps decoded skeletons of one species from stretching.
+//
+// Validity rules: 1. T is a positive multiple of 4; 2. inputs have 76 channels; 3. latents
+// given to decode() have config.latent channels.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <memory>
+#include <vector>
+
+#include "core/feature_stats.h"
+#include "models/feature_decoder.h"
+#include "models/model_config.h"
+#include "models/quantizers.h"
+
+namespace xmogen {
+
+// x + Conv1x1(ReLU(Conv3_dilated(ReLU(x)))): pre-activation residual block on (B, C, T).
+class DilatedResBlockImpl : public torch::nn::Module {
+ public:
+  DilatedResBlockImpl(int channels, int dilation);
+  torch::Tensor forward(const torch::Tensor& x);
+
+ private:
+  torch::nn::Conv1d dilated_{nullptr}, project_{nullptr};
+};
+TORCH_MODULE(DilatedResBlock);
+
+// (B, 76, T) -> (B, d, T/4).
+class MotionEncoderImpl : public torch::nn::Module {
+ public:
+  explicit MotionEncoderImpl(const MotionAeConfig& config);
+  torch::Tensor forward(const torch::Tensor& x);
+
+ private:
+  torch::nn::Sequential net_{nullptr};
+};
+TORCH_MODULE(MotionEncoder);
+
+// (B, d, L) -> (B, 76, 4L).
+class MotionDecoderImpl : public torch::nn::Module {
+ public:
+  explicit MotionDecoderImpl(const MotionAeConfig& config);
+  torch::Tensor forward(const torch::Tensor& z);
+
+ private:
+  torch::nn::Sequential net_{nullptr};
+};
+TORCH_MODULE(MotionDecoder);
+
+struct AeOutput {
+  torch::Tensor x_hat;       // (B, T, 76) reconstruction, normalised features
+  torch::Tensor z;           // (B, T/4, d) latents after the bottleneck
+  torch::Tensor codes;       // bottleneck codes (see BottleneckOutput), undefined for "none"
+  torch::Tensor recon;       // scalar MSE(x_hat, x)
+  torch::Tensor morph;       // scalar mean over frames of ||B(x_hat_t) - B(x_t)||^2, metres^2
+  torch::Tensor commitment;  // scalar bottleneck loss (0 for none/fsq)
+  torch::Tensor loss;        // recon + morph_weight * morph + commitment
+};
+
+class MotionAeImpl : public torch::nn::Module {
+ public:
+  static constexpr int kDownsampling = 4;  // two stride-2 stages
+
+  // `stats` are the train-split feature statistics; they are kept as buffers (saved with the
+  // weights) because the morph loss has to denormalise.
+  MotionAeImpl(const MotionAeConfig& config, const FeatureStats& stats);
+
+  // (B, T, 76) -> (B, T/4, d): encoder then bottleneck (quantised for vq/fsq/rvq; the
+  // bottleneck's codebook updates only in training mode).
+  torch::Tensor encode(const torch::Tensor& x);
+  // Encoder output before the bottleneck.
+  torch::Tensor encodeContinuous(const torch::Tensor& x);
+  // (B, L, d) -> (B, 4L, 76).
+  torch::Tensor decode(const torch::Tensor& z);
+  // Reconstruction and every loss term.
+  AeOutput forward(const torch::Tensor& x);
+
+  const MotionAeConfig& config() const { return config_; }
+  const FeatureDecoder& featureDecoder() const { return decoder_features_; }
+  BottleneckImpl& bottleneck() { return *bottleneck_; }
+
+ private:
+  MotionAeConfig config_;
+  torch::Tensor mean_, std_;  // (76,) buffers
+  FeatureDecoder decoder_features_;
+  MotionEncoder encoder_{nullptr};
+  std::shared_ptr<BottleneckImpl> bottleneck_;
+  MotionDecoder decoder_{nullptr};
+};
+TORCH_MODULE(MotionAe);
+
+// mean over (B, T) of ||B(a_t) - B(b_t)||^2 for normalised features a, b (B, T, 76).
+torch::Tensor morphLoss(const FeatureDecoder& decoder, const torch::Tensor& a,
+                        const torch::Tensor& b);
+
+}  // namespace xmogen

@@ -1,0 +1,63 @@
+#include "models/motion_ae.h"
+
+#include <catch2/catch.hpp>
+
+#include "models/ae_test_helpers.h"
+#include "models/ae_test_zoo.h"
+#include "models/ae_training.h"
+
+using namespace xmogen;
+
+TEST_CASE("ae: T/4 latent tokens of width d, reconstructions of T rows", "[ae]") {
+  const ModelConfig c = test::tinyConfig();
+  torch::manual_seed(0);
+  MotionAe ae(c.ae, FeatureStats{});
+  const torch::Tensor x = torch::randn({3, 32, kFeatureDim});
+  const torch::Tensor z = ae->encode(x);
+  CHECK(z.sizes() == torch::IntArrayRef({3, 8, c.ae.latent}));
+  CHECK(ae->decode(z).sizes() == x.sizes());
+  const AeOutput out = ae->forward(x);
+  CHECK(out.loss.dim() == 0);
+  CHECK(out.commitment.item<double>() == 0.0);
+  CHECK_THROWS_WITH(ae->encode(torch::randn({1, 30, kFeatureDim})),
+                    Catch::Contains("multiple of 4"));
+  CHECK_THROWS_WITH(ae->decode(torch::randn({1, 8, c.ae.latent + 1})),
+                    Catch::Contains("latents (B, L, 16)"));
+  MotionAeConfig bad = c.ae;
+  bad.bottleneck = "lfq";
+  CHECK_THROWS_WITH(MotionAe(bad, FeatureStats{}), Catch::Contains("none, vq, fsq, rvq"));
+}
+
+TEST_CASE("ae: the loss falls by at least half and the same seed gives the same history", "[ae]") {
+  const Dataset& zoo = test::aeTestZoo();
+  const MotionData train = MotionData::load(zoo, "train", zoo.readStats());
+  const ModelConfig c = test::tinyConfig();
+  auto run = [&] {
+    torch::manual_seed(5);
+    MotionAe ae(c.ae, train.stats());
+    return trainMotionAe(ae, train, c.train, 60, 5);
+  };
+  const TrainHistory a = run();
+  const TrainHistory b = run();
+  INFO("loss " << a.loss.front() << " -> " << a.loss.back() << ", " << a.seconds_per_step * 1000
+               << " ms/step");
+  CHECK(test::tailMean(a.loss, 5) < 0.5 * test::headMean(a.loss, 5));
+  CHECK(a.loss == b.loss);
+}
+
+TEST_CASE("ae: reconstructs held-out clips 10x better than the mean clip", "[ae]") {
+  const Dataset& zoo = test::aeTestZoo();
+  const FeatureStats stats = zoo.readStats();
+  const MotionData train = MotionData::load(zoo, "train", stats);
+  const ModelConfig c = test::tinyConfig();
+  torch::manual_seed(1);
+  MotionAe ae(c.ae, stats);
+  const TrainHistory h = trainMotionAe(ae, train, c.train, c.train.ae_steps, 1);
+  for (const char* split : {"val", "test"}) {
+    const MotionData held_out = MotionData::load(zoo, split, stats);
+    const ReconstructionReport r = evaluateReconstruction(ae, held_out, train);
+    INFO(split << ": AE MSE " << r.ae_mse << ", mean-clip MSE " << r.mean_clip_mse << " over "
+               << r.clips << " clips; train loss " << h.loss.front() << " -> " << h.loss.back());
+    CHECK(r.ae_mse * 10 < r.mean_clip_mse);
+  }
+}
