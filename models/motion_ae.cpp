@@ -81,7 +81,20 @@ MotionDecoderImpl::MotionDecoderImpl(const MotionAeConfig& c) {
 
 torch::Tensor MotionDecoderImpl::forward(const torch::Tensor& z) { return net_->forward(z); }
 
-MotionAeImpl::MotionAeImpl(const MotionAeConfig& config, const FeatureStats& stats)
+namespace {
+
+torch::Tensor reconWeights(ReconWeighting weighting) {
+  torch::Tensor w = torch::ones({kFeatureDim});
+  if (weighting == ReconWeighting::kGroupBalanced)
+    for (const auto& g : kFeatureGroups)
+      w.slice(0, g[0], g[1]).fill_(static_cast<double>(kFeatureDim) / (4.0 * (g[1] - g[0])));
+  return w;
+}
+
+}  // namespace
+
+MotionAeImpl::MotionAeImpl(const MotionAeConfig& config, const FeatureStats& stats,
+                           ReconWeighting weighting)
     : config_(config),
       mean_(register_buffer("feature_mean", FeatureDecoder(stats).mean())),
       std_(register_buffer("feature_std", FeatureDecoder(stats).std())),
@@ -89,6 +102,7 @@ MotionAeImpl::MotionAeImpl(const MotionAeConfig& config, const FeatureStats& sta
   encoder_ = register_module("encoder", MotionEncoder(config));
   bottleneck_ = register_module("bottleneck", makeBottleneck(config));
   decoder_ = register_module("decoder", MotionDecoder(config));
+  recon_weight_ = register_buffer("recon_weight", reconWeights(weighting));
 }
 
 torch::Tensor MotionAeImpl::encodeContinuous(const torch::Tensor& x) {
@@ -117,7 +131,7 @@ AeOutput MotionAeImpl::forward(const torch::Tensor& x) {
   out.codes = b.codes;
   out.commitment = b.loss;
   out.x_hat = decode(b.z);
-  out.recon = torch::mse_loss(out.x_hat, x);
+  out.recon = ((out.x_hat - x).pow(2) * recon_weight_).mean();
   out.morph = morphLoss(decoder_features_, out.x_hat, x);
   out.loss = out.recon + config_.morph_weight * out.morph + out.commitment;
   return out;

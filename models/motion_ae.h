@@ -56,6 +56,13 @@ class MotionDecoderImpl : public torch::nn::Module {
 };
 TORCH_MODULE(MotionDecoder);
 
+// How the reconstruction MSE weighs the 76 feature dimensions.
+//  kUniform: plain MSE (the paper's loss). The root yaw and velocity are 3 of 76 dimensions, so
+//    they are learned last (measured on the zoo: yaw barely at all in 1500 tiny steps).
+//  kGroupBalanced: each of the four feature groups (yaw, root velocity, height, joints) gets a
+//    quarter of the loss, spread evenly over its dimensions; the mean weight stays 1.
+enum class ReconWeighting { kUniform, kGroupBalanced };
+
 struct AeOutput {
   torch::Tensor x_hat;       // (B, T, 76) reconstruction, normalised features
   torch::Tensor z;           // (B, T/4, d) latents after the bottleneck
@@ -72,7 +79,8 @@ class MotionAeImpl : public torch::nn::Module {
 
   // `stats` are the train-split feature statistics; they are kept as buffers (saved with the
   // weights) because the morph loss has to denormalise.
-  MotionAeImpl(const MotionAeConfig& config, const FeatureStats& stats);
+  MotionAeImpl(const MotionAeConfig& config, const FeatureStats& stats,
+               ReconWeighting weighting = ReconWeighting::kUniform);
 
   // (B, T, 76) -> (B, T/4, d): encoder then bottleneck (quantised for vq/fsq/rvq; the
   // bottleneck's codebook updates only in training mode).
@@ -90,7 +98,8 @@ class MotionAeImpl : public torch::nn::Module {
 
  private:
   MotionAeConfig config_;
-  torch::Tensor mean_, std_;  // (76,) buffers
+  torch::Tensor mean_, std_;    // (76,) buffers
+  torch::Tensor recon_weight_;  // (76,) buffer, mean 1
   FeatureDecoder decoder_features_;
   MotionEncoder encoder_{nullptr};
   std::shared_ptr<BottleneckImpl> bottleneck_;

@@ -34,7 +34,8 @@ TEST_CASE("mcm: recovers held-out clips' bone lengths from frozen AE latents (R^
   const torch::Tensor ae_before = ae->parameters()[0].clone();
 
   Mcm mcm = makeMcm(c.mcm, ae, train);
-  const TrainHistory h = trainMcm(mcm, ae, train, c.train, c.train.mcm_steps, 3);
+  // 300 steps: R^2 is ~0.88 after 60, ~0.97 after 150-300, ~0.99 after 600.
+  const TrainHistory h = trainMcm(mcm, ae, train, c.train, 300, 3);
   CHECK(test::tailMean(h.loss, 5) < 0.5 * test::headMean(h.loss, 5));
   CHECK(torch::equal(ae_before, ae->parameters()[0]));  // the AE stayed frozen
 

@@ -52,7 +52,8 @@ TEST_CASE("ae: reconstructs held-out clips 10x better than the mean clip", "[ae]
   const ModelConfig c = test::tinyConfig();
   torch::manual_seed(1);
   MotionAe ae(c.ae, stats);
-  const TrainHistory h = trainMotionAe(ae, train, c.train, c.train.ae_steps, 1);
+  // 800 steps (~6 s): at the config's 150 the tiny AE is at ~7x, at 400 ~11x, at 800 ~16x.
+  const TrainHistory h = trainMotionAe(ae, train, c.train, 800, 1);
   for (const char* split : {"val", "test"}) {
     const MotionData held_out = MotionData::load(zoo, split, stats);
     const ReconstructionReport r = evaluateReconstruction(ae, held_out, train);
