@@ -62,3 +62,46 @@ TEST_CASE("ae: reconstructs held-out clips 10x better than the mean clip", "[ae]
     CHECK(r.ae_mse * 10 < r.mean_clip_mse);
   }
 }
+
+TEST_CASE("ae: group-balanced weighting gives each feature group a quarter of the loss", "[ae]") {
+  const ModelConfig c = test::tinyConfig();
+  torch::manual_seed(4);
+  MotionAe uniform(c.ae, FeatureStats{});
+  torch::manual_seed(4);
+  MotionAe balanced(c.ae, FeatureStats{}, ReconWeighting::kGroupBalanced);
+  const torch::Tensor x = torch::randn({2, 16, kFeatureDim});
+  torch::NoGradGuard no_grad;
+  const AeOutput u = uniform->forward(x), b = balanced->forward(x);
+  REQUIRE(torch::equal(u.x_hat, b.x_hat));  // same weights, only the loss differs
+  const torch::Tensor err = (u.x_hat - x).pow(2).mean(std::vector<int64_t>{0, 1});  // (76,)
+  CHECK(u.recon.item<double>() == Approx(err.mean().item<double>()).epsilon(1e-5));
+  double expected = 0;
+  for (const auto& g : kFeatureGroups)
+    expected += err.slice(0, g[0], g[1]).mean().item<double>() / 4;
+  CHECK(b.recon.item<double>() == Approx(expected).epsilon(1e-5));
+}
+
+TEST_CASE("ae: named parameters and buffers carry the whole model (VQ codebook included)", "[ae]") {
+  const Dataset& zoo = test::aeTestZoo();
+  const MotionData train = MotionData::load(zoo, "train", zoo.readStats());
+  const ModelConfig c = test::tinyConfig("vq");
+  torch::manual_seed(6);
+  MotionAe trained(c.ae, train.stats());
+  trainMotionAe(trained, train, c.train, 5, 6);
+  torch::manual_seed(99);
+  MotionAe fresh(c.ae, FeatureStats{});
+  {
+    torch::NoGradGuard no_grad;
+    const auto src_p = trained->named_parameters(), src_b = trained->named_buffers();
+    for (auto& p : fresh->named_parameters()) p.value().copy_(src_p[p.key()]);
+    for (auto& b : fresh->named_buffers()) b.value().copy_(src_b[b.key()]);
+  }
+  CHECK(trained->named_buffers().contains("feature_mean"));
+  CHECK(trained->named_buffers().contains("bottleneck.codebook"));
+  fresh->eval();
+  trained->eval();
+  torch::NoGradGuard no_grad;
+  const torch::Tensor x = train.wholeClip(0).features;
+  CHECK(torch::equal(fresh->decode(fresh->encode(x)), trained->decode(trained->encode(x))));
+  CHECK(torch::equal(fresh->featureDecoder().mean(), trained->featureDecoder().mean()));
+}
