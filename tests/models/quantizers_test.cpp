@@ -77,7 +77,7 @@ TEST_CASE("ae bottleneck rvq: later stages shrink the residual", "[ae][rvq]") {
   CHECK(err3 < 0.6 * err1);
 }
 
-TEST_CASE("ae bottleneck: the AE trains with each of vq, fsq, rvq and its loss falls",
+TEST_CASE("ae bottleneck: the AE trains with each of vq, fsq, rvq, its loss falls, reruns repeat",
           "[ae][bottleneck]") {
   const Dataset& zoo = test::aeTestZoo();
   const MotionData train = MotionData::load(zoo, "train", zoo.readStats());
@@ -87,6 +87,11 @@ TEST_CASE("ae bottleneck: the AE trains with each of vq, fsq, rvq and its loss f
     MotionAe ae(c.ae, train.stats());
     CHECK(ae->bottleneck().kind() == kind);
     const TrainHistory h = trainMotionAe(ae, train, c.train, 60, 2);
+    // Codebook initialisation and dead-code resets draw from the seeded global generator, so
+    // a rerun repeats the history exactly.
+    torch::manual_seed(2);
+    MotionAe again(c.ae, train.stats());
+    CHECK(trainMotionAe(again, train, c.train, 60, 2).loss == h.loss);
     INFO(kind << ": loss " << test::headMean(h.loss, 5) << " -> " << test::tailMean(h.loss, 5));
     CHECK(test::tailMean(h.loss, 5) < 0.5 * test::headMean(h.loss, 5));
     torch::NoGradGuard no_grad;
