@@ -1,6 +1,7 @@
 // Hidden benchmark (not run by CTest): seconds per AE and MCM training step at the tiny and
-// default sizes. Run: xmogen_models_tests "[.bench]" -s
+// default sizes. Run: [XMOGEN_THREADS=2] xmogen_models_tests "[.bench]"
 #include <chrono>
+#include <cstdlib>
 
 #include <catch2/catch.hpp>
 
@@ -13,6 +14,8 @@ using namespace xmogen;
 TEST_CASE("ae bench: seconds per training step at tiny and default sizes", "[.bench]") {
   const Dataset& zoo = test::aeTestZoo();
   const MotionData train = MotionData::load(zoo, "train", zoo.readStats());
+  // XMOGEN_THREADS=N measures with N intra-op threads (the tests pin 1).
+  if (const char* t = std::getenv("XMOGEN_THREADS")) torch::set_num_threads(std::atoi(t));
   for (const char* name : {"tiny", "default"}) {
     const ModelConfig c = builtinModelConfig(name);
     torch::manual_seed(0);
