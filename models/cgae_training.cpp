@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "core/zoo_dataset.h"
@@ -12,6 +13,32 @@
 namespace xmogen {
 
 namespace {
+
+// Kernel width by leave-one-species-out over the training species: each species' log bone
+// lengths predicted from the others (softmax of tau * cosine of their condition vectors);
+// the tau with the smallest mean absolute log error over existing bones wins. The held-out
+// species play no part, so their evaluation stays honest.
+double chooseKernelTau(const torch::Tensor& conditions, const torch::Tensor& bones) {
+  torch::NoGradGuard no_grad;
+  const auto c = conditions / conditions.norm(2, 1, true).clamp_min(1e-12);
+  const auto cosine = c.matmul(c.t());
+  const auto exists = (bones > 1e-6).to(torch::kFloat32);
+  const auto log_b = torch::log(bones.clamp_min(1e-6)) * exists;
+  const auto self = torch::eye(bones.size(0), torch::kBool);
+  double best_tau = 8.0, best_err = std::numeric_limits<double>::infinity();
+  for (double tau : {2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0, 16.0, 24.0}) {
+    const auto w = torch::softmax((cosine * tau).masked_fill(self, -1e9), 1);
+    // Predicted log length per bone from the bones that exist in the neighbours.
+    const auto num = w.matmul(log_b), den = w.matmul(exists).clamp_min(1e-9);
+    const auto err = ((num / den - log_b).abs() * exists).sum() / exists.sum().clamp_min(1);
+    const double e = err.item<double>();
+    if (e < best_err) {
+      best_err = e;
+      best_tau = tau;
+    }
+  }
+  return best_tau;
+}
 
 struct TrainingSpecies {
   const Species* species;
@@ -109,7 +136,11 @@ CgaeTrainingHistory trainCgae(Cgae& model, const SpeciesTable& table,
       anchors.push_back(torch::tensor(d.condition, torch::kFloat32));
       reference.push_back(d.species->bones);
     }
-    model->setConditionAnchors(torch::stack(anchors), bonesTensor(reference), options.kernel_tau);
+    const auto anchor_table = torch::stack(anchors);
+    const auto reference_bones = bonesTensor(reference);
+    history.kernel_tau = options.kernel_tau > 0 ? options.kernel_tau
+                                                : chooseKernelTau(anchor_table, reference_bones);
+    model->setConditionAnchors(anchor_table, reference_bones, history.kernel_tau);
   }
   model->train();
   torch::optim::AdamW optimizer(
