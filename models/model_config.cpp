@@ -30,8 +30,7 @@ class Section {
   ~Section() noexcept(false) {
     if (!j_ || std::uncaught_exceptions() > 0) return;
     for (const auto& [key, value] : j_->items())
-      if (!used_.count(key))
-        throw std::runtime_error(where_ + "." + key + ": unknown field");
+      if (!used_.count(key)) throw std::runtime_error(where_ + "." + key + ": unknown field");
   }
 
   Section& positive(const char* key, int* out) {
@@ -94,7 +93,7 @@ ModelConfig loadModelConfig(const std::filesystem::path& path) {
   const std::string f = path.string();
   if (!doc.is_object() || !doc.contains("name") || !doc["name"].is_string())
     throw std::runtime_error(f + ": name: expected the config's name as a string");
-  static const std::set<std::string> kSections{"name", "text",  "cgae",  "ae",    "mcm",
+  static const std::set<std::string> kSections{"name",   "text", "cgae",  "ae",    "mcm",
                                                "mtrans", "flow", "train", "sample"};
   for (const auto& [key, value] : doc.items())
     if (!kSections.count(key)) throw std::runtime_error(f + ": " + key + ": unknown section");
@@ -117,6 +116,7 @@ ModelConfig loadModelConfig(const std::filesystem::path& path) {
     s.positive("width", &c.ae.width).positive("latent", &c.ae.latent);
     s.positive("res_blocks", &c.ae.res_blocks).positive("dilation_growth", &c.ae.dilation_growth);
     s.nonNegative("morph_weight", &c.ae.morph_weight);
+    s.oneOf("recon_weighting", &c.ae.recon_weighting, {"uniform", "group_balanced"});
     s.oneOf("bottleneck", &c.ae.bottleneck, {"none", "vq", "fsq", "rvq"});
     s.positive("codebook_size", &c.ae.codebook_size).positive("rvq_levels", &c.ae.rvq_levels);
     s.positive("fsq_levels", &c.ae.fsq_levels);
@@ -141,21 +141,25 @@ ModelConfig loadModelConfig(const std::filesystem::path& path) {
     Section s(doc, "train", f);
     s.positive("batch", &c.train.batch).nonNegative("lr", &c.train.lr);
     s.positive("warmup_steps", &c.train.warmup_steps);
-    s.nonNegative("weight_decay", &c.train.weight_decay).nonNegative("grad_clip", &c.train.grad_clip);
+    s.nonNegative("weight_decay", &c.train.weight_decay)
+        .nonNegative("grad_clip", &c.train.grad_clip);
     s.nonNegative("ema_decay", &c.train.ema_decay, 1);
-    s.positive("log_every", &c.train.log_every).positive("checkpoint_every", &c.train.checkpoint_every);
+    s.positive("log_every", &c.train.log_every)
+        .positive("checkpoint_every", &c.train.checkpoint_every);
     s.positive("window_frames", &c.train.window_frames);
     s.positive("textenc_steps", &c.train.textenc_steps).positive("cgae_steps", &c.train.cgae_steps);
     s.positive("ae_steps", &c.train.ae_steps).positive("mcm_steps", &c.train.mcm_steps);
     s.positive("gen_steps", &c.train.gen_steps);
     if (c.train.window_frames % 4 != 0)
-      throw std::runtime_error(f + ": train.window_frames: must be a multiple of 4 (two "
-                                   "stride-2 stages)");
+      throw std::runtime_error(f +
+                               ": train.window_frames: must be a multiple of 4 (two "
+                               "stride-2 stages)");
   }
   {
     Section s(doc, "sample", f);
     s.positive("iterations", &c.sample.iterations).positive("ode_steps", &c.sample.ode_steps);
-    s.nonNegative("guidance", &c.sample.guidance).oneOf("solver", &c.sample.solver, {"euler", "heun"});
+    s.nonNegative("guidance", &c.sample.guidance)
+        .oneOf("solver", &c.sample.solver, {"euler", "heun"});
   }
   return c;
 }
@@ -174,61 +178,63 @@ ModelConfig builtinModelConfig(const std::string& name) {
 }
 
 std::string modelConfigJson(const ModelConfig& c) {
-  const json j{
-      {"name", c.name},
-      {"text",
-       {{"width", c.text.width},
-        {"layers", c.text.layers},
-        {"heads", c.text.heads},
-        {"max_words", c.text.max_words},
-        {"min_word_count", c.text.min_word_count},
-        {"dropout", c.text.dropout}}},
-      {"cgae",
-       {{"hidden", c.cgae.hidden}, {"layers", c.cgae.layers}, {"latent", c.cgae.latent},
-        {"beta", c.cgae.beta}}},
-      {"ae",
-       {{"width", c.ae.width},
-        {"latent", c.ae.latent},
-        {"res_blocks", c.ae.res_blocks},
-        {"dilation_growth", c.ae.dilation_growth},
-        {"morph_weight", c.ae.morph_weight},
-        {"bottleneck", c.ae.bottleneck},
-        {"codebook_size", c.ae.codebook_size},
-        {"rvq_levels", c.ae.rvq_levels},
-        {"fsq_levels", c.ae.fsq_levels}}},
-      {"mcm", {{"hidden", c.mcm.hidden}}},
-      {"mtrans",
-       {{"width", c.mtrans.width},
-        {"layers", c.mtrans.layers},
-        {"heads", c.mtrans.heads},
-        {"ffn", c.mtrans.ffn},
-        {"dropout", c.mtrans.dropout},
-        {"cond_drop", c.mtrans.cond_drop}}},
-      {"flow",
-       {{"width", c.flow.width},
-        {"blocks", c.flow.blocks},
-        {"draws", c.flow.draws},
-        {"guide_weight", c.flow.guide_weight}}},
-      {"train",
-       {{"batch", c.train.batch},
-        {"lr", c.train.lr},
-        {"warmup_steps", c.train.warmup_steps},
-        {"weight_decay", c.train.weight_decay},
-        {"grad_clip", c.train.grad_clip},
-        {"ema_decay", c.train.ema_decay},
-        {"log_every", c.train.log_every},
-        {"checkpoint_every", c.train.checkpoint_every},
-        {"window_frames", c.train.window_frames},
-        {"textenc_steps", c.train.textenc_steps},
-        {"cgae_steps", c.train.cgae_steps},
-        {"ae_steps", c.train.ae_steps},
-        {"mcm_steps", c.train.mcm_steps},
-        {"gen_steps", c.train.gen_steps}}},
-      {"sample",
-       {{"iterations", c.sample.iterations},
-        {"ode_steps", c.sample.ode_steps},
-        {"guidance", c.sample.guidance},
-        {"solver", c.sample.solver}}}};
+  const json j{{"name", c.name},
+               {"text",
+                {{"width", c.text.width},
+                 {"layers", c.text.layers},
+                 {"heads", c.text.heads},
+                 {"max_words", c.text.max_words},
+                 {"min_word_count", c.text.min_word_count},
+                 {"dropout", c.text.dropout}}},
+               {"cgae",
+                {{"hidden", c.cgae.hidden},
+                 {"layers", c.cgae.layers},
+                 {"latent", c.cgae.latent},
+                 {"beta", c.cgae.beta}}},
+               {"ae",
+                {{"width", c.ae.width},
+                 {"latent", c.ae.latent},
+                 {"res_blocks", c.ae.res_blocks},
+                 {"dilation_growth", c.ae.dilation_growth},
+                 {"morph_weight", c.ae.morph_weight},
+                 {"recon_weighting", c.ae.recon_weighting},
+                 {"bottleneck", c.ae.bottleneck},
+                 {"codebook_size", c.ae.codebook_size},
+                 {"rvq_levels", c.ae.rvq_levels},
+                 {"fsq_levels", c.ae.fsq_levels}}},
+               {"mcm", {{"hidden", c.mcm.hidden}}},
+               {"mtrans",
+                {{"width", c.mtrans.width},
+                 {"layers", c.mtrans.layers},
+                 {"heads", c.mtrans.heads},
+                 {"ffn", c.mtrans.ffn},
+                 {"dropout", c.mtrans.dropout},
+                 {"cond_drop", c.mtrans.cond_drop}}},
+               {"flow",
+                {{"width", c.flow.width},
+                 {"blocks", c.flow.blocks},
+                 {"draws", c.flow.draws},
+                 {"guide_weight", c.flow.guide_weight}}},
+               {"train",
+                {{"batch", c.train.batch},
+                 {"lr", c.train.lr},
+                 {"warmup_steps", c.train.warmup_steps},
+                 {"weight_decay", c.train.weight_decay},
+                 {"grad_clip", c.train.grad_clip},
+                 {"ema_decay", c.train.ema_decay},
+                 {"log_every", c.train.log_every},
+                 {"checkpoint_every", c.train.checkpoint_every},
+                 {"window_frames", c.train.window_frames},
+                 {"textenc_steps", c.train.textenc_steps},
+                 {"cgae_steps", c.train.cgae_steps},
+                 {"ae_steps", c.train.ae_steps},
+                 {"mcm_steps", c.train.mcm_steps},
+                 {"gen_steps", c.train.gen_steps}}},
+               {"sample",
+                {{"iterations", c.sample.iterations},
+                 {"ode_steps", c.sample.ode_steps},
+                 {"guidance", c.sample.guidance},
+                 {"solver", c.sample.solver}}}};
   return j.dump(1);
 }
 

@@ -14,36 +14,40 @@
 namespace xmogen {
 
 struct TextEncoderConfig {
-  int width = 64;       // token embedding / model width
+  int width = 64;  // token embedding / model width
   int layers = 2;
   int heads = 4;
-  int max_words = 32;   // captions are cut to this many tokens
+  int max_words = 32;      // captions are cut to this many tokens
   int min_word_count = 1;  // vocabulary: words seen fewer times map to <unk>
   double dropout = 0.1;
 };
 
 struct CgaeConfig {
-  int hidden = 64;      // graph-convolution width
+  int hidden = 64;  // graph-convolution width
   int layers = 3;
-  int latent = 16;      // z dimension
-  double beta = 1e-3;   // KL weight
+  int latent = 16;     // z dimension
+  double beta = 1e-3;  // KL weight
 };
 
 struct MotionAeConfig {
-  int width = 128;      // conv channels
-  int latent = 64;      // d: latent token width
-  int res_blocks = 2;   // dilated residual blocks per stage
+  int width = 128;     // conv channels
+  int latent = 64;     // d: latent token width
+  int res_blocks = 2;  // dilated residual blocks per stage
   int dilation_growth = 3;
   double morph_weight = 0.5;  // lambda of the bone-length loss
+  // "uniform": plain MSE over the 76 features (the paper's loss); "group_balanced": each of the
+  // four feature groups gets a quarter of the loss (root yaw and velocity are otherwise learned
+  // last: see models/motion_ae.h).
+  std::string recon_weighting = "uniform";
   // Bottleneck for the compressor comparison: "none" (the AE of the method), "vq", "fsq", "rvq".
   std::string bottleneck = "none";
   int codebook_size = 512;
   int rvq_levels = 4;
-  int fsq_levels = 8;   // quantisation levels per FSQ channel
+  int fsq_levels = 8;  // quantisation levels per FSQ channel
 };
 
 struct McmConfig {
-  int hidden = 128;     // GRU width
+  int hidden = 128;  // GRU width
 };
 
 struct MTransConfig {
@@ -57,8 +61,8 @@ struct MTransConfig {
 
 struct FlowHeadConfig {
   int width = 512;
-  int blocks = 4;       // AdaLN residual blocks
-  int draws = 4;        // (tau, noise) draws per masked token per step
+  int blocks = 4;             // AdaLN residual blocks
+  int draws = 4;              // (tau, noise) draws per masked token per step
   double guide_weight = 0.1;  // lambda of the MCM guidance loss
 };
 
@@ -78,9 +82,9 @@ struct TrainConfig {
 };
 
 struct SampleConfig {
-  int iterations = 10;    // R
-  int ode_steps = 8;      // N
-  double guidance = 3.0;  // omega
+  int iterations = 10;          // R
+  int ode_steps = 8;            // N
+  double guidance = 3.0;        // omega
   std::string solver = "heun";  // "euler" or "heun"
 };
 

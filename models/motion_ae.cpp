@@ -94,7 +94,7 @@ torch::Tensor reconWeights(ReconWeighting weighting) {
 }  // namespace
 
 MotionAeImpl::MotionAeImpl(const MotionAeConfig& config, const FeatureStats& stats,
-                           ReconWeighting weighting)
+                           std::optional<ReconWeighting> weighting)
     : config_(config),
       mean_(register_buffer("feature_mean", FeatureDecoder(stats).mean())),
       std_(register_buffer("feature_std", FeatureDecoder(stats).std())),
@@ -102,7 +102,10 @@ MotionAeImpl::MotionAeImpl(const MotionAeConfig& config, const FeatureStats& sta
   encoder_ = register_module("encoder", MotionEncoder(config));
   bottleneck_ = register_module("bottleneck", makeBottleneck(config));
   decoder_ = register_module("decoder", MotionDecoder(config));
-  recon_weight_ = register_buffer("recon_weight", reconWeights(weighting));
+  const ReconWeighting w =
+      weighting.value_or(config.recon_weighting == "group_balanced" ? ReconWeighting::kGroupBalanced
+                                                                    : ReconWeighting::kUniform);
+  recon_weight_ = register_buffer("recon_weight", reconWeights(w));
 }
 
 torch::Tensor MotionAeImpl::encodeContinuous(const torch::Tensor& x) {

@@ -14,6 +14,7 @@
 #include <torch/torch.h>
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "core/feature_stats.h"
@@ -79,8 +80,9 @@ class MotionAeImpl : public torch::nn::Module {
 
   // `stats` are the train-split feature statistics; they are kept as buffers (saved with the
   // weights) because the morph loss has to denormalise.
+  // The reconstruction weighting is config.recon_weighting unless `weighting` overrides it.
   MotionAeImpl(const MotionAeConfig& config, const FeatureStats& stats,
-               ReconWeighting weighting = ReconWeighting::kUniform);
+               std::optional<ReconWeighting> weighting = std::nullopt);
 
   // (B, T, 76) -> (B, T/4, d): encoder then bottleneck (quantised for vq/fsq/rvq; the
   // bottleneck's codebook updates only in training mode).

@@ -37,8 +37,8 @@ TEST_CASE("model configs: the three shipped sizes load; paper matches MARDM's wi
   CHECK(paper.mtrans.ffn == 4096);
   CHECK(paper.flow.blocks == 16);
   CHECK(paper.flow.width == 1792);
-  CHECK_THROWS_WITH(builtinModelConfig("huge"), Catch::Contains("unknown config 'huge'") &&
-                                                     Catch::Contains("tiny"));
+  CHECK_THROWS_WITH(builtinModelConfig("huge"),
+                    Catch::Contains("unknown config 'huge'") && Catch::Contains("tiny"));
 }
 
 TEST_CASE("model configs: save as JSON and load back identically", "[config]") {
@@ -55,13 +55,16 @@ TEST_CASE("model configs: bad files name the field and what was expected", "[con
              Catch::Contains("ae.widht: unknown field"));
   CHECK_THAT(loadError("{\"name\": \"x\", \"mtrans\": {\"width\": 100, \"heads\": 3}}"),
              Catch::Contains("must be divisible by heads"));
+  CHECK_THAT(loadError("{\"name\": \"x\", \"ae\": {\"recon_weighting\": \"fancy\"}}"),
+             Catch::Contains("expected one of group_balanced, uniform"));
   CHECK_THAT(loadError("{\"name\": \"x\", \"sample\": {\"solver\": \"rk4\"}}"),
              Catch::Contains("expected one of euler, heun"));
   CHECK_THAT(loadError("{\"name\": \"x\", \"train\": {\"ema_decay\": 1.5}}"),
              Catch::Contains("train.ema_decay"));
   CHECK_THAT(loadError("{\"name\": \"x\", \"train\": {\"window_frames\": 30}}"),
              Catch::Contains("multiple of 4"));
-  CHECK_THAT(loadError("{\"name\": \"x\", \"decoder\": {}}"), Catch::Contains("decoder: unknown section"));
+  CHECK_THAT(loadError("{\"name\": \"x\", \"decoder\": {}}"),
+             Catch::Contains("decoder: unknown section"));
   CHECK_THAT(loadError("{\"ae\": {}}"), Catch::Contains("name"));
   CHECK_THAT(loadError("{\"name\": "), Catch::Contains("not valid JSON"));
 }
