@@ -8,6 +8,7 @@
 #include "core/clip_normalize.h"
 #include "core/dataset_import.h"
 #include "core/import_session.h"
+#include "core/median.h"
 #include "core/npy.h"
 
 namespace xmogen {
@@ -48,11 +49,6 @@ enum Animo : int {
   kARearLwrTwistR,
   kARearUprTwistR
 };
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0 : v[v.size() / 2];
-}
 
 struct AnimoTexts {
   std::string species;  // from the first line
@@ -265,7 +261,7 @@ DatasetImportSummary importAnimoDataset(const fs::path& src, const DatasetImport
     for (int b = 0; b < kNumBones; ++b) {
       std::vector<double> v;
       for (const BoneLengths& l : it->second) v.push_back(l[b]);
-      bones[b] = median(v);
+      bones[b] = upperMedian(v);
     }
     used.push_back(measuredSpecies(new_names.at(sid), bones));
     session.summary().warnings.push_back(

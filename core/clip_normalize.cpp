@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/median.h"
 #include "core/resample.h"
 #include "core/rotation_fit.h"
 
@@ -19,11 +20,6 @@ struct UnitCandidate {
 // CMU's own unit: the ASF/AMC "length" is 1/0.45 inch = 0.056444 m (mocap.cs.cmu.edu FAQ).
 constexpr UnitCandidate kUnits[] = {
     {"m", 1.0}, {"cm", 0.01}, {"mm", 0.001}, {"in", 0.0254}, {"cmu", 0.056444}};
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0 : v[v.size() / 2];
-}
 
 // Children of the two branching joints whose bones form one rigid piece in our skeleton.
 constexpr int kPelvisChildren[] = {kLeftHip, kRightHip, kSpine1, kTail1};
@@ -42,7 +38,7 @@ class Rigidifier {
     for (int j = 1; j < kNumJoints; ++j) {
       std::vector<double> l(raw.size());
       for (size_t t = 0; t < raw.size(); ++t) l[t] = (raw[t][j] - raw[t][parentOf(j)]).norm();
-      lengths_[j - 1] = median(l);
+      lengths_[j - 1] = upperMedian(l);
     }
     fitShape(kPelvisChildren, &pelvis_);
     fitShape(kChestChildren, &chest_);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/median.h"
 #include "core/rotation_fit.h"
 
 namespace xmogen {
@@ -21,12 +22,6 @@ const std::array<std::vector<int>, kNumJoints>& childrenTable() {
     return t;
   }();
   return table;
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
 }
 
 // Children of `joint` whose bones are long enough to carry a direction.
@@ -75,7 +70,7 @@ RestSkeleton fitRestSkeleton(BodyPlan plan, const std::vector<const MotionClip*>
     }
   if (lengths[0].empty()) throw std::invalid_argument("fitRestSkeleton: no frames");
   BoneLengths bones{};
-  for (int i = 0; i < kNumBones; ++i) bones[i] = median(lengths[i]);
+  for (int i = 0; i < kNumBones; ++i) bones[i] = upperMedian(lengths[i]);
   RestSkeleton rest = restSkeletonOf(plan, bones);
 
   // Branching joints: average the clip's sibling directions in the parent's fitted frame. Two

@@ -6,6 +6,7 @@
 
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
+#include "core/median.h"
 #include "core/species_table.h"
 #include "core/zoo.h"
 
@@ -23,12 +24,6 @@ constexpr char kUsage[] =
     "  --clips N     clips per repeat (default 200)\n"
     "  --repeats R   repeats; the median is reported (default 5)\n"
     "  --seed S      seed (default 0)\n";
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 int run(const std::vector<std::string>& argv) {
   const Args args(argv, {"clips", "repeats", "seed"}, {});
