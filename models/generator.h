@@ -1,0 +1,88 @@
+// Stage 2 of X-MoGen (DESIGN §4): M-Trans, the text-conditioned masked transformer over the AE's
+// latent tokens, and the flow head that turns a token's hidden state into a latent by integrating
+// a velocity field. This header is the contract between the generator, its training
+// (models/gen_training.h) and the Sampler (models/sampler.h).
+//
+// Sequence: [p; z_1 .. z_L] where p = Linear(T-pose P, 25x3, metres) is the T-pose token and z_i
+// are the (normalised) latent tokens, masked ones replaced by the learned [M] token. Each block:
+// self-attention over the sequence, cross-attention to K,V = Proj([s; W]) with the text padding
+// mask, FFN (pre-norm, sinusoidal positions). hidden() returns the states of the L motion
+// positions only.
+//
+// Flow convention (rectified flow): z_tau = (1 - tau) * n + tau * z with n ~ N(0, I); tau = 0 is
+// noise, tau = 1 is data; the head predicts v(z_tau, tau, h) with target z - n; the one-step
+// clean estimate is z_tau + (1 - tau) * v.
+//
+// Text memory: the cross-attention keys and values of every block depend on the text only, so a
+// generation computes them once (encodeText) and every iteration of the Sampler reuses them.
+// The null condition of classifier-free guidance is one learned memory token per block input.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <vector>
+
+#include "core/skeleton.h"
+#include "models/model_config.h"
+#include "models/text_encoder.h"
+
+namespace xmogen {
+
+// Cross-attention keys/values of every M-Trans block for a batch of texts.
+struct TextMemory {
+  std::vector<torch::Tensor> keys;    // per block: (B, heads, Lw, head_dim)
+  std::vector<torch::Tensor> values;  // per block: (B, heads, Lw, head_dim)
+  torch::Tensor padding;              // (B, Lw) bool, true = not attended
+  int64_t batch() const { return padding.defined() ? padding.size(0) : 0; }
+  // Rows of `a` then rows of `b` (padded to the longer Lw): the conditional and unconditional
+  // halves of a classifier-free-guidance batch in one forward pass.
+  static TextMemory concat(const TextMemory& a, const TextMemory& b);
+  // Rows `index` (int64 (N,)) of every tensor.
+  TextMemory select(const torch::Tensor& index) const;
+};
+
+class XMoGenGeneratorImpl : public torch::nn::Module {
+ public:
+  // config.mtrans, config.flow and config.ae.latent (d) size the model; text_width is D of the
+  // text tower's s and W (the tower may be a TorchScript one of another width than config.text).
+  XMoGenGeneratorImpl(const ModelConfig& config, int64_t text_width);
+
+  int64_t latentDim() const { return latent_dim_; }
+  int64_t width() const { return width_; }
+
+  // Per-channel statistics of the frozen AE's latents on the train split (d,) each; stored as
+  // buffers. The transformer and the head work on normalised latents.
+  void setLatentStatistics(const torch::Tensor& mean, const torch::Tensor& std);
+  torch::Tensor normalizeLatents(const torch::Tensor& z) const;    // (..., d)
+  torch::Tensor denormalizeLatents(const torch::Tensor& z) const;  // (..., d)
+
+  // Text memory of a batch. `drop` (B,) bool, optional: rows that get the null condition
+  // (condition dropout in training). Differentiable in the text features (they are frozen, but
+  // the projections are trained).
+  TextMemory encodeText(const TextFeatures& text, const torch::Tensor& drop = {});
+  // The null condition for `batch` rows.
+  TextMemory nullText(int64_t batch);
+
+  // tokens (B, L, d) normalised latents; masked (B, L) bool, true where the [M] token replaces
+  // the token; tpose (B, 25, 3) metres; valid (B, L) bool, optional, false at padding positions of
+  // a batch of different lengths (not attended as keys). Returns (B, L, width).
+  torch::Tensor hidden(const torch::Tensor& tokens, const torch::Tensor& masked,
+                       const torch::Tensor& tpose, const TextMemory& memory,
+                       const torch::Tensor& valid = {});
+
+  // Flow head: z_tau (N, d), tau (N,) in [0, 1], h (N, width) -> v (N, d).
+  torch::Tensor velocity(const torch::Tensor& z_tau, const torch::Tensor& tau,
+                         const torch::Tensor& h);
+
+ private:
+  int64_t latent_dim_, width_;
+  // Submodules and buffers: the implementation's business (models/generator.cpp); the public
+  // interface above is what other files may rely on.
+};
+TORCH_MODULE(XMoGenGenerator);
+
+// T-pose tensors for the T-pose token: (B, 25, 3) metres from (B, 24) bone lengths and each
+// row's body plan (core restPose).
+torch::Tensor tposeTensor(const torch::Tensor& bones, const std::vector<BodyPlan>& plans);
+
+}  // namespace xmogen
