@@ -66,6 +66,44 @@ MotionClip pasteIntoMask(const MotionClip& original, const MotionClip& generated
   return out;
 }
 
+MotionClip alignedTo(const MotionClip& clip, int frame, const MotionClip& target,
+                     int target_frame) {
+  if (frame < 0 || frame >= clip.frames || target_frame < 0 || target_frame >= target.frames)
+    throw std::invalid_argument("alignedTo: frame " + std::to_string(frame) + " of " +
+                                std::to_string(clip.frames) + " or target frame " +
+                                std::to_string(target_frame) + " of " +
+                                std::to_string(target.frames) + " is out of range");
+  const GroundPose want = groundPoseOf(target, target_frame), have = groundPoseOf(clip, frame);
+  const double yaw = wrapAngle(want.heading_rad - have.heading_rad);
+  MotionClip out = clip;
+  for (int t = 0; t < clip.frames; ++t)
+    for (int j = 0; j < kNumJoints; ++j) {
+      const Vec3 p = clip.joint(t, j);
+      const Vec3 rel = rotateY(Vec3{p.x - have.root.x, p.y, p.z - have.root.z}, yaw);
+      out.setJoint(t, j, Vec3{rel.x + want.root.x, rel.y, rel.z + want.root.z});
+    }
+  return out;
+}
+
+MotionClip clipFrames(const MotionClip& clip, const FrameRange& r) {
+  if (r.first < 0 || r.last < r.first || r.last >= clip.frames)
+    throw std::invalid_argument("clipFrames: range " + std::to_string(r.first) + ":" +
+                                std::to_string(r.last) + " is outside the clip's " +
+                                std::to_string(clip.frames) + " frames");
+  MotionClip out(r.size());
+  const size_t per_frame = static_cast<size_t>(kNumJoints) * 3;
+  std::copy(clip.xyz.begin() + r.first * per_frame, clip.xyz.begin() + (r.last + 1) * per_frame,
+            out.xyz.begin());
+  return out;
+}
+
+MotionClip concatClips(const MotionClip& a, const MotionClip& b) {
+  MotionClip out(a.frames + b.frames);
+  std::copy(a.xyz.begin(), a.xyz.end(), out.xyz.begin());
+  std::copy(b.xyz.begin(), b.xyz.end(), out.xyz.begin() + a.xyz.size());
+  return out;
+}
+
 MotionClip withBoneLengths(const MotionClip& clip, const std::vector<BoneLengths>& lengths) {
   if (static_cast<int>(lengths.size()) != clip.frames)
     throw std::invalid_argument("withBoneLengths: " + std::to_string(lengths.size()) +

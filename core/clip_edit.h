@@ -29,6 +29,17 @@ MotionClip pasteIntoMask(const MotionClip& original, const MotionClip& generated
 // is; each joint is placed from its parent along the clip's own bone direction.
 MotionClip withBoneLengths(const MotionClip& clip, const std::vector<BoneLengths>& lengths);
 
+// The clip moved rigidly on the ground (turned about the vertical axis and slid) so that its
+// frame `frame` has the pelvis ground position and facing of `target`'s frame `target_frame`.
+// Heights are untouched. Requires valid frame indices (std::invalid_argument otherwise).
+MotionClip alignedTo(const MotionClip& clip, int frame, const MotionClip& target, int target_frame);
+
+// Frames [first, last] of a clip, inclusive (std::invalid_argument for a bad range).
+MotionClip clipFrames(const MotionClip& clip, const FrameRange& range);
+
+// `a` then `b` (b's frames appended as they are).
+MotionClip concatClips(const MotionClip& a, const MotionClip& b);
+
 // Bone lengths easing from `a` to `b` over `frames` frames (smoothstep), for transitions.
 std::vector<BoneLengths> blendBoneLengths(const BoneLengths& a, const BoneLengths& b, int frames);
 

@@ -96,3 +96,24 @@ TEST_CASE("withBoneLengths grows bones smoothly from one species to another", "[
   }
   CHECK_THROWS_AS(withBoneLengths(clip, {}), std::invalid_argument);
 }
+
+TEST_CASE("alignedTo: a moved copy lands back on the original; frames and concat keep bytes",
+          "[edit]") {
+  const MotionClip walk = walkClip("horse", 40, 5);
+  const MotionClip moved = movedElsewhere(walk, 1.1, Vec3{3.0, 0.0, -2.0});
+  const MotionClip back = alignedTo(moved, 17, walk, 17);
+  double max_error = 0;
+  for (size_t i = 0; i < walk.xyz.size(); ++i)
+    max_error = std::max(max_error, double(std::abs(back.xyz[i] - walk.xyz[i])));
+  CHECK(max_error < 1e-4);
+  // Heights never change under a ground move.
+  for (int t = 0; t < walk.frames; t += 7)
+    CHECK(back.joint(t, kPelvis).y == Approx(walk.joint(t, kPelvis).y).margin(1e-6));
+
+  const MotionClip head = clipFrames(walk, {0, 9}), tail = clipFrames(walk, {10, walk.frames - 1});
+  const MotionClip whole = concatClips(head, tail);
+  REQUIRE(whole.frames == walk.frames);
+  CHECK(std::memcmp(whole.xyz.data(), walk.xyz.data(), walk.xyz.size() * sizeof(float)) == 0);
+  CHECK_THROWS_AS(clipFrames(walk, {5, walk.frames}), std::invalid_argument);
+  CHECK_THROWS_AS(alignedTo(walk, walk.frames, walk, 0), std::invalid_argument);
+}
