@@ -152,30 +152,33 @@ json toJson(const Species& s) {
 SpeciesTable::SpeciesTable(std::vector<Species> rows) : rows_(std::move(rows)) {}
 
 SpeciesTable SpeciesTable::load(const std::filesystem::path& path) {
-  const std::string text = readFile(path);
+  return parse(readFile(path), path.string());
+}
+
+SpeciesTable SpeciesTable::parse(const std::string& text, const std::string& where) {
   json doc;
   try {
     doc = json::parse(text);
   } catch (const json::parse_error& e) {
-    throw std::runtime_error(path.string() + ": not valid JSON: " + e.what());
+    throw std::runtime_error(where + ": not valid JSON: " + e.what());
   }
-  const EntryReader top(doc, path.string());
+  const EntryReader top(doc, where);
   if (top.string("format") != "xmogen-species")
-    throw std::runtime_error(path.string() + ": field 'format' must be \"xmogen-species\"");
+    throw std::runtime_error(where + ": field 'format' must be \"xmogen-species\"");
   const double version = top.number("version");
   if (version != kFormatVersion)
-    throw std::runtime_error(path.string() + ": format version " + std::to_string(int(version)) +
+    throw std::runtime_error(where + ": format version " + std::to_string(int(version)) +
                              " is not supported (this build reads version " +
                              std::to_string(kFormatVersion) + ")");
   const json& list = top.field("species");
   if (!list.is_array() || list.empty())
-    throw std::runtime_error(path.string() + ": field 'species' must be a non-empty array");
+    throw std::runtime_error(where + ": field 'species' must be a non-empty array");
   std::vector<Species> rows;
   std::set<std::string> ids;
   for (size_t i = 0; i < list.size(); ++i) {
-    Species s = parseSpecies(list[i], path.string() + ": species[" + std::to_string(i) + "]");
+    Species s = parseSpecies(list[i], where + ": species[" + std::to_string(i) + "]");
     if (!ids.insert(s.id).second)
-      throw std::runtime_error(path.string() + ": species[" + std::to_string(i) + "]: id '" + s.id +
+      throw std::runtime_error(where + ": species[" + std::to_string(i) + "]: id '" + s.id +
                                "' appears twice");
     rows.push_back(std::move(s));
   }

@@ -18,6 +18,8 @@ class SpeciesTable {
   // Reads and validates a species.json. Throws std::runtime_error naming the file, the entry
   // and the field that is wrong, and what was expected.
   static SpeciesTable load(const std::filesystem::path& path);
+  // The same rules for JSON text (a bundle manifest's table); `where` names it in messages.
+  static SpeciesTable parse(const std::string& text, const std::string& where);
   // Writes atomically (temporary file + rename).
   void save(const std::filesystem::path& path) const;
 

@@ -84,13 +84,17 @@ class Section {
 }  // namespace
 
 ModelConfig loadModelConfig(const std::filesystem::path& path) {
+  return parseModelConfig(readFile(path), path.string());
+}
+
+ModelConfig parseModelConfig(const std::string& text, const std::string& where) {
   json doc;
   try {
-    doc = json::parse(readFile(path));
+    doc = json::parse(text);
   } catch (const json::parse_error& e) {
-    throw std::runtime_error(path.string() + ": not valid JSON: " + e.what());
+    throw std::runtime_error(where + ": not valid JSON: " + e.what());
   }
-  const std::string f = path.string();
+  const std::string& f = where;
   if (!doc.is_object() || !doc.contains("name") || !doc["name"].is_string())
     throw std::runtime_error(f + ": name: expected the config's name as a string");
   static const std::set<std::string> kSections{"name",   "text", "cgae",  "ae",    "mcm",

@@ -102,6 +102,8 @@ struct ModelConfig {
 
 // Throws std::runtime_error "<file>: <field>: <problem>".
 ModelConfig loadModelConfig(const std::filesystem::path& path);
+// The same rules for JSON text (a bundle manifest's config); `where` names it in messages.
+ModelConfig parseModelConfig(const std::string& text, const std::string& where);
 // resources/configs/NAME.json; an unknown name lists the configs that exist.
 ModelConfig builtinModelConfig(const std::string& name);
 // The config as JSON text (stored in bundle manifests).
