@@ -9,6 +9,13 @@
 // mask, FFN (pre-norm, sinusoidal positions). hidden() returns the states of the L motion
 // positions only.
 //
+// The T-pose token sees the pose with its scale made explicit: the 75 joint coordinates relative
+// to the pelvis divided by the pose's height h (max y; restPose puts the lowest joint at y = 0),
+// plus log h, so Linear(76 -> width) learns proportions and size separately (a cat and a
+// giraffe differ by 5x in size, which raw metres would make the proportions' scale).
+// Positions: sinusoidal, p at position 0 and z_i at position i (also without the T-pose token).
+// Ablations (MTransConfig): use_tpose false drops p; use_words false keeps s alone as memory.
+//
 // Flow convention (rectified flow): z_tau = (1 - tau) * n + tau * z with n ~ N(0, I); tau = 0 is
 // noise, tau = 1 is data; the head predicts v(z_tau, tau, h) with target z - n; the one-step
 // clean estimate is z_tau + (1 - tau) * v.
@@ -23,7 +30,9 @@
 #include <vector>
 
 #include "core/skeleton.h"
+#include "models/flow_head.h"
 #include "models/model_config.h"
+#include "models/mtrans_block.h"
 #include "models/text_encoder.h"
 
 namespace xmogen {
@@ -74,10 +83,23 @@ class XMoGenGeneratorImpl : public torch::nn::Module {
   torch::Tensor velocity(const torch::Tensor& z_tau, const torch::Tensor& tau,
                          const torch::Tensor& h);
 
+  // Submodules and buffers below are the implementation's business (models/generator.cpp); the
+  // public interface above is what other files may rely on.
  private:
-  int64_t latent_dim_, width_;
-  // Submodules and buffers: the implementation's business (models/generator.cpp); the public
-  // interface above is what other files may rely on.
+  // (B, Lw, text_width) memory input and (B, Lw) padding -> per-block keys and values.
+  TextMemory project(const torch::Tensor& memory, const torch::Tensor& padding);
+
+  int64_t latent_dim_, width_, text_width_;
+  bool use_words_, use_tpose_;
+  torch::nn::Linear tpose_in_{nullptr};  // 76 T-pose features -> width (absent without use_tpose)
+  torch::nn::Linear token_in_{nullptr};  // d -> width
+  torch::Tensor mask_token_;             // (d,) [M], in the normalised latent space
+  torch::Tensor null_text_;              // (1, 1, text_width): the null condition's memory token
+  torch::nn::LayerNorm memory_norm_{nullptr};
+  torch::nn::ModuleList blocks_{nullptr};  // MTransBlock
+  torch::nn::LayerNorm final_norm_{nullptr};
+  FlowHead head_{nullptr};
+  torch::Tensor latent_mean_, latent_std_;  // (d,) buffers
 };
 TORCH_MODULE(XMoGenGenerator);
 

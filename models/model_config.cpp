@@ -64,6 +64,14 @@ class Section {
     }
     return *this;
   }
+  Section& boolean(const char* key, bool* out) {
+    if (const json* v = get(key)) {
+      if (!v->is_boolean())
+        throw std::runtime_error(where_ + "." + key + ": expected true or false");
+      *out = v->get<bool>();
+    }
+    return *this;
+  }
   void divisible(const char* width_key, int width, const char* heads_key, int heads) const {
     if (width % heads != 0)
       throw std::runtime_error(where_ + ": " + width_key + " (" + std::to_string(width) +
@@ -130,6 +138,7 @@ ModelConfig loadModelConfig(const std::filesystem::path& path) {
     s.positive("width", &c.mtrans.width).positive("layers", &c.mtrans.layers);
     s.positive("heads", &c.mtrans.heads).positive("ffn", &c.mtrans.ffn);
     s.nonNegative("dropout", &c.mtrans.dropout, 1).nonNegative("cond_drop", &c.mtrans.cond_drop, 1);
+    s.boolean("use_words", &c.mtrans.use_words).boolean("use_tpose", &c.mtrans.use_tpose);
     s.divisible("width", c.mtrans.width, "heads", c.mtrans.heads);
   }
   {
@@ -209,7 +218,9 @@ std::string modelConfigJson(const ModelConfig& c) {
                  {"heads", c.mtrans.heads},
                  {"ffn", c.mtrans.ffn},
                  {"dropout", c.mtrans.dropout},
-                 {"cond_drop", c.mtrans.cond_drop}}},
+                 {"cond_drop", c.mtrans.cond_drop},
+                 {"use_words", c.mtrans.use_words},
+                 {"use_tpose", c.mtrans.use_tpose}}},
                {"flow",
                 {{"width", c.flow.width},
                  {"blocks", c.flow.blocks},

@@ -57,6 +57,10 @@ struct MTransConfig {
   int ffn = 1024;
   double dropout = 0.1;
   double cond_drop = 0.1;  // text -> null for classifier-free guidance
+  // Ablations (issue 5); the defaults are the method. use_words false: the text memory is the
+  // sentence feature s alone; use_tpose false: no T-pose token in the sequence.
+  bool use_words = true;
+  bool use_tpose = true;
 };
 
 struct FlowHeadConfig {

@@ -1,0 +1,205 @@
+#include "models/gen_training.h"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace xmogen {
+
+namespace {
+
+// MaskGIT/MARDM's split of the masked tokens: 10% noise, 88% [M], 2% kept.
+constexpr double kNoiseFraction = 0.10;
+constexpr double kKeepFraction = 0.02;
+
+bool isFrozen(torch::nn::Module& module) {
+  if (module.is_training()) return false;
+  for (const torch::Tensor& p : module.parameters())
+    if (p.requires_grad()) return false;
+  return true;
+}
+
+// (B, L) bool: per row max(1, ceil(cos(pi/2 u) L)) positions, chosen uniformly.
+torch::Tensor drawMask(int64_t batch, int64_t length, torch::Generator& rng) {
+  const torch::Tensor u = torch::rand({batch}, rng);
+  const torch::Tensor counts =
+      torch::ceil(torch::cos(u * (M_PI / 2)) * length).clamp(1, length).to(torch::kInt64);
+  const torch::Tensor order =
+      torch::rand({batch, length}, rng).argsort(/*dim=*/1, /*descending=*/false);
+  const torch::Tensor first = torch::arange(length).unsqueeze(0) < counts.unsqueeze(1);
+  return torch::zeros({batch, length}, torch::kBool).scatter(1, order, first);
+}
+
+}  // namespace
+
+GeneratorLoss generatorLoss(XMoGenGenerator& generator, Mcm& mcm, const torch::Tensor& latents,
+                            const torch::Tensor& tpose, const TextFeatures& text,
+                            const torch::Tensor& bones, const ModelConfig& config,
+                            torch::Generator& rng, const torch::Tensor& no_text) {
+  const int64_t d = generator->latentDim();
+  if (!latents.defined() || latents.dim() != 3 || latents.size(2) != d || latents.size(1) < 1)
+    throw std::invalid_argument("generatorLoss: expected latents of shape (B, L, " +
+                                std::to_string(d) + ")");
+  const int64_t batch = latents.size(0), length = latents.size(1);
+  if (!bones.defined() || bones.sizes() != torch::IntArrayRef({batch, kNumBones}))
+    throw std::invalid_argument("generatorLoss: expected bones of shape (" + std::to_string(batch) +
+                                ", 24)");
+  if (!isFrozen(*mcm))
+    throw std::invalid_argument(
+        "generatorLoss: the MCM must be frozen (eval mode, requires_grad false: freezeModule)");
+
+  // Draws in a fixed order: mask, corruption kind, noise tokens, condition drop, flow draws.
+  const torch::Tensor masked = drawMask(batch, length, rng);
+  const torch::Tensor kind = torch::rand({batch, length}, rng);
+  const torch::Tensor noise_tokens = torch::randn({batch, length, d}, rng);
+  torch::Tensor drop = torch::rand({batch}, rng) < config.mtrans.cond_drop;
+  if (no_text.defined()) drop = drop.logical_or(no_text);
+
+  const torch::Tensor noised = masked.logical_and(kind < kNoiseFraction);
+  const torch::Tensor with_m =
+      masked.logical_and(kind >= kNoiseFraction).logical_and(kind < 1.0 - kKeepFraction);
+  const torch::Tensor input = torch::where(noised.unsqueeze(-1), noise_tokens, latents);
+  const torch::Tensor h =
+      generator->hidden(input, with_m, tpose, generator->encodeText(text, drop));
+
+  // Every masked token, `draws` times; the hidden states are repeated, not recomputed.
+  const int64_t draws = config.flow.draws;
+  const torch::Tensor h_masked = h.index({masked});  // (N, width), row-major over (B, L)
+  const torch::Tensor z = latents.index({masked});   // (N, d)
+  const int64_t n = z.size(0);
+  const torch::Tensor tau = torch::rand({draws * n}, rng);
+  const torch::Tensor noise = torch::randn({draws * n, d}, rng);
+  const torch::Tensor z_rep = z.repeat({draws, 1});
+  const torch::Tensor z_tau = (1 - tau).unsqueeze(1) * noise + tau.unsqueeze(1) * z_rep;
+  const torch::Tensor v = generator->velocity(z_tau, tau, h_masked.repeat({draws, 1}));
+
+  GeneratorLoss out;
+  out.flow = torch::mse_loss(v, z_rep - noise);
+  if (config.flow.guide_weight > 0) {
+    const torch::Tensor estimate =
+        z_tau.slice(0, 0, n) + (1 - tau.slice(0, 0, n)).unsqueeze(1) * v.slice(0, 0, n);
+    torch::Tensor zhat = latents.detach().clone();
+    zhat.index_put_({masked}, estimate);  // autograd records the in-place write
+    out.guide = mcm->loss(generator->denormalizeLatents(zhat), bones);
+    out.total = out.flow + config.flow.guide_weight * out.guide;
+  } else {
+    out.guide = torch::zeros({});
+    out.total = out.flow;
+  }
+  return out;
+}
+
+std::pair<torch::Tensor, torch::Tensor> latentStatistics(MotionAe& ae, const MotionData& data) {
+  torch::NoGradGuard no_grad;
+  const bool was_training = ae->is_training();
+  ae->eval();
+  std::vector<torch::Tensor> all;
+  for (size_t i = 0; i < data.size(); ++i) {
+    if (data.item(i).rows() < 4) continue;
+    all.push_back(ae->encode(data.wholeClip(i).features).flatten(0, 1));
+  }
+  if (was_training) ae->train();
+  if (all.empty()) throw std::runtime_error("latentStatistics: no clip of at least 4 feature rows");
+  const torch::Tensor z = torch::cat(all);
+  return {z.mean(0), z.std(0, /*unbiased=*/false).clamp_min(1e-4)};
+}
+
+std::vector<BodyPlan> speciesPlans(const MotionData& data, const SpeciesTable& species) {
+  std::vector<BodyPlan> plans;
+  for (const std::string& id : data.speciesIds()) {
+    const Species* s = species.find(id);
+    if (!s) throw std::runtime_error("speciesPlans: species '" + id + "' is not in the table");
+    plans.push_back(s->plan);
+  }
+  return plans;
+}
+
+std::map<std::string, double> genTrainStep(GenTrainContext& ctx) {
+  if (!ctx.text || !ctx.data || !ctx.generator || !ctx.ae || !ctx.mcm)
+    throw std::invalid_argument("genTrainStep: the context lacks a model, the tower or the data");
+  freezeModule(*ctx.ae);
+  freezeModule(*ctx.mcm);
+  const TrainConfig& train = ctx.config.train;
+  const Batch batch = ctx.data->sampleBatch(train.batch, train.window_frames, ctx.rng);
+  const int64_t rows = batch.size();
+
+  torch::Tensor latents;
+  {
+    torch::NoGradGuard no_grad;
+    latents = ctx.generator->normalizeLatents(ctx.ae->encode(batch.features));
+  }
+  std::vector<BodyPlan> plans;
+  for (int64_t i = 0; i < rows; ++i)
+    plans.push_back(ctx.plans.at(batch.species[i].item<int64_t>()));
+  const torch::Tensor tpose = tposeTensor(batch.bones, plans);
+
+  // Captions of the rows that have one; the others get zeros, full padding and the null text.
+  std::vector<std::string> captions;
+  std::vector<int64_t> captioned;
+  torch::Tensor no_text = torch::ones({rows}, torch::kBool);
+  for (int64_t i = 0; i < rows; ++i) {
+    if (batch.captions[i] < 0) continue;
+    captions.push_back(ctx.data->item(batch.clips[i]).captions.at(batch.captions[i]).text);
+    captioned.push_back(i);
+    no_text[i] = false;
+  }
+  const int64_t width = ctx.text->width();
+  TextFeatures text;
+  if (captioned.size() == static_cast<size_t>(rows)) {
+    text = ctx.text->encode(captions);
+  } else {
+    const TextFeatures some = captions.empty() ? TextFeatures{} : ctx.text->encode(captions);
+    const int64_t words = captions.empty() ? 1 : some.words.size(1);
+    text.sentence = torch::zeros({rows, width});
+    text.words = torch::zeros({rows, words, width});
+    text.padding = torch::ones({rows, words}, torch::kBool);
+    if (!captions.empty()) {
+      const torch::Tensor index = torch::tensor(captioned, torch::kInt64);
+      text.sentence.index_copy_(0, index, some.sentence);
+      text.words.index_copy_(0, index, some.words);
+      text.padding.index_copy_(0, index, some.padding);
+    }
+  }
+
+  ctx.generator->train();
+  const GeneratorLoss loss = generatorLoss(ctx.generator, ctx.mcm, latents, tpose, text,
+                                           batch.bones, ctx.config, ctx.rng, no_text);
+  loss.total.backward();
+  const double total = loss.total.item<double>();
+  if (!std::isfinite(total))
+    throw std::runtime_error("generator training: the loss is not finite (" +
+                             std::to_string(total) + "); lower the learning rate");
+  return {
+      {"loss", total}, {"flow", loss.flow.item<double>()}, {"guide", loss.guide.item<double>()}};
+}
+
+TrainHistory trainGenerator(XMoGenGenerator& generator, MotionAe& ae, Mcm& mcm,
+                            const TextTower& text, const MotionData& data,
+                            const std::vector<BodyPlan>& plans, const ModelConfig& config,
+                            int steps, uint64_t seed) {
+  if (steps <= 0)
+    throw std::runtime_error("trainGenerator: expected a positive step count, got " +
+                             std::to_string(steps));
+  freezeModule(*ae);
+  freezeModule(*mcm);
+  const auto [mean, std] = latentStatistics(ae, data);
+  generator->setLatentStatistics(mean, std);
+  GenTrainContext ctx{generator, ae, mcm, &text, &data, plans, config, makeGenerator(seed)};
+  auto optimizer = makeAdamW(generator->parameters(), config.train);
+  TrainHistory history;
+  const auto start = std::chrono::steady_clock::now();
+  for (int step = 0; step < steps; ++step) {
+    setLearningRate(*optimizer, learningRateAt(config.train, step, steps));
+    optimizer->zero_grad();
+    history.loss.push_back(genTrainStep(ctx).at("loss"));
+    if (config.train.grad_clip > 0)
+      torch::nn::utils::clip_grad_norm_(generator->parameters(), config.train.grad_clip);
+    optimizer->step();
+  }
+  history.seconds_per_step =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / steps;
+  generator->eval();
+  return history;
+}
+
+}  // namespace xmogen
