@@ -22,7 +22,12 @@
 //
 // Text memory: the cross-attention keys and values of every block depend on the text only, so a
 // generation computes them once (encodeText) and every iteration of the Sampler reuses them.
-// The null condition of classifier-free guidance is one learned memory token per block input.
+// The memory is [s; W] (s first, never padded, so every row has a key), LayerNorm-ed, then
+// projected by each block's own K and V Linear. The null condition of classifier-free guidance
+// is one learned token in the text-feature space (memory length 1), projected the same way; a
+// row dropped in encodeText is that token followed by padding, which attends exactly as
+// nullText() does. Attention gives padded keys zero weight, and a row with no attended key at
+// all a zero output (never NaN).
 #pragma once
 
 #include <torch/torch.h>
@@ -65,16 +70,18 @@ class XMoGenGeneratorImpl : public torch::nn::Module {
   torch::Tensor normalizeLatents(const torch::Tensor& z) const;    // (..., d)
   torch::Tensor denormalizeLatents(const torch::Tensor& z) const;  // (..., d)
 
-  // Text memory of a batch. `drop` (B,) bool, optional: rows that get the null condition
-  // (condition dropout in training). Differentiable in the text features (they are frozen, but
-  // the projections are trained).
+  // Text memory of a batch (Lw = 1 + words, or 1 without use_words). `drop` (B,) bool,
+  // optional: rows that get the null condition (condition dropout in training).
+  // Differentiable in the text features (they are frozen, but the projections are trained).
   TextMemory encodeText(const TextFeatures& text, const torch::Tensor& drop = {});
-  // The null condition for `batch` rows.
+  // The null condition for `batch` rows (Lw = 1).
   TextMemory nullText(int64_t batch);
 
   // tokens (B, L, d) normalised latents; masked (B, L) bool, true where the [M] token replaces
-  // the token; tpose (B, 25, 3) metres; valid (B, L) bool, optional, false at padding positions of
-  // a batch of different lengths (not attended as keys). Returns (B, L, width).
+  // the token; tpose (B, 25, 3) metres (may be undefined without use_tpose); valid (B, L) bool,
+  // optional, false at padding positions of a batch of different lengths (not attended as keys;
+  // their own outputs are meaningless). Returns (B, L, width). std::invalid_argument naming the
+  // argument for a wrong shape or dtype.
   torch::Tensor hidden(const torch::Tensor& tokens, const torch::Tensor& masked,
                        const torch::Tensor& tpose, const TextMemory& memory,
                        const torch::Tensor& valid = {});

@@ -2,7 +2,11 @@
 
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 
 #include "models/ae_test_helpers.h"
@@ -254,7 +258,7 @@ TrainHistory trainTiny(const ModelConfig& config, int steps, uint64_t seed) {
 
 }  // namespace
 
-TEST_CASE("generator training: the loss falls by half; the same seed repeats the history",
+TEST_CASE("generator training: the loss falls by half and the same seed repeats the history",
           "[generator][training]") {
   const GenFixture& f = genFixture();
   const TrainHistory h = trainTiny(f.config, f.config.train.gen_steps, 11);
@@ -288,8 +292,9 @@ TEST_CASE("generator loss: the MCM guidance alone sends gradient into the genera
   XMoGenGenerator g(c, f.tower->width());
   MotionAe ae = f.ae;
   Mcm mcm = f.mcm;
-  const auto [mean, std] = latentStatistics(ae, *f.train);
-  g->setLatentStatistics(mean, std);
+  // A few steps first: the head's zero-initialised gates and output layer (DiT) pass no
+  // gradient to anything below them at step 0. trainGenerator also sets the latent statistics.
+  trainGenerator(g, ae, mcm, *f.tower, *f.train, f.plans, c, 5, 4);
   // One batch, by hand.
   torch::Generator rng = makeGenerator(4);
   const Batch batch = f.train->sampleBatch(8, c.train.window_frames, rng);
@@ -312,8 +317,12 @@ TEST_CASE("generator loss: the MCM guidance alone sends gradient into the genera
   GeneratorLoss loss = generatorLoss(g, mcm, latents, tpose, text, batch.bones, c, rng);
   REQUIRE(loss.guide.requires_grad());
   CHECK(torch::allclose(loss.total, loss.flow + 0.5 * loss.guide));
+  for (torch::Tensor& p : mcm->parameters()) p.mutable_grad().reset();  // left by its training
+  g->zero_grad();
   loss.guide.backward();
-  for (const auto& name : {"head.output.weight", "head.input.weight", "token_in.weight"}) {
+  // The head and, through h, M-Trans down to its input layer.
+  for (const auto& name : {"head.output.weight", "head.blocks.0.fc1.weight", "head.input.weight",
+                           "blocks.0.qkv.weight", "token_in.weight", "mask_token"}) {
     INFO(name);
     const torch::Tensor grad = g->named_parameters()[name].grad();
     REQUIRE(grad.defined());
@@ -332,4 +341,25 @@ TEST_CASE("generator loss: the MCM guidance alone sends gradient into the genera
   Mcm live = makeMcm(c.mcm, ae, *f.train);
   CHECK_THROWS_WITH(generatorLoss(g, live, latents, tpose, text, batch.bones, c, r1),
                     Catch::Contains("frozen"));
+}
+
+TEST_CASE("generator config: mtrans.use_words and use_tpose are booleans, on by default",
+          "[generator]") {
+  const ModelConfig c = builtinModelConfig("default");
+  CHECK(c.mtrans.use_words);
+  CHECK(c.mtrans.use_tpose);
+  const std::filesystem::path path = std::filesystem::temp_directory_path() /
+                                     ("xmogen_gen_config_" + std::to_string(::getpid()) + ".json");
+  const auto write = [&](const std::string& mtrans) {
+    std::ofstream(path) << R"({"name": "x", "mtrans": )" << mtrans << "}";
+  };
+  write(R"({"use_words": false, "use_tpose": false})");
+  const ModelConfig off = loadModelConfig(path);
+  CHECK(!off.mtrans.use_words);
+  CHECK(!off.mtrans.use_tpose);
+  CHECK(modelConfigJson(off).find("\"use_tpose\": false") != std::string::npos);
+  write(R"({"use_words": 0})");
+  CHECK_THROWS_WITH(loadModelConfig(path),
+                    Catch::Contains("mtrans.use_words: expected true or false"));
+  std::filesystem::remove(path);
 }
