@@ -83,6 +83,7 @@ CgaeImpl::CgaeImpl(const CgaeConfig& config, uint64_t seed) : config_(config) {
   anchors_ = register_buffer("anchors", torch::zeros({0, kSpeciesConditionDim}));
   anchor_prior_ = register_buffer("anchor_prior", torch::zeros({0, kNumJoints}));
   kernel_tau_ = register_buffer("kernel_tau", torch::zeros({}));
+  kernel_shrink_ = register_buffer("kernel_shrink", torch::zeros({}));
   dec_prior_ = register_module("dec_prior", torch::nn::Linear(2, h));
   dec_layers_ = register_module("dec_layers", torch::nn::ModuleList());
   for (int i = 0; i < config.layers; ++i) dec_layers_->push_back(GraphConv(h, h));
@@ -116,7 +117,7 @@ void CgaeImpl::setBoneStatistics(const torch::Tensor& log_mean, const torch::Ten
 }
 
 void CgaeImpl::setConditionAnchors(const torch::Tensor& anchors, const torch::Tensor& anchor_bones,
-                                   double tau) {
+                                   double tau, double shrink) {
   TORCH_CHECK(anchors.dim() == 2 && anchors.size(1) == kSpeciesConditionDim,
               "Cgae::setConditionAnchors: expected anchors (K, 256), got ", anchors.sizes());
   TORCH_CHECK(anchor_bones.dim() == 2 && anchor_bones.size(0) == anchors.size(0) &&
@@ -124,6 +125,7 @@ void CgaeImpl::setConditionAnchors(const torch::Tensor& anchors, const torch::Te
               "Cgae::setConditionAnchors: expected anchor bones (K, 24), got ",
               anchor_bones.sizes());
   TORCH_CHECK(std::isfinite(tau) && tau > 0, "Cgae::setConditionAnchors: expected tau > 0");
+  TORCH_CHECK(shrink >= 0 && shrink <= 1, "Cgae::setConditionAnchors: expected shrink in [0, 1]");
   const auto b = anchor_bones.to(torch::kFloat32);
   const auto exists = existingBoneMask(b);
   const auto normalised = exists * (torch::log(b.clamp_min(1e-6)) - log_mean_) / log_std_;
@@ -134,6 +136,13 @@ void CgaeImpl::setConditionAnchors(const torch::Tensor& anchors, const torch::Te
   anchors_.set_data(anchors.to(torch::kFloat32).contiguous().clone());
   anchor_prior_.set_data(torch::cat({tail, normalised}, 1).contiguous());
   kernel_tau_.set_data(torch::full({}, tau, torch::kFloat32));
+  kernel_shrink_.set_data(torch::full({}, shrink, torch::kFloat32));
+}
+
+void CgaeImpl::reserveAnchors(int64_t count) {
+  TORCH_CHECK(count >= 0, "Cgae::reserveAnchors: expected count >= 0");
+  anchors_.set_data(torch::zeros({count, kSpeciesConditionDim}));
+  anchor_prior_.set_data(torch::zeros({count, kNumJoints}));
 }
 
 torch::Tensor CgaeImpl::conditionKernel(const torch::Tensor& c) const {
@@ -141,8 +150,12 @@ torch::Tensor CgaeImpl::conditionKernel(const torch::Tensor& c) const {
   const auto cosine = torch::matmul(c, anchors_.t());
   const auto same = cosine > 1.0 - 1e-5;
   const auto exact = torch::where(same, torch::zeros_like(cosine), torch::full_like(cosine, -1e9));
-  const auto logits = torch::where(same.any(1, true), exact, kernel_tau_ * cosine);
-  return torch::softmax(logits, 1);
+  const auto exact_row = same.any(1, true);
+  const auto logits = torch::where(exact_row, exact, kernel_tau_ * cosine);
+  const auto soft = torch::softmax(logits, 1);
+  // Shrinkage toward the mean anchor applies to new names only: a seen name keeps its own anchor.
+  const auto shrunk = (1 - kernel_shrink_) * soft + kernel_shrink_ / anchors_.size(0);
+  return torch::where(exact_row, soft, shrunk);
 }
 
 torch::Tensor CgaeImpl::speciesPrior(const torch::Tensor& c) const {

@@ -67,18 +67,25 @@ struct CgaeImpl : torch::nn::Module {
   // The decoder reads c through a species kernel over anchors a_k, the training species'
   // condition vectors (K, 256) with their reference bones (K, 24, metres):
   //   phi(c) = one-hot of the anchor identical to c (cos > 1 - 1e-5) when there is one,
-  //            else softmax_k(tau * c . a_k);
+  //            else (1 - shrink) softmax_k(tau * c . a_k) + shrink / K;
   // and every node gets the phi-mixed anchors' normalised log-length of its bone and the
   // phi-weighted share of anchors with a tail. The network predicts a correction to that prior
   // (zero at initialisation) and the within-species variation from z. Why: with 60 species in a
   // 256-d space a decoder that reads c directly memorises each species through its own leaf
   // synset and extrapolates arbitrarily for a new one (measured: it mapped the held-out okapi
   // onto giraffe, worse than the mean species). Kernel regression in WordNet space blends a new
-  // name's relatives instead (okapi: giraffe, moose, deer), while a seen name gets its own
-  // anchor exactly. tau sets the kernel width (cosine 0.9 vs 0.7 -> weight ratio exp(0.2 tau)).
+  // name's relatives instead, while a seen name gets its own anchor exactly. (With the width
+  // chosen honestly, by leave-one-species-out, the blend for okapi is still mostly giraffe:
+  // see tests/models/cgae_test.cpp.) tau sets the kernel width (cosine 0.9 vs 0.7 -> weight ratio
+  // exp(0.2 tau)); shrink in [0, 1] pulls a new name's blend toward the mean of all anchors
+  // (shrinkage of the kernel estimate: a new name whose closest relative is misleading still lands
+  // near an average animal). trainCgae chooses both by leave-one-species-out (cgae_training.h).
   // Call after setBoneStatistics. Until called the decoder ignores c.
   void setConditionAnchors(const torch::Tensor& anchors, const torch::Tensor& anchor_bones,
-                           double tau);
+                           double tau, double shrink = 0.0);
+  // Zero anchors of the given count, so that a saved model with that many anchors loads into this
+  // one (Bundle::loadInto checks shapes; the count is dim 0 of the saved tensor "anchors").
+  void reserveAnchors(int64_t count);
   // phi(c): (B, K) kernel weights over the anchors; (B, 0) when no anchors are set.
   torch::Tensor conditionKernel(const torch::Tensor& c) const;
   // phi(c) @ anchor prior: (B, 25) = [tail share, normalised log-length of bones 1..24].
@@ -115,9 +122,10 @@ struct CgaeImpl : torch::nn::Module {
   torch::nn::Linear enc_input_{nullptr}, enc_cond_{nullptr}, enc_out_{nullptr};
   torch::nn::ModuleList enc_layers_{nullptr};
   torch::nn::Linear dec_identity_{nullptr}, dec_latent_{nullptr};
-  torch::Tensor anchors_;       // (K, 256) buffer
-  torch::Tensor anchor_prior_;  // (K, 25) buffer: normalised log-lengths per node, tail flag
-  torch::Tensor kernel_tau_;    // scalar buffer
+  torch::Tensor anchors_;        // (K, 256) buffer
+  torch::Tensor anchor_prior_;   // (K, 25) buffer: normalised log-lengths per node, tail flag
+  torch::Tensor kernel_tau_;     // scalar buffer
+  torch::Tensor kernel_shrink_;  // scalar buffer
   torch::nn::Linear dec_prior_{nullptr};
   torch::nn::ModuleList dec_layers_{nullptr};
   torch::nn::Linear dec_length_{nullptr}, dec_tail_{nullptr};

@@ -14,32 +14,6 @@ namespace xmogen {
 
 namespace {
 
-// Kernel width by leave-one-species-out over the training species: each species' log bone
-// lengths predicted from the others (softmax of tau * cosine of their condition vectors);
-// the tau with the smallest mean absolute log error over existing bones wins. The held-out
-// species play no part, so their evaluation stays honest.
-double chooseKernelTau(const torch::Tensor& conditions, const torch::Tensor& bones) {
-  torch::NoGradGuard no_grad;
-  const auto c = conditions / conditions.norm(2, 1, true).clamp_min(1e-12);
-  const auto cosine = c.matmul(c.t());
-  const auto exists = (bones > 1e-6).to(torch::kFloat32);
-  const auto log_b = torch::log(bones.clamp_min(1e-6)) * exists;
-  const auto self = torch::eye(bones.size(0), torch::kBool);
-  double best_tau = 8.0, best_err = std::numeric_limits<double>::infinity();
-  for (double tau : {2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0, 16.0, 24.0}) {
-    const auto w = torch::softmax((cosine * tau).masked_fill(self, -1e9), 1);
-    // Predicted log length per bone from the bones that exist in the neighbours.
-    const auto num = w.matmul(log_b), den = w.matmul(exists).clamp_min(1e-9);
-    const auto err = ((num / den - log_b).abs() * exists).sum() / exists.sum().clamp_min(1);
-    const double e = err.item<double>();
-    if (e < best_err) {
-      best_err = e;
-      best_tau = tau;
-    }
-  }
-  return best_tau;
-}
-
 struct TrainingSpecies {
   const Species* species;
   std::vector<float> condition;  // c of its WordNet lemma
@@ -78,6 +52,53 @@ BoneLengths meanBones(const std::vector<const Species*>& rows) {
 }
 
 }  // namespace
+
+CgaeKernelChoice chooseSpeciesKernel(const torch::Tensor& anchors,
+                                     const torch::Tensor& anchor_bones,
+                                     const torch::Tensor& log_mean, const torch::Tensor& log_std,
+                                     double tau_given, double shrink_given) {
+  TORCH_CHECK(anchors.dim() == 2 && anchors.size(0) >= 2 && anchor_bones.size(0) == anchors.size(0),
+              "chooseSpeciesKernel: expected >= 2 anchors with one bone row each");
+  torch::NoGradGuard no_grad;
+  const int64_t k = anchors.size(0);
+  const auto bones = anchor_bones.to(torch::kFloat32);
+  const auto exists = existingBoneMask(bones);
+  const auto log_b = torch::log(bones.clamp_min(1e-6));
+  const auto normalised = exists * (log_b - log_mean) / log_std;
+  const auto tail = exists.select(1, kTail1 - 1).unsqueeze(1);
+  const auto prior_table = torch::cat({tail, normalised}, 1);  // as Cgae's anchor prior
+  const auto tail_bones = tailBoneMask();
+  const auto mirror = mirrorBoneIndex();
+  const auto cosine = anchors.matmul(anchors.t());
+  const auto self = torch::eye(k, torch::kBool);
+  const auto others = (1 - torch::eye(k)) / static_cast<double>(k - 1);
+  // The decoder's prior of each species from the others, in metres, against its reference.
+  const auto looError = [&](double tau, double shrink) {
+    auto w = torch::softmax((cosine * tau).masked_fill(self, -1e9), 1);
+    w = (1 - shrink) * w + shrink * others;
+    const auto prior = w.matmul(prior_table);
+    auto lb = log_mean + log_std * prior.slice(1, 1);
+    lb = 0.5 * (lb + lb.index_select(1, mirror));
+    const auto has_tail = (prior.select(1, 0) > 0.5).to(torch::kFloat32).unsqueeze(1);
+    const auto predicted = torch::exp(lb) * (1 - tail_bones + tail_bones * has_tail);
+    return (predicted - bones).abs().mean().item<double>();
+  };
+  std::vector<double> taus{1, 2, 3, 4, 6, 8, 10, 12, 16, 20, 24, 32, 48, 64};
+  std::vector<double> shrinks{0, 0.05, 0.1, 0.2, 0.3, 0.5};
+  if (tau_given > 0) taus = {tau_given};
+  if (shrink_given >= 0) shrinks = {shrink_given};
+  CgaeKernelChoice best;
+  best.loo_mae_m = std::numeric_limits<double>::infinity();
+  for (double tau : taus)
+    for (double shrink : shrinks) {
+      const double e = looError(tau, shrink);
+      if (e < best.loo_mae_m) best = {tau, shrink, e, 0};
+    }
+  // Mean of the other species, in metres (the baseline the held-out test compares against).
+  const auto mean_others = others.matmul(bones);
+  best.loo_mean_species_mae_m = (mean_others - bones).abs().mean().item<double>();
+  return best;
+}
 
 BoneLengths sampleIndividual(const Species& species, Rng& rng, double scale_sd, double bone_sd) {
   const double scale = std::max(0.5, rng.normal(1.0, scale_sd));
@@ -138,9 +159,14 @@ CgaeTrainingHistory trainCgae(Cgae& model, const SpeciesTable& table,
     }
     const auto anchor_table = torch::stack(anchors);
     const auto reference_bones = bonesTensor(reference);
-    history.kernel_tau = options.kernel_tau > 0 ? options.kernel_tau
-                                                : chooseKernelTau(anchor_table, reference_bones);
-    model->setConditionAnchors(anchor_table, reference_bones, history.kernel_tau);
+    const CgaeKernelChoice kernel =
+        chooseSpeciesKernel(anchor_table, reference_bones, model->log_mean_, model->log_std_,
+                            options.kernel_tau, options.kernel_shrink);
+    history.kernel_tau = kernel.tau;
+    history.kernel_shrink = kernel.shrink;
+    history.loo_mae_m = kernel.loo_mae_m;
+    history.loo_mean_species_mae_m = kernel.loo_mean_species_mae_m;
+    model->setConditionAnchors(anchor_table, reference_bones, kernel.tau, kernel.shrink);
   }
   model->train();
   torch::optim::AdamW optimizer(

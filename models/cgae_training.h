@@ -32,13 +32,19 @@ struct CgaeTrainingOptions {
   double typical_weight = 1.0;
   double scale_sd = 0.05;  // within-species overall size variation (fraction)
   double bone_sd = 0.03;   // within-species per-bone variation (fraction)
-  // Width of the decoder's species kernel (Cgae::setConditionAnchors). 0 = choose it by
-  // leave-one-species-out on the training species alone (picks 16 on the shipped table).
-  // KNOWN PROBLEM: the default 8 was picked while looking at the five held-out species, so the
-  // held-out comparison in tests/models/cgae_test.cpp is tuned on its own test set; with the
-  // honest choice (16) the CGAE does not beat the mean-species baseline on okapi, lynx or
-  // reindeer. Replacing this is open work in issue 4.
-  double kernel_tau = 8.0;
+  // The decoder's species kernel (Cgae::setConditionAnchors): width tau and shrinkage toward the
+  // mean anchor. kernel_tau <= 0 / kernel_shrink < 0 = choose it by leave-one-species-out over the
+  // training species alone (chooseSpeciesKernel), by the error the held-out test measures (mean
+  // absolute bone error in metres of the typical member). The held-out species play no part.
+  // History: an earlier default of tau = 8 had been picked while looking at the five held-out
+  // species; it is gone. The honest choice on the shipped table is tau = 20, shrink = 0.05 (LOO
+  // MAE 0.083 m vs 0.133 m for the mean of the other species); on the five held-out species it
+  // beats the nearest species but not the mean species on average (numbers and why in
+  // tests/models/cgae_test.cpp). Also tried, by the same LOO: a blend with the same-plan mean,
+  // kNN, a pseudo-count toward the mean, separate widths for size and proportions, and choosing by
+  // relative error; all pick tau 16-24 and none changes the held-out picture.
+  double kernel_tau = 0;
+  double kernel_shrink = -1;
   uint64_t seed = 1;
   // Species left out of training (ids); default: the five unseen species of the zoo split.
   std::vector<std::string> held_out;
@@ -46,7 +52,11 @@ struct CgaeTrainingOptions {
 };
 
 struct CgaeTrainingHistory {
-  double kernel_tau = 0;             // the kernel width used (chosen or given)
+  double kernel_tau = 0;     // the kernel width used (chosen or given)
+  double kernel_shrink = 0;  // the shrinkage used (chosen or given)
+  // Leave-one-species-out over the training species of the kernel prior alone (z = 0 before
+  // any training): MAE (m) of the chosen kernel and of the mean of the other species.
+  double loo_mae_m = 0, loo_mean_species_mae_m = 0;
   std::vector<double> loss;          // VAE loss per step: recon + tail_weight * BCE + beta * KL
   std::vector<double> typical;       // typical-member term per step (added to the optimised loss)
   std::vector<double> recon;         // reconstruction term per step
@@ -54,6 +64,22 @@ struct CgaeTrainingHistory {
   std::vector<std::string> species;  // ids trained on
   double seconds = 0;                // wall time of the training loop
 };
+
+// The species kernel chosen by leave-one-species-out: each training species' reference bones are
+// predicted from the other anchors exactly as the decoder's prior does (phi-weighted normalised
+// log-lengths, mirror-averaged, hard tail gate at share 0.5), and the (tau, shrink) of the grid
+// with the smallest mean absolute error in metres wins (the first on ties). tau_given > 0 /
+// shrink_given >= 0 fix that coordinate. anchors (K, 256), anchor_bones (K, 24) metres, K >= 2;
+// log_mean / log_std as Cgae::setBoneStatistics.
+struct CgaeKernelChoice {
+  double tau = 0, shrink = 0;
+  double loo_mae_m = 0;               // of the chosen kernel
+  double loo_mean_species_mae_m = 0;  // predicting each species by the mean of the others
+};
+CgaeKernelChoice chooseSpeciesKernel(const torch::Tensor& anchors,
+                                     const torch::Tensor& anchor_bones,
+                                     const torch::Tensor& log_mean, const torch::Tensor& log_std,
+                                     double tau_given = 0, double shrink_given = -1);
 
 // One individual of `species`: reference bones scaled as described above; tail bones of a
 // tailless species stay 0. All lengths > 0 otherwise (factors are clamped to >= 0.5).
