@@ -25,6 +25,11 @@ target_compile_definitions(xmogen_app_tests PRIVATE
   XMOGEN_SHARED_DIR="${XMOGEN_SHARED_DIR}"
   XMOGEN_XMOGEN_EXE="$<TARGET_FILE:xmogen>")
 add_dependencies(xmogen_app_tests xmogen)
+# tpose_command_test writes a CGAE bundle itself.
+if(XMOGEN_HAVE_TORCH)
+  target_link_libraries(xmogen_app_tests PRIVATE xmogen_models)
+  target_compile_definitions(xmogen_app_tests PRIVATE XMOGEN_HAVE_TORCH=1)
+endif()
 catch_discover_tests(xmogen_app_tests
   PROPERTIES ENVIRONMENT "XMOGEN_RESOURCE_DIR=${XMOGEN_RESOURCE_DIR}")
 

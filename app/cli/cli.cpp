@@ -15,9 +15,9 @@ namespace {
 
 // Every verb, in the order `xmogen --help` lists them.
 const std::vector<const Command*> kCommands = {
-    &kDataSynthCommand,        &kDataStatsCommand,  &kDataImportCommand,
-    &kDataMergeCommand,        &kBenchSynthCommand, &kSpeciesBuildCommand,
-    &kSpeciesConditionCommand, &kExportCommand,     &kConvertCommand,
+    &kDataSynthCommand,  &kDataStatsCommand,    &kDataImportCommand,       &kDataMergeCommand,
+    &kBenchSynthCommand, &kSpeciesBuildCommand, &kSpeciesConditionCommand, &kExportCommand,
+    &kConvertCommand,    &kTposeCommand,
 };
 
 void printOverview(std::ostream& os) {
