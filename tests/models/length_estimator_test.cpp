@@ -6,8 +6,11 @@
 // this zoo's train split): held-out captions must be predicted better than by the train median.
 #include "models/length_estimator.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <numeric>
 
 #include <catch2/catch.hpp>
@@ -16,6 +19,7 @@
 #include "core/median.h"
 #include "models/model_config.h"
 #include "models/motion_data.h"
+#include "models/trainer.h"
 #include "models/vocabulary.h"
 
 using namespace xmogen;
@@ -127,4 +131,55 @@ TEST_CASE("length estimator: seeded sampling, determinism, range round trip, bad
         Approx(std::log(static_cast<double>(range.classes()))));
   CHECK(tokensOfFrames(3) == 1);
   CHECK(tokensOfFrames(199) == 49);
+}
+
+TEST_CASE("length estimator: the step plugs into TrainLoop; the same seed, the same weights",
+          "[length]") {
+  // A synthetic text->length relation: the first feature's sign decides short (12 tokens) or
+  // long (40 tokens) clips.
+  const auto s = torch::randn({256, 16}, makeGenerator(2));
+  LengthTrainingSet data;
+  data.sentence = s;
+  data.frames = torch::where(s.select(1, 0) > 0, torch::full({256}, int64_t{160}),
+                             torch::full({256}, int64_t{48}));
+  const auto train = [&](const std::string& dir) {
+    std::filesystem::remove_all(dir);
+    LengthEstimatorOptions o;
+    o.seed = 3;
+    // One-hot targets, so that the loss can halve (smoothed targets have an entropy floor).
+    o.label_sd_tokens = 0;
+    LengthEstimator est(16, LengthRange{10, 49}, o);
+    TrainLoopOptions t;
+    t.total_steps = 120;
+    t.lr = {3e-3, 10, 120, 0.1};
+    t.log_every = 1000;
+    t.checkpoint_every = 0;
+    t.run_dir = dir;
+    TrainLoop loop(t);
+    at::Generator gen = makeGenerator(11);
+    loop.addModule("length", est.ptr());
+    loop.addGenerator("length_data", gen);
+    LengthEstimatorStep step(est, data, 32, gen);
+    std::vector<double> losses;
+    loop.run([&](int i) {
+      auto l = step(i);
+      losses.push_back(l.at("length_ce"));
+      return l;
+    });
+    std::filesystem::remove_all(dir);
+    return std::make_pair(est, losses);
+  };
+  const std::string dir = (std::filesystem::temp_directory_path() /
+                           ("xmogen_length_loop_" + std::to_string(::getpid())))
+                              .string();
+  auto [a, la] = train(dir + "a");
+  auto [b, lb] = train(dir + "b");
+  CHECK(la == lb);
+  CHECK(torch::equal(a->fc1_->weight, b->fc1_->weight));
+  CHECK(meanOf(la, la.size() - 10, la.size()) < 0.5 * meanOf(la, 0, 10));
+  const std::vector<int> f = a->predictFrames(s.slice(0, 0, 64));
+  int right = 0;
+  for (int i = 0; i < 64; ++i)
+    right += std::abs(f[i] - data.frames[i].item<int64_t>()) <= 8;  // within 2 tokens
+  CHECK(right >= 60);
 }
