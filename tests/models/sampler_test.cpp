@@ -443,26 +443,65 @@ TEST_CASE("generationFlops: a hand count of the tiny config", "[sampler]") {
 // Not a test: `xmogen_models_tests "[.bench]"` prints seconds per 196-frame generation with
 // untrained weights at the tiny and default sizes and each config's R, N, solver and omega.
 TEST_CASE("sampler bench: one 196-frame generation", "[.bench]") {
+  if (const char* t = std::getenv("XMOGEN_THREADS")) torch::set_num_threads(std::atoi(t));
   for (const char* name : {"tiny", "default"}) {
     const ModelConfig c = builtinModelConfig(name);
     XMoGenGenerator gen(c, c.text.width);
     const int64_t tokens = 196 / kFramesPerToken, words = 12;
     const SampleRequests r = requests({tokens}, randomText(1, words, c.text.width, 1), tposes(1));
+    // XMOGEN_BATCH=B times a batch of B equal requests (seconds per motion = median / B).
+    const char* batch_env = std::getenv("XMOGEN_BATCH");
+    const int64_t batch = batch_env ? std::max(1, std::atoi(batch_env)) : 1;
+    const TextFeatures one = r.text;
+    const SampleRequests rb = requests(std::vector<int64_t>(batch, tokens),
+                                       {one.sentence.expand({batch, -1}).contiguous(),
+                                        one.words.expand({batch, -1, -1}).contiguous(),
+                                        one.padding.expand({batch, -1}).contiguous()},
+                                       r.tpose.expand({batch, -1, -1}).contiguous());
     SamplerOptions o = SamplerOptions::fromConfig(c.sample);
     const Sampler sampler(gen, o);
-    sampler.sample(r);  // warm-up
+    sampler.sample(rb);  // warm-up
     std::vector<double> seconds;
     for (int run = 0; run < 5; ++run) {
       const auto start = std::chrono::steady_clock::now();
-      sampler.sample(r);
+      sampler.sample(rb);
       seconds.push_back(
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     }
     std::sort(seconds.begin(), seconds.end());
+    // Where the time goes: the sampler's hidden() passes (2 rows for CFG) and head calls
+    // (2 x the tokens of one iteration), timed alone.
+    double hidden_s = 0, head_s = 0;
+    {
+      c10::InferenceMode guard;
+      gen->eval();
+      const TextMemory memory = TextMemory::concat(gen->encodeText(r.text), gen->nullText(1));
+      const torch::Tensor z = torch::zeros({2, tokens, gen->latentDim()});
+      const torch::Tensor masked = torch::ones({2, tokens}, torch::kBool);
+      const torch::Tensor tp = torch::cat({r.tpose, r.tpose});
+      const int64_t rows = 2 * ((tokens + o.iterations - 1) / o.iterations);
+      const torch::Tensor zt = torch::zeros({rows, gen->latentDim()}),
+                          tau = torch::full({rows}, 0.5);
+      const torch::Tensor h = torch::zeros({rows, gen->width()});
+      auto start = std::chrono::steady_clock::now();
+      for (int i = 0; i < 10; ++i) gen->hidden(z, masked, tp, memory);
+      hidden_s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / 10;
+      start = std::chrono::steady_clock::now();
+      for (int i = 0; i < 50; ++i) gen->velocity(zt, tau, h);
+      head_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / 50;
+    }
+    const int evaluations = (o.solver == OdeSolver::kHeun ? 2 : 1) * o.ode_steps;
+    WARN(name << ": one hidden() pass on 2 rows " << hidden_s * 1e3 << " ms (x" << o.iterations
+              << " = " << hidden_s * o.iterations << " s); one head call on "
+              << 2 * ((tokens + o.iterations - 1) / o.iterations) << " rows " << head_s * 1e3
+              << " ms (x" << o.iterations * evaluations << " = "
+              << head_s * o.iterations * evaluations << " s)");
     const double flops = generationFlops(c, tokens, words);
     WARN(name << ": R " << o.iterations << " N " << o.ode_steps << " " << odeSolverName(o.solver)
-              << " omega " << o.guidance << ": median " << seconds[2] << " s (min " << seconds[0]
-              << "), " << flops / 1e9 << " GFLOP, " << flops / seconds[2] / 1e9
-              << " GFLOP/s, threads " << torch::get_num_threads());
+              << " omega " << o.guidance << ", batch " << batch << ", threads "
+              << torch::get_num_threads() << ": " << seconds[2] / batch
+              << " s per motion (median; min " << seconds[0] / batch << "), " << flops / 1e9
+              << " GFLOP per motion, " << flops * batch / seconds[2] / 1e9 << " GFLOP/s");
   }
 }
