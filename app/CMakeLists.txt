@@ -3,3 +3,8 @@ file(GLOB XMOGEN_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*
 add_executable(xmogen xmogen_main.cpp ${XMOGEN_CLI_SOURCES})
 target_include_directories(xmogen PRIVATE ${CMAKE_SOURCE_DIR})
 target_link_libraries(xmogen PRIVATE xmogen_core)
+# The training verbs call models/ through a LibTorch-free header (models/stage_training.h).
+if(XMOGEN_HAVE_TORCH)
+  target_link_libraries(xmogen PRIVATE xmogen_models)
+  target_compile_definitions(xmogen PRIVATE XMOGEN_HAVE_TORCH=1)
+endif()

@@ -40,11 +40,6 @@ double chooseKernelTau(const torch::Tensor& conditions, const torch::Tensor& bon
   return best_tau;
 }
 
-struct TrainingSpecies {
-  const Species* species;
-  std::vector<float> condition;  // c of its WordNet lemma
-};
-
 torch::Tensor bonesTensor(const std::vector<BoneLengths>& rows) {
   auto t = torch::empty({static_cast<int64_t>(rows.size()), kNumBones}, torch::kFloat32);
   auto a = t.accessor<float, 2>();
@@ -93,10 +88,9 @@ BoneLengths sampleIndividual(const Species& species, Rng& rng, double scale_sd, 
   return b;
 }
 
-CgaeTrainingHistory trainCgae(Cgae& model, const SpeciesTable& table,
-                              const CgaeTrainingOptions& options) {
-  if (options.steps < 1 || options.batch < 1)
-    throw std::invalid_argument("trainCgae: expected steps >= 1 and batch >= 1");
+CgaeTrainingSet prepareCgaeTraining(Cgae& model, const SpeciesTable& table,
+                                    const CgaeTrainingOptions& options, Rng& rng) {
+  if (options.batch < 1) throw std::invalid_argument("trainCgae: expected batch >= 1");
   std::vector<std::string> held_out = options.held_out;
   if (held_out.empty() && options.use_default_held_out) held_out = kDefaultUnseenSpecies;
   for (const std::string& id : held_out)
@@ -104,22 +98,22 @@ CgaeTrainingHistory trainCgae(Cgae& model, const SpeciesTable& table,
       throw std::invalid_argument("trainCgae: held-out species '" + id +
                                   "' is not in the species table");
 
-  CgaeTrainingHistory history;
-  std::vector<TrainingSpecies> data;
+  CgaeTrainingSet set;
+  std::vector<std::vector<float>> conditions;
   for (const Species& s : table.all()) {
     if (std::find(held_out.begin(), held_out.end(), s.id) != held_out.end()) continue;
-    data.push_back({&s, speciesCondition(s.wordnet_lemma)});
-    history.species.push_back(s.id);
+    set.species.push_back(&s);
+    conditions.push_back(speciesCondition(s.wordnet_lemma));
+    set.ids.push_back(s.id);
   }
-  if (data.empty()) throw std::invalid_argument("trainCgae: no species left to train on");
+  if (set.species.empty()) throw std::invalid_argument("trainCgae: no species left to train on");
 
-  Rng rng(options.seed);
   // Bone statistics from a fixed pool of individuals (8 per species), bones that exist only.
   {
     std::vector<BoneLengths> pool;
-    for (const TrainingSpecies& d : data)
+    for (const Species* s : set.species)
       for (int k = 0; k < 8; ++k)
-        pool.push_back(sampleIndividual(*d.species, rng, options.scale_sd, options.bone_sd));
+        pool.push_back(sampleIndividual(*s, rng, options.scale_sd, options.bone_sd));
     const auto b = bonesTensor(pool);
     const auto exists = existingBoneMask(b);
     const auto log_b = torch::log(b.clamp_min(1e-6)) * exists;
@@ -129,68 +123,84 @@ CgaeTrainingHistory trainCgae(Cgae& model, const SpeciesTable& table,
     model->setBoneStatistics(mean, var.sqrt().clamp_min(0.05));
   }
 
-  {
-    std::vector<torch::Tensor> anchors;
-    std::vector<BoneLengths> reference;
-    for (const TrainingSpecies& d : data) {
-      anchors.push_back(torch::tensor(d.condition, torch::kFloat32));
-      reference.push_back(d.species->bones);
-    }
-    const auto anchor_table = torch::stack(anchors);
-    const auto reference_bones = bonesTensor(reference);
-    history.kernel_tau = options.kernel_tau > 0 ? options.kernel_tau
-                                                : chooseKernelTau(anchor_table, reference_bones);
-    model->setConditionAnchors(anchor_table, reference_bones, history.kernel_tau);
+  // All conditions as one table, so a batch is one index_select (building 64 small tensors per
+  // step cost more than the model's forward pass).
+  std::vector<torch::Tensor> anchors;
+  std::vector<BoneLengths> reference;
+  for (size_t k = 0; k < set.species.size(); ++k) {
+    anchors.push_back(torch::tensor(conditions[k], torch::kFloat32));
+    reference.push_back(set.species[k]->bones);
   }
+  set.conditions = torch::stack(anchors);
+  const auto reference_bones = bonesTensor(reference);
+  set.kernel_tau = options.kernel_tau > 0 ? options.kernel_tau
+                                          : chooseKernelTau(set.conditions, reference_bones);
+  model->setConditionAnchors(set.conditions, reference_bones, set.kernel_tau);
+  return set;
+}
+
+CgaeStepLosses cgaeStepLoss(Cgae& model, const CgaeTrainingSet& set,
+                            const CgaeTrainingOptions& options, Rng& rng, at::Generator& noise) {
+  std::vector<BoneLengths> bones(options.batch);
+  std::vector<int64_t> c_rows(options.batch);
+  std::vector<float> tail_flags(options.batch);
+  for (int i = 0; i < options.batch; ++i) {
+    const int k = rng.below(static_cast<int>(set.species.size()));
+    bones[i] = sampleIndividual(*set.species[k], rng, options.scale_sd, options.bone_sd);
+    c_rows[i] = k;
+    tail_flags[i] = set.species[k]->has_tail ? 1.0f : 0.0f;
+  }
+  const auto b = bonesTensor(bones);
+  const auto c = set.conditions.index_select(0, torch::tensor(c_rows, torch::kInt64));
+  const auto has_tail = torch::tensor(tail_flags, torch::kFloat32);
+  model->train();
+  const CgaeForward out = model->forward(b, c, noise);
+  const CgaeLossTerms loss = cgaeLoss(out, b, has_tail, options.beta, options.tail_weight);
+  CgaeStepLosses result;
+  result.optimised = loss.total;
+  if (options.typical_weight > 0) {
+    const auto typical = model->decode(torch::zeros_like(out.mu), c);
+    const auto err = (typical.log_bones - torch::log(b.clamp_min(1e-6))) * existingBoneMask(b);
+    const auto term = err.pow(2).sum(1).mean();
+    result.typical = term.item<double>();
+    result.optimised = result.optimised + options.typical_weight * term;
+  }
+  result.loss = loss.total.item<double>();
+  result.recon = loss.recon.item<double>();
+  result.kl = loss.kl.item<double>();
+  return result;
+}
+
+CgaeTrainingHistory trainCgae(Cgae& model, const SpeciesTable& table,
+                              const CgaeTrainingOptions& options) {
+  if (options.steps < 1 || options.batch < 1)
+    throw std::invalid_argument("trainCgae: expected steps >= 1 and batch >= 1");
+  Rng rng(options.seed);
+  const CgaeTrainingSet set = prepareCgaeTraining(model, table, options, rng);
+  CgaeTrainingHistory history;
+  history.kernel_tau = set.kernel_tau;
+  history.species = set.ids;
   model->train();
   torch::optim::AdamW optimizer(
       model->parameters(),
       torch::optim::AdamWOptions(options.lr).weight_decay(options.weight_decay));
   at::Generator noise = at::detail::createCPUGenerator(options.seed ^ 0x5DEECE66Dull);
   const auto start = std::chrono::steady_clock::now();
-  // All conditions as one table, so a batch is one index_select (building 64 small tensors per
-  // step cost more than the model's forward pass).
-  std::vector<torch::Tensor> condition_rows;
-  for (const TrainingSpecies& d : data)
-    condition_rows.push_back(torch::tensor(d.condition, torch::kFloat32));
-  const auto table_c = torch::stack(condition_rows);
-  std::vector<BoneLengths> bones(options.batch);
-  std::vector<int64_t> c_rows(options.batch);
-  std::vector<float> tail_flags(options.batch);
   for (int step = 0; step < options.steps; ++step) {
-    for (int i = 0; i < options.batch; ++i) {
-      const int k = rng.below(static_cast<int>(data.size()));
-      bones[i] = sampleIndividual(*data[k].species, rng, options.scale_sd, options.bone_sd);
-      c_rows[i] = k;
-      tail_flags[i] = data[k].species->has_tail ? 1.0f : 0.0f;
-    }
-    const auto b = bonesTensor(bones);
-    const auto c = table_c.index_select(0, torch::tensor(c_rows, torch::kInt64));
-    const auto has_tail = torch::tensor(tail_flags, torch::kFloat32);
     // Cosine-annealed learning rate: fast early progress, a settled model at the end.
     const double lr =
         options.lr * 0.5 * (1.0 + std::cos(M_PI * step / static_cast<double>(options.steps)));
     for (auto& group : optimizer.param_groups())
       static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
-    const CgaeForward out = model->forward(b, c, noise);
-    const CgaeLossTerms loss = cgaeLoss(out, b, has_tail, options.beta, options.tail_weight);
-    auto total = loss.total;
-    double typical_term = 0;
-    if (options.typical_weight > 0) {
-      const auto typical = model->decode(torch::zeros_like(out.mu), c);
-      const auto err = (typical.log_bones - torch::log(b.clamp_min(1e-6))) * existingBoneMask(b);
-      const auto term = err.pow(2).sum(1).mean();
-      typical_term = term.item<double>();
-      total = total + options.typical_weight * term;
-    }
+    const CgaeStepLosses loss = cgaeStepLoss(model, set, options, rng, noise);
     optimizer.zero_grad();
-    total.backward();
+    loss.optimised.backward();
     torch::nn::utils::clip_grad_norm_(model->parameters(), options.grad_clip);
     optimizer.step();
-    history.loss.push_back(loss.total.item<double>());
-    history.typical.push_back(typical_term);
-    history.recon.push_back(loss.recon.item<double>());
-    history.kl.push_back(loss.kl.item<double>());
+    history.loss.push_back(loss.loss);
+    history.typical.push_back(loss.typical);
+    history.recon.push_back(loss.recon);
+    history.kl.push_back(loss.kl);
   }
   history.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   model->eval();

@@ -59,6 +59,27 @@ struct CgaeTrainingHistory {
 // tailless species stay 0. All lengths > 0 otherwise (factors are clamped to >= 0.5).
 BoneLengths sampleIndividual(const Species& species, Rng& rng, double scale_sd, double bone_sd);
 
+// The training species of trainCgae, prepared once: sets the model's bone statistics (from 8
+// individuals per species drawn with `rng`) and its condition anchors. trainCgae and the
+// training pipeline (models/stage_training.h) share it and cgaeStepLoss.
+struct CgaeTrainingSet {
+  std::vector<const Species*> species;  // rows of the table, not owned
+  std::vector<std::string> ids;
+  torch::Tensor conditions;  // (K, 256) WordNet vectors of `species`
+  double kernel_tau = 0;     // the kernel width used (chosen or given)
+};
+CgaeTrainingSet prepareCgaeTraining(Cgae& model, const SpeciesTable& table,
+                                    const CgaeTrainingOptions& options, Rng& rng);
+
+struct CgaeStepLosses {
+  torch::Tensor optimised;  // loss + typical_weight * typical, not yet backwarded
+  double loss = 0, typical = 0, recon = 0, kl = 0;
+};
+// One batch of options.batch individuals drawn with `rng`, reparameterised with `noise`, the
+// model in training mode.
+CgaeStepLosses cgaeStepLoss(Cgae& model, const CgaeTrainingSet& set,
+                            const CgaeTrainingOptions& options, Rng& rng, at::Generator& noise);
+
 // Trains `model` in place on the table minus the held-out species: sets its bone statistics from
 // the training individuals, then `steps` AdamW steps. Uses options.beta (pass config.beta to
 // follow the config). Throws std::invalid_argument when a held-out id is not in the table or no

@@ -52,7 +52,7 @@ torch::Tensor featuresTensor(const MotionFeatures& f) {
 
 }  // namespace
 
-MotionEncoderImpl::MotionEncoderImpl(int64_t channels, int64_t width) {
+ClipMotionEncoderImpl::ClipMotionEncoderImpl(int64_t channels, int64_t width) {
   namespace nn = torch::nn;
   input_ =
       register_module("input", nn::Conv1d(nn::Conv1dOptions(kFeatureDim, channels, 3).padding(1)));
@@ -66,7 +66,7 @@ MotionEncoderImpl::MotionEncoderImpl(int64_t channels, int64_t width) {
   output_ = register_module("output", nn::Linear(2 * channels, width));
 }
 
-torch::Tensor MotionEncoderImpl::forward(const torch::Tensor& x, const torch::Tensor& lengths) {
+torch::Tensor ClipMotionEncoderImpl::forward(const torch::Tensor& x, const torch::Tensor& lengths) {
   if (x.dim() != 3 || x.size(2) != kFeatureDim || x.size(1) % kTimeMultiple != 0)
     throw std::invalid_argument(
         "motion encoder: expected features (B, T, 76) with T a multiple "
@@ -91,7 +91,7 @@ TextMotionModelImpl::TextMotionModelImpl(const TextEncoderConfig& config, int64_
   text_ = register_module("text", TextEncoder(config, vocab_size));
   text_projection_ =
       register_module("text_projection", torch::nn::Linear(config.width, config.width));
-  motion_ = register_module("motion", MotionEncoder(2 * config.width, config.width));
+  motion_ = register_module("motion", ClipMotionEncoder(2 * config.width, config.width));
   log_scale_ = register_parameter("log_scale", torch::full({1}, std::log(1.0 / 0.07)));
 }
 
@@ -141,6 +141,59 @@ MotionTextSet loadMotionTextSet(const Dataset& dataset, const std::string& split
   return set;
 }
 
+TextPretrainData prepareTextPretrain(const Dataset& dataset, const ModelConfig& config) {
+  TextPretrainData data{
+      Tokenizer(buildVocabulary(dataset, config.text.min_word_count), config.text.max_words),
+      loadMotionTextSet(dataset, "train", dataset.readStats()),
+      {}};
+  const int64_t clips = static_cast<int64_t>(data.set.ids.size());
+  if (clips < 2)
+    throw std::runtime_error(
+        "text pre-training: the train split needs at least two clips "
+        "(a contrastive batch needs negatives), got " +
+        std::to_string(clips));
+  // Tokenise every caption once; training then only gathers ids.
+  data.tokens.resize(data.set.ids.size());
+  for (size_t i = 0; i < data.set.ids.size(); ++i)
+    for (const std::string& c : data.set.captions[i])
+      data.tokens[i].push_back(data.tokenizer.encode(c));
+  return data;
+}
+
+torch::Tensor textPretrainLoss(TextMotionModel& model, const TextPretrainData& data, int64_t batch,
+                               std::mt19937_64& rng, std::vector<int64_t>& order) {
+  const int64_t clips = static_cast<int64_t>(data.set.ids.size());
+  if (batch < 2 || batch > clips || static_cast<int64_t>(order.size()) != clips)
+    throw std::invalid_argument(
+        "text pre-training: expected 2 <= batch <= clips and one order "
+        "entry per clip");
+  // B distinct clips (a partial Fisher-Yates shuffle), one random caption each.
+  std::vector<torch::Tensor> motions;
+  std::vector<std::vector<int64_t>> ids;
+  for (int64_t b = 0; b < batch; ++b) {
+    const int64_t j = std::uniform_int_distribution<int64_t>(b, clips - 1)(rng);
+    std::swap(order[b], order[j]);
+    const size_t clip = static_cast<size_t>(order[b]);
+    motions.push_back(crop(data.set.features[clip], &rng));
+    const auto& choices = data.tokens[clip];
+    ids.push_back(choices[std::uniform_int_distribution<size_t>(0, choices.size() - 1)(rng)]);
+  }
+  int64_t length = 1;
+  for (const auto& row : ids) length = std::max<int64_t>(length, row.size());
+  torch::Tensor id_tensor = torch::full({batch, length}, Vocabulary::kPad, torch::kInt64);
+  torch::Tensor padding = torch::ones({batch, length}, torch::kBool);
+  auto id_access = id_tensor.accessor<int64_t, 2>();
+  auto pad_access = padding.accessor<bool, 2>();
+  for (int64_t b = 0; b < batch; ++b)
+    for (size_t i = 0; i < ids[b].size(); ++i) {
+      id_access[b][static_cast<int64_t>(i)] = ids[b][i];
+      pad_access[b][static_cast<int64_t>(i)] = false;
+    }
+  const MotionBatch mb = collate(motions);
+  model->train();
+  return model->loss(model->embedText(id_tensor, padding), model->embedMotion(mb.x, mb.lengths));
+}
+
 TextPretrainResult pretrainTextEncoder(const Dataset& dataset, const ModelConfig& config, int steps,
                                        uint64_t seed, const TextPretrainOptions& options) {
   if (steps < 1)
@@ -149,22 +202,9 @@ TextPretrainResult pretrainTextEncoder(const Dataset& dataset, const ModelConfig
   torch::manual_seed(seed);
   std::mt19937_64 rng(seed);
 
-  TextPretrainResult result{
-      Tokenizer(buildVocabulary(dataset, config.text.min_word_count), config.text.max_words),
-      nullptr,
-      {},
-      0.0};
-  const MotionTextSet set = loadMotionTextSet(dataset, "train", dataset.readStats());
-  const int64_t clips = static_cast<int64_t>(set.ids.size());
-  if (clips < 2)
-    throw std::runtime_error(
-        "text pre-training: the train split needs at least two clips "
-        "(a contrastive batch needs negatives), got " +
-        std::to_string(clips));
-  // Tokenise every caption once; training then only gathers ids.
-  std::vector<std::vector<std::vector<int64_t>>> tokens(set.ids.size());
-  for (size_t i = 0; i < set.ids.size(); ++i)
-    for (const std::string& c : set.captions[i]) tokens[i].push_back(result.tokenizer.encode(c));
+  const TextPretrainData data = prepareTextPretrain(dataset, config);
+  TextPretrainResult result{data.tokenizer, nullptr, {}, 0.0};
+  const int64_t clips = static_cast<int64_t>(data.set.ids.size());
 
   result.model = TextMotionModel(config.text, result.tokenizer.vocabulary().size());
   TextMotionModel& model = result.model;
@@ -187,7 +227,7 @@ TextPretrainResult pretrainTextEncoder(const Dataset& dataset, const ModelConfig
   const int64_t batch =
       std::min<int64_t>(options.batch > 0 ? options.batch : config.train.batch, clips);
   const int warmup = options.warmup_steps >= 0 ? options.warmup_steps : config.train.warmup_steps;
-  std::vector<int64_t> order(set.ids.size());
+  std::vector<int64_t> order(data.set.ids.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int64_t>(i);
 
   const auto start = std::chrono::steady_clock::now();
@@ -203,33 +243,8 @@ TextPretrainResult pretrainTextEncoder(const Dataset& dataset, const ModelConfig
     for (auto& group : optimizer.param_groups())
       static_cast<torch::optim::AdamWOptions&>(group.options()).lr(base_lr * factor);
 
-    // B distinct clips (a partial Fisher-Yates shuffle), one random caption each.
-    std::vector<torch::Tensor> motions;
-    std::vector<std::vector<int64_t>> ids;
-    for (int64_t b = 0; b < batch; ++b) {
-      const int64_t j = std::uniform_int_distribution<int64_t>(b, clips - 1)(rng);
-      std::swap(order[b], order[j]);
-      const size_t clip = static_cast<size_t>(order[b]);
-      motions.push_back(crop(set.features[clip], &rng));
-      const auto& choices = tokens[clip];
-      ids.push_back(choices[std::uniform_int_distribution<size_t>(0, choices.size() - 1)(rng)]);
-    }
-    int64_t length = 1;
-    for (const auto& row : ids) length = std::max<int64_t>(length, row.size());
-    torch::Tensor id_tensor = torch::full({batch, length}, Vocabulary::kPad, torch::kInt64);
-    torch::Tensor padding = torch::ones({batch, length}, torch::kBool);
-    auto id_access = id_tensor.accessor<int64_t, 2>();
-    auto pad_access = padding.accessor<bool, 2>();
-    for (int64_t b = 0; b < batch; ++b)
-      for (size_t i = 0; i < ids[b].size(); ++i) {
-        id_access[b][static_cast<int64_t>(i)] = ids[b][i];
-        pad_access[b][static_cast<int64_t>(i)] = false;
-      }
-    const MotionBatch mb = collate(motions);
-
     optimizer.zero_grad();
-    torch::Tensor loss =
-        model->loss(model->embedText(id_tensor, padding), model->embedMotion(mb.x, mb.lengths));
+    torch::Tensor loss = textPretrainLoss(model, data, batch, rng, order);
     loss.backward();
     if (config.train.grad_clip > 0)
       torch::nn::utils::clip_grad_norm_(model->parameters(), config.train.grad_clip);

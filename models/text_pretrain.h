@@ -17,6 +17,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -33,9 +34,11 @@ namespace xmogen {
 // start when embedding (10.2 s at 20 fps: the longest HumanML3D clips fit).
 constexpr int64_t kMaxPretrainRows = 204;
 
-struct MotionEncoderImpl : torch::nn::Module {
+// Not called MotionEncoder: motion_ae.h has one in this namespace, and two classes of one name in
+// one library break the one-definition rule (one vtable and destructor win at link time).
+struct ClipMotionEncoderImpl : torch::nn::Module {
   // channels: convolution width; width: output width (the text encoder's).
-  MotionEncoderImpl(int64_t channels, int64_t width);
+  ClipMotionEncoderImpl(int64_t channels, int64_t width);
   // x: (B, T, 76) normalised features, zero past each clip's end; lengths: (B) int64 rows per
   // clip, 1..T. Returns (B, width), not normalised.
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& lengths);
@@ -45,7 +48,7 @@ struct MotionEncoderImpl : torch::nn::Module {
   torch::nn::LayerNorm pool_norm_{nullptr};
   torch::nn::Linear output_{nullptr};
 };
-TORCH_MODULE(MotionEncoder);
+TORCH_MODULE(ClipMotionEncoder);
 
 // The two towers and the temperature, as one module so a checkpoint holds all of it.
 struct TextMotionModelImpl : torch::nn::Module {
@@ -58,7 +61,7 @@ struct TextMotionModelImpl : torch::nn::Module {
 
   TextEncoder text_{nullptr};
   torch::nn::Linear text_projection_{nullptr};
-  MotionEncoder motion_{nullptr};
+  ClipMotionEncoder motion_{nullptr};
   torch::Tensor log_scale_;  // logits = exp(log_scale) * cosine; CLIP's init 1/0.07, capped at 100
 };
 TORCH_MODULE(TextMotionModel);
@@ -88,6 +91,22 @@ struct TextPretrainResult {
   std::vector<double> losses;      // one per step
   double seconds_per_step = 0;
 };
+
+// What pre-training samples from, prepared once (pretrainTextEncoder and the training pipeline
+// of models/stage_training.h share it): the vocabulary of the train captions, the train clips
+// and every caption tokenised. Throws std::runtime_error when fewer than two clips are usable.
+struct TextPretrainData {
+  Tokenizer tokenizer;
+  MotionTextSet set;
+  std::vector<std::vector<std::vector<int64_t>>> tokens;  // [clip][caption] token ids
+};
+TextPretrainData prepareTextPretrain(const Dataset& dataset, const ModelConfig& config);
+
+// One contrastive batch: `batch` distinct clips (a partial Fisher-Yates shuffle of `order`, which
+// holds every clip index once) with one random caption each, all drawn from `rng`; returns the
+// symmetric InfoNCE loss with the model in training mode, not yet backwarded.
+torch::Tensor textPretrainLoss(TextMotionModel& model, const TextPretrainData& data, int64_t batch,
+                               std::mt19937_64& rng, std::vector<int64_t>& order);
 
 // Builds the vocabulary from the train captions (config.text.min_word_count), trains for `steps`
 // AdamW steps (config.train: lr with linear warm-up, weight decay, gradient clipping) and

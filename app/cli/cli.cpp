@@ -18,6 +18,7 @@ const std::vector<const Command*> kCommands = {
     &kDataSynthCommand,        &kDataStatsCommand,  &kDataImportCommand,
     &kDataMergeCommand,        &kBenchSynthCommand, &kSpeciesBuildCommand,
     &kSpeciesConditionCommand, &kExportCommand,     &kConvertCommand,
+    &kTrainCommand,            &kBenchTrainCommand,
 };
 
 void printOverview(std::ostream& os) {

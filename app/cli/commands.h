@@ -25,5 +25,6 @@ extern const Command kSpeciesBuildCommand;
 extern const Command kSpeciesConditionCommand;
 extern const Command kExportCommand;
 extern const Command kConvertCommand;
+extern const Command kTrainCommand, kBenchTrainCommand;
 
 }  // namespace xmogen::cli

@@ -1,0 +1,127 @@
+// xmogen train STAGE: one stage of the X-MoGen training pipeline (models/stage_training.h), or
+// all of them in order, into a bundle folder.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "app/cli/args.h"
+#include "app/cli/commands.h"
+#include "app/cli/progress_bar.h"
+#include "models/stage_training.h"
+
+namespace xmogen::cli {
+
+namespace {
+
+constexpr char kUsage[] =
+    "usage: xmogen train textenc|cgae|ae|mcm|gen|all --data DIR --out BUNDLE [--config NAME]\n"
+    "                    [--steps N] [--resume] [--threads T] [--seed S]\n"
+    "\n"
+    "Trains one stage of the model on the dataset DIR and writes (or updates) the bundle folder\n"
+    "BUNDLE with that stage's weights; `all` runs textenc, cgae, ae, mcm, gen in order. mcm\n"
+    "needs ae in the bundle, gen needs textenc, ae and mcm. Checkpoints and the JSONL log of\n"
+    "each stage go to BUNDLE.runs/STAGE/ (kept out of the bundle).\n"
+    "\n"
+    "  --data DIR      dataset folder (xmogen data synth / import)\n"
+    "  --out BUNDLE    bundle folder; an existing one must have the same config\n"
+    "  --config NAME   tiny, default or paper (default: default)\n"
+    "  --steps N       steps per stage (default: the config's train.STAGE_steps)\n"
+    "  --resume        continue from the stage's last checkpoint (same --threads for an exact\n"
+    "                  continuation); with `all`, every stage that has a checkpoint resumes\n"
+    "  --threads T     LibTorch threads (default: all cores but one, for the batch loader)\n"
+    "  --seed S        seed (default 0)\n";
+
+std::string joinCommandLine(const std::vector<std::string>& argv) {
+  std::string out = "xmogen train";
+  for (const std::string& a : argv) out += " " + a;
+  return out;
+}
+
+// A bar per stage, made on the first step (after a resume its rate counts from there).
+struct StageBars {
+  std::unique_ptr<ProgressBar> bar;
+  void update(const StageProgress& p) {
+    if (!bar) bar = std::make_unique<ProgressBar>("train " + p.stage, p.total_steps, p.start_step);
+    bar->update(p.step, p.losses);
+  }
+  void finish() {
+    if (bar) bar->finish();
+    bar.reset();
+  }
+};
+
+int run(const std::vector<std::string>& argv) {
+  const Args args(argv, {"data", "out", "config", "steps", "threads", "seed"}, {"resume"});
+  if (args.positionals().size() != 1)
+    throw UsageError("expected one stage (textenc, cgae, ae, mcm, gen or all)");
+  const std::string stage = args.positionals()[0];
+  std::vector<std::string> stages;
+  if (stage == "all") {
+    stages = trainStages();
+  } else {
+    bool known = false;
+    for (const std::string& s : trainStages()) known = known || s == stage;
+    if (!known)
+      throw UsageError("unknown stage '" + stage +
+                       "' (expected textenc, cgae, ae, mcm, gen or all)");
+    stages = {stage};
+  }
+  StageRunOptions o;
+  o.data = args.get("data");
+  o.bundle = args.get("out");
+  o.config = args.get("config", "default");
+  o.steps = static_cast<int>(args.getInt("steps", 0, 1, 100000000));
+  o.threads = static_cast<int>(args.getInt("threads", 0, 1, 1024));
+  o.seed = static_cast<uint64_t>(args.getInt("seed", 0, 0, 1L << 62));
+  o.command_line = joinCommandLine(argv);
+  const bool resume = args.has("resume");
+
+#ifdef XMOGEN_HAVE_TORCH
+  auto has_checkpoint = [&](const std::string& s) {
+    return std::filesystem::exists(stageRunDir(o.bundle, s) / "checkpoint.safetensors");
+  };
+  // Everything checkable is checked before the first stage writes anything.
+  o.stage = stages.front();
+  o.resume = resume && (stages.size() == 1 || has_checkpoint(o.stage));
+  checkStageRequest(o);
+  if (resume && stages.size() > 1) {
+    bool any = false;
+    for (const std::string& s : stages) any = any || has_checkpoint(s);
+    if (!any)
+      throw std::runtime_error("no stage of " + o.bundle.string() +
+                               " has a checkpoint to resume from (run without --resume)");
+  }
+  for (const std::string& s : stages) {
+    o.stage = s;
+    o.resume = resume && (stages.size() == 1 || has_checkpoint(s));
+    StageBars bars;
+    o.progress = [&](const StageProgress& p) { bars.update(p); };
+    const StageRunResult r = trainStage(o);
+    bars.finish();
+    std::string losses;
+    char buf[64];
+    for (const auto& [name, value] : r.final_losses) {
+      std::snprintf(buf, sizeof buf, "%.4g", value);
+      losses += "  " + name + " " + buf;
+    }
+    std::printf(
+        "train %s: %d steps%s;%s -> %s (log %s)\n", s.c_str(), r.steps,
+        r.start_step > 0 ? (" (resumed at " + std::to_string(r.start_step) + ")").c_str() : "",
+        losses.c_str(), o.bundle.string().c_str(), (r.run_dir / "log.jsonl").string().c_str());
+    std::fflush(stdout);
+  }
+  return 0;
+#else
+  (void)resume;
+  throw std::runtime_error("this xmogen was built without LibTorch (install libtorch-dev)");
+#endif
+}
+
+}  // namespace
+
+const Command kTrainCommand{"train", "", "train a model stage (or all) into a bundle", kUsage, run};
+
+}  // namespace xmogen::cli

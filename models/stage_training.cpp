@@ -1,0 +1,311 @@
+#include "models/stage_training.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "core/dataset.h"
+#include "core/median.h"
+#include "core/species_table.h"
+#include "core/zoo_dataset.h"
+#include "models/bundle.h"
+#include "models/model_config.h"
+#include "models/train_stage_jobs.h"
+#include "models/trainer.h"
+
+namespace xmogen {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+bool knownStage(const std::string& stage) {
+  const auto& s = trainStages();
+  return std::find(s.begin(), s.end(), stage) != s.end();
+}
+
+std::string stageList() {
+  std::string out;
+  for (const std::string& s : trainStages()) out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+
+int stepsOf(const ModelConfig& config, const std::string& stage, int requested) {
+  if (requested != 0) return requested;
+  const TrainConfig& t = config.train;
+  if (stage == "textenc") return t.textenc_steps;
+  if (stage == "cgae") return t.cgae_steps;
+  if (stage == "ae") return t.ae_steps;
+  if (stage == "mcm") return t.mcm_steps;
+  return t.gen_steps;
+}
+
+std::string readText(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path.string() + ": cannot read");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// XMOGEN_GIT_COMMIT, else `git rev-parse HEAD` of the working folder; empty when neither works.
+std::string gitCommit() {
+  if (const char* env = std::getenv("XMOGEN_GIT_COMMIT")) return env;
+  std::string out;
+  if (FILE* p = ::popen("git rev-parse HEAD 2>/dev/null", "r")) {
+    char buf[128];
+    while (std::fgets(buf, sizeof buf, p)) out += buf;
+    if (::pclose(p) != 0) out.clear();
+  }
+  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+  return out;
+}
+
+// The existing bundle at `dir`, or none when nothing is there. Refuses a folder that is not a
+// bundle (it would be replaced) and a bundle of another config.
+std::optional<Bundle> existingBundle(const fs::path& dir, const ModelConfig& config) {
+  if (!fs::exists(dir)) return std::nullopt;
+  if (fs::is_directory(dir) && fs::is_empty(dir)) return std::nullopt;
+  if (!fs::exists(dir / "manifest.json"))
+    throw std::runtime_error(
+        dir.string() + " exists and is not a bundle (no manifest.json): choose another --out");
+  Bundle b = Bundle::open(dir);
+  if (b.configName() != config.name)
+    throw std::runtime_error("bundle " + dir.string() + " was made with config '" + b.configName() +
+                             "', not '" + config.name + "': use --config " + b.configName() +
+                             " or another --out");
+  return b;
+}
+
+void checkStats(const Bundle& bundle, const Dataset& dataset) {
+  const json& s = bundle.manifest().at("stats");
+  if (s.is_null()) return;
+  const FeatureStats a = bundle.stats(), b = dataset.readStats();
+  for (size_t i = 0; i < a.mean.size(); ++i)
+    if (std::abs(a.mean[i] - b.mean[i]) > 1e-5f || std::abs(a.std[i] - b.std[i]) > 1e-5f)
+      throw std::runtime_error("bundle " + bundle.dir().string() +
+                               " was trained on data with other feature statistics than " +
+                               dataset.dir().string() + ": use the same dataset or another --out");
+}
+
+struct CheckedRequest {
+  ModelConfig config;
+  Dataset dataset;
+  std::optional<Bundle> bundle;
+  int steps = 0;
+};
+
+CheckedRequest check(const StageRunOptions& o) {
+  if (!knownStage(o.stage))
+    throw std::invalid_argument("unknown stage '" + o.stage + "' (expected one of " + stageList() +
+                                ")");
+  if (o.steps < 0)
+    throw std::invalid_argument("steps: expected a positive count, got " + std::to_string(o.steps));
+  if (o.bundle.empty()) throw std::invalid_argument("no output bundle given");
+  ModelConfig config = builtinModelConfig(o.config);
+  if (o.data.empty()) throw std::invalid_argument("no dataset given");
+  if (!fs::is_directory(o.data))
+    throw std::runtime_error("dataset " + o.data.string() + ": no such folder");
+  Dataset dataset = Dataset::open(o.data);
+  std::optional<Bundle> bundle = existingBundle(o.bundle, config);
+  if (bundle) checkStats(*bundle, dataset);
+  for (const std::string& part : stagePrerequisites(o.stage))
+    if (!bundle || !bundle->hasPart(part))
+      throw std::runtime_error("bundle " + o.bundle.string() + " has no '" + part +
+                               "' part, which stage " + o.stage + " needs: run `xmogen train " +
+                               part + " --out " + o.bundle.string() + "` first");
+  const fs::path checkpoint = stageRunDir(o.bundle, o.stage) / "checkpoint.safetensors";
+  if (o.resume && !fs::exists(checkpoint))
+    throw std::runtime_error(checkpoint.string() +
+                             ": no checkpoint to resume from (run without --resume)");
+  const int steps = stepsOf(config, o.stage, o.steps);
+  return {std::move(config), std::move(dataset), std::move(bundle), steps};
+}
+
+// The new bundle: everything of the old one, this stage's parts replaced, the dataset's species
+// table and statistics, and the stage's record.
+void writeBundle(const StageRunOptions& o, const CheckedRequest& r, const StageJob& job) {
+  BundleWriter w(o.bundle);
+  w.setConfig(r.config);
+  json stages = json::object();
+  if (r.bundle) {
+    const json& m = r.bundle->manifest();
+    if (!m.at("vocabulary").is_null()) w.setVocabulary(m.at("vocabulary"));
+    static const char* kReserved[] = {"format_version", "created_by", "config", "vocabulary",
+                                      "species",        "stats",      "files"};
+    for (const auto& [key, value] : m.items()) {
+      if (std::find_if(std::begin(kReserved), std::end(kReserved),
+                       [&](const char* k) { return key == k; }) != std::end(kReserved))
+        continue;
+      if (key == "stages")
+        stages = value;
+      else
+        w.setExtra(key, value);
+    }
+    for (const std::string& part : r.bundle->parts()) w.addPart(part, r.bundle->tensors(part));
+  }
+  w.setSpecies(json::parse(readText(r.dataset.dir() / "species.json")));
+  w.setStats(r.dataset.readStats());
+  job.write(w);
+  const std::string commit = gitCommit();
+  stages[o.stage] = {{"command_line", o.command_line},
+                     {"seed", o.seed},
+                     {"steps", r.steps},
+                     {"data", fs::absolute(o.data).lexically_normal().string()},
+                     {"git_commit", commit.empty() ? json(nullptr) : json(commit)}};
+  w.setExtra("stages", stages);
+  w.setCreatedBy(o.command_line, o.seed, commit);
+  w.commit();
+}
+
+}  // namespace
+
+const std::vector<std::string>& trainStages() {
+  static const std::vector<std::string> stages{"textenc", "cgae", "ae", "mcm", "gen"};
+  return stages;
+}
+
+std::vector<std::string> stagePrerequisites(const std::string& stage) {
+  if (stage == "mcm") return {"ae"};
+  if (stage == "gen") return {"textenc", "ae", "mcm"};
+  return {};
+}
+
+fs::path stageRunDir(const fs::path& bundle, const std::string& stage) {
+  fs::path b = bundle;
+  if (!b.has_filename()) b = b.parent_path();  // "out/" -> "out"
+  return fs::path(b.string() + ".runs") / stage;
+}
+
+void checkStageRequest(const StageRunOptions& options) { check(options); }
+
+StageRunResult trainStage(const StageRunOptions& o) {
+  const CheckedRequest r = check(o);
+  torch::set_num_threads(o.threads > 0 ? o.threads : defaultTrainThreads());
+  StageInputs in;
+  in.dataset = &r.dataset;
+  in.config = &r.config;
+  in.seed = o.seed;
+  in.steps = r.steps;
+  in.bundle = r.bundle ? &*r.bundle : nullptr;
+  StageJob job = makeStageJob(o.stage, in);
+
+  StageRunResult result;
+  result.stage = o.stage;
+  result.steps = r.steps;
+  result.run_dir = stageRunDir(o.bundle, o.stage);
+  TrainLoopOptions lo =
+      TrainLoopOptions::fromConfig(r.config.train, r.steps, result.run_dir, o.resume);
+  lo.lr.min_fraction = 0.1;  // the last steps still learn (ae_training.h's schedule)
+  lo.ema_decay = o.stage == "gen" ? r.config.train.ema_decay : 0.0;
+  if (job.tune) job.tune(lo);
+  TrainLoop loop(lo);
+  for (const auto& [name, module] : job.modules) loop.addModule(name, module);
+  for (const auto& [name, generator] : job.generators) loop.addGenerator(name, generator);
+  bool started = false;
+  loop.onProgress([&](const TrainProgress& p) {
+    if (!started) {
+      started = true;
+      result.start_step = p.step - 1;
+    }
+    result.final_losses = p.running_losses;
+    if (!o.progress) return;
+    StageProgress sp;
+    sp.stage = o.stage;
+    sp.step = p.step;
+    sp.total_steps = p.total_steps;
+    sp.start_step = loop.startStep();
+    sp.steps_per_s = p.steps_per_s;
+    sp.eta_s = p.eta_s;
+    sp.losses = formatRunningLosses(p);
+    o.progress(sp);
+  });
+  loop.run(job.step);
+  result.start_step = loop.startStep();
+  for (const auto& [name, module] : job.modules)
+    if (const Ema* ema = loop.ema(name)) ema->copyTo(*module);
+  writeBundle(o, r, job);
+  return result;
+}
+
+StageBenchResult benchStage(const StageBenchOptions& o) {
+  if (!knownStage(o.stage))
+    throw std::invalid_argument("unknown stage '" + o.stage + "' (expected one of " + stageList() +
+                                ")");
+  if (o.warmup_steps < 0 || o.window_steps < 1 || o.windows < 1)
+    throw std::invalid_argument(
+        "bench train: expected warm-up >= 0, window steps and windows >= 1");
+  const ModelConfig config = builtinModelConfig(o.config);
+  const std::string tag = std::to_string(static_cast<long>(::getpid()));
+  const fs::path scratch = fs::temp_directory_path() / ("xmogen_bench_train_" + tag);
+  struct Cleanup {
+    fs::path dir;
+    ~Cleanup() {
+      std::error_code ec;
+      fs::remove_all(dir, ec);
+    }
+  } cleanup{scratch};
+  fs::path data = o.data;
+  if (data.empty()) {
+    // A small zoo of six clearly different species, like the model tests use.
+    ZooDatasetOptions zoo;
+    zoo.out = scratch / "zoo";
+    zoo.clips = 150;
+    zoo.seed = 7;
+    zoo.species = {"human_adult_man", "human_child_8y", "domestic_cat",
+                   "dog_labrador",    "horse",          "giraffe"};
+    zoo.force = true;
+    writeZooDataset(zoo, builtinSpecies());
+    data = zoo.out;
+  }
+  const Dataset dataset = Dataset::open(data);
+  StageBenchResult result;
+  result.threads = o.threads > 0 ? o.threads : defaultTrainThreads();
+  torch::set_num_threads(result.threads);
+  const int steps = o.warmup_steps + o.window_steps * o.windows;
+  StageInputs in;
+  in.dataset = &dataset;
+  in.config = &config;
+  in.seed = o.seed;
+  in.steps = steps;
+  in.random_upstream = true;
+  StageJob job = makeStageJob(o.stage, in);
+  result.batch = job.samples_per_step;
+
+  TrainLoopOptions lo = TrainLoopOptions::fromConfig(config.train, steps, scratch / "run", false);
+  lo.ema_decay = o.stage == "gen" ? config.train.ema_decay : 0.0;
+  lo.checkpoint_every = 0;  // only the final one, after the last timed window
+  lo.log_every = o.window_steps;
+  if (job.tune) job.tune(lo);
+  TrainLoop loop(lo);
+  for (const auto& [name, module] : job.modules) loop.addModule(name, module);
+  for (const auto& [name, generator] : job.generators) loop.addGenerator(name, generator);
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point window_start = Clock::now();
+  loop.onProgress([&](const TrainProgress& p) {
+    const int timed = p.step - o.warmup_steps;
+    if (timed == 0) window_start = Clock::now();
+    if (timed <= 0 || timed % o.window_steps != 0) return;
+    const auto now = Clock::now();
+    const double s = std::chrono::duration<double>(now - window_start).count();
+    result.window_rates.push_back(o.window_steps * double(result.batch) / s);
+    window_start = now;
+  });
+  if (o.warmup_steps == 0) window_start = Clock::now();
+  loop.run(job.step);
+  result.samples_per_s = median(result.window_rates);
+  return result;
+}
+
+}  // namespace xmogen

@@ -1,0 +1,103 @@
+// The training pipeline behind `xmogen train STAGE` and `xmogen bench train` (issue 4): one
+// function per request, no LibTorch types in this header so the CLI files compile quickly.
+//
+// Stages, in the order `train all` runs them, with the bundle part each writes and needs:
+//   textenc  contrastive text-encoder pre-training (text_pretrain.h)   -> textenc + vocabulary
+//   cgae     species T-pose prior on the dataset's species table     -> cgae
+//   ae       motion autoencoder on the train split (ae_training.h)    -> ae
+//   mcm      bone lengths from the frozen AE's latents; needs ae      -> mcm
+//   gen      stage-2 generator; needs textenc, ae, mcm                -> gen
+// Every stage runs through TrainLoop (trainer.h): AdamW, warm-up + cosine, clipping, EMA (gen
+// only: it is the part sampled from), a JSONL log, atomic checkpoints every
+// config.train.checkpoint_every steps and an exact --resume. Run folders live next to the bundle,
+// BUNDLE.runs/STAGE/{checkpoint.safetensors,log.jsonl}, so the bundle holds inference weights only.
+//
+// Exactness of --resume: every random draw of a step comes from a generator seeded by (seed,
+// step) (batch_prefetcher.h stepGenerator) or from torch's default generator, which TrainLoop
+// checkpoints; resumed runs must use the same --threads.
+//
+// After the last step the bundle at BUNDLE (if any) is re-written with this stage's part(s)
+// replaced (BundleWriter::commit is atomic): the manifest carries the config, vocabulary, species
+// table, feature statistics, and per stage the command line, seed, steps and git commit.
+//
+// Refusals (std::runtime_error / std::invalid_argument, nothing written): unknown stage or
+// config, missing or unreadable dataset, steps < 1, a bundle of another config, a missing
+// upstream part ("run `xmogen train ae` first"), --resume without a checkpoint.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace xmogen {
+
+// textenc, cgae, ae, mcm, gen.
+const std::vector<std::string>& trainStages();
+// Bundle parts a stage needs before it can run (gen: textenc, ae, mcm).
+std::vector<std::string> stagePrerequisites(const std::string& stage);
+// BUNDLE.runs/STAGE
+std::filesystem::path stageRunDir(const std::filesystem::path& bundle, const std::string& stage);
+
+struct StageProgress {
+  std::string stage;
+  int step = 0;  // completed steps
+  int total_steps = 0;
+  int start_step = 0;  // > 0 after a resume
+  double steps_per_s = 0;
+  double eta_s = 0;
+  std::string losses;  // "loss 0.123  grad_norm 0.8" (running averages)
+};
+
+struct StageRunOptions {
+  std::string stage;
+  std::filesystem::path data;      // dataset folder (core/dataset.h)
+  std::string config = "default";  // built-in config name
+  std::filesystem::path bundle;    // output bundle folder (created or updated)
+  int steps = 0;                   // 0: config.train.STAGE_steps
+  bool resume = false;
+  int threads = 0;  // 0: defaultTrainThreads()
+  uint64_t seed = 0;
+  std::string command_line;  // recorded in the manifest
+  std::function<void(const StageProgress&)> progress;
+};
+
+struct StageRunResult {
+  std::string stage;
+  int steps = 0, start_step = 0;
+  std::map<std::string, double> final_losses;  // running averages at the last step
+  std::filesystem::path run_dir;
+};
+
+// Checks everything that can be checked without training (stage, config, dataset, steps, the
+// bundle's config and parts, the checkpoint for --resume); throws the refusal. trainStage calls
+// it first; `train all` calls it for the first stage before starting.
+void checkStageRequest(const StageRunOptions& options);
+StageRunResult trainStage(const StageRunOptions& options);
+
+struct StageBenchOptions {
+  std::string stage;
+  std::string config = "default";
+  std::filesystem::path data;  // empty: a small synthetic zoo in a temporary folder
+  int threads = 0;             // 0: defaultTrainThreads()
+  int warmup_steps = 3;
+  int window_steps = 5;
+  int windows = 5;
+  uint64_t seed = 0;
+};
+
+struct StageBenchResult {
+  int batch = 0;                     // samples per step
+  std::vector<double> window_rates;  // samples/s of each timed window
+  double samples_per_s = 0;          // median of the windows
+  int threads = 0;
+};
+
+// Times the stage's real step (forward, backward, clip, AdamW) on random upstream parts: the
+// speed does not depend on what the weights have learned. Nothing is written but a temporary
+// run folder (and the synthetic zoo), removed afterwards.
+StageBenchResult benchStage(const StageBenchOptions& options);
+
+}  // namespace xmogen

@@ -1,0 +1,74 @@
+// `xmogen train` and `xmogen bench train` as a user meets them: help, usage errors (exit 2) and
+// refusals (exit 1) that write nothing. Training itself is tested in
+// tests/models/stage_training_test.cpp.
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <string>
+
+#include "run_command.h"
+#include "test_paths.h"
+
+namespace fs = std::filesystem;
+using xmogen::test::runCommand;
+using xmogen::test::xmogenExe;
+
+namespace {
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() /
+                     ("xmogen_train_cli_" + name + "_" + std::to_string(long(::getpid())));
+  fs::remove_all(p);
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("train cli: help names every stage and option", "[cli][train]") {
+  const auto help = runCommand(xmogenExe() + " train --help");
+  CHECK(help.exit_code == 0);
+  for (const char* word : {"usage: xmogen train", "textenc", "cgae", "mcm", "gen", "all", "--data",
+                           "--config", "--out", "--steps", "--resume", "--threads", "--seed"})
+    CHECK(help.output.find(word) != std::string::npos);
+  const auto bench = runCommand(xmogenExe() + " bench train --help");
+  CHECK(bench.exit_code == 0);
+  CHECK(bench.output.find("samples per second") != std::string::npos);
+  CHECK(runCommand(xmogenExe() + " --help").output.find("bench train") != std::string::npos);
+}
+
+TEST_CASE("train cli: usage errors exit 2 and name the problem", "[cli][train]") {
+  const fs::path out = scratch("usage");
+  const auto unknown = runCommand(xmogenExe() + " train decoder --data /tmp --out " + out.string());
+  CHECK(unknown.exit_code == 2);
+  CHECK(unknown.output.find("unknown stage 'decoder'") != std::string::npos);
+  const auto zero =
+      runCommand(xmogenExe() + " train ae --data /tmp --steps 0 --out " + out.string());
+  CHECK(zero.exit_code == 2);
+  CHECK(zero.output.find("--steps must be between 1") != std::string::npos);
+  const auto no_data = runCommand(xmogenExe() + " train ae --out " + out.string());
+  CHECK(no_data.exit_code == 2);
+  CHECK(no_data.output.find("--data") != std::string::npos);
+  const auto no_stage = runCommand(xmogenExe() + " train --data /tmp --out " + out.string());
+  CHECK(no_stage.exit_code == 2);
+  const auto bench = runCommand(xmogenExe() + " bench train --stage decoder");
+  CHECK(bench.exit_code == 2);
+  CHECK_FALSE(fs::exists(out));
+}
+
+TEST_CASE("train cli: a missing dataset or an unknown config exits 1 and writes nothing",
+          "[cli][train]") {
+  const fs::path out = scratch("refuse");
+  const fs::path runs = out.string() + ".runs";
+  const auto missing = runCommand(xmogenExe() + " train ae --config tiny --data " +
+                                  (out / "no_such_dataset").string() + " --out " + out.string());
+  CHECK(missing.exit_code == 1);
+  CHECK(missing.output.find("no_such_dataset") != std::string::npos);
+  const auto config =
+      runCommand(xmogenExe() + " train all --config huge --data /tmp --out " + out.string());
+  CHECK(config.exit_code == 1);
+  CHECK(config.output.find("huge") != std::string::npos);
+  CHECK_FALSE(fs::exists(out));
+  CHECK_FALSE(fs::exists(runs));
+}

@@ -1,0 +1,253 @@
+// The training pipeline (models/stage_training.h) and `xmogen train` end to end: bundles that
+// Bundle::open accepts, falling losses, an exact resume of a SIGKILLed CLI run, and refusals that
+// leave the bundle untouched. Tiny config, the 150-clip test zoo.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/sha256.h"
+#include "models/bundle.h"
+#include "models/mcm.h"
+#include "models/model_config.h"
+#include "models/motion_ae.h"
+#include "models/stage_training.h"
+#include "models/tensor_file.h"
+#include "tests/models/ae_test_zoo.h"
+#include "tests/models/child_process.h"
+#include "tests/run_command.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace xmogen {
+namespace {
+
+fs::path freshDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() /
+                     ("xmogen_stage_" + name + "_" + std::to_string(static_cast<long>(::getpid())));
+  fs::remove_all(d);
+  fs::remove_all(d.string() + ".runs");
+  return d;
+}
+
+void removeBundle(const fs::path& b) {
+  fs::remove_all(b);
+  fs::remove_all(b.string() + ".runs");
+}
+
+std::string trainCommand(const std::string& stage, const fs::path& out, const std::string& extra) {
+  return std::string(XMOGEN_XMOGEN_EXE) + " train " + stage + " --data " +
+         test::aeTestZoo().dir().string() + " --config tiny --threads 1 --out " + out.string() +
+         " " + extra;
+}
+
+std::vector<json> readLog(const fs::path& path) {
+  std::vector<json> lines;
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line))
+    if (!line.empty()) lines.push_back(json::parse(line));
+  return lines;
+}
+
+// sha256 of every file under `dir`, by relative path: "byte-identical" in one comparison.
+std::map<std::string, std::string> folderHashes(const fs::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) out[fs::relative(e.path(), dir).string()] = sha256File(e.path());
+  return out;
+}
+
+double maxDifference(const TensorMap& a, const TensorMap& b) {
+  double diff = 0;
+  REQUIRE(a.size() == b.size());
+  for (const auto& [name, t] : a)
+    diff = std::max(
+        diff, (t.to(torch::kFloat64) - b.at(name).to(torch::kFloat64)).abs().max().item<double>());
+  return diff;
+}
+
+int checkpointStep(const fs::path& path) {
+  try {
+    if (!fs::exists(path)) return -1;
+    return std::stoi(SafetensorsFile::read(path).metadata().at("step"));
+  } catch (const std::exception&) {
+    return -1;  // replaced while being read
+  }
+}
+
+// A stage run in this process, for the loss checks.
+StageRunOptions tinyRun(const std::string& stage, const fs::path& out, int steps) {
+  StageRunOptions o;
+  o.stage = stage;
+  o.data = test::aeTestZoo().dir();
+  o.config = "tiny";
+  o.bundle = out;
+  o.steps = steps;
+  o.threads = 1;
+  o.seed = 3;
+  o.command_line = "test " + stage;
+  return o;
+}
+
+// Mean of the first and last logged losses (each line is a mean over log_every steps).
+std::pair<double, double> firstAndLastLoss(const fs::path& log) {
+  const auto lines = readLog(log);
+  REQUIRE(lines.size() >= 2);
+  return {lines.front().at("loss").get<double>(), lines.back().at("loss").get<double>()};
+}
+
+}  // namespace
+
+TEST_CASE("train pipeline: ae then mcm through the CLI give a bundle with both parts",
+          "[stage_training]") {
+  const fs::path out = freshDir("ae_mcm");
+  const auto ae = test::runCommand(trainCommand("ae", out, "--steps 60 --seed 5"));
+  INFO(ae.output);
+  REQUIRE(ae.exit_code == 0);
+  const auto mcm = test::runCommand(trainCommand("mcm", out, "--steps 40 --seed 5"));
+  INFO(mcm.output);
+  REQUIRE(mcm.exit_code == 0);
+
+  const Bundle bundle = Bundle::open(out);  // verifies every file's size and sha256
+  CHECK(bundle.configName() == "tiny");
+  CHECK(bundle.hasPart("ae"));
+  CHECK(bundle.hasPart("mcm"));
+  CHECK_FALSE(bundle.hasPart("gen"));
+  const json& files = bundle.manifest().at("files");
+  CHECK(files.at("ae.safetensors").at("sha256").get<std::string>().size() == 64);
+  CHECK(files.at("mcm.safetensors").at("sha256").get<std::string>().size() == 64);
+  CHECK_FALSE(bundle.species().is_null());
+  const json& stages = bundle.manifest().at("stages");
+  CHECK(stages.at("ae").at("command_line").get<std::string>().find("train ae") !=
+        std::string::npos);
+  CHECK(stages.at("ae").at("seed") == 5);
+  CHECK(stages.at("mcm").at("steps") == 40);
+  CHECK(
+      bundle.manifest().at("created_by").at("command_line").get<std::string>().find("train mcm") !=
+      std::string::npos);
+
+  // The parts load into freshly built modules of the tiny config (rule 3 of bundle.h).
+  const ModelConfig config = builtinModelConfig("tiny");
+  const FeatureStats stats = bundle.stats();
+  MotionAe model(config.ae, stats);
+  bundle.loadInto("ae", *model);
+  Mcm mcm_model(config.mcm, config.ae.latent);
+  bundle.loadInto("mcm", *mcm_model);
+  // The run folders sit next to the bundle, not inside it.
+  CHECK(fs::exists(out.string() + ".runs/ae/log.jsonl"));
+  CHECK(fs::exists(out.string() + ".runs/mcm/checkpoint.safetensors"));
+  CHECK_FALSE(fs::exists(out / "log.jsonl"));
+
+  // Refusals leave the bundle byte-identical and exit 1.
+  const auto before = folderHashes(out);
+  const auto wrong_config = test::runCommand(std::string(XMOGEN_XMOGEN_EXE) + " train mcm --data " +
+                                             test::aeTestZoo().dir().string() +
+                                             " --config default --steps 2 --out " + out.string());
+  CHECK(wrong_config.exit_code == 1);
+  CHECK_THAT(wrong_config.output, Catch::Contains("config 'tiny'"));
+  const auto missing = test::runCommand(trainCommand("gen", out, "--steps 2"));
+  CHECK(missing.exit_code == 1);
+  CHECK_THAT(missing.output, Catch::Contains("run `xmogen train textenc"));
+  const auto no_checkpoint = test::runCommand(trainCommand("cgae", out, "--steps 2 --resume"));
+  CHECK(no_checkpoint.exit_code == 1);
+  CHECK_THAT(no_checkpoint.output, Catch::Contains("no checkpoint to resume from"));
+  CHECK(folderHashes(out) == before);
+  CHECK_FALSE(fs::exists(out.string() + ".runs/cgae"));
+  removeBundle(out);
+}
+
+TEST_CASE("train pipeline: mcm without an ae part is refused and writes nothing",
+          "[stage_training]") {
+  const fs::path out = freshDir("no_ae");
+  const auto r = test::runCommand(trainCommand("mcm", out, "--steps 2"));
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output,
+             Catch::Contains("has no 'ae' part") && Catch::Contains("run `xmogen train ae"));
+  CHECK_FALSE(fs::exists(out));
+  CHECK_FALSE(fs::exists(out.string() + ".runs"));
+}
+
+TEST_CASE("train pipeline: the text encoder's and the CGAE's losses fall", "[stage_training]") {
+  const fs::path out = freshDir("losses");
+  const StageRunResult text = trainStage(tinyRun("textenc", out, 60));
+  const auto [text_first, text_last] = firstAndLastLoss(text.run_dir / "log.jsonl");
+  WARN("textenc loss " << text_first << " -> " << text_last);
+  CHECK(text_last < 0.5 * text_first);
+  const StageRunResult cgae = trainStage(tinyRun("cgae", out, 60));
+  const auto [cgae_first, cgae_last] = firstAndLastLoss(cgae.run_dir / "log.jsonl");
+  WARN("cgae loss " << cgae_first << " -> " << cgae_last);
+  CHECK(cgae_last < 0.5 * cgae_first);
+  const Bundle bundle = Bundle::open(out);
+  CHECK(bundle.hasPart("textenc"));
+  CHECK(bundle.hasPart("cgae"));
+  CHECK(bundle.vocabulary().at("tokens").size() > 10);
+  removeBundle(out);
+}
+
+TEST_CASE("train pipeline: the AE's loss falls by half", "[stage_training]") {
+  const fs::path out = freshDir("ae_loss");
+  const StageRunResult r = trainStage(tinyRun("ae", out, 150));
+  const auto [first, last] = firstAndLastLoss(r.run_dir / "log.jsonl");
+  WARN("ae loss " << first << " -> " << last);
+  CHECK(last < 0.5 * first);
+  removeBundle(out);
+}
+
+TEST_CASE("train pipeline: a SIGKILLed `xmogen train ae` resumes to the same weights",
+          "[stage_training][resume]") {
+  constexpr int kSteps = 150;  // tiny: checkpoint every 50 steps, a log line every 10
+  const fs::path ref = freshDir("resume_ref");
+  const auto reference = test::runCommand(trainCommand("ae", ref, "--steps 150 --seed 9"));
+  INFO(reference.output);
+  REQUIRE(reference.exit_code == 0);
+
+  const fs::path out = freshDir("resume_killed");
+  const fs::path checkpoint = stageRunDir(out, "ae") / "checkpoint.safetensors";
+  const std::string command = trainCommand("ae", out, "--steps 150 --seed 9");
+  const pid_t child = ::fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    ::execl("/bin/sh", "sh", "-c", ("exec " + command + " >/dev/null 2>&1").c_str(),
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Killed right after its first checkpoint (step 50), while it trains on.
+  const bool saw_checkpoint =
+      test::waitFor([&] { return checkpointStep(checkpoint) >= 50; }, std::chrono::seconds(120));
+  ::kill(child, SIGKILL);
+  CHECK(test::waitChild(child) == 128 + SIGKILL);
+  REQUIRE(saw_checkpoint);
+  const int killed_at = checkpointStep(checkpoint);
+  REQUIRE(killed_at < kSteps);                     // really interrupted
+  CHECK_FALSE(fs::exists(out / "manifest.json"));  // the bundle is written at the end only
+
+  const auto resumed = test::runCommand(trainCommand("ae", out, "--steps 150 --seed 9 --resume"));
+  INFO(resumed.output);
+  REQUIRE(resumed.exit_code == 0);
+  CHECK_THAT(resumed.output, Catch::Contains("resumed at " + std::to_string(killed_at)));
+  const double diff =
+      maxDifference(Bundle::open(ref).tensors("ae"), Bundle::open(out).tensors("ae"));
+  WARN("CLI resume after SIGKILL at step " << killed_at << ": max weight difference " << diff);
+  CHECK(diff <= 1e-6);
+  const auto log = readLog(stageRunDir(out, "ae") / "log.jsonl");
+  REQUIRE(log.size() == kSteps / 10);
+  for (size_t i = 0; i < log.size(); ++i) CHECK(log[i].at("step") == int(10 * (i + 1)));
+  removeBundle(ref);
+  removeBundle(out);
+}
+
+}  // namespace xmogen
