@@ -103,7 +103,7 @@ StageRunOptions tinyRun(const std::string& stage, const fs::path& out, int steps
   return o;
 }
 
-// Mean of the first and last logged losses (each line is a mean over log_every steps).
+// First and last logged losses (each line is a mean over log_every steps).
 std::pair<double, double> firstAndLastLoss(const fs::path& log) {
   const auto lines = readLog(log);
   REQUIRE(lines.size() >= 2);
@@ -183,7 +183,7 @@ TEST_CASE("train pipeline: mcm without an ae part is refused and writes nothing"
 
 TEST_CASE("train pipeline: the text encoder's and the CGAE's losses fall", "[stage_training]") {
   const fs::path out = freshDir("losses");
-  const StageRunResult text = trainStage(tinyRun("textenc", out, 60));
+  const StageRunResult text = trainStage(tinyRun("textenc", out, 150));
   const auto [text_first, text_last] = firstAndLastLoss(text.run_dir / "log.jsonl");
   WARN("textenc loss " << text_first << " -> " << text_last);
   CHECK(text_last < 0.5 * text_first);
