@@ -195,9 +195,7 @@ StageJob makeStageJob(const std::string& stage, const StageInputs& inputs) {
   if (stage == "cgae") return cgaeJob(inputs);
   if (stage == "ae") return aeJob(inputs);
   if (stage == "mcm") return mcmJob(inputs);
-  if (stage == "gen")
-    throw std::runtime_error(
-        "stage gen: not wired yet (needs models/gen_training.h and models/length_estimator.h)");
+  if (stage == "gen") return genStageJob(inputs);
   throw std::invalid_argument("unknown stage '" + stage + "'");
 }
 

@@ -47,6 +47,8 @@ struct StageJob {
 };
 
 StageJob makeStageJob(const std::string& stage, const StageInputs& inputs);
+// models/train_stage_gen.cpp
+StageJob genStageJob(const StageInputs& inputs);
 
 // A per-step seed stream: independent of every other step and stage.
 uint64_t stageSeed(uint64_t seed, const std::string& stage);

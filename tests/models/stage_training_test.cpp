@@ -250,4 +250,24 @@ TEST_CASE("train pipeline: a SIGKILLed `xmogen train ae` resumes to the same wei
   removeBundle(out);
 }
 
+TEST_CASE("train pipeline: `train all` runs every stage in order into one bundle",
+          "[stage_training][all]") {
+  const fs::path out = freshDir("all");
+  const auto r = test::runCommand(trainCommand("all", out, "--steps 20 --seed 2"));
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const Bundle bundle = Bundle::open(out);
+  for (const std::string& stage : trainStages()) {
+    INFO(stage);
+    CHECK(bundle.hasPart(stage));
+    CHECK(bundle.manifest().at("stages").at(stage).at("steps") == 20);
+    CHECK(readLog(stageRunDir(out, stage) / "log.jsonl").size() == 2);  // tiny logs every 10
+  }
+  // The order is the dependency order: each stage's line comes after the one it needs.
+  CHECK(r.output.find("train ae:") < r.output.find("train mcm:"));
+  CHECK(r.output.find("train mcm:") < r.output.find("train gen:"));
+  CHECK(r.output.find("train textenc:") < r.output.find("train gen:"));
+  removeBundle(out);
+}
+
 }  // namespace xmogen

@@ -1,0 +1,83 @@
+// The gen stage of the training pipeline (models/train_stage_jobs.h): the stage-2 generator
+// (models/gen_training.h) on the frozen AE's latents, the frozen text tower and the frozen MCM
+// of the bundle.
+#include <memory>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "models/gen_training.h"
+#include "models/text_encoder.h"
+#include "models/tokenizer.h"
+#include "models/train_stage_jobs.h"
+#include "models/vocabulary.h"
+
+namespace xmogen {
+
+namespace {
+
+// What the step reads, kept alive with the job.
+struct GenState {
+  std::unique_ptr<MotionData> data;
+  std::unique_ptr<TransformerTextTower> tower;
+  GenTrainContext ctx;
+};
+
+const Bundle& need(const StageInputs& in, const std::string& part) {
+  if (!in.bundle || !in.bundle->hasPart(part))
+    throw std::runtime_error("stage gen needs the '" + part + "' part: run `xmogen train " + part +
+                             "` first");
+  return *in.bundle;
+}
+
+}  // namespace
+
+StageJob genStageJob(const StageInputs& in) {
+  const ModelConfig& config = *in.config;
+  auto state = std::make_shared<GenState>();
+  state->data =
+      std::make_unique<MotionData>(MotionData::load(*in.dataset, "train", in.dataset->readStats()));
+
+  // Frozen upstream parts: the bundle's, or random ones for benchmarks.
+  Vocabulary vocabulary = in.random_upstream
+                              ? buildVocabulary(*in.dataset, config.text.min_word_count)
+                              : Vocabulary::fromJson(need(in, "textenc").vocabulary().dump());
+  TextEncoder encoder(config.text, vocabulary.size());
+  MotionAe ae(config.ae, in.dataset->readStats());
+  Mcm mcm(config.mcm, config.ae.latent);
+  if (!in.random_upstream) {
+    need(in, "textenc").loadInto("textenc", *encoder);
+    need(in, "ae").loadInto("ae", *ae);
+    need(in, "mcm").loadInto("mcm", *mcm);
+  }
+  freezeModule(*encoder);
+  freezeModule(*ae);
+  freezeModule(*mcm);
+  state->tower = std::make_unique<TransformerTextTower>(
+      Tokenizer(std::move(vocabulary), config.text.max_words), encoder);
+
+  torch::manual_seed(in.seed);
+  XMoGenGenerator generator(config, state->tower->width());
+  const auto [mean, std] = latentStatistics(ae, *state->data);
+  generator->setLatentStatistics(mean, std);
+  GenTrainContext& ctx = state->ctx;
+  ctx.generator = generator;
+  ctx.ae = ae;
+  ctx.mcm = mcm;
+  ctx.text = state->tower.get();
+  ctx.data = state->data.get();
+  ctx.plans = speciesPlans(*state->data, in.dataset->species());
+  ctx.config = config;
+  ctx.rng = makeGenerator(stageSeed(in.seed, "gen"));
+
+  StageJob job;
+  job.modules = {{"gen", generator.ptr()}};
+  job.generators = {{"gen_data", ctx.rng}};
+  job.samples_per_step = config.train.batch;
+  job.keep_alive = state;
+  job.step = [state](int) { return genTrainStep(state->ctx); };
+  job.write = [generator](BundleWriter& w) { w.addModule("gen", *generator); };
+  return job;
+}
+
+}  // namespace xmogen
