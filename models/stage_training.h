@@ -6,7 +6,8 @@
 //   cgae     species T-pose prior on the dataset's species table     -> cgae
 //   ae       motion autoencoder on the train split (ae_training.h)    -> ae
 //   mcm      bone lengths from the frozen AE's latents; needs ae      -> mcm
-//   gen      stage-2 generator; needs textenc, ae, mcm                -> gen
+//   gen      stage-2 generator and length estimator; needs textenc,    -> gen, length
+//            ae, mcm                                                     + length_range
 // Every stage runs through TrainLoop (trainer.h): AdamW, warm-up + cosine, clipping, EMA (gen
 // only: it is the part sampled from), a JSONL log, atomic checkpoints every
 // config.train.checkpoint_every steps and an exact --resume. Run folders live next to the bundle,

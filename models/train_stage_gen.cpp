@@ -1,12 +1,14 @@
 // The gen stage of the training pipeline (models/train_stage_jobs.h): the stage-2 generator
 // (models/gen_training.h) on the frozen AE's latents, the frozen text tower and the frozen MCM
-// of the bundle.
+// of the bundle; in the same loop (and optimizer) the length estimator
+// (models/length_estimator.h) on the tower's sentence features, so one stage ships both.
 #include <memory>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
 #include "models/gen_training.h"
+#include "models/length_estimator.h"
 #include "models/text_encoder.h"
 #include "models/tokenizer.h"
 #include "models/train_stage_jobs.h"
@@ -21,6 +23,9 @@ struct GenState {
   std::unique_ptr<MotionData> data;
   std::unique_ptr<TransformerTextTower> tower;
   GenTrainContext ctx;
+  LengthRange range;
+  LengthTrainingSet lengths;
+  std::unique_ptr<LengthEstimatorStep> length_step;
 };
 
 const Bundle& need(const StageInputs& in, const std::string& part) {
@@ -70,13 +75,31 @@ StageJob genStageJob(const StageInputs& in) {
   ctx.config = config;
   ctx.rng = makeGenerator(stageSeed(in.seed, "gen"));
 
+  // Captions are encoded once by the frozen tower: s does not change while training.
+  state->range = lengthRangeOf(*in.dataset, "train");
+  state->lengths = lengthTrainingSet(*in.dataset, "train", *state->tower);
+  LengthEstimatorOptions length_options;
+  length_options.seed = in.seed;
+  LengthEstimator length(state->tower->width(), state->range, length_options);
+  at::Generator length_rng = makeGenerator(stageSeed(in.seed, "length"));
+  state->length_step =
+      std::make_unique<LengthEstimatorStep>(length, state->lengths, config.train.batch, length_rng);
+
   StageJob job;
-  job.modules = {{"gen", generator.ptr()}};
-  job.generators = {{"gen_data", ctx.rng}};
+  job.modules = {{"gen", generator.ptr()}, {"length", length.ptr()}};
+  job.generators = {{"gen_data", ctx.rng}, {"length_data", length_rng}};
   job.samples_per_step = config.train.batch;
   job.keep_alive = state;
-  job.step = [state](int) { return genTrainStep(state->ctx); };
-  job.write = [generator](BundleWriter& w) { w.addModule("gen", *generator); };
+  job.step = [state](int step) {
+    std::map<std::string, double> losses = genTrainStep(state->ctx);
+    for (const auto& [name, value] : (*state->length_step)(step)) losses[name] = value;
+    return losses;
+  };
+  job.write = [generator, length, state](BundleWriter& w) {
+    w.addModule("gen", *generator);
+    w.addModule("length", *length);
+    w.setExtra("length_range", lengthRangeJson(state->range));
+  };
   return job;
 }
 

@@ -263,6 +263,8 @@ TEST_CASE("train pipeline: `train all` runs every stage in order into one bundle
     CHECK(bundle.manifest().at("stages").at(stage).at("steps") == 20);
     CHECK(readLog(stageRunDir(out, stage) / "log.jsonl").size() == 2);  // tiny logs every 10
   }
+  CHECK(bundle.hasPart("length"));  // the length estimator trains with gen
+  CHECK(bundle.manifest().at("length_range").at("min_tokens").get<int>() >= 1);
   // The order is the dependency order: each stage's line comes after the one it needs.
   CHECK(r.output.find("train ae:") < r.output.find("train mcm:"));
   CHECK(r.output.find("train mcm:") < r.output.find("train gen:"));
