@@ -162,6 +162,7 @@ void writeBundle(const StageRunOptions& o, const CheckedRequest& r, const StageJ
   stages[o.stage] = {{"command_line", o.command_line},
                      {"seed", o.seed},
                      {"steps", r.steps},
+                     {"threads", torch::get_num_threads()},  // --resume is exact at the same count
                      {"data", fs::absolute(o.data).lexically_normal().string()},
                      {"git_commit", commit.empty() ? json(nullptr) : json(commit)}};
   w.setExtra("stages", stages);

@@ -250,6 +250,25 @@ TEST_CASE("train pipeline: a SIGKILLed `xmogen train ae` resumes to the same wei
   removeBundle(out);
 }
 
+TEST_CASE("train pipeline: the generator's flow loss falls by half", "[stage_training][gen]") {
+  const fs::path out = freshDir("gen_loss");
+  trainStage(tinyRun("textenc", out, 20));
+  trainStage(tinyRun("ae", out, 60));
+  trainStage(tinyRun("mcm", out, 20));
+  const StageRunResult gen = trainStage(tinyRun("gen", out, 150));
+  const auto lines = readLog(gen.run_dir / "log.jsonl");
+  REQUIRE(lines.size() == 15);
+  const double first = lines.front().at("flow").get<double>();
+  const double last = lines.back().at("flow").get<double>();
+  WARN("gen flow loss " << first << " -> " << last << ", length CE "
+                        << lines.front().at("length_ce").get<double>() << " -> "
+                        << lines.back().at("length_ce").get<double>());
+  CHECK(last < 0.5 * first);
+  const Bundle bundle = Bundle::open(out);
+  for (const char* part : {"textenc", "ae", "mcm", "gen", "length"}) CHECK(bundle.hasPart(part));
+  removeBundle(out);
+}
+
 TEST_CASE("train pipeline: `train all` runs every stage in order into one bundle",
           "[stage_training][all]") {
   const fs::path out = freshDir("all");
