@@ -16,6 +16,7 @@
 
 #include "core/dataset.h"
 #include "core/median.h"
+#include "core/safetensors.h"
 #include "core/species_table.h"
 #include "core/zoo_dataset.h"
 #include "models/bundle.h"
@@ -125,11 +126,8 @@ CheckedRequest check(const StageRunOptions& o) {
       throw std::runtime_error("bundle " + o.bundle.string() + " has no '" + part +
                                "' part, which stage " + o.stage + " needs: run `xmogen train " +
                                part + " --out " + o.bundle.string() + "` first");
-  const fs::path checkpoint = stageRunDir(o.bundle, o.stage) / "checkpoint.safetensors";
-  if (o.resume && !fs::exists(checkpoint))
-    throw std::runtime_error(checkpoint.string() +
-                             ": no checkpoint to resume from (run without --resume)");
   const int steps = stepsOf(config, o.stage, o.steps);
+  if (o.resume) checkResumable(o);
   return {std::move(config), std::move(dataset), std::move(bundle), steps};
 }
 
@@ -190,6 +188,22 @@ fs::path stageRunDir(const fs::path& bundle, const std::string& stage) {
 }
 
 void checkStageRequest(const StageRunOptions& options) { check(options); }
+
+void checkResumable(const StageRunOptions& o) {
+  const fs::path checkpoint = stageRunDir(o.bundle, o.stage) / "checkpoint.safetensors";
+  if (!fs::exists(checkpoint))
+    throw std::runtime_error(checkpoint.string() +
+                             ": no checkpoint to resume from (run without --resume)");
+  const SafetensorsFile file = SafetensorsFile::read(checkpoint);
+  const auto it = file.metadata().find("step");
+  if (it == file.metadata().end())
+    throw std::runtime_error(checkpoint.string() + ": metadata 'step' is missing");
+  const int steps = stepsOf(builtinModelConfig(o.config), o.stage, o.steps);
+  if (std::stoi(it->second) > steps)
+    throw std::runtime_error(checkpoint.string() + ": checkpoint at step " + it->second +
+                             " is past this run's " + std::to_string(steps) +
+                             " steps (give --steps of at least that)");
+}
 
 StageRunResult trainStage(const StageRunOptions& o) {
   const CheckedRequest r = check(o);

@@ -76,6 +76,8 @@ struct StageRunResult {
 // bundle's config and parts, the checkpoint for --resume); throws the refusal. trainStage calls
 // it first; `train all` calls it for the first stage before starting.
 void checkStageRequest(const StageRunOptions& options);
+// The --resume part of it: the stage's checkpoint exists and is not past the run's steps.
+void checkResumable(const StageRunOptions& options);
 StageRunResult trainStage(const StageRunOptions& options);
 
 struct StageBenchOptions {

@@ -71,7 +71,8 @@ int run(const std::vector<std::string>& argv) {
   }
   StageRunOptions o;
   o.data = args.get("data");
-  o.bundle = args.get("out");
+  o.bundle = std::filesystem::path(args.get("out")).lexically_normal();
+  if (!o.bundle.has_filename()) o.bundle = o.bundle.parent_path();  // "out/" names "out"
   o.config = args.get("config", "default");
   o.steps = static_cast<int>(args.getInt("steps", 0, 1, 100000000));
   o.threads = static_cast<int>(args.getInt("threads", 0, 1, 1024));
@@ -93,6 +94,11 @@ int run(const std::vector<std::string>& argv) {
     if (!any)
       throw std::runtime_error("no stage of " + o.bundle.string() +
                                " has a checkpoint to resume from (run without --resume)");
+    for (const std::string& s : stages) {
+      StageRunOptions c = o;
+      c.stage = s;
+      if (has_checkpoint(s)) checkResumable(c);
+    }
   }
   for (const std::string& s : stages) {
     o.stage = s;
