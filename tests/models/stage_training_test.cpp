@@ -266,6 +266,17 @@ TEST_CASE("train pipeline: the generator's flow loss falls by half", "[stage_tra
   CHECK(last < 0.5 * first);
   const Bundle bundle = Bundle::open(out);
   for (const char* part : {"textenc", "ae", "mcm", "gen", "length"}) CHECK(bundle.hasPart(part));
+  // The bundle ships the generator's EMA, not its last weights.
+  const TensorMap checkpoint =
+      tensorsFromSafetensors(SafetensorsFile::read(gen.run_dir / "checkpoint.safetensors"));
+  TensorMap ema, live;
+  for (const auto& [name, t] : checkpoint) {
+    if (name.rfind("ema/gen/", 0) == 0) ema[name.substr(8)] = t;
+    if (name.rfind("model/gen/", 0) == 0) live[name.substr(10)] = t;
+  }
+  const TensorMap shipped = bundle.tensors("gen");
+  CHECK(maxDifference(shipped, ema) == 0);
+  CHECK(maxDifference(shipped, live) > 0);
   removeBundle(out);
 }
 
