@@ -15,9 +15,18 @@ namespace {
 
 // Every verb, in the order `xmogen --help` lists them.
 const std::vector<const Command*> kCommands = {
-    &kDataSynthCommand,  &kDataStatsCommand,    &kDataImportCommand,       &kDataMergeCommand,
-    &kBenchSynthCommand, &kSpeciesBuildCommand, &kSpeciesConditionCommand, &kExportCommand,
-    &kConvertCommand,    &kTposeCommand,
+    &kDataSynthCommand,
+    &kDataStatsCommand,
+    &kDataImportCommand,
+    &kDataMergeCommand,
+    &kBenchSynthCommand,
+    &kSpeciesBuildCommand,
+    &kSpeciesConditionCommand,
+    &kExportCommand,
+    &kConvertCommand,
+    &kTposeCommand,
+    &kTrainCommand,
+    &kBenchTrainCommand,
 };
 
 void printOverview(std::ostream& os) {

@@ -26,5 +26,6 @@ extern const Command kSpeciesConditionCommand;
 extern const Command kExportCommand;
 extern const Command kConvertCommand;
 extern const Command kTposeCommand;
+extern const Command kTrainCommand, kBenchTrainCommand;
 
 }  // namespace xmogen::cli
