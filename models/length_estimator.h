@@ -31,10 +31,10 @@
 
 #include "core/dataset.h"
 #include "models/text_encoder.h"
+#include "models/token_schedule.h"  // kFramesPerToken
 
 namespace xmogen {
 
-constexpr int kFramesPerToken = 4;  // the motion AE's two stride-2 stages
 
 // Token counts a model was trained on, inclusive. min_tokens >= 1.
 struct LengthRange {

@@ -26,7 +26,11 @@ const std::vector<const Command*> kCommands = {
     &kConvertCommand,
     &kTposeCommand,
     &kTrainCommand,
+    &kGenerateCommand,
+    &kEditCommand,
+    &kTransitionCommand,
     &kBenchTrainCommand,
+    &kBenchGenerateCommand,
 };
 
 void printOverview(std::ostream& os) {

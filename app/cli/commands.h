@@ -27,5 +27,6 @@ extern const Command kExportCommand;
 extern const Command kConvertCommand;
 extern const Command kTposeCommand;
 extern const Command kTrainCommand, kBenchTrainCommand;
+extern const Command kGenerateCommand, kEditCommand, kTransitionCommand, kBenchGenerateCommand;
 
 }  // namespace xmogen::cli

@@ -1,7 +1,6 @@
 // xmogen tpose --species NAME [--samples K] [--seed S] [--model BUNDLE] --out FILE: T-poses of
 // individuals of a species from the CGAE part of a bundle (models/cgae.h). NAME may be any
 // WordNet animal or person, trained on or not.
-#include <unistd.h>
 
 #include <cctype>
 #include <cstdio>
@@ -24,6 +23,7 @@
 #include "core/gltf_export.h"
 #include "core/npy.h"
 #include "models/bundle.h"
+#include "models/bundle_parts.h"
 #include "models/cgae.h"
 #include "models/model_config.h"
 #endif
@@ -48,29 +48,6 @@ const char kUsage[] =
     "                .glb: one one-frame take per sample; .bvh: one skeleton (K = 1 only)\n";
 
 #if XMOGEN_HAVE_TORCH
-
-// The bundle's manifest sections go through the same validating loaders as files on disk.
-std::filesystem::path writeTemporary(const std::string& stem, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() /
-                    (stem + "_" + std::to_string(static_cast<long>(::getpid())) + ".json");
-  writeFileAtomically(path, text);
-  return path;
-}
-
-template <class T, class F>
-T loadSection(const Bundle& bundle, const char* key, const std::string& stem, F load) {
-  if (!bundle.manifest().contains(key))
-    throw std::runtime_error(bundle.dir().string() + "/manifest.json: no '" + key + "' field");
-  const auto path = writeTemporary(stem, bundle.manifest().at(key).dump());
-  try {
-    T value = load(path);
-    std::filesystem::remove(path);
-    return value;
-  } catch (const std::exception& e) {
-    std::filesystem::remove(path);
-    throw std::runtime_error(bundle.dir().string() + "/manifest.json '" + key + "': " + e.what());
-  }
-}
 
 std::string jsonOf(const std::string& name, const ResolvedSpecies& s,
                    const std::vector<TposeSample>& samples) {
@@ -122,24 +99,11 @@ int runTpose(const std::vector<std::string>& argv) {
     throw std::runtime_error("model bundle " + model_dir.string() +
                              " does not exist (train one with `xmogen train` or pass --model)");
   const Bundle bundle = Bundle::open(model_dir);
-  if (!bundle.hasPart("cgae"))
-    throw std::runtime_error(model_dir.string() + ": the bundle has no \"cgae\" part");
-  const ModelConfig config = loadSection<ModelConfig>(
-      bundle, "config", "xmogen_tpose_config", [](const auto& p) { return loadModelConfig(p); });
-  const SpeciesTable table =
-      loadSection<SpeciesTable>(bundle, "species", "xmogen_tpose_species",
-                                [](const auto& p) { return SpeciesTable::load(p); });
-
+  const ModelConfig config = bundleConfig(bundle);
+  const SpeciesTable table = bundleSpecies(bundle);
   // Resolve before loading weights: a typo is reported at once, with suggestions.
   const ResolvedSpecies resolved = resolveSpecies(name, table);
-  Cgae model(config.cgae);
-  // The anchor tables' size is the training species count, known only from the saved part.
-  const TensorMap saved = bundle.tensors("cgae");
-  const auto anchors = saved.find("anchors");
-  if (anchors == saved.end() || anchors->second.dim() != 2)
-    throw std::runtime_error(model_dir.string() + ": the \"cgae\" part has no (K, 256) 'anchors'");
-  model->reserveAnchors(anchors->second.size(0));
-  bundle.loadInto("cgae", *model);
+  Cgae model = loadCgaePart(bundle, config.cgae);
   const std::vector<TposeSample> poses = sampleTposes(model, name, samples, seed, true, 1.0, table);
 
   if (ext == ".npy") {

@@ -1,0 +1,90 @@
+#include "app/cli/generation_args.h"
+
+#include <stdexcept>
+
+#include "core/clip_export.h"
+#include "core/species_table.h"
+
+#if XMOGEN_HAVE_TORCH
+#include <torch/torch.h>
+#endif
+
+namespace xmogen::cli {
+
+std::set<std::string> generationValueOptions(std::set<std::string> own) {
+  for (const char* o : {"model", "config", "threads", "iterations", "steps", "solver", "guidance",
+                        "temperature", "out", "fps"})
+    own.insert(o);
+  return own;
+}
+
+std::set<std::string> generationFlagOptions(std::set<std::string> own) {
+  own.insert("no-cleanup");
+  return own;
+}
+
+const char kGenerationOptionsHelp[] =
+    "  --model DIR          model bundle (default resources/models/default)\n"
+    "  --config NAME        refuse a bundle trained with another config\n"
+    "  --iterations R       masked-generation iterations (default: the bundle's config)\n"
+    "  --steps N            flow-head ODE steps per token (default: the bundle's config)\n"
+    "  --solver euler|heun  ODE solver (default: the bundle's config)\n"
+    "  --guidance W         classifier-free guidance weight (default: the bundle's config)\n"
+    "  --temperature T      scale of the initial noise (default 1)\n"
+    "  --no-cleanup         keep the raw generated feet (no foot-contact cleanup)\n"
+    "  --threads N          LibTorch threads (default: all cores)\n"
+    "  --fps N              export frame rate (default 30 for .glb/.bvh, 20 for .npy)\n";
+
+std::filesystem::path outputPath(const Args& args) {
+  const std::filesystem::path out = args.get("out");
+  if (!isExportableExtension(out))
+    throw UsageError("--out must end in .npy, .glb or .bvh, got '" + out.string() + "'");
+  const double fps = args.getDouble("fps", 30);
+  if (!(fps > 0) || fps > 1000) throw UsageError("--fps must be in (0, 1000]");
+  return out;
+}
+
+void throwNoModels() {
+  throw std::runtime_error("this xmogen was built without LibTorch (install libtorch-dev)");
+}
+
+#if XMOGEN_HAVE_TORCH
+OpenedModel openModel(const Args& args) {
+  if (args.has("threads"))
+    torch::set_num_threads(static_cast<int>(args.getInt("threads", 0, 1, 256)));
+  const std::filesystem::path dir = args.has("model") ? std::filesystem::path(args.get("model"))
+                                                      : resourceDir() / "models" / "default";
+  OpenedModel opened;
+  opened.model = XMoGenModel::open(dir, args.get("config", ""));
+  GenerationSettings& s = opened.settings = opened.model->defaultSettings();
+  s.sampler.iterations = static_cast<int>(args.getInt("iterations", s.sampler.iterations, 1, 1000));
+  s.sampler.ode_steps = static_cast<int>(args.getInt("steps", s.sampler.ode_steps, 1, 1000));
+  if (args.has("solver")) {
+    try {
+      s.sampler.solver = parseOdeSolver(args.get("solver"));
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--solver: ") + e.what());
+    }
+  }
+  s.sampler.guidance = args.getDouble("guidance", s.sampler.guidance);
+  s.sampler.temperature = args.getDouble("temperature", s.sampler.temperature);
+  try {
+    s.sampler.validate();
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  s.foot_cleanup = !args.has("no-cleanup");
+  return opened;
+}
+
+void writeMotion(const std::filesystem::path& out, const GeneratedMotion& motion,
+                 const Args& args) {
+  ClipExportOptions options;
+  // 0: 30 fps for .glb/.bvh, the clip's own 20 fps for .npy (the dataset rate).
+  options.fps = args.getDouble("fps", 0);
+  exportClip(out, motion.plan, motion.clip, kFps, options);
+}
+
+#endif
+
+}  // namespace xmogen::cli

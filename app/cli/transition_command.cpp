@@ -1,0 +1,67 @@
+// xmogen transition A B --bridge K --out FILE: clip A, a generated bridge, clip B.
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "app/cli/args.h"
+#include "app/cli/commands.h"
+#include "app/cli/generation_args.h"
+#include "core/clip_io.h"
+
+namespace xmogen::cli {
+
+namespace {
+
+std::string usage() {
+  return std::string(
+             "usage: xmogen transition A.npy B.npy --bridge K --out FILE [--species-a NAME]\n"
+             "                         [--species-b NAME] [--prompt TEXT] [--seed S] [options]\n"
+             "\n"
+             "Joins two clips of joint positions with a generated bridge of K frames (rounded up\n"
+             "to a multiple of 4). A is kept as it is; B is turned and moved to continue where "
+             "the\n"
+             "bridge ends. A and B may be different species: bone lengths ease from A's to B's\n"
+             "over the bridge.\n"
+             "\n"
+             "  --bridge K           bridge length in frames (20 fps)\n"
+             "  --species-a NAME     who performs A (default human)\n"
+             "  --species-b NAME     who performs B (default: A's)\n"
+             "  --prompt TEXT        what happens in the bridge (default: unconditional)\n"
+             "  --seed S             random seed (default 0)\n") +
+         kGenerationOptionsHelp;
+}
+const std::string kUsage = usage();
+
+int run(const std::vector<std::string>& argv) {
+  const Args args(argv,
+                  generationValueOptions({"bridge", "species-a", "species-b", "prompt", "seed"}),
+                  generationFlagOptions({}));
+  if (args.positionals().size() != 2) throw UsageError("expected two clips A.npy B.npy");
+  const std::filesystem::path out = outputPath(args);
+  const int bridge = static_cast<int>(args.getInt("bridge", 0, 1, 100000));
+  if (!args.has("bridge")) throw UsageError("--bridge K is required");
+  const std::string species_a = args.get("species-a", "human");
+  const std::string species_b = args.get("species-b", species_a);
+  const uint64_t seed = static_cast<uint64_t>(args.getInt("seed", 0, 0, 1L << 62));
+#if XMOGEN_HAVE_TORCH
+  const MotionClip a = readClipNpy(args.positionals()[0]);
+  const MotionClip b = readClipNpy(args.positionals()[1]);
+  OpenedModel opened = openModel(args);
+  const GeneratedMotion m = opened.model->transition(a, species_a, b, species_b, bridge,
+                                                     args.get("prompt", ""), seed, opened.settings);
+  writeMotion(out, m, args);
+  std::printf("%s + %s: %d frames with a generated bridge -> %s\n", args.positionals()[0].c_str(),
+              args.positionals()[1].c_str(), m.clip.frames, out.string().c_str());
+  return 0;
+#else
+  throwNoModels();
+#endif
+}
+
+}  // namespace
+
+const Command kTransitionCommand{"transition", "",
+                                 "join two clips (any two species) with a generated bridge",
+                                 kUsage.c_str(), run};
+
+}  // namespace xmogen::cli

@@ -1,0 +1,250 @@
+// The trained model end to end (models/xmogen_model.h): a tiny model trained through every stage
+// of the pipeline on the test zoo, then generation, editing and transitions through the same
+// object the CLI and the studio use.
+#include <unistd.h>
+
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "core/clip_edit.h"
+#include "core/feature_stats.h"
+#include "core/motion_features.h"
+#include "core/skeleton.h"
+#include "core/species_condition.h"
+#include "models/stage_training.h"
+#include "models/xmogen_model.h"
+#include "tests/models/ae_test_zoo.h"
+
+namespace fs = std::filesystem;
+
+namespace xmogen {
+namespace {
+
+// Trained once per test process (about half a minute on one core): textenc, cgae, ae, mcm, gen
+// with enough generator steps that the text condition is learned.
+struct TinyModel {
+  fs::path bundle;
+  std::shared_ptr<XMoGenModel> model;
+  TinyModel() {
+    const Dataset& zoo = test::aeTestZoo();
+    bundle = fs::temp_directory_path() /
+             ("xmogen_model_test_" + std::to_string(static_cast<long>(::getpid())));
+    fs::remove_all(bundle);
+    for (const auto& [stage, steps] : std::vector<std::pair<std::string, int>>{
+             {"textenc", 150}, {"cgae", 60}, {"ae", 400}, {"mcm", 100}, {"gen", 800}}) {
+      StageRunOptions o;
+      o.stage = stage;
+      o.data = zoo.dir();
+      o.config = "tiny";
+      o.bundle = bundle;
+      o.steps = steps;
+      o.threads = 1;
+      o.seed = 3;
+      trainStage(o);
+    }
+    model = XMoGenModel::open(bundle, "tiny");
+  }
+  ~TinyModel() {
+    std::error_code ec;
+    fs::remove_all(bundle, ec);
+    fs::remove_all(bundle.string() + ".runs", ec);
+  }
+};
+
+const TinyModel& tinyModel() {
+  static TinyModel m;
+  return m;
+}
+
+double maxBoneError(const MotionClip& clip, const BoneLengths& bones) {
+  double worst = 0;
+  for (int t = 0; t < clip.frames; ++t) {
+    const auto f = clip.frame(t);
+    const BoneLengths b = boneLengthsOf(f.data());
+    for (int j = 0; j < kNumBones; ++j) worst = std::max(worst, std::abs(b[j] - bones[j]));
+  }
+  return worst;
+}
+
+bool sameBytes(const MotionClip& a, const MotionClip& b) {
+  return a.frames == b.frames &&
+         std::memcmp(a.xyz.data(), b.xyz.data(), a.xyz.size() * sizeof(float)) == 0;
+}
+
+GenerationSettings quiet(const XMoGenModel& model) {
+  GenerationSettings s = model.defaultSettings();
+  s.foot_cleanup = false;
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("model: same seed same bytes; frames and bone lengths as asked, seen and unseen species",
+          "[model]") {
+  const XMoGenModel& model = *tinyModel().model;
+  const GenerationSettings settings = model.defaultSettings();
+  std::vector<MotionRequest> requests(3);
+  requests[0] = {"a person walks forward", "human_adult_man", 64, 7, 0};
+  requests[1] = {"the giraffe trots", "giraffe", 48, 8, 0};
+  requests[2] = {"an okapi walks", "okapi", 0, 9, 0};  // never trained on; length predicted
+  const auto first = model.generate(requests, settings);
+  const auto again = model.generate(requests, settings);
+  REQUIRE(first.size() == 3);
+  for (size_t i = 0; i < first.size(); ++i) {
+    INFO(requests[i].species);
+    CHECK(sameBytes(first[i].clip, again[i].clip));
+    for (float v : first[i].clip.xyz) REQUIRE(std::isfinite(v));
+    // The skeleton the user asked for, exactly, in every frame (foot cleanup keeps lengths).
+    CHECK(maxBoneError(first[i].clip, first[i].bones) < 1e-4);
+    const GeneratedMotion skeleton = model.skeletonFor(requests[i].species);
+    CHECK(maxBoneError(first[i].clip, skeleton.bones) < 1e-4);
+  }
+  CHECK(first[0].clip.frames == 64);
+  CHECK(first[1].clip.frames == 48);
+  CHECK(first[2].clip.frames >= model.minFrames());
+  CHECK(first[2].clip.frames <= model.maxFrames());
+  CHECK(first[0].plan == BodyPlan::kBiped);
+  CHECK(first[2].plan == BodyPlan::kQuadruped);
+  CHECK(first[2].resolved_as == "okapi");
+
+  // Another seed, another motion; a request in a batch equals the same request alone.
+  std::vector<MotionRequest> other{requests[0]};
+  other[0].seed = 8;
+  CHECK_FALSE(sameBytes(model.generate(other, settings)[0].clip, first[0].clip));
+  const auto alone = model.generate({requests[1]}, settings);
+  double diff = 0;
+  for (size_t k = 0; k < alone[0].clip.xyz.size(); ++k)
+    diff = std::max(diff, double(std::abs(alone[0].clip.xyz[k] - first[1].clip.xyz[k])));
+  CHECK(diff < 1e-3);
+}
+
+TEST_CASE("model: bad requests and bundles are refused with what was expected", "[model]") {
+  const TinyModel& tiny = tinyModel();
+  const XMoGenModel& model = *tiny.model;
+  const GenerationSettings settings = model.defaultSettings();
+  auto refusal = [&](MotionRequest r) -> std::string {
+    try {
+      model.generate({r}, settings);
+    } catch (const std::exception& e) {
+      return e.what();
+    }
+    return "";
+  };
+  using Catch::Matchers::Contains;
+  CHECK_THAT(refusal({"", "human", 40, 0, 0}), Contains("empty"));
+  CHECK_THAT(refusal({"   \t ", "human", 40, 0, 0}), Contains("empty"));
+  CHECK_THAT(refusal({std::string(10000, 'a'), "human", 40, 0, 0}), Contains("10000"));
+  CHECK_THAT(refusal({"a dog \xff walks", "dog_labrador", 40, 0, 0}), Contains("UTF-8"));
+  CHECK_THAT(refusal({"walks", "human", 4000, 0, 0}), Contains("outside the range"));
+  CHECK_THAT(refusal({"walks", "human", 2, 0, 0}), Contains("outside the range"));
+  CHECK_THROWS_AS(model.generate({{"walks", "blorptwig", 40, 0, 0}}, settings), UnknownSpeciesName);
+
+  CHECK_THROWS_WITH(XMoGenModel::open(tiny.bundle, "default"),
+                    Contains("trained with config 'tiny'"));
+  CHECK_THROWS_WITH(XMoGenModel::open(tiny.bundle.string() + "-missing"),
+                    Contains("does not exist"));
+  // A changed byte in the generator's weights: the hash check names the file.
+  const fs::path copy = tiny.bundle.string() + "-damaged";
+  fs::remove_all(copy);
+  fs::copy(tiny.bundle, copy);
+  {
+    std::fstream f(copy / "gen.safetensors", std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(-3, std::ios::end);
+    f.put('\x7f');
+  }
+  CHECK_THROWS_WITH(XMoGenModel::open(copy), Contains("gen.safetensors"));
+  fs::remove_all(copy);
+}
+
+TEST_CASE("model: edit regenerates the mask only; frames outside it are bit-identical", "[model]") {
+  const XMoGenModel& model = *tinyModel().model;
+  const Dataset& zoo = test::aeTestZoo();
+  const std::string id = zoo.split("train").front();
+  const MotionClip clip = zoo.readClip(id);
+  std::string species;
+  for (const ClipMeta& c : zoo.clips())
+    if (c.id == id) species = c.species;
+  const MotionClip source = clipFrames(clip, {0, std::min(clip.frames, 80) - 1});
+  const FrameRange mask{20, 43};
+  const GeneratedMotion edited =
+      model.edit(source, species, mask, "it jumps in place", 5, model.defaultSettings());
+  REQUIRE(edited.clip.frames == source.frames);
+  const size_t per_frame = kNumJoints * 3;
+  for (int t = 0; t < source.frames; ++t) {
+    const bool inside = t >= mask.first && t <= mask.last;
+    const bool same = std::memcmp(&edited.clip.xyz[t * per_frame], &source.xyz[t * per_frame],
+                                  per_frame * sizeof(float)) == 0;
+    INFO("frame " << t);
+    if (!inside) CHECK(same);
+  }
+  // Something inside did change, and the root does not jump at the mask's edges.
+  CHECK_FALSE(sameBytes(edited.clip, source));
+  auto rootStep = [](const MotionClip& c, int t) {
+    const Vec3 a = c.joint(t, kPelvis), b = c.joint(t + 1, kPelvis);
+    return std::hypot(b.x - a.x, b.z - a.z);
+  };
+  double fastest = 0;  // the clip's own fastest root step, metres per frame
+  for (int t = 0; t + 1 < source.frames; ++t) fastest = std::max(fastest, rootStep(source, t));
+  INFO("fastest root step of the source " << fastest);
+  CHECK(rootStep(edited.clip, mask.first - 1) < 1.5 * fastest + 0.05);
+  CHECK(rootStep(edited.clip, mask.last) < 1.5 * fastest + 0.05);
+  // The mask must contain a frame that can be regenerated.
+  CHECK_THROWS_AS(model.edit(source, species, {0, 0}, "jumps", 5, model.defaultSettings()),
+                  std::invalid_argument);
+  CHECK_THROWS_AS(
+      model.edit(source, species, {10, source.frames}, "jumps", 5, model.defaultSettings()),
+      std::invalid_argument);
+}
+
+TEST_CASE("model: transition keeps A, moves B rigidly and eases bone lengths from A's to B's",
+          "[model]") {
+  const XMoGenModel& model = *tinyModel().model;
+  const GenerationSettings settings = quiet(model);
+  const int len_a = model.minFrames() + 5, len_b = model.minFrames() + 10;
+  const MotionClip a =
+      model.generate({{"a person walks forward", "human_adult_man", len_a, 1, 0}}, settings)[0]
+          .clip;
+  const MotionClip b = model.generate({{"a horse trots", "horse", len_b, 2, 0}}, settings)[0].clip;
+  const GeneratedMotion joined =
+      model.transition(a, "human_adult_man", b, "horse", 10, "", 4, settings);
+  // A's frames 0..fa (fa = 4 tokens), 12 bridge frames (10 rounded up to tokens), B's 1..fb.
+  const int fa = (a.frames - 1) / 4 * 4, fb = (b.frames - 1) / 4 * 4, fk = 12;
+  REQUIRE(joined.clip.frames == fa + 1 + fk + fb);
+  CHECK(std::memcmp(joined.clip.xyz.data(), a.xyz.data(),
+                    size_t(fa + 1) * kNumJoints * 3 * sizeof(float)) == 0);
+  // B's part is B moved rigidly on the ground: its pairwise joint distances are B's.
+  double worst = 0;
+  for (int t = 1; t <= fb; t += 5)
+    for (int j = 0; j < kNumJoints; j += 3) {
+      const int u = fa + 1 + fk + t - 1;
+      const Vec3 p = joined.clip.joint(u, j) - joined.clip.joint(u, 0);
+      const Vec3 q = b.joint(t, j) - b.joint(t, 0);
+      worst = std::max(worst,
+                       std::abs(std::hypot(p.x, p.z) - std::hypot(q.x, q.z)) + std::abs(p.y - q.y));
+    }
+  CHECK(worst < 1e-4);
+  // Bridge bones go from the person's to the horse's.
+  const auto first_bridge = joined.clip.frame(fa + 1), last_bridge = joined.clip.frame(fa + fk);
+  const BoneLengths start = boneLengthsOf(first_bridge.data()),
+                    end = boneLengthsOf(last_bridge.data());
+  const BoneLengths man = boneLengthsOf(a.frame(0).data()),
+                    horse = boneLengthsOf(b.frame(0).data());
+  double to_man = 0, to_horse = 0;
+  for (int j = 0; j < kNumBones; ++j) {
+    to_man += std::abs(start[j] - man[j]) - std::abs(start[j] - horse[j]);
+    to_horse += std::abs(end[j] - horse[j]) - std::abs(end[j] - man[j]);
+  }
+  CHECK(to_man < 0);
+  CHECK(to_horse < 0);
+}
+
+}  // namespace xmogen
