@@ -1,0 +1,157 @@
+// `xmogen generate`, `edit`, `transition` and `bench generate` as a user meets them: the same seed
+// writes the same bytes, and every bad input (prompt, species, frames, bundle) exits 1 with a
+// message that says what was expected and writes nothing. A tiny bundle is trained once through
+// the CLI (the model's quality is tested in tests/models/xmogen_model_test.cpp).
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "core/sha256.h"
+#include "core/species_table.h"
+#include "core/zoo_dataset.h"
+#include "run_command.h"
+#include "test_paths.h"
+
+// The verbs need a model; a build without LibTorch has none (they say so, tested in cli_test).
+#if XMOGEN_HAVE_TORCH
+
+namespace fs = std::filesystem;
+using xmogen::test::runCommand;
+using xmogen::test::xmogenExe;
+
+namespace {
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() /
+                     ("xmogen_generate_cli_" + name + "_" + std::to_string(long(::getpid())));
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+// A zoo and a tiny bundle trained with `xmogen train all` (20 steps a stage), once per process.
+struct TinyBundle {
+  fs::path root = scratch("bundle");
+  fs::path bundle = root / "tiny";
+  TinyBundle() {
+    xmogen::ZooDatasetOptions zoo;
+    zoo.out = root / "zoo";
+    zoo.clips = 60;
+    zoo.seed = 2;
+    zoo.species = {"human_adult_man", "dog_labrador", "horse", "giraffe"};
+    zoo.jobs = 1;
+    xmogen::writeZooDataset(zoo, xmogen::builtinSpecies());
+    const auto r =
+        runCommand(xmogenExe() + " train all --config tiny --steps 20 --threads 1 --data " +
+                   zoo.out.string() + " --out " + bundle.string());
+    REQUIRE(r.exit_code == 0);
+  }
+  ~TinyBundle() {
+    std::error_code ec;
+    fs::remove_all(root, ec);
+  }
+  std::string model() const { return " --model " + bundle.string() + " --threads 1"; }
+};
+
+const TinyBundle& tinyBundle() {
+  static TinyBundle b;
+  return b;
+}
+
+std::string quoted(const std::string& s) { return "'" + s + "'"; }
+
+}  // namespace
+
+TEST_CASE("generate cli: the same seed writes the same bytes; formats by extension",
+          "[cli][generate]") {
+  const TinyBundle& b = tinyBundle();
+  const fs::path dir = scratch("same_seed");
+  const std::string base = xmogenExe() + " generate 'a dog trots forward' --species dog_labrador" +
+                           " --frames 48 --seed 7" + b.model() + " --out ";
+  for (const char* name : {"a.npy", "b.npy", "c.glb", "d.bvh"}) {
+    const auto r = runCommand(base + (dir / name).string());
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.output.find("48 frames") != std::string::npos);
+  }
+  CHECK(xmogen::sha256File(dir / "a.npy") == xmogen::sha256File(dir / "b.npy"));
+  const auto other = runCommand(xmogenExe() + " generate 'a dog trots forward' --species " +
+                                "dog_labrador --frames 48 --seed 8" + b.model() + " --out " +
+                                (dir / "e.npy").string());
+  REQUIRE(other.exit_code == 0);
+  CHECK(xmogen::sha256File(dir / "a.npy") != xmogen::sha256File(dir / "e.npy"));
+  // An unseen species goes through WordNet and the CGAE; variants are batched.
+  const auto okapi = runCommand(xmogenExe() + " generate 'an okapi walks' --species okapi" +
+                                " --variants 2" + b.model() + " --out " + (dir / "o.npy").string());
+  INFO(okapi.output);
+  CHECK(okapi.exit_code == 0);
+  CHECK(fs::exists(dir / "o-1.npy"));
+  CHECK(fs::exists(dir / "o-2.npy"));
+
+  // edit and transition on what generate wrote.
+  const auto edit = runCommand(xmogenExe() + " edit " + (dir / "a.npy").string() +
+                               " --species dog_labrador --mask 10:30 --prompt 'the dog sits'" +
+                               b.model() + " --out " + (dir / "edit.npy").string());
+  INFO(edit.output);
+  CHECK(edit.exit_code == 0);
+  const auto bridge = runCommand(
+      xmogenExe() + " transition " + (dir / "a.npy").string() + " " + (dir / "e.npy").string() +
+      " --species-a dog_labrador --bridge 16" + b.model() + " --out " + (dir / "t.glb").string());
+  INFO(bridge.output);
+  CHECK(bridge.exit_code == 0);
+  CHECK(fs::exists(dir / "t.glb"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("generate cli: bad prompts, species, frames and bundles exit 1 and write nothing",
+          "[cli][generate]") {
+  const TinyBundle& b = tinyBundle();
+  const fs::path dir = scratch("refusals");
+  const fs::path out = dir / "x.npy";
+  auto run = [&](const std::string& prompt, const std::string& rest) {
+    return runCommand(xmogenExe() + " generate " + prompt + " " + rest + " --out " + out.string());
+  };
+  struct Case {
+    std::string prompt, rest, expect;
+  };
+  const std::string long_prompt(10000, 'a');
+  const Case cases[] = {
+      {"''", "--species human" + b.model(), "empty"},
+      {"'   '", "--species human" + b.model(), "empty"},
+      {quoted(long_prompt), "--species human" + b.model(), "10000"},
+      {"\"$(printf 'a dog \\377 runs')\"", "--species dog_labrador" + b.model(), "UTF-8"},
+      {"'walks'", "--species blorptwig" + b.model(), "blorptwig"},
+      {"'walks'", "--species human --frames 5000" + b.model(), "outside the range"},
+      {"'walks'", "--species human --config default" + b.model(), "config 'tiny'"},
+      {"'walks'", "--species human --model " + (dir / "nothing").string(), "does not exist"},
+  };
+  for (const Case& c : cases) {
+    const auto r = run(c.prompt, c.rest);
+    INFO(c.prompt.substr(0, 40) << " " << c.rest << "\n" << r.output.substr(0, 400));
+    CHECK(r.exit_code == 1);
+    CHECK(r.output.find(c.expect) != std::string::npos);
+    CHECK_FALSE(fs::exists(out));
+  }
+  // Usage errors exit 2.
+  CHECK(run("'walks'", "--species human --steps 0" + b.model()).exit_code == 2);
+  CHECK(runCommand(xmogenExe() + " generate 'walks' --out x.txt").exit_code == 2);
+  CHECK(runCommand(xmogenExe() + " edit in.npy --mask 3-9 --prompt hi --out x.npy").exit_code == 2);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("bench generate cli: prints seconds per motion, FLOPs and the share of the peak",
+          "[cli][generate]") {
+  const auto r =
+      runCommand(xmogenExe() + " bench generate --config tiny --frames 32 --repeats 2 --threads 1");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  for (const char* word : {"seconds per motion", "FLOPs per motion", "matmul peak"})
+    CHECK(r.output.find(word) != std::string::npos);
+}
+
+#endif  // XMOGEN_HAVE_TORCH
