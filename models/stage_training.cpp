@@ -170,11 +170,6 @@ void writeBundle(const StageRunOptions& o, const CheckedRequest& r, const StageJ
 
 }  // namespace
 
-const std::vector<std::string>& trainStages() {
-  static const std::vector<std::string> stages{"textenc", "cgae", "ae", "mcm", "gen"};
-  return stages;
-}
-
 std::vector<std::string> stagePrerequisites(const std::string& stage) {
   if (stage == "mcm") return {"ae"};
   if (stage == "gen") return {"textenc", "ae", "mcm"};

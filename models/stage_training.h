@@ -36,7 +36,11 @@
 namespace xmogen {
 
 // textenc, cgae, ae, mcm, gen.
-const std::vector<std::string>& trainStages();
+// Inline: the CLI lists the stages in its help and usage errors also in a build without LibTorch.
+inline const std::vector<std::string>& trainStages() {
+  static const std::vector<std::string> stages{"textenc", "cgae", "ae", "mcm", "gen"};
+  return stages;
+}
 // Bundle parts a stage needs before it can run (gen: textenc, ae, mcm).
 std::vector<std::string> stagePrerequisites(const std::string& stage);
 // BUNDLE.runs/STAGE

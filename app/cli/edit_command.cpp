@@ -51,9 +51,9 @@ int run(const std::vector<std::string>& argv) {
                   generationFlagOptions({}));
   if (args.positionals().size() != 1) throw UsageError("expected one input clip IN.npy");
   const std::filesystem::path out = outputPath(args);
-  const FrameRange mask = parseMask(args.get("mask"));
-  const std::string prompt = args.get("prompt");
-  const uint64_t seed = static_cast<uint64_t>(args.getInt("seed", 0, 0, 1L << 62));
+  [[maybe_unused]] const FrameRange mask = parseMask(args.get("mask"));
+  [[maybe_unused]] const std::string prompt = args.get("prompt");
+  [[maybe_unused]] const uint64_t seed = static_cast<uint64_t>(args.getInt("seed", 0, 0, 1L << 62));
 #if XMOGEN_HAVE_TORCH
   const MotionClip clip = readClipNpy(args.positionals()[0]);
   OpenedModel opened = openModel(args);

@@ -35,7 +35,8 @@ std::string usage() {
 }
 const std::string kUsage = usage();
 
-std::filesystem::path variantPath(const std::filesystem::path& out, int k, int variants) {
+[[maybe_unused]] std::filesystem::path variantPath(const std::filesystem::path& out, int k,
+                                                   int variants) {
   if (variants == 1) return out;
   return out.parent_path() /
          (out.stem().string() + "-" + std::to_string(k + 1) + out.extension().string());
@@ -48,15 +49,14 @@ int run(const std::vector<std::string>& argv) {
   if (args.positionals().size() != 1)
     throw UsageError("expected one prompt (quote it: xmogen generate \"a dog trots\" ...)");
   const std::filesystem::path out = outputPath(args);
-  const int variants = static_cast<int>(args.getInt("variants", 1, 1, 64));
-  MotionRequest request;
-  request.prompt = args.positionals()[0];
-  request.species = args.get("species", "human");
-  request.frames = static_cast<int>(args.getInt("frames", 0, 1, 100000));
-  request.seed = static_cast<uint64_t>(args.getInt("seed", 0, 0, 1L << 62));
-  request.individual_temperature = args.getDouble("individual", 0);
-
+  [[maybe_unused]] const int variants = static_cast<int>(args.getInt("variants", 1, 1, 64));
+  [[maybe_unused]] const std::string prompt = args.positionals()[0];
+  [[maybe_unused]] const std::string species = args.get("species", "human");
+  [[maybe_unused]] const int frames = static_cast<int>(args.getInt("frames", 0, 1, 100000));
+  [[maybe_unused]] const uint64_t seed = static_cast<uint64_t>(args.getInt("seed", 0, 0, 1L << 62));
+  [[maybe_unused]] const double individual = args.getDouble("individual", 0);
 #if XMOGEN_HAVE_TORCH
+  const MotionRequest request{prompt, species, frames, seed, individual};
   OpenedModel opened = openModel(args);
   std::vector<MotionRequest> requests;
   for (int k = 0; k < variants; ++k) {

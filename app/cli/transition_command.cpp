@@ -38,11 +38,11 @@ int run(const std::vector<std::string>& argv) {
                   generationFlagOptions({}));
   if (args.positionals().size() != 2) throw UsageError("expected two clips A.npy B.npy");
   const std::filesystem::path out = outputPath(args);
-  const int bridge = static_cast<int>(args.getInt("bridge", 0, 1, 100000));
+  [[maybe_unused]] const int bridge = static_cast<int>(args.getInt("bridge", 0, 1, 100000));
   if (!args.has("bridge")) throw UsageError("--bridge K is required");
-  const std::string species_a = args.get("species-a", "human");
-  const std::string species_b = args.get("species-b", species_a);
-  const uint64_t seed = static_cast<uint64_t>(args.getInt("seed", 0, 0, 1L << 62));
+  [[maybe_unused]] const std::string species_a = args.get("species-a", "human");
+  [[maybe_unused]] const std::string species_b = args.get("species-b", species_a);
+  [[maybe_unused]] const uint64_t seed = static_cast<uint64_t>(args.getInt("seed", 0, 0, 1L << 62));
 #if XMOGEN_HAVE_TORCH
   const MotionClip a = readClipNpy(args.positionals()[0]);
   const MotionClip b = readClipNpy(args.positionals()[1]);

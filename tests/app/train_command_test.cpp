@@ -57,6 +57,7 @@ TEST_CASE("train cli: usage errors exit 2 and name the problem", "[cli][train]")
   CHECK_FALSE(fs::exists(out));
 }
 
+#if XMOGEN_HAVE_TORCH
 TEST_CASE("train cli: a missing dataset or an unknown config exits 1 and writes nothing",
           "[cli][train]") {
   const fs::path out = scratch("refuse");
@@ -72,3 +73,14 @@ TEST_CASE("train cli: a missing dataset or an unknown config exits 1 and writes 
   CHECK_FALSE(fs::exists(out));
   CHECK_FALSE(fs::exists(runs));
 }
+#else
+TEST_CASE("model verbs: a build without LibTorch says so and exits 1", "[cli][train]") {
+  for (const char* verb :
+       {" train ae --data /tmp --out /tmp/x", " generate hi --out /tmp/x.npy", " bench generate"}) {
+    const auto r = runCommand(xmogenExe() + verb);
+    INFO(verb << ": " << r.output);
+    CHECK(r.exit_code == 1);
+    CHECK(r.output.find("without LibTorch") != std::string::npos);
+  }
+}
+#endif
