@@ -1,5 +1,6 @@
 #include "models/gen_training.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -19,15 +20,38 @@ bool isFrozen(torch::nn::Module& module) {
   return true;
 }
 
-// (B, L) bool: per row max(1, ceil(cos(pi/2 u) L)) positions, chosen uniformly.
-torch::Tensor drawMask(int64_t batch, int64_t length, torch::Generator& rng) {
+// (B, L) bool: per row max(1, ceil(cos(pi/2 u) L_b)) of its L_b valid positions, chosen
+// uniformly (padding gets keys above every valid key, so it sorts last and is never chosen).
+torch::Tensor drawMask(const torch::Tensor& valid, const torch::Tensor& lengths,
+                       torch::Generator& rng) {
+  const int64_t batch = valid.size(0), length = valid.size(1);
   const torch::Tensor u = torch::rand({batch}, rng);
-  const torch::Tensor counts =
-      torch::ceil(torch::cos(u * (M_PI / 2)) * length).clamp(1, length).to(torch::kInt64);
-  const torch::Tensor order =
-      torch::rand({batch, length}, rng).argsort(/*dim=*/1, /*descending=*/false);
+  const torch::Tensor counts = torch::minimum(
+      torch::ceil(torch::cos(u * (M_PI / 2)) * lengths).clamp_min(1).to(torch::kInt64), lengths);
+  const torch::Tensor keys =
+      torch::rand({batch, length}, rng).masked_fill(valid.logical_not(), 2.0);
+  const torch::Tensor order = keys.argsort(/*dim=*/1, /*descending=*/false);
   const torch::Tensor first = torch::arange(length).unsqueeze(0) < counts.unsqueeze(1);
   return torch::zeros({batch, length}, torch::kBool).scatter(1, order, first);
+}
+
+// Standardised bone-length MSE of the frozen MCM over every row, each row read on its valid
+// prefix only: rows of one length run as one GRU batch, weighted by their share of the rows.
+torch::Tensor guideLoss(Mcm& mcm, const torch::Tensor& zhat, const torch::Tensor& bones,
+                        const std::vector<int64_t>& lengths) {
+  const int64_t batch = zhat.size(0);
+  std::map<int64_t, std::vector<int64_t>> by_length;
+  for (int64_t b = 0; b < batch; ++b) by_length[lengths[b]].push_back(b);
+  if (by_length.size() == 1) return mcm->loss(zhat.slice(1, 0, lengths[0]), bones);
+  torch::Tensor total;
+  for (const auto& [length, rows] : by_length) {
+    const torch::Tensor index = torch::tensor(rows, torch::kInt64);
+    const torch::Tensor part =
+        mcm->loss(zhat.index_select(0, index).slice(1, 0, length), bones.index_select(0, index)) *
+        (static_cast<double>(rows.size()) / batch);
+    total = total.defined() ? total + part : part;
+  }
+  return total;
 }
 
 }  // namespace
@@ -35,7 +59,8 @@ torch::Tensor drawMask(int64_t batch, int64_t length, torch::Generator& rng) {
 GeneratorLoss generatorLoss(XMoGenGenerator& generator, Mcm& mcm, const torch::Tensor& latents,
                             const torch::Tensor& tpose, const TextFeatures& text,
                             const torch::Tensor& bones, const ModelConfig& config,
-                            torch::Generator& rng, const torch::Tensor& no_text) {
+                            torch::Generator& rng, const torch::Tensor& no_text,
+                            const torch::Tensor& valid_in) {
   const int64_t d = generator->latentDim();
   if (!latents.defined() || latents.dim() != 3 || latents.size(2) != d || latents.size(1) < 1)
     throw std::invalid_argument("generatorLoss: expected latents of shape (B, L, " +
@@ -47,9 +72,19 @@ GeneratorLoss generatorLoss(XMoGenGenerator& generator, Mcm& mcm, const torch::T
   if (!isFrozen(*mcm))
     throw std::invalid_argument(
         "generatorLoss: the MCM must be frozen (eval mode, requires_grad false: freezeModule)");
+  const torch::Tensor valid =
+      valid_in.defined() ? valid_in : torch::ones({batch, length}, torch::kBool);
+  if (valid.scalar_type() != torch::kBool || valid.sizes() != torch::IntArrayRef({batch, length}))
+    throw std::invalid_argument("generatorLoss: expected a bool valid mask of shape (" +
+                                std::to_string(batch) + ", " + std::to_string(length) + ")");
+  const torch::Tensor lengths = valid.sum(1);
+  if (!torch::equal(valid, torch::arange(length).unsqueeze(0) < lengths.unsqueeze(1)) ||
+      lengths.min().item<int64_t>() < 1)
+    throw std::invalid_argument(
+        "generatorLoss: the valid mask must mark each row's first L_b >= 1 positions only");
 
   // Draws in a fixed order: mask, corruption kind, noise tokens, condition drop, flow draws.
-  const torch::Tensor masked = drawMask(batch, length, rng);
+  const torch::Tensor masked = drawMask(valid, lengths, rng);
   const torch::Tensor kind = torch::rand({batch, length}, rng);
   const torch::Tensor noise_tokens = torch::randn({batch, length, d}, rng);
   torch::Tensor drop = torch::rand({batch}, rng) < config.mtrans.cond_drop;
@@ -59,8 +94,8 @@ GeneratorLoss generatorLoss(XMoGenGenerator& generator, Mcm& mcm, const torch::T
   const torch::Tensor with_m =
       masked.logical_and(kind >= kNoiseFraction).logical_and(kind < 1.0 - kKeepFraction);
   const torch::Tensor input = torch::where(noised.unsqueeze(-1), noise_tokens, latents);
-  const torch::Tensor h =
-      generator->hidden(input, with_m, tpose, generator->encodeText(text, drop));
+  const torch::Tensor h = generator->hidden(input, with_m, tpose, generator->encodeText(text, drop),
+                                            valid_in.defined() ? valid : torch::Tensor());
 
   // Every masked token, `draws` times; the hidden states are repeated, not recomputed.
   const int64_t draws = config.flow.draws;
@@ -80,7 +115,10 @@ GeneratorLoss generatorLoss(XMoGenGenerator& generator, Mcm& mcm, const torch::T
         z_tau.slice(0, 0, n) + (1 - tau.slice(0, 0, n)).unsqueeze(1) * v.slice(0, 0, n);
     torch::Tensor zhat = latents.detach().clone();
     zhat.index_put_({masked}, estimate);  // autograd records the in-place write
-    out.guide = mcm->loss(generator->denormalizeLatents(zhat), bones);
+    const torch::Tensor lengths64 = lengths.to(torch::kInt64).contiguous();
+    const std::vector<int64_t> row_lengths(lengths64.data_ptr<int64_t>(),
+                                           lengths64.data_ptr<int64_t>() + batch);
+    out.guide = guideLoss(mcm, generator->denormalizeLatents(zhat), bones, row_lengths);
     out.total = out.flow + config.flow.guide_weight * out.guide;
   } else {
     out.guide = torch::zeros({});
@@ -89,19 +127,80 @@ GeneratorLoss generatorLoss(XMoGenGenerator& generator, Mcm& mcm, const torch::T
   return out;
 }
 
-std::pair<torch::Tensor, torch::Tensor> latentStatistics(MotionAe& ae, const MotionData& data) {
+std::vector<torch::Tensor> clipLatents(MotionAe& ae, const MotionData& data) {
   torch::NoGradGuard no_grad;
   const bool was_training = ae->is_training();
   ae->eval();
-  std::vector<torch::Tensor> all;
-  for (size_t i = 0; i < data.size(); ++i) {
-    if (data.item(i).rows() < 4) continue;
-    all.push_back(ae->encode(data.wholeClip(i).features).flatten(0, 1));
-  }
+  std::vector<torch::Tensor> out;
+  for (size_t i = 0; i < data.size(); ++i)
+    out.push_back(data.item(i).rows() < 4 ? torch::empty({0, 0})
+                                          : ae->encode(data.wholeClip(i).features)[0]);
   if (was_training) ae->train();
+  return out;
+}
+
+std::pair<torch::Tensor, torch::Tensor> latentStatistics(
+    const std::vector<torch::Tensor>& latents) {
+  std::vector<torch::Tensor> all;
+  for (const torch::Tensor& z : latents)
+    if (z.size(0) > 0) all.push_back(z);
   if (all.empty()) throw std::runtime_error("latentStatistics: no clip of at least 4 feature rows");
   const torch::Tensor z = torch::cat(all);
   return {z.mean(0), z.std(0, /*unbiased=*/false).clamp_min(1e-4)};
+}
+
+std::pair<torch::Tensor, torch::Tensor> latentStatistics(MotionAe& ae, const MotionData& data) {
+  return latentStatistics(clipLatents(ae, data));
+}
+
+ClipBatch sampleClipBatch(const std::vector<torch::Tensor>& latents, const MotionData& data,
+                          const XMoGenGenerator& generator, int batch, int max_tokens,
+                          torch::Generator& rng) {
+  if (latents.size() != data.size())
+    throw std::invalid_argument("sampleClipBatch: expected the latents of " +
+                                std::to_string(data.size()) + " clips, got " +
+                                std::to_string(latents.size()));
+  if (batch < 1 || max_tokens < 1)
+    throw std::runtime_error("sampleClipBatch: expected a positive batch and token cap, got " +
+                             std::to_string(batch) + " and " + std::to_string(max_tokens));
+  std::vector<int> eligible;
+  for (size_t i = 0; i < latents.size(); ++i)
+    if (latents[i].size(0) > 0) eligible.push_back(static_cast<int>(i));
+  if (eligible.empty())
+    throw std::runtime_error("sampleClipBatch: no clip of at least 4 feature rows");
+  // One draw for the whole batch, in a fixed order per row: clip, window start, caption.
+  const torch::Tensor u = torch::rand({batch, 3}, rng, torch::kFloat64);
+  const auto ua = u.accessor<double, 2>();
+  ClipBatch b;
+  std::vector<torch::Tensor> rows, bones;
+  int longest = 0;
+  for (int k = 0; k < batch; ++k) {
+    const int n = static_cast<int>(eligible.size());
+    const int clip = eligible[std::min(n - 1, static_cast<int>(ua[k][0] * n))];
+    const MotionItem& item = data.item(clip);
+    const int tokens = static_cast<int>(latents[clip].size(0));
+    const int length = std::min(tokens, max_tokens);
+    const int starts = tokens - length + 1;
+    const int start = std::min(starts - 1, static_cast<int>(ua[k][1] * starts));
+    const int captions = static_cast<int>(item.captions.size());
+    b.clips.push_back(clip);
+    b.starts.push_back(start);
+    b.lengths.push_back(length);
+    b.captions.push_back(
+        captions == 0 ? -1 : std::min(captions - 1, static_cast<int>(ua[k][2] * captions)));
+    rows.push_back(latents[clip].narrow(0, start, length));
+    bones.push_back(item.bones);
+    longest = std::max(longest, length);
+  }
+  const int64_t d = latents[eligible[0]].size(1);
+  b.latents = torch::zeros({batch, longest, d});
+  b.valid = torch::zeros({batch, longest}, torch::kBool);
+  for (int k = 0; k < batch; ++k) {
+    b.latents[k].narrow(0, 0, b.lengths[k]).copy_(generator->normalizeLatents(rows[k]));
+    b.valid[k].narrow(0, 0, b.lengths[k]).fill_(true);
+  }
+  b.bones = torch::stack(bones);
+  return b;
 }
 
 std::vector<BodyPlan> speciesPlans(const MotionData& data, const SpeciesTable& species) {
@@ -120,17 +219,14 @@ std::map<std::string, double> genTrainStep(GenTrainContext& ctx) {
   freezeModule(*ctx.ae);
   freezeModule(*ctx.mcm);
   const TrainConfig& train = ctx.config.train;
-  const Batch batch = ctx.data->sampleBatch(train.batch, train.window_frames, ctx.rng);
+  if (ctx.latents.empty()) ctx.latents = clipLatents(ctx.ae, *ctx.data);
+  const ClipBatch batch = sampleClipBatch(ctx.latents, *ctx.data, ctx.generator, train.batch,
+                                          train.gen_max_frames / 4, ctx.rng);
   const int64_t rows = batch.size();
 
-  torch::Tensor latents;
-  {
-    torch::NoGradGuard no_grad;
-    latents = ctx.generator->normalizeLatents(ctx.ae->encode(batch.features));
-  }
   std::vector<BodyPlan> plans;
   for (int64_t i = 0; i < rows; ++i)
-    plans.push_back(ctx.plans.at(batch.species[i].item<int64_t>()));
+    plans.push_back(ctx.plans.at(ctx.data->item(batch.clips[i]).species_index));
   const torch::Tensor tpose = tposeTensor(batch.bones, plans);
 
   // Captions of the rows that have one; the others get zeros, full padding and the null text.
@@ -162,8 +258,8 @@ std::map<std::string, double> genTrainStep(GenTrainContext& ctx) {
   }
 
   ctx.generator->train();
-  const GeneratorLoss loss = generatorLoss(ctx.generator, ctx.mcm, latents, tpose, text,
-                                           batch.bones, ctx.config, ctx.rng, no_text);
+  const GeneratorLoss loss = generatorLoss(ctx.generator, ctx.mcm, batch.latents, tpose, text,
+                                           batch.bones, ctx.config, ctx.rng, no_text, batch.valid);
   loss.total.backward();
   const double total = loss.total.item<double>();
   if (!std::isfinite(total))
@@ -182,9 +278,11 @@ TrainHistory trainGenerator(XMoGenGenerator& generator, MotionAe& ae, Mcm& mcm,
                              std::to_string(steps));
   freezeModule(*ae);
   freezeModule(*mcm);
-  const auto [mean, std] = latentStatistics(ae, data);
+  std::vector<torch::Tensor> latents = clipLatents(ae, data);
+  const auto [mean, std] = latentStatistics(latents);
   generator->setLatentStatistics(mean, std);
-  GenTrainContext ctx{generator, ae, mcm, &text, &data, plans, config, makeGenerator(seed)};
+  GenTrainContext ctx{generator,         ae, mcm, &text, &data, plans, config, makeGenerator(seed),
+                      std::move(latents)};
   auto optimizer = makeAdamW(generator->parameters(), config.train);
   TrainHistory history;
   const auto start = std::chrono::steady_clock::now();

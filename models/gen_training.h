@@ -2,18 +2,29 @@
 // on latents of the frozen motion AE, conditioned on the frozen text tower's features and the
 // species' T-pose, with the frozen MCM as a guidance loss.
 //
-// One step (generatorLoss), for a batch of normalised latents Z (B, L, d):
-//  - masking: per row u ~ U(0, 1), gamma = cos(pi/2 u), max(1, ceil(gamma L)) positions chosen
-//    at random are masked; of those, 10% get a N(0, I) noise latent, 88% the [M] token, 2% keep
-//    their latent (MaskGIT/MARDM's corruption, so the model also fixes wrong visible tokens);
+// The model learns whole motions, as MARDM and MoMask train their masked transformers: each row
+// of a batch is one clip's latent sequence (at most config.train.gen_max_frames feature rows, a
+// random window of that many when the clip is longer), padded to the batch's longest row with a
+// validity mask. So the model sees every position a generation of the clips' lengths uses, and a
+// caption always describes the motion it is paired with (a crop of a multi-action clip would
+// not do what its caption says).
+//
+// One step (generatorLoss), for a batch of normalised latents Z (B, L, d) with row lengths L_b:
+//  - masking: per row u ~ U(0, 1), gamma = cos(pi/2 u), max(1, ceil(gamma L_b)) positions chosen
+//    at random among the row's valid ones are masked; of those, 10% get a N(0, I) noise latent, 88%
+//    the [M] token, 2% keep their latent (MaskGIT/MARDM's corruption, so the model also fixes wrong
+//    visible tokens);
 //  - condition dropout: a row gets the null text with probability config.mtrans.cond_drop
 //    (and always when it has no caption);
 //  - flow loss: for every masked token, config.flow.draws draws of (tau ~ U(0, 1), n ~ N(0, I))
-//    reuse its hidden state h (M-Trans runs once); z_tau = (1 - tau) n + tau z; mean squared error
-//    of v(z_tau, tau, h) against z - n over all masked tokens, draws and channels;
+//    reuse its hidden state h (M-Trans runs once, padding not attended); z_tau = (1 - tau) n +
+//    tau z; mean squared error of v(z_tau, tau, h) against z - n over all masked tokens, draws
+//    and channels (padding is never masked, so never in the loss);
 //  - MCM guidance: the first draw's clean estimate z_tau + (1 - tau) v replaces the masked
 //    positions, the visible ones are the true latents (detached); denormalised, the frozen MCM
-//    reads the sequence and L_guide = its standardised bone-length MSE against the true bones.
+//    reads each row's valid prefix only (its GRU would otherwise carry padding into its final
+//    state; rows of one length run together) and L_guide = the standardised bone-length MSE
+//    against the true bones over all rows.
 //    The MCM's weights get no gradient, but Zhat does, so the guidance trains the generator.
 //  - total = flow + config.flow.guide_weight * guide.
 // Every random draw comes from the torch::Generator argument, in a fixed order, so a seed fixes
@@ -46,19 +57,51 @@ struct GeneratorLoss {
 
 // latents (B, L, d) normalised (generator->normalizeLatents of the frozen AE's encode); tpose
 // (B, 25, 3) metres; text: B rows; bones (B, 24) metres; no_text (B,) bool, optional: rows
-// without a caption (always the null condition). `mcm` must be frozen (freezeModule: eval, no
-// requires_grad): std::invalid_argument otherwise. The generator's mode (train/eval) is the
-// caller's.
+// without a caption (always the null condition); valid (B, L) bool, optional (all valid): true
+// on each row's first L_b >= 1 positions, false on the padding after them (std::invalid_argument
+// for any other pattern). Padded latents are never read: any values there give the same loss.
+// `mcm` must be frozen (freezeModule: eval, no requires_grad): std::invalid_argument otherwise.
+// The generator's mode (train/eval) is the caller's.
 GeneratorLoss generatorLoss(XMoGenGenerator& generator, Mcm& mcm, const torch::Tensor& latents,
                             const torch::Tensor& tpose, const TextFeatures& text,
                             const torch::Tensor& bones, const ModelConfig& config,
-                            torch::Generator& rng, const torch::Tensor& no_text = {});
+                            torch::Generator& rng, const torch::Tensor& no_text = {},
+                            const torch::Tensor& valid = {});
+
+// The frozen AE's latents of every clip of `data`, each encoded on its own (the conv AE would
+// carry padding into the last tokens of a padded batch): (rows / 4, d) for clip i, rows cut to a
+// multiple of 4; an empty tensor for a clip under 4 rows. Un-normalised. Eval mode, no gradient.
+// The AE is frozen while the generator trains, so genTrainStep computes these once.
+std::vector<torch::Tensor> clipLatents(MotionAe& ae, const MotionData& data);
+
+// A stage-2 batch of whole clips.
+struct ClipBatch {
+  torch::Tensor latents;      // (B, L, d) normalised; zeros after a row's length
+  torch::Tensor valid;        // (B, L) bool: the row's first lengths[b] positions
+  torch::Tensor bones;        // (B, 24) metres
+  std::vector<int> clips;     // clip index of each row in the MotionData
+  std::vector<int> starts;    // first token of the row in its clip (0 unless it was capped)
+  std::vector<int> lengths;   // tokens of each row
+  std::vector<int> captions;  // caption index per row (-1 when the clip has none)
+  int size() const { return static_cast<int>(clips.size()); }
+};
+
+// `batch` rows drawn with `rng`: per row (in one (batch, 3) draw) a clip uniformly among those of
+// at least one token, a window start and a caption. A clip of more than max_tokens tokens gives
+// a random window of max_tokens of its cached latents (the tokens of the whole clip, so they
+// keep the context across the window's edges); L = the longest row. `latents` is clipLatents'
+// output for `data`, normalised by `generator`. Throws std::runtime_error when no clip has a
+// token or max_tokens < 1.
+ClipBatch sampleClipBatch(const std::vector<torch::Tensor>& latents, const MotionData& data,
+                          const XMoGenGenerator& generator, int batch, int max_tokens,
+                          torch::Generator& rng);
 
 // Per-channel mean and standard deviation (d,) each of the frozen AE's latents of every clip of
 // `data` (whole clips, rows cut to a multiple of 4; clips under 4 rows skipped), for
 // XMoGenGenerator::setLatentStatistics. The spread is floored at 1e-4 (a dead channel would
-// otherwise divide by zero). Eval mode, no gradient.
+// otherwise divide by zero). Eval mode, no gradient. The second form takes clipLatents' output.
 std::pair<torch::Tensor, torch::Tensor> latentStatistics(MotionAe& ae, const MotionData& data);
+std::pair<torch::Tensor, torch::Tensor> latentStatistics(const std::vector<torch::Tensor>& latents);
 
 // Body plan of every species of `data`, indexed like MotionItem::species_index (for
 // tposeTensor). Throws std::runtime_error naming a species missing from `species`.
@@ -74,26 +117,29 @@ struct GenTrainContext {
   const TextTower* text = nullptr;
   const MotionData* data = nullptr;         // the train split
   std::vector<BodyPlan> plans;              // speciesPlans(*data, ...)
-  ModelConfig config;                       // batch and crop from config.train
+  ModelConfig config;                       // batch and gen_max_frames from config.train
   torch::Generator rng = makeGenerator(0);  // batches and every draw of the loss
+  // clipLatents(ae, *data); filled by the first genTrainStep when empty. A pure function of the
+  // frozen AE and the data, so a resumed run rebuilds the same cache.
+  std::vector<torch::Tensor> latents;
 };
 
-// One step for TrainLoop (models/trainer.h): samples config.train.batch crops of
-// config.train.window_frames rows from ctx.data with ctx.rng, encodes them with the frozen AE,
-// normalises, builds the T-poses of the rows' species, encodes one caption per row with the
-// tower (rows without a caption get the null text), runs generatorLoss in training mode and
-// calls backward() on the total. No zero_grad, clipping or optimizer step: the loop does those.
+// One step for TrainLoop (models/trainer.h): samples config.train.batch whole clips
+// (sampleClipBatch, capped at config.train.gen_max_frames / 4 tokens) with ctx.rng, builds the
+// T-poses of the rows' species, encodes one caption per row with the tower (rows without a
+// caption get the null text), runs generatorLoss with the rows' validity mask in training mode
+// and calls backward() on the total. No zero_grad, clipping or optimizer step: the loop does those.
 // Returns {"loss": total, "flow": flow, "guide": guide}. Use as
 //   loop.addModule("gen", ctx.generator.ptr());
 //   loop.addGenerator("gen_data", ctx.rng);  // so --resume continues the same draws
 //   loop.run([&](int) { return genTrainStep(ctx); });
 std::map<std::string, double> genTrainStep(GenTrainContext& ctx);
 
-// Plain loop for tests and quick experiments (like trainMotionAe): sets the generator's latent
-// statistics from `data` (latentStatistics), freezes `ae` and `mcm`, then `steps` steps of
-// genTrainStep with ctx.rng = makeGenerator(seed), AdamW (makeAdamW), the warm-up + cosine
-// learning rate of ae_training.h and clipping at config.train.grad_clip. Returns the total loss
-// of every step; the generator is left in eval mode.
+// Plain loop for tests and quick experiments (like trainMotionAe): caches the clips' latents
+// and sets the generator's latent statistics from them (latentStatistics), freezes `ae` and `mcm`,
+// then `steps` steps of genTrainStep with ctx.rng = makeGenerator(seed), AdamW (makeAdamW), the
+// warm-up + cosine learning rate of ae_training.h and clipping at config.train.grad_clip. Returns
+// the total loss of every step; the generator is left in eval mode.
 TrainHistory trainGenerator(XMoGenGenerator& generator, MotionAe& ae, Mcm& mcm,
                             const TextTower& text, const MotionData& data,
                             const std::vector<BodyPlan>& plans, const ModelConfig& config,

@@ -159,13 +159,18 @@ ModelConfig parseModelConfig(const std::string& text, const std::string& where) 
     s.nonNegative("ema_decay", &c.train.ema_decay, 1);
     s.positive("log_every", &c.train.log_every)
         .positive("checkpoint_every", &c.train.checkpoint_every);
-    s.positive("window_frames", &c.train.window_frames);
+    s.positive("window_frames", &c.train.window_frames)
+        .positive("gen_max_frames", &c.train.gen_max_frames);
     s.positive("textenc_steps", &c.train.textenc_steps).positive("cgae_steps", &c.train.cgae_steps);
     s.positive("ae_steps", &c.train.ae_steps).positive("mcm_steps", &c.train.mcm_steps);
     s.positive("gen_steps", &c.train.gen_steps);
     if (c.train.window_frames % 4 != 0)
       throw std::runtime_error(f +
                                ": train.window_frames: must be a multiple of 4 (two "
+                               "stride-2 stages)");
+    if (c.train.gen_max_frames % 4 != 0)
+      throw std::runtime_error(f +
+                               ": train.gen_max_frames: must be a multiple of 4 (two "
                                "stride-2 stages)");
   }
   {
@@ -240,6 +245,7 @@ std::string modelConfigJson(const ModelConfig& c) {
                  {"log_every", c.train.log_every},
                  {"checkpoint_every", c.train.checkpoint_every},
                  {"window_frames", c.train.window_frames},
+                 {"gen_max_frames", c.train.gen_max_frames},
                  {"textenc_steps", c.train.textenc_steps},
                  {"cgae_steps", c.train.cgae_steps},
                  {"ae_steps", c.train.ae_steps},

@@ -79,7 +79,11 @@ struct TrainConfig {
   double ema_decay = 0.999;
   int log_every = 50;
   int checkpoint_every = 1000;
-  int window_frames = 64;  // training crops (multiple of 4: two stride-2 stages)
+  int window_frames = 64;  // AE and MCM training crops (multiple of 4: two stride-2 stages)
+  // Stage 2 trains on whole clips (models/gen_training.h); a clip of more feature rows gives a
+  // random window of this many (multiple of 4). 196 covers the zoo's clips (at most 200 frames)
+  // and HumanML3D's, as in MARDM.
+  int gen_max_frames = 196;
   // Steps per stage for `train all`.
   int textenc_steps = 2000, cgae_steps = 2000, ae_steps = 20000, mcm_steps = 2000,
       gen_steps = 40000;

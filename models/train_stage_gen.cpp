@@ -63,9 +63,12 @@ StageJob genStageJob(const StageInputs& in) {
 
   torch::manual_seed(in.seed);
   XMoGenGenerator generator(config, state->tower->width());
-  const auto [mean, std] = latentStatistics(ae, *state->data);
-  generator->setLatentStatistics(mean, std);
+  // The AE is frozen: every train clip's latents are computed once, for the statistics and for
+  // every batch (a pure function of the bundle and the data, so --resume rebuilds the same).
   GenTrainContext& ctx = state->ctx;
+  ctx.latents = clipLatents(ae, *state->data);
+  const auto [mean, std] = latentStatistics(ctx.latents);
+  generator->setLatentStatistics(mean, std);
   ctx.generator = generator;
   ctx.ae = ae;
   ctx.mcm = mcm;

@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -283,6 +284,97 @@ TEST_CASE("generator training: the ablations (no word features, no T-pose token)
   CHECK(std::isfinite(h.loss.back()));
 }
 
+TEST_CASE("generator training: batches are whole clips, capped ones a window of their latents",
+          "[generator][training]") {
+  const GenFixture& f = genFixture();
+  MotionAe ae = f.ae;
+  const std::vector<torch::Tensor> latents = clipLatents(ae, *f.train);
+  REQUIRE(latents.size() == f.train->size());
+  int longest_clip = 0;
+  for (size_t i = 0; i < latents.size(); ++i) {
+    CHECK(latents[i].size(0) == f.train->item(i).rows() / 4);
+    longest_clip = std::max(longest_clip, static_cast<int>(latents[i].size(0)));
+  }
+  // Each clip on its own: the same tokens as encoding it alone (no neighbour in a batch).
+  {
+    torch::NoGradGuard no_grad;
+    CHECK(torch::allclose(latents[3], ae->encode(f.train->wholeClip(3).features)[0]));
+  }
+  torch::manual_seed(6);
+  XMoGenGenerator g(f.config, f.tower->width());
+  const auto [mean, std] = latentStatistics(latents);
+  g->setLatentStatistics(mean, std);
+  for (const int cap : {longest_clip, 12}) {
+    INFO("cap " << cap << " tokens");
+    torch::Generator rng = makeGenerator(3);
+    const ClipBatch b = sampleClipBatch(latents, *f.train, g, 16, cap, rng);
+    REQUIRE(b.size() == 16);
+    int longest = 0;
+    bool some_capped = false;
+    for (int k = 0; k < b.size(); ++k) {
+      const int tokens = static_cast<int>(latents[b.clips[k]].size(0));
+      CHECK(b.lengths[k] == std::min(tokens, cap));
+      some_capped = some_capped || tokens > cap;
+      if (tokens <= cap) CHECK(b.starts[k] == 0);
+      CHECK(b.starts[k] + b.lengths[k] <= tokens);
+      CHECK(torch::allclose(
+          b.latents[k].narrow(0, 0, b.lengths[k]),
+          g->normalizeLatents(latents[b.clips[k]].narrow(0, b.starts[k], b.lengths[k]))));
+      CHECK(b.valid[k].sum().item<int64_t>() == b.lengths[k]);
+      CHECK(b.valid[k].narrow(0, 0, b.lengths[k]).all().item<bool>());
+      CHECK(torch::equal(b.bones[k], f.train->item(b.clips[k]).bones));
+      longest = std::max(longest, b.lengths[k]);
+    }
+    CHECK(b.latents.size(1) == longest);
+    CHECK(some_capped == (cap < longest_clip));
+    // The same generator state draws the same batch.
+    torch::Generator again = makeGenerator(3);
+    CHECK(sampleClipBatch(latents, *f.train, g, 16, cap, again).clips == b.clips);
+  }
+}
+
+TEST_CASE("generator loss: padding of a batch of whole clips is never read",
+          "[generator][training]") {
+  const GenFixture& f = genFixture();
+  ModelConfig c = f.config;
+  c.flow.guide_weight = 0.5;
+  MotionAe ae = f.ae;
+  Mcm mcm = f.mcm;
+  const std::vector<torch::Tensor> latents = clipLatents(ae, *f.train);
+  torch::manual_seed(7);
+  XMoGenGenerator g(c, f.tower->width());
+  const auto [mean, std] = latentStatistics(latents);
+  g->setLatentStatistics(mean, std);
+  trainGenerator(g, ae, mcm, *f.tower, *f.train, f.plans, c, 5, 7);  // open the head's gates
+  torch::Generator rng = makeGenerator(8);
+  const ClipBatch b = sampleClipBatch(latents, *f.train, g, 12, 1000, rng);
+  REQUIRE(b.valid.logical_not().any().item<bool>());  // rows of several lengths
+  std::vector<BodyPlan> plans;
+  std::vector<std::string> captions;
+  for (int k = 0; k < b.size(); ++k) {
+    plans.push_back(f.plans.at(f.train->item(b.clips[k]).species_index));
+    captions.push_back(f.train->item(b.clips[k]).captions.at(std::max(0, b.captions[k])).text);
+  }
+  const torch::Tensor tpose = tposeTensor(b.bones, plans);
+  const TextFeatures text = f.tower->encode(captions);
+  g->eval();  // dropout off (the tiny config has none, but the test must not depend on it)
+  torch::Generator r1 = makeGenerator(9), r2 = makeGenerator(9);
+  const GeneratorLoss clean =
+      generatorLoss(g, mcm, b.latents, tpose, text, b.bones, c, r1, {}, b.valid);
+  const torch::Tensor garbage =
+      torch::where(b.valid.unsqueeze(-1), b.latents, 100 * torch::randn_like(b.latents));
+  const GeneratorLoss noisy =
+      generatorLoss(g, mcm, garbage, tpose, text, b.bones, c, r2, {}, b.valid);
+  CHECK(clean.flow.item<double>() == noisy.flow.item<double>());
+  CHECK(clean.guide.item<double>() == noisy.guide.item<double>());
+  CHECK(clean.guide.item<double>() > 0);
+  // A mask that is not a prefix, or an empty row, is refused.
+  torch::Tensor holes = b.valid.clone();
+  holes[0][0] = false;
+  CHECK_THROWS_WITH(generatorLoss(g, mcm, b.latents, tpose, text, b.bones, c, r1, {}, holes),
+                    Catch::Contains("first L_b >= 1 positions"));
+}
+
 TEST_CASE("generator loss: the MCM guidance alone sends gradient into the generator",
           "[generator][training]") {
   const GenFixture& f = genFixture();
@@ -343,8 +435,9 @@ TEST_CASE("generator loss: the MCM guidance alone sends gradient into the genera
                     Catch::Contains("frozen"));
 }
 
-TEST_CASE("generator config: mtrans.use_words and use_tpose are booleans, on by default",
-          "[generator]") {
+TEST_CASE(
+    "generator config: mtrans.use_words and use_tpose are booleans, on by default; gen_max_frames",
+    "[generator]") {
   const ModelConfig c = builtinModelConfig("default");
   CHECK(c.mtrans.use_words);
   CHECK(c.mtrans.use_tpose);
@@ -358,6 +451,11 @@ TEST_CASE("generator config: mtrans.use_words and use_tpose are booleans, on by 
   CHECK(!off.mtrans.use_words);
   CHECK(!off.mtrans.use_tpose);
   CHECK(modelConfigJson(off).find("\"use_tpose\": false") != std::string::npos);
+  std::ofstream(path) << R"({"name": "x", "train": {"gen_max_frames": 30}})";
+  CHECK_THROWS_WITH(loadModelConfig(path),
+                    Catch::Contains("train.gen_max_frames: must be a multiple of 4"));
+  for (const char* name : {"tiny", "default", "paper"})
+    CHECK(builtinModelConfig(name).train.gen_max_frames >= 196);
   write(R"({"use_words": 0})");
   CHECK_THROWS_WITH(loadModelConfig(path),
                     Catch::Contains("mtrans.use_words: expected true or false"));

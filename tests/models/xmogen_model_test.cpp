@@ -86,6 +86,30 @@ GenerationSettings quiet(const XMoGenModel& model) {
   return s;
 }
 
+// What a clip does, independent of when: mean and spread over time of each normalised feature.
+std::vector<double> motionSummary(const MotionClip& clip, const FeatureStats& stats) {
+  MotionFeatures f = encodeFeatures(clip);
+  stats.normalize(f);
+  std::vector<double> out(2 * kFeatureDim, 0.0);
+  for (int c = 0; c < kFeatureDim; ++c) {
+    double sum = 0, sum_sq = 0;
+    for (int r = 0; r < f.rows; ++r) {
+      sum += f.at(r, c);
+      sum_sq += double(f.at(r, c)) * f.at(r, c);
+    }
+    const double mean = sum / f.rows;
+    out[c] = mean;
+    out[kFeatureDim + c] = std::sqrt(std::max(0.0, sum_sq / f.rows - mean * mean));
+  }
+  return out;
+}
+
+double distance(const std::vector<double>& a, const std::vector<double>& b) {
+  double s = 0;
+  for (size_t i = 0; i < a.size(); ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
+  return std::sqrt(s);
+}
+
 }  // namespace
 
 TEST_CASE("model: same seed same bytes; frames and bone lengths as asked, seen and unseen species",
@@ -245,6 +269,68 @@ TEST_CASE("model: transition keeps A, moves B rigidly and eases bone lengths fro
   }
   CHECK(to_man < 0);
   CHECK(to_horse < 0);
+}
+
+TEST_CASE(
+    "model: a motion generated for a training caption is closer to its own clip than to "
+    "clips of other actions",
+    "[model]") {
+  const XMoGenModel& model = *tinyModel().model;
+  const Dataset& zoo = test::aeTestZoo();
+  const FeatureStats stats = zoo.readStats();
+  // Single-action train clips, at most two per (species, action), of lengths the model can
+  // generate. Each generation is compared with clips of other actions BY THE SAME SPECIES, so
+  // that the skeleton (which the T-pose token fixes) cannot make the difference.
+  std::map<std::string, const ClipMeta*> meta;
+  for (const ClipMeta& c : zoo.clips()) meta[c.id] = &c;
+  std::map<std::string, int> per_action;  // "species/action"
+  std::vector<const ClipMeta*> picked;
+  for (const std::string& id : zoo.split("train")) {
+    const ClipMeta& c = *meta.at(id);
+    if (c.actions.size() != 1 || c.frames - 1 > model.maxFrames() ||
+        c.frames - 1 < model.minFrames() || per_action[c.species + "/" + c.actions[0]] >= 2)
+      continue;
+    ++per_action[c.species + "/" + c.actions[0]];
+    picked.push_back(&c);
+  }
+  REQUIRE(per_action.size() >= 8);
+  std::vector<MotionRequest> requests;
+  std::vector<std::vector<double>> truth;
+  for (const ClipMeta* c : picked) {
+    requests.push_back(
+        {zoo.readCaptions(c->id).front().text, c->species, (c->frames - 1) / 4 * 4, 11, 0});
+    truth.push_back(motionSummary(zoo.readClip(c->id), stats));
+  }
+  GenerationSettings settings = quiet(model);
+  const auto generated = model.generate(requests, settings);
+  int closer = 0, compared = 0;
+  double own_sum = 0, other_sum = 0;
+  for (size_t i = 0; i < picked.size(); ++i) {
+    const std::vector<double> g = motionSummary(generated[i].clip, stats);
+    const double own = distance(g, truth[i]);
+    double others = 0;
+    int n = 0;
+    for (size_t k = 0; k < picked.size(); ++k)
+      if (picked[k]->species == picked[i]->species &&
+          picked[k]->actions[0] != picked[i]->actions[0]) {
+        others += distance(g, truth[k]);
+        ++n;
+      }
+    if (n == 0) continue;
+    others /= n;
+    ++compared;
+    closer += own < others;
+    own_sum += own;
+    other_sum += others;
+    UNSCOPED_INFO(picked[i]->actions[0] << " '" << requests[i].prompt << "': own " << own
+                                        << ", other actions " << others);
+  }
+  REQUIRE(compared >= 8);
+  const double share = double(closer) / compared;
+  UNSCOPED_INFO("closer for " << closer << " of " << compared << "; mean own " << own_sum / compared
+                              << ", other " << other_sum / compared);
+  CHECK(share >= 0.75);
+  CHECK(own_sum < 0.8 * other_sum);
 }
 
 }  // namespace xmogen
