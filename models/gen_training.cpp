@@ -35,25 +35,6 @@ torch::Tensor drawMask(const torch::Tensor& valid, const torch::Tensor& lengths,
   return torch::zeros({batch, length}, torch::kBool).scatter(1, order, first);
 }
 
-// Standardised bone-length MSE of the frozen MCM over every row, each row read on its valid
-// prefix only: rows of one length run as one GRU batch, weighted by their share of the rows.
-torch::Tensor guideLoss(Mcm& mcm, const torch::Tensor& zhat, const torch::Tensor& bones,
-                        const std::vector<int64_t>& lengths) {
-  const int64_t batch = zhat.size(0);
-  std::map<int64_t, std::vector<int64_t>> by_length;
-  for (int64_t b = 0; b < batch; ++b) by_length[lengths[b]].push_back(b);
-  if (by_length.size() == 1) return mcm->loss(zhat.slice(1, 0, lengths[0]), bones);
-  torch::Tensor total;
-  for (const auto& [length, rows] : by_length) {
-    const torch::Tensor index = torch::tensor(rows, torch::kInt64);
-    const torch::Tensor part =
-        mcm->loss(zhat.index_select(0, index).slice(1, 0, length), bones.index_select(0, index)) *
-        (static_cast<double>(rows.size()) / batch);
-    total = total.defined() ? total + part : part;
-  }
-  return total;
-}
-
 }  // namespace
 
 GeneratorLoss generatorLoss(XMoGenGenerator& generator, Mcm& mcm, const torch::Tensor& latents,
@@ -115,10 +96,7 @@ GeneratorLoss generatorLoss(XMoGenGenerator& generator, Mcm& mcm, const torch::T
         z_tau.slice(0, 0, n) + (1 - tau.slice(0, 0, n)).unsqueeze(1) * v.slice(0, 0, n);
     torch::Tensor zhat = latents.detach().clone();
     zhat.index_put_({masked}, estimate);  // autograd records the in-place write
-    const torch::Tensor lengths64 = lengths.to(torch::kInt64).contiguous();
-    const std::vector<int64_t> row_lengths(lengths64.data_ptr<int64_t>(),
-                                           lengths64.data_ptr<int64_t>() + batch);
-    out.guide = guideLoss(mcm, generator->denormalizeLatents(zhat), bones, row_lengths);
+    out.guide = mcm->loss(generator->denormalizeLatents(zhat), bones, lengths.to(torch::kInt64));
     out.total = out.flow + config.flow.guide_weight * out.guide;
   } else {
     out.guide = torch::zeros({});

@@ -23,7 +23,8 @@
 //  - MCM guidance: the first draw's clean estimate z_tau + (1 - tau) v replaces the masked
 //    positions, the visible ones are the true latents (detached); denormalised, the frozen MCM
 //    reads each row's valid prefix only (its GRU would otherwise carry padding into its final
-//    state; rows of one length run together) and L_guide = the standardised bone-length MSE
+//    state; the GRU is causal, so its output at a row's last valid token is exactly that, all
+//    rows in one pass) and L_guide = the standardised bone-length MSE
 //    against the true bones over all rows.
 //    The MCM's weights get no gradient, but Zhat does, so the guidance trains the generator.
 //  - total = flow + config.flow.guide_weight * guide.

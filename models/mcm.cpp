@@ -28,21 +28,34 @@ McmImpl::McmImpl(const McmConfig& config, int latent, torch::Tensor bone_mean,
   bone_std_ = register_buffer("bone_std", bone_std.to(torch::kFloat32).reshape({kNumBones}));
 }
 
-torch::Tensor McmImpl::forwardStandardized(const torch::Tensor& latents) {
+torch::Tensor McmImpl::forwardStandardized(const torch::Tensor& latents,
+                                           const torch::Tensor& lengths) {
   if (latents.dim() != 3 || latents.size(2) != latent_ || latents.size(1) == 0)
     throw std::runtime_error("Mcm: expected latents (B, L, " + std::to_string(latent_) +
                              ") with L > 0, got " + c10::str(latents.sizes()));
-  // h_n: (layers, B, hidden); the last layer's final state summarises the whole sequence.
-  const torch::Tensor final_state = std::get<1>(gru_->forward(latents)).select(0, -1);
-  return head_->forward(final_state);
+  if (!lengths.defined()) {
+    // h_n: (layers, B, hidden); the last layer's final state summarises the whole sequence.
+    const torch::Tensor final_state = std::get<1>(gru_->forward(latents)).select(0, -1);
+    return head_->forward(final_state);
+  }
+  const int64_t batch = latents.size(0), length = latents.size(1);
+  if (lengths.sizes() != torch::IntArrayRef({batch}) || lengths.scalar_type() != torch::kInt64 ||
+      lengths.min().item<int64_t>() < 1 || lengths.max().item<int64_t>() > length)
+    throw std::runtime_error("Mcm: expected (" + std::to_string(batch) +
+                             ",) int64 lengths in [1, " + std::to_string(length) + "]");
+  // The output at step lengths[b] - 1 is the state after reading that row's prefix only.
+  const torch::Tensor outputs = std::get<0>(gru_->forward(latents));  // (B, L, hidden)
+  const torch::Tensor last = (lengths - 1).view({batch, 1, 1}).expand({batch, 1, outputs.size(2)});
+  return head_->forward(outputs.gather(1, last).squeeze(1));
 }
 
 torch::Tensor McmImpl::forward(const torch::Tensor& latents) {
   return forwardStandardized(latents) * bone_std_ + bone_mean_;
 }
 
-torch::Tensor McmImpl::loss(const torch::Tensor& latents, const torch::Tensor& bones) {
-  return torch::mse_loss(forwardStandardized(latents), (bones - bone_mean_) / bone_std_);
+torch::Tensor McmImpl::loss(const torch::Tensor& latents, const torch::Tensor& bones,
+                            const torch::Tensor& lengths) {
+  return torch::mse_loss(forwardStandardized(latents, lengths), (bones - bone_mean_) / bone_std_);
 }
 
 std::pair<torch::Tensor, torch::Tensor> boneStatistics(const torch::Tensor& bones) {

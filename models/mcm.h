@@ -23,10 +23,14 @@ class McmImpl : public torch::nn::Module {
 
   // (B, L, d) -> (B, 24) bone lengths, metres.
   torch::Tensor forward(const torch::Tensor& latents);
-  // (B, L, d) -> (B, 24) standardised bone lengths (what the loss compares).
-  torch::Tensor forwardStandardized(const torch::Tensor& latents);
+  // (B, L, d) -> (B, 24) standardised bone lengths (what the loss compares). `lengths` (B,)
+  // int64, optional: row b is read on its first lengths[b] positions only (the GRU is causal,
+  // so its state there never saw the padding after it); one pass for rows of any lengths.
+  torch::Tensor forwardStandardized(const torch::Tensor& latents,
+                                    const torch::Tensor& lengths = {});
   // MSE between predicted and true (B, 24) bone lengths, in standardised units.
-  torch::Tensor loss(const torch::Tensor& latents, const torch::Tensor& bones);
+  torch::Tensor loss(const torch::Tensor& latents, const torch::Tensor& bones,
+                     const torch::Tensor& lengths = {});
 
   int latent() const { return latent_; }
 
