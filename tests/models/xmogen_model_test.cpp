@@ -29,8 +29,11 @@ namespace fs = std::filesystem;
 namespace xmogen {
 namespace {
 
-// Trained once per test process (about half a minute on one core): textenc, cgae, ae, mcm, gen
-// with enough generator steps that the text condition is learned.
+// Trained once per test process (about 50 s on one core): textenc, cgae, ae, mcm, gen with
+// enough generator steps that the text condition is learned. The AE's steps matter most for
+// the closeness test (with 400 a generation is no closer to its own clip than to other actions:
+// the latents carry too little of the motion); the generator's 800 steps on whole clips leave
+// a margin (500 fall just short).
 struct TinyModel {
   fs::path bundle;
   std::shared_ptr<XMoGenModel> model;
@@ -40,7 +43,7 @@ struct TinyModel {
              ("xmogen_model_test_" + std::to_string(static_cast<long>(::getpid())));
     fs::remove_all(bundle);
     for (const auto& [stage, steps] : std::vector<std::pair<std::string, int>>{
-             {"textenc", 150}, {"cgae", 60}, {"ae", 400}, {"mcm", 100}, {"gen", 800}}) {
+             {"textenc", 150}, {"cgae", 60}, {"ae", 1500}, {"mcm", 100}, {"gen", 800}}) {
       StageRunOptions o;
       o.stage = stage;
       o.data = zoo.dir();
