@@ -67,4 +67,70 @@ torch::Tensor FlowHeadImpl::forward(const torch::Tensor& z_tau, const torch::Ten
   return output_(final_norm_(x) * (1 + m[1]) + m[0]);
 }
 
+FlowHeadInference FlowHeadImpl::inference() const {
+  torch::NoGradGuard no_grad;
+  FlowHeadInference f;
+  f.width_ = input_->weight.size(0);
+  f.blocks_ = static_cast<int64_t>(blocks_->size());
+  f.input_w_ = input_->weight;
+  f.input_b_ = input_->bias;
+  f.condition_w_ = condition_->weight;
+  f.condition_b_ = condition_->bias;
+  f.time1_w_ = time_fc1_->weight;
+  f.time1_b_ = time_fc1_->bias;
+  f.time2_w_ = time_fc2_->weight;
+  f.time2_b_ = time_fc2_->bias;
+  std::vector<torch::Tensor> weights, biases;
+  for (const auto& module : *blocks_) {
+    const AdaLnBlockImpl& block = *module->as<AdaLnBlock>();
+    weights.push_back(block.modulation_->weight);
+    biases.push_back(block.modulation_->bias);
+    f.fc1_w_.push_back(block.fc1_->weight);
+    f.fc1_b_.push_back(block.fc1_->bias);
+    f.fc2_w_.push_back(block.fc2_->weight);
+    f.fc2_b_.push_back(block.fc2_->bias);
+  }
+  weights.push_back(final_modulation_->weight);
+  biases.push_back(final_modulation_->bias);
+  f.modulation_w_ = torch::cat(weights);
+  f.modulation_b_ = torch::cat(biases);
+  // Fold the "1 +" of every scale into its bias: the modulated norm is then one addcmul.
+  const int64_t w = f.width_;
+  for (int64_t i = 0; i <= f.blocks_; ++i) {
+    f.modulation_b_.narrow(0, (3 * i + 1) * w, w).add_(1.0);
+  }
+  f.output_w_ = output_->weight;
+  f.output_b_ = output_->bias;
+  return f;
+}
+
+torch::Tensor FlowHeadInference::context(const torch::Tensor& h) const {
+  return torch::addmm(condition_b_, h, condition_w_.t());
+}
+
+torch::Tensor FlowHeadInference::velocity(const torch::Tensor& z_tau, double tau,
+                                          const torch::Tensor& context, int64_t copies) const {
+  const int64_t w = width_;
+  const torch::Tensor t = torch::silu(torch::addmm(
+      time1_b_, timestepEmbedding(torch::full({1}, tau, z_tau.options()), kTimeFrequencies),
+      time1_w_.t()));
+  const torch::Tensor time = torch::addmm(time2_b_, t, time2_w_.t());  // (1, w)
+  const torch::Tensor silu_c = torch::silu(context + time);
+  const torch::Tensor m = torch::addmm(modulation_b_, silu_c, modulation_w_.t());
+  torch::Tensor x = torch::addmm(input_b_, z_tau, input_w_.t());
+  if (copies > 1) x = x.repeat({copies, 1});
+  const auto part = [&](int64_t i) { return m.narrow(1, i * w, w); };
+  for (int64_t b = 0; b < blocks_; ++b) {
+    const torch::Tensor y = torch::addcmul(
+        part(3 * b), torch::layer_norm(x, {w}, {}, {}, 1e-6), part(3 * b + 1));
+    torch::Tensor u = torch::addmm(fc1_b_[b], y, fc1_w_[b].t());
+    u = torch::addmm(fc2_b_[b], torch::silu_(u), fc2_w_[b].t());
+    x = torch::addcmul(x, part(3 * b + 2), u);
+  }
+  const int64_t f = 3 * blocks_;
+  const torch::Tensor y =
+      torch::addcmul(part(f), torch::layer_norm(x, {w}, {}, {}, 1e-6), part(f + 1));
+  return torch::addmm(output_b_, y, output_w_.t());
+}
+
 }  // namespace xmogen

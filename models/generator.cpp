@@ -236,6 +236,8 @@ torch::Tensor XMoGenGeneratorImpl::velocity(const torch::Tensor& z_tau, const to
   return head_->forward(z_tau, tau, h);
 }
 
+FlowHeadInference XMoGenGeneratorImpl::headInference() const { return head_->inference(); }
+
 torch::Tensor tposeTensor(const torch::Tensor& bones, const std::vector<BodyPlan>& plans) {
   if (!bones.defined() || bones.dim() != 2 || bones.size(1) != kNumBones ||
       bones.size(0) != static_cast<int64_t>(plans.size()))

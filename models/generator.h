@@ -89,6 +89,10 @@ class XMoGenGeneratorImpl : public torch::nn::Module {
   // Flow head: z_tau (N, d), tau (N,) in [0, 1], h (N, width) -> v (N, d).
   torch::Tensor velocity(const torch::Tensor& z_tau, const torch::Tensor& tau,
                          const torch::Tensor& h);
+  // The flow head arranged for inference (per-token context, one time MLP row per call, stacked
+  // modulations); the same velocity as velocity() up to float rounding. A snapshot of the
+  // current weights.
+  FlowHeadInference headInference() const;
 
   // Submodules and buffers below are the implementation's business (models/generator.cpp); the
   // public interface above is what other files may rely on.

@@ -211,6 +211,8 @@ SampleResult Sampler::sample(const SampleRequests& requests, const SampleCallbac
   const torch::Tensor valid_in = guided ? torch::cat({valid, valid}) : valid;
   const int64_t rows = guided ? 2 * batch : batch;
 
+  const FlowHeadInference head = gen.headInference();
+
   SampleResult result;
   for (int r = 1; r <= iterations; ++r) {
     if (cancel != nullptr && cancel->load()) {
@@ -232,15 +234,19 @@ SampleResult Sampler::sample(const SampleRequests& requests, const SampleCallbac
       const torch::Tensor masked_in = guided ? torch::cat({masked, masked}) : masked;
       const torch::Tensor h =
           gen.hidden(tokens_in, masked_in, tpose_in, memory, valid_in).reshape({rows * length, -1});
-      const torch::Tensor h_cond = h.index_select(0, index);
-      const torch::Tensor h_uncond =
-          guided ? h.index_select(0, index + batch * length) : torch::Tensor();
+      // Condition rows of the chosen tokens, [cond; uncond], projected once for all N steps.
+      const torch::Tensor rows_index = guided ? torch::cat({index, index + batch * length}) : index;
+      const torch::Tensor context = head.context(h.index_select(0, rows_index));
       const torch::Tensor z0 =
           noise.reshape({batch * length, d}).index_select(0, index) * options_.temperature;
       const double omega = options_.guidance;
+      const int64_t n = index.size(0);
       const torch::Tensor z1 = integrateFlow(
           [&](const torch::Tensor& z, double tau) {
-            return guidedVelocity(gen, z, tau, h_cond, h_uncond, omega);
+            if (!guided) return head.velocity(z, tau, context);
+            const torch::Tensor v = head.velocity(z, tau, context, 2);
+            // v_u + omega * (v_c - v_u)
+            return torch::lerp(v.narrow(0, n, n), v.narrow(0, 0, n), omega);
           },
           z0, options_.ode_steps, options_.solver);
       tokens.view({batch * length, d}).index_copy_(0, index, z1);

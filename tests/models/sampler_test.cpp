@@ -9,6 +9,7 @@
 #include <cstring>
 #include <set>
 
+#include "core/rng.h"
 #include "models/edit_requests.h"
 #include "models/generation_flops.h"
 #include "models/token_schedule.h"
@@ -178,6 +179,63 @@ TEST_CASE("guidedVelocity: the CFG combination of one batched call", "[sampler]"
   CHECK(maxAbsDiff(guidedVelocity(*gen, z, 0.25, hc, hu, 0.0), vu) < 1e-5);
   CHECK(maxAbsDiff(guidedVelocity(*gen, z, 0.25, hc, hu, 3.0), vu + 3.0 * (vc - vu)) < 1e-5);
   CHECK(maxAbsDiff(guidedVelocity(*gen, z, 0.25, hc, torch::Tensor(), 3.0), vc) < 1e-6);
+}
+
+TEST_CASE("headInference: the fast head equals velocity() within 1e-5", "[sampler]") {
+  for (const int64_t blocks : {1, 3}) {
+    ModelConfig c = tiny();
+    c.flow.blocks = blocks;
+    XMoGenGenerator gen = untrainedGenerator(c, 24);
+    gen->eval();
+    c10::InferenceMode guard;
+    torch::manual_seed(9);
+    const int64_t d = gen->latentDim(), w = gen->width();
+    const torch::Tensor z = torch::randn({7, d}), hc = torch::randn({7, w}),
+                        hu = torch::randn({7, w});
+    const FlowHeadInference head = gen->headInference();
+    for (const double tau : {0.0, 0.3, 1.0}) {
+      const torch::Tensor slow =
+          gen->velocity(torch::cat({z, z}), torch::full({14}, tau), torch::cat({hc, hu}));
+      REQUIRE(slow.abs().max().item<float>() > 0.1);  // a zero head would pass anything
+      const torch::Tensor fast = head.velocity(z, tau, head.context(torch::cat({hc, hu})), 2);
+      CHECK(maxAbsDiff(fast, slow) < 1e-5);
+      CHECK(maxAbsDiff(head.velocity(z, tau, head.context(hc)), slow.narrow(0, 0, 7)) < 1e-5);
+    }
+  }
+}
+
+TEST_CASE("sampler: one iteration equals the ODE of guidedVelocity on velocity() within 1e-5",
+          "[sampler]") {
+  // With R = 1 every token is generated in the single iteration from its noise block, so the
+  // result can be rebuilt from the training-path pieces: hidden(), velocity(), integrateFlow.
+  const ModelConfig c = tiny();
+  XMoGenGenerator gen = untrainedGenerator(c, 24);
+  const int64_t tokens = 6, d = c.ae.latent;
+  const SampleRequests r = requests({tokens}, randomText(1, 5, 24, 2), tposes(1));
+  for (const OdeSolver solver : {OdeSolver::kEuler, OdeSolver::kHeun}) {
+    SamplerOptions o = options(21, 2.5, solver);
+    o.iterations = 1;
+    const SampleResult fast = Sampler(gen, o).sample(r);
+    gen->eval();
+    c10::InferenceMode guard;
+    Rng rng = Rng::forStream(requestSeed(o.seed, 0), 1);
+    std::vector<float> block(static_cast<size_t>(tokens * d));
+    for (float& x : block) x = static_cast<float>(rng.normal());
+    const torch::Tensor z0 = torch::from_blob(block.data(), {tokens, d}, torch::kFloat).clone();
+    const TextMemory memory = TextMemory::concat(gen->encodeText(r.text), gen->nullText(1));
+    const torch::Tensor masked = torch::ones({2, tokens}, torch::kBool);
+    const torch::Tensor h = gen->hidden(torch::zeros({2, tokens, d}), masked,
+                                        torch::cat({r.tpose, r.tpose}), memory,
+                                        torch::ones({2, tokens}, torch::kBool));
+    const torch::Tensor slow = integrateFlow(
+        [&](const torch::Tensor& z, double tau) {
+          return guidedVelocity(*gen, z, tau, h[0], h[1], o.guidance);
+        },
+        z0, o.ode_steps, solver);
+    REQUIRE(maxAbsDiff(slow, z0) > 0.1);
+    CHECK(maxAbsDiff(fast.tokens[0], slow) < 1e-5);
+    gen->train();
+  }
 }
 
 TEST_CASE("sampler: same seed gives the same bytes, another seed differs", "[sampler]") {
