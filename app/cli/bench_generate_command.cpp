@@ -60,7 +60,8 @@ int run(const std::vector<std::string>& argv) {
       r.solver.c_str(), r.guidance);
   std::printf("sampler: median %.4f s per batch over %zu runs; AE decode %.4f s per batch\n",
               r.median_sample_s, r.sample_seconds.size(), r.median_decode_s);
-  std::printf("seconds per motion: %.4f (sampler + decode)\n", r.seconds_per_motion);
+  std::printf("seconds per motion: %.4f (sampler + decode; fastest run %.4f)\n",
+              r.seconds_per_motion, r.fastest_seconds_per_motion);
   std::printf("FLOPs per motion: %.3f GFLOP (text %.3f, transformer %.3f, head %.3f)\n",
               r.flops_per_motion / 1e9, r.text_flops / 1e9, r.transformer_flops / 1e9,
               r.head_flops / 1e9);
