@@ -121,8 +121,8 @@ torch::Tensor FlowHeadInference::velocity(const torch::Tensor& z_tau, double tau
   if (copies > 1) x = x.repeat({copies, 1});
   const auto part = [&](int64_t i) { return m.narrow(1, i * w, w); };
   for (int64_t b = 0; b < blocks_; ++b) {
-    const torch::Tensor y = torch::addcmul(
-        part(3 * b), torch::layer_norm(x, {w}, {}, {}, 1e-6), part(3 * b + 1));
+    const torch::Tensor y =
+        torch::addcmul(part(3 * b), torch::layer_norm(x, {w}, {}, {}, 1e-6), part(3 * b + 1));
     torch::Tensor u = torch::addmm(fc1_b_[b], y, fc1_w_[b].t());
     u = torch::addmm(fc2_b_[b], torch::silu_(u), fc2_w_[b].t());
     x = torch::addcmul(x, part(3 * b + 2), u);

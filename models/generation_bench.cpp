@@ -82,8 +82,8 @@ GenerationBenchResult benchGenerate(const GenerationBenchOptions& o) {
   r.seconds_per_motion = (r.median_sample_s + r.median_decode_s) / o.batch;
   r.fastest_seconds_per_motion = 1e300;
   for (size_t i = 0; i < r.sample_seconds.size(); ++i)
-    r.fastest_seconds_per_motion = std::min(r.fastest_seconds_per_motion,
-                                            (r.sample_seconds[i] + decode_seconds[i]) / o.batch);
+    r.fastest_seconds_per_motion =
+        std::min(r.fastest_seconds_per_motion, (r.sample_seconds[i] + decode_seconds[i]) / o.batch);
 
   const GenerationFlops flops =
       generationFlopsBreakdown(config, r.tokens, o.text_words, text_width);

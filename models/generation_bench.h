@@ -34,7 +34,7 @@ struct GenerationBenchResult {
   // The fastest timed run's (sample + decode) / batch: on a shared machine the median carries
   // other processes' load, the fastest run is closest to what the code itself costs.
   double fastest_seconds_per_motion = 0;
-  double flops_per_motion = 0;         // sampler, from the shapes (generation_flops.h)
+  double flops_per_motion = 0;  // sampler, from the shapes (generation_flops.h)
   double text_flops = 0, transformer_flops = 0, head_flops = 0;
   double achieved_gflops = 0;  // sampler FLOPs / sampler time
   double peak_gflops = 0;      // measureMatmulPeak, same threads, same run

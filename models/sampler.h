@@ -14,8 +14,9 @@
 //     one hidden() pass over the 2B rows [cond; uncond] (B rows when omega == 1, where the
 //     guided velocity is exactly the conditional one), then for only the positions chosen this
 //     iteration the head's ODE from tau = 0 (noise * temperature) to tau = 1 in N Euler or
-//     Heun steps, each step one velocity() call on both halves together, guided as
-//     v = v_u + omega * (v_c - v_u). The results become known tokens.
+//     Heun steps, each evaluation one call of the head's inference path (FlowHeadInference:
+//     condition projections once per iteration, time MLP once per call) on both halves
+//     together, guided as v = v_u + omega * (v_c - v_u). The results become known tokens.
 //  4. Under c10::InferenceMode with the generator in eval mode (its previous mode is restored).
 //
 // Guarantees:

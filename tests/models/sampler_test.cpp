@@ -224,9 +224,9 @@ TEST_CASE("sampler: one iteration equals the ODE of guidedVelocity on velocity()
     const torch::Tensor z0 = torch::from_blob(block.data(), {tokens, d}, torch::kFloat).clone();
     const TextMemory memory = TextMemory::concat(gen->encodeText(r.text), gen->nullText(1));
     const torch::Tensor masked = torch::ones({2, tokens}, torch::kBool);
-    const torch::Tensor h = gen->hidden(torch::zeros({2, tokens, d}), masked,
-                                        torch::cat({r.tpose, r.tpose}), memory,
-                                        torch::ones({2, tokens}, torch::kBool));
+    const torch::Tensor h =
+        gen->hidden(torch::zeros({2, tokens, d}), masked, torch::cat({r.tpose, r.tpose}), memory,
+                    torch::ones({2, tokens}, torch::kBool));
     const torch::Tensor slow = integrateFlow(
         [&](const torch::Tensor& z, double tau) {
           return guidedVelocity(*gen, z, tau, h[0], h[1], o.guidance);
@@ -439,7 +439,7 @@ TEST_CASE("sampler: bad options and requests are refused, naming the field", "[s
   CHECK_THROWS_WITH(Sampler(gen, bad), Catch::Contains("temperature"));
   CHECK_THROWS_WITH(parseOdeSolver("rk4"), Catch::Contains("rk4"));
   CHECK(SamplerOptions::fromConfig(c.sample).solver == OdeSolver::kEuler);
-  CHECK(SamplerOptions::fromConfig(builtinModelConfig("default").sample).iterations == 8);
+  CHECK(SamplerOptions::fromConfig(builtinModelConfig("default").sample).iterations == 10);
 
   const Sampler s(gen, options(1));
   const TextFeatures text = randomText(2, 4, 24, 9);
