@@ -109,7 +109,12 @@ std::shared_ptr<XMoGenModel> XMoGenModel::open(const std::filesystem::path& dir,
 const ModelConfig& XMoGenModel::config() const { return state_->config; }
 const std::filesystem::path& XMoGenModel::bundleDir() const { return state_->dir; }
 int XMoGenModel::minFrames() const { return state_->range.minFrames(); }
-int XMoGenModel::maxFrames() const { return state_->range.maxFrames(); }
+int XMoGenModel::maxFrames() const {
+  // The generator saw sequences of at most gen_max_frames (longer clips were windowed), the
+  // length estimator the train split's range: the smaller bound is what the model was trained on.
+  return std::min(state_->range.maxFrames(),
+                  state_->config.train.gen_max_frames / kFramesPerToken * kFramesPerToken);
+}
 
 GenerationSettings XMoGenModel::defaultSettings() const {
   GenerationSettings settings;
@@ -212,7 +217,7 @@ GeneratedMotion XMoGenModel::edit(const MotionClip& clip, const std::string& spe
   if (tokens < 1)
     throw std::invalid_argument("edit: the clip has " + std::to_string(clip.frames) +
                                 " frames; at least 5 are needed");
-  if (tokens > s.range.max_tokens)
+  if (4 * tokens > maxFrames())
     throw std::invalid_argument("edit: the clip has " + std::to_string(clip.frames) +
                                 " frames; this model was trained on at most " +
                                 std::to_string(maxFrames()));
@@ -269,7 +274,7 @@ GeneratedMotion XMoGenModel::transition(const MotionClip& a, const std::string& 
   if (bridge_frames < 1)
     throw std::invalid_argument("transition: the bridge needs at least 1 frame");
   const int64_t lk = tokensFor(bridge_frames);
-  if (la + lk + lb > s.range.max_tokens)
+  if (4 * (la + lk + lb) > maxFrames())
     throw std::invalid_argument("transition: A, the bridge and B make " +
                                 std::to_string(4 * (la + lk + lb)) +
                                 " frames; this model was trained on at most " +

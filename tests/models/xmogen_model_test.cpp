@@ -1,6 +1,8 @@
 // The trained model end to end (models/xmogen_model.h): a tiny model trained through every stage
 // of the pipeline on the test zoo, then generation, editing and transitions through the same
 // object the CLI and the studio use.
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -29,37 +31,44 @@ namespace fs = std::filesystem;
 namespace xmogen {
 namespace {
 
-// Trained once per test process (about 50 s on one core): textenc, cgae, ae, mcm, gen with
-// enough generator steps that the text condition is learned. The AE's steps matter most for
-// the closeness test (with 400 a generation is no closer to its own clip than to other actions:
-// the latents carry too little of the motion); the generator's 800 steps on whole clips leave
-// a margin (500 fall just short).
+// Trained once per build of this test binary (about a minute on one core): textenc, cgae, ae,
+// mcm, gen with enough steps that the text condition is learned. CTest runs every test case in a
+// process of its own, so the bundle is kept next to the binary, in a folder named after the
+// binary's modification time (a rebuild trains afresh; older folders are removed), and a file lock
+// makes parallel test processes wait for the first one's training instead of repeating it.
 struct TinyModel {
   fs::path bundle;
   std::shared_ptr<XMoGenModel> model;
   TinyModel() {
-    const Dataset& zoo = test::aeTestZoo();
-    bundle = fs::temp_directory_path() /
-             ("xmogen_model_test_" + std::to_string(static_cast<long>(::getpid())));
-    fs::remove_all(bundle);
-    for (const auto& [stage, steps] : std::vector<std::pair<std::string, int>>{
-             {"textenc", 150}, {"cgae", 60}, {"ae", 1500}, {"mcm", 100}, {"gen", 800}}) {
-      StageRunOptions o;
-      o.stage = stage;
-      o.data = zoo.dir();
-      o.config = "tiny";
-      o.bundle = bundle;
-      o.steps = steps;
-      o.threads = 1;
-      o.seed = 3;
-      trainStage(o);
+    const fs::path exe = fs::read_symlink("/proc/self/exe");
+    const std::string stamp = std::to_string(fs::last_write_time(exe).time_since_epoch().count());
+    const fs::path fixtures = exe.parent_path() / "fixtures";
+    const fs::path dir = fixtures / ("tiny_model_" + stamp);
+    fs::create_directories(dir);
+    bundle = dir / "bundle";
+    const int lock = ::open((dir / "lock").c_str(), O_CREAT | O_RDWR, 0644);
+    REQUIRE(lock >= 0);
+    ::flock(lock, LOCK_EX);
+    if (!fs::exists(bundle / "manifest.json")) {
+      for (const auto& e : fs::directory_iterator(fixtures))
+        if (e.path() != dir) fs::remove_all(e.path());
+      const Dataset& zoo = test::aeTestZoo();
+      for (const auto& [stage, steps] : std::vector<std::pair<std::string, int>>{
+               {"textenc", 150}, {"cgae", 60}, {"ae", 1500}, {"mcm", 100}, {"gen", 800}}) {
+        StageRunOptions o;
+        o.stage = stage;
+        o.data = zoo.dir();
+        o.config = "tiny";
+        o.bundle = bundle;
+        o.steps = steps;
+        o.threads = 1;
+        o.seed = 3;
+        trainStage(o);  // each stage rewrites the bundle atomically
+      }
     }
+    ::flock(lock, LOCK_UN);
+    ::close(lock);
     model = XMoGenModel::open(bundle, "tiny");
-  }
-  ~TinyModel() {
-    std::error_code ec;
-    fs::remove_all(bundle, ec);
-    fs::remove_all(bundle.string() + ".runs", ec);
   }
 };
 
