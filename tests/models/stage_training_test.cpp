@@ -250,6 +250,52 @@ TEST_CASE("train pipeline: a SIGKILLed `xmogen train ae` resumes to the same wei
   removeBundle(out);
 }
 
+TEST_CASE("train pipeline: a SIGKILLed `xmogen train gen` resumes to the same weights",
+          "[stage_training][resume][gen]") {
+  // The gen stage resumes more state than the AE's: the EMA, the batch generator, the length
+  // estimator and its generator, on top of a cache of latents rebuilt from the frozen AE.
+  const fs::path base = freshDir("gen_resume_base");
+  for (const char* stage : {"textenc", "ae", "mcm"}) trainStage(tinyRun(stage, base, 20));
+  const fs::path ref = freshDir("gen_resume_ref"), out = freshDir("gen_resume_killed");
+  fs::copy(base, ref);
+  fs::copy(base, out);
+  const std::string args = "--steps 150 --seed 9";
+  const auto reference = test::runCommand(trainCommand("gen", ref, args));
+  INFO(reference.output);
+  REQUIRE(reference.exit_code == 0);
+
+  const fs::path checkpoint = stageRunDir(out, "gen") / "checkpoint.safetensors";
+  const std::string command = trainCommand("gen", out, args);
+  const pid_t child = ::fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    ::execl("/bin/sh", "sh", "-c", ("exec " + command + " >/dev/null 2>&1").c_str(),
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const bool saw_checkpoint =
+      test::waitFor([&] { return checkpointStep(checkpoint) >= 50; }, std::chrono::seconds(120));
+  ::kill(child, SIGKILL);
+  CHECK(test::waitChild(child) == 128 + SIGKILL);
+  REQUIRE(saw_checkpoint);
+  const int killed_at = checkpointStep(checkpoint);
+  REQUIRE(killed_at < 150);
+
+  const auto resumed = test::runCommand(trainCommand("gen", out, args + " --resume"));
+  INFO(resumed.output);
+  REQUIRE(resumed.exit_code == 0);
+  for (const char* part : {"gen", "length"}) {
+    const double diff =
+        maxDifference(Bundle::open(ref).tensors(part), Bundle::open(out).tensors(part));
+    WARN("gen stage resumed after SIGKILL at step " << killed_at << ": part " << part
+                                                    << " max weight difference " << diff);
+    CHECK(diff <= 1e-6);
+  }
+  removeBundle(base);
+  removeBundle(ref);
+  removeBundle(out);
+}
+
 TEST_CASE("train pipeline: the generator's flow loss falls by half", "[stage_training][gen]") {
   const fs::path out = freshDir("gen_loss");
   trainStage(tinyRun("textenc", out, 20));
