@@ -245,12 +245,21 @@ torch::Tensor tposeTensor(const torch::Tensor& bones, const std::vector<BodyPlan
                                 std::to_string(plans.size()) + ", 24), got " + shapeOf(bones));
   const torch::Tensor b = bones.to(torch::kFloat64).contiguous();
   const auto ba = b.accessor<double, 2>();
-  torch::Tensor out = torch::empty({bones.size(0), kNumJoints, 3});
+  std::vector<BoneLengths> rows(plans.size());
+  for (int64_t i = 0; i < bones.size(0); ++i)
+    for (int j = 0; j < kNumBones; ++j) rows[i][j] = ba[i][j];
+  return tposeTensor(rows, plans);
+}
+
+torch::Tensor tposeTensor(const std::vector<BoneLengths>& bones,
+                          const std::vector<BodyPlan>& plans) {
+  if (bones.size() != plans.size())
+    throw std::invalid_argument("tposeTensor: " + std::to_string(bones.size()) + " bone rows for " +
+                                std::to_string(plans.size()) + " plans");
+  torch::Tensor out = torch::empty({static_cast<int64_t>(bones.size()), kNumJoints, 3});
   auto oa = out.accessor<float, 3>();
-  for (int64_t i = 0; i < bones.size(0); ++i) {
-    BoneLengths lengths{};
-    for (int j = 0; j < kNumBones; ++j) lengths[j] = ba[i][j];
-    const auto pose = restPose(plans[i], lengths);
+  for (size_t i = 0; i < bones.size(); ++i) {
+    const auto pose = restPose(plans[i], bones[i]);
     for (int j = 0; j < kNumJoints; ++j) {
       oa[i][j][0] = static_cast<float>(pose[j].x);
       oa[i][j][1] = static_cast<float>(pose[j].y);

@@ -117,5 +117,7 @@ TORCH_MODULE(XMoGenGenerator);
 // T-pose tensors for the T-pose token: (B, 25, 3) metres from (B, 24) bone lengths and each
 // row's body plan (core restPose).
 torch::Tensor tposeTensor(const torch::Tensor& bones, const std::vector<BodyPlan>& plans);
+torch::Tensor tposeTensor(const std::vector<BoneLengths>& bones,
+                          const std::vector<BodyPlan>& plans);
 
 }  // namespace xmogen

@@ -39,14 +39,6 @@ namespace {
 const std::vector<std::pair<std::string, std::string>> kParts{
     {"textenc", "textenc"}, {"cgae", "cgae"}, {"ae", "ae"}, {"gen", "gen"}, {"length", "gen"}};
 
-torch::Tensor stackBones(const std::vector<BoneLengths>& bones) {
-  torch::Tensor out = torch::empty({static_cast<int64_t>(bones.size()), kNumBones});
-  auto a = out.accessor<float, 2>();
-  for (size_t i = 0; i < bones.size(); ++i)
-    for (int j = 0; j < kNumBones; ++j) a[i][j] = static_cast<float>(bones[i][j]);
-  return out;
-}
-
 BoneLengths clipBones(const MotionClip& clip) {
   const auto f = clip.frame(0);
   return boneLengthsOf(f.data());
@@ -183,7 +175,7 @@ std::vector<GeneratedMotion> XMoGenModel::generate(const std::vector<MotionReque
     bones.push_back(out[i].bones);
     plans.push_back(out[i].plan);
   }
-  batch.tpose = tposeTensor(stackBones(bones), plans);
+  batch.tpose = tposeTensor(bones, plans);
   batch.text = text;
 
   Sampler sampler(s.generator, settings.sampler);
@@ -244,9 +236,10 @@ GeneratedMotion XMoGenModel::edit(const MotionClip& clip, const std::string& spe
 
   // Frame f of the clip is feature row f - 1 of its encoding (motion_codec.h), which is what the
   // token-level request counts in.
-  SampleRequests request = inpaintingRequest(
-      s.codec->encodeClip(clip), FrameRange{m.first - 1, m.last - 1},
-      tposeTensor(stackBones({out.bones}), {out.plan})[0], s.tower->encode({text_prompt}));
+  SampleRequests request =
+      inpaintingRequest(s.codec->encodeClip(clip), FrameRange{m.first - 1, m.last - 1},
+                        tposeTensor(std::vector<BoneLengths>{out.bones}, {out.plan})[0],
+                        s.tower->encode({text_prompt}));
   request.seeds = {seed};
   const SampleResult result = Sampler(s.generator, settings.sampler).sample(request);
 
@@ -300,7 +293,7 @@ GeneratedMotion XMoGenModel::transition(const MotionClip& a, const std::string& 
 
   // The T-pose token is A's (edit_requests.h says why); bone lengths are eased to B's over the
   // bridge afterwards, frame by frame.
-  const torch::Tensor tpose_a = tposeTensor(stackBones({out.bones}), {out.plan})[0];
+  const torch::Tensor tpose_a = tposeTensor(std::vector<BoneLengths>{out.bones}, {out.plan})[0];
   TransitionRequest transition =
       transitionRequest(s.codec->encodeClip(a), s.codec->encodeClip(b), bridge_frames, tpose_a,
                         tpose_a, s.tower->encode({text_prompt}), TransitionTpose::kA);

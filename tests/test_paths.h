@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <string>
 
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
 
 namespace xmogen::test {
@@ -23,5 +25,14 @@ inline std::filesystem::path sharedPath(const std::string& relative) {
 }
 
 inline std::string xmogenExe() { return XMOGEN_XMOGEN_EXE; }
+
+// temp/xmogen_<name>_<pid>, removed if it exists and not created: tests that check "nothing was
+// written" need it absent.
+inline std::filesystem::path freshTempPath(const std::string& name) {
+  const std::filesystem::path p = std::filesystem::temp_directory_path() /
+                                  ("xmogen_" + name + "_" + std::to_string(long(::getpid())));
+  std::filesystem::remove_all(p);
+  return p;
+}
 
 }  // namespace xmogen::test

@@ -27,9 +27,7 @@ using xmogen::test::xmogenExe;
 namespace {
 
 fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() /
-                     ("xmogen_generate_cli_" + name + "_" + std::to_string(long(::getpid())));
-  fs::remove_all(p);
+  const fs::path p = xmogen::test::freshTempPath("generate_cli_" + name);
   fs::create_directories(p);
   return p;
 }

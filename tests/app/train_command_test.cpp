@@ -18,10 +18,7 @@ using xmogen::test::xmogenExe;
 namespace {
 
 fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() /
-                     ("xmogen_train_cli_" + name + "_" + std::to_string(long(::getpid())));
-  fs::remove_all(p);
-  return p;
+  return xmogen::test::freshTempPath("train_cli_" + name);
 }
 
 }  // namespace

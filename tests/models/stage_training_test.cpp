@@ -110,6 +110,25 @@ std::pair<double, double> firstAndLastLoss(const fs::path& log) {
   return {lines.front().at("loss").get<double>(), lines.back().at("loss").get<double>()};
 }
 
+// Runs `command` in the background and SIGKILLs it right after its checkpoint reaches
+// `min_step`, while it trains on. Returns the step of the checkpoint it left.
+int runUntilCheckpointThenKill(const std::string& command, const fs::path& checkpoint,
+                               int min_step) {
+  const pid_t child = ::fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    ::execl("/bin/sh", "sh", "-c", ("exec " + command + " >/dev/null 2>&1").c_str(),
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const bool saw_checkpoint = test::waitFor([&] { return checkpointStep(checkpoint) >= min_step; },
+                                            std::chrono::seconds(120));
+  ::kill(child, SIGKILL);
+  CHECK(test::waitChild(child) == 128 + SIGKILL);
+  REQUIRE(saw_checkpoint);
+  return checkpointStep(checkpoint);
+}
+
 }  // namespace
 
 TEST_CASE("train pipeline: ae then mcm through the CLI give a bundle with both parts",
@@ -218,20 +237,7 @@ TEST_CASE("train pipeline: a SIGKILLed `xmogen train ae` resumes to the same wei
   const fs::path out = freshDir("resume_killed");
   const fs::path checkpoint = stageRunDir(out, "ae") / "checkpoint.safetensors";
   const std::string command = trainCommand("ae", out, "--steps 150 --seed 9");
-  const pid_t child = ::fork();
-  REQUIRE(child >= 0);
-  if (child == 0) {
-    ::execl("/bin/sh", "sh", "-c", ("exec " + command + " >/dev/null 2>&1").c_str(),
-            static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  // Killed right after its first checkpoint (step 50), while it trains on.
-  const bool saw_checkpoint =
-      test::waitFor([&] { return checkpointStep(checkpoint) >= 50; }, std::chrono::seconds(120));
-  ::kill(child, SIGKILL);
-  CHECK(test::waitChild(child) == 128 + SIGKILL);
-  REQUIRE(saw_checkpoint);
-  const int killed_at = checkpointStep(checkpoint);
+  const int killed_at = runUntilCheckpointThenKill(command, checkpoint, 50);
   REQUIRE(killed_at < kSteps);                     // really interrupted
   CHECK_FALSE(fs::exists(out / "manifest.json"));  // the bundle is written at the end only
 
@@ -266,19 +272,7 @@ TEST_CASE("train pipeline: a SIGKILLed `xmogen train gen` resumes to the same we
 
   const fs::path checkpoint = stageRunDir(out, "gen") / "checkpoint.safetensors";
   const std::string command = trainCommand("gen", out, args);
-  const pid_t child = ::fork();
-  REQUIRE(child >= 0);
-  if (child == 0) {
-    ::execl("/bin/sh", "sh", "-c", ("exec " + command + " >/dev/null 2>&1").c_str(),
-            static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  const bool saw_checkpoint =
-      test::waitFor([&] { return checkpointStep(checkpoint) >= 50; }, std::chrono::seconds(120));
-  ::kill(child, SIGKILL);
-  CHECK(test::waitChild(child) == 128 + SIGKILL);
-  REQUIRE(saw_checkpoint);
-  const int killed_at = checkpointStep(checkpoint);
+  const int killed_at = runUntilCheckpointThenKill(command, checkpoint, 50);
   REQUIRE(killed_at < 150);
 
   const auto resumed = test::runCommand(trainCommand("gen", out, args + " --resume"));
