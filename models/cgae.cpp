@@ -6,6 +6,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/gloss_size_cue.h"
+
 namespace xmogen {
 
 namespace {
@@ -84,6 +86,8 @@ CgaeImpl::CgaeImpl(const CgaeConfig& config, uint64_t seed) : config_(config) {
   anchor_prior_ = register_buffer("anchor_prior", torch::zeros({0, kNumJoints}));
   kernel_tau_ = register_buffer("kernel_tau", torch::zeros({}));
   kernel_shrink_ = register_buffer("kernel_shrink", torch::zeros({}));
+  anchor_cue_ = register_buffer("anchor_cue", torch::zeros({0}));
+  cue_alpha_ = register_buffer("cue_alpha", torch::zeros({}));
   dec_prior_ = register_module("dec_prior", torch::nn::Linear(2, h));
   dec_layers_ = register_module("dec_layers", torch::nn::ModuleList());
   for (int i = 0; i < config.layers; ++i) dec_layers_->push_back(GraphConv(h, h));
@@ -117,7 +121,8 @@ void CgaeImpl::setBoneStatistics(const torch::Tensor& log_mean, const torch::Ten
 }
 
 void CgaeImpl::setConditionAnchors(const torch::Tensor& anchors, const torch::Tensor& anchor_bones,
-                                   double tau, double shrink) {
+                                   double tau, double shrink, const torch::Tensor& anchor_cues,
+                                   double cue_alpha) {
   TORCH_CHECK(anchors.dim() == 2 && anchors.size(1) == kSpeciesConditionDim,
               "Cgae::setConditionAnchors: expected anchors (K, 256), got ", anchors.sizes());
   TORCH_CHECK(anchor_bones.dim() == 2 && anchor_bones.size(0) == anchors.size(0) &&
@@ -126,6 +131,10 @@ void CgaeImpl::setConditionAnchors(const torch::Tensor& anchors, const torch::Te
               anchor_bones.sizes());
   TORCH_CHECK(std::isfinite(tau) && tau > 0, "Cgae::setConditionAnchors: expected tau > 0");
   TORCH_CHECK(shrink >= 0 && shrink <= 1, "Cgae::setConditionAnchors: expected shrink in [0, 1]");
+  TORCH_CHECK(!anchor_cues.defined() || anchor_cues.numel() == anchors.size(0),
+              "Cgae::setConditionAnchors: expected one size cue per anchor");
+  TORCH_CHECK(std::isfinite(cue_alpha) && cue_alpha >= 0,
+              "Cgae::setConditionAnchors: expected cue_alpha >= 0");
   const auto b = anchor_bones.to(torch::kFloat32);
   const auto exists = existingBoneMask(b);
   const auto normalised = exists * (torch::log(b.clamp_min(1e-6)) - log_mean_) / log_std_;
@@ -137,12 +146,17 @@ void CgaeImpl::setConditionAnchors(const torch::Tensor& anchors, const torch::Te
   anchor_prior_.set_data(torch::cat({tail, normalised}, 1).contiguous());
   kernel_tau_.set_data(torch::full({}, tau, torch::kFloat32));
   kernel_shrink_.set_data(torch::full({}, shrink, torch::kFloat32));
+  anchor_cue_.set_data(anchor_cues.defined()
+                           ? anchor_cues.to(torch::kFloat32).reshape({anchors.size(0)}).clone()
+                           : torch::zeros({anchors.size(0)}));
+  cue_alpha_.set_data(torch::full({}, anchor_cues.defined() ? cue_alpha : 0.0, torch::kFloat32));
 }
 
 void CgaeImpl::reserveAnchors(int64_t count) {
   TORCH_CHECK(count >= 0, "Cgae::reserveAnchors: expected count >= 0");
   anchors_.set_data(torch::zeros({count, kSpeciesConditionDim}));
   anchor_prior_.set_data(torch::zeros({count, kNumJoints}));
+  anchor_cue_.set_data(torch::zeros({count}));
 }
 
 torch::Tensor CgaeImpl::conditionKernel(const torch::Tensor& c) const {
@@ -158,9 +172,18 @@ torch::Tensor CgaeImpl::conditionKernel(const torch::Tensor& c) const {
   return torch::where(exact_row, soft, shrunk);
 }
 
-torch::Tensor CgaeImpl::speciesPrior(const torch::Tensor& c) const {
+torch::Tensor CgaeImpl::speciesPrior(const torch::Tensor& c, const torch::Tensor& cue) const {
   if (anchors_.size(0) == 0) return torch::zeros({c.size(0), kNumJoints}, c.options());
-  return torch::matmul(conditionKernel(c), anchor_prior_);
+  const auto phi = conditionKernel(c);
+  auto prior = torch::matmul(phi, anchor_prior_);
+  if (!cue.defined()) return prior;
+  TORCH_CHECK(cue.numel() == c.size(0) || cue.numel() == 1,
+              "Cgae: expected one size cue per condition, got ", cue.numel(), " for ", c.size(0));
+  // Log-metre shift of every bone, in each bone's normalised units.
+  const auto relatives = torch::matmul(phi, anchor_cue_);
+  const auto shift = cue_alpha_ * (cue.to(torch::kFloat32).reshape({-1}) - relatives);
+  const auto bones = prior.slice(1, 1) + shift.unsqueeze(1) / log_std_;
+  return torch::cat({prior.slice(1, 0, 1), bones}, 1);
 }
 
 torch::Tensor existingBoneMask(const torch::Tensor& bones) {
@@ -168,7 +191,8 @@ torch::Tensor existingBoneMask(const torch::Tensor& bones) {
 }
 
 std::pair<torch::Tensor, torch::Tensor> CgaeImpl::encode(const torch::Tensor& bones,
-                                                         const torch::Tensor& c) {
+                                                         const torch::Tensor& c,
+                                                         const torch::Tensor& cue) {
   TORCH_CHECK(bones.dim() == 2 && bones.size(1) == kNumBones,
               "Cgae::encode: expected bones (B, 24)");
   TORCH_CHECK(c.dim() == 2 && c.size(0) == bones.size(0) && c.size(1) == kSpeciesConditionDim,
@@ -179,7 +203,7 @@ std::pair<torch::Tensor, torch::Tensor> CgaeImpl::encode(const torch::Tensor& bo
   const auto log_b = torch::log(bones.clamp_min(1e-6));
   const auto normalised = exists * (log_b - log_mean_) / log_std_;
   const auto deviation =
-      exists * (normalised - speciesPrior(c).slice(1, 1)) * log_std_ / kDeviationScale;
+      exists * (normalised - speciesPrior(c, cue).slice(1, 1)) * log_std_ / kDeviationScale;
   const auto nodes =
       torch::stack({bonesToNodes(normalised), bonesToNodes(exists), bonesToNodes(deviation)}, 2);
   auto h =
@@ -192,7 +216,8 @@ std::pair<torch::Tensor, torch::Tensor> CgaeImpl::encode(const torch::Tensor& bo
   return {mu, logvar};
 }
 
-CgaeDecoded CgaeImpl::decode(const torch::Tensor& z, const torch::Tensor& c) {
+CgaeDecoded CgaeImpl::decode(const torch::Tensor& z, const torch::Tensor& c,
+                             const torch::Tensor& cue) {
   TORCH_CHECK(z.dim() == 2 && z.size(1) == config_.latent, "Cgae::decode: expected z (B, ",
               config_.latent, "), got ", z.sizes());
   TORCH_CHECK(c.dim() == 2 && c.size(0) == z.size(0) && c.size(1) == kSpeciesConditionDim,
@@ -200,7 +225,7 @@ CgaeDecoded CgaeImpl::decode(const torch::Tensor& z, const torch::Tensor& c) {
   // Every node starts from its identity, the species (c, through the kernel prior; column 0 of
   // the anchors' prior is the tail flag) and the individual (z).
   const int64_t batch = z.size(0);
-  auto prior = speciesPrior(c);
+  auto prior = speciesPrior(c, cue);
   // Per node: [smoothed normalised log-length of its bone, tail share] (root: [0, tail share]).
   const auto tail_share = prior.slice(1, 0, 1);
   prior =
@@ -221,15 +246,15 @@ CgaeDecoded CgaeImpl::decode(const torch::Tensor& z, const torch::Tensor& c) {
 }
 
 CgaeForward CgaeImpl::forward(const torch::Tensor& bones, const torch::Tensor& c,
-                              c10::optional<at::Generator> generator) {
-  auto [mu, logvar] = encode(bones, c);
+                              c10::optional<at::Generator> generator, const torch::Tensor& cue) {
+  auto [mu, logvar] = encode(bones, c, cue);
   torch::Tensor z = mu;
   if (is_training()) {
     const auto eps = generator ? torch::randn(mu.sizes(), *generator, mu.options())
                                : torch::randn(mu.sizes(), mu.options());
     z = mu + eps * torch::exp(0.5 * logvar);
   }
-  return {decode(z, c), mu, logvar};
+  return {decode(z, c, cue), mu, logvar};
 }
 
 torch::Tensor CgaeImpl::bonesInMetres(const CgaeDecoded& decoded) const {
@@ -239,7 +264,8 @@ torch::Tensor CgaeImpl::bonesInMetres(const CgaeDecoded& decoded) const {
   return torch::exp(decoded.log_bones) * keep;
 }
 
-torch::Tensor CgaeImpl::sample(const torch::Tensor& c, const torch::Tensor& z) {
+torch::Tensor CgaeImpl::sample(const torch::Tensor& c, const torch::Tensor& z,
+                               const torch::Tensor& cue) {
   torch::NoGradGuard no_grad;
   auto c2 = c.dim() == 1 ? c.unsqueeze(0) : c;
   auto z2 = z.dim() == 1 ? z.unsqueeze(0) : z;
@@ -252,28 +278,37 @@ torch::Tensor CgaeImpl::sample(const torch::Tensor& c, const torch::Tensor& z) {
               "Cgae::sample: c and z batch sizes must match or be 1");
   c2 = c2.to(torch::kFloat32).expand({batch, kSpeciesConditionDim});
   z2 = z2.to(torch::kFloat32).expand({batch, config_.latent});
-  return bonesInMetres(decode(z2, c2));
+  torch::Tensor cue2;
+  if (cue.defined()) {
+    TORCH_CHECK(cue.numel() == 1 || cue.numel() == batch,
+                "Cgae::sample: expected one size cue or one per row, got ", cue.numel());
+    cue2 = cue.to(torch::kFloat32).reshape({-1}).expand({batch});
+  }
+  return bonesInMetres(decode(z2, c2, cue2));
 }
 
-BoneLengths CgaeImpl::sampleBones(const std::vector<float>& c, const std::vector<float>& z) {
+BoneLengths CgaeImpl::sampleBones(const std::vector<float>& c, const std::vector<float>& z,
+                                  std::optional<double> size_cue) {
   if (!z.empty() && z.size() != static_cast<size_t>(config_.latent))
     throw std::invalid_argument("Cgae: expected z of " + std::to_string(config_.latent) +
                                 " floats (or none for z = 0), got " + std::to_string(z.size()));
   const auto zt = z.empty() ? torch::zeros({config_.latent}) : torch::tensor(z, torch::kFloat32);
-  const auto b = sample(conditionTensor(c), zt).to(torch::kFloat64).contiguous();
+  const auto cue = size_cue ? torch::full({1}, *size_cue, torch::kFloat32) : torch::Tensor();
+  const auto b = sample(conditionTensor(c), zt, cue).to(torch::kFloat64).contiguous();
   BoneLengths out{};
   for (int i = 0; i < kNumBones; ++i) out[i] = b[0][i].item<double>();
   return out;
 }
 
 std::array<Vec3, kNumJoints> CgaeImpl::tpose(const std::vector<float>& c, BodyPlan plan,
-                                             const std::vector<float>& z) {
-  return restPose(plan, sampleBones(c, z));
+                                             const std::vector<float>& z,
+                                             std::optional<double> size_cue) {
+  return restPose(plan, sampleBones(c, z, size_cue));
 }
 
 std::array<Vec3, kNumJoints> CgaeImpl::tpose(std::string_view name, const std::vector<float>& z) {
   const ResolvedSpecies s = resolveSpecies(name);
-  return tpose(s.condition, s.plan, z);
+  return tpose(s.condition, s.plan, z, s.size_cue);
 }
 
 CgaeLossTerms cgaeLoss(const CgaeForward& out, const torch::Tensor& bones,
@@ -295,15 +330,24 @@ ResolvedSpecies resolveSpecies(std::string_view name, const SpeciesTable& table)
   for (const Species& s : table.all()) {
     if (key == normaliseName(s.id) || key == normaliseName(s.display_name) ||
         key == normaliseName(s.wordnet_lemma))
-      return {std::string(name), &s, speciesCondition(s.wordnet_lemma), s.plan, s.id};
+      return {std::string(name),
+              &s,
+              speciesCondition(s.wordnet_lemma),
+              speciesSizeCue(s.wordnet_lemma),
+              s.plan,
+              s.id};
   }
   std::vector<std::string> candidates;
   for (const Species& s : table.all()) {
     candidates.push_back(s.id);
     candidates.push_back(s.display_name);
   }
-  ResolvedSpecies r{std::string(name), nullptr, speciesCondition(name, candidates),
-                    BodyPlan::kQuadruped, ""};
+  ResolvedSpecies r{std::string(name),
+                    nullptr,
+                    speciesCondition(name, candidates),
+                    speciesSizeCue(name, candidates),
+                    BodyPlan::kQuadruped,
+                    ""};
   double best = -2.0;
   for (const Species& s : table.all()) {
     const double sim = conditionSimilarity(r.condition, speciesCondition(s.wordnet_lemma));
@@ -333,7 +377,7 @@ std::vector<TposeSample> sampleTposes(Cgae& model, std::string_view name, int co
       const auto z = (torch::randn({model->latentDim()}, gen) * temperature).contiguous();
       for (int i = 0; i < model->latentDim(); ++i) t.z[i] = z[i].item<float>();
     }
-    t.bones = model->sampleBones(s.condition, t.z);
+    t.bones = model->sampleBones(s.condition, t.z, s.size_cue);
     t.joints = restPose(s.plan, t.bones);
     out.push_back(std::move(t));
   }

@@ -8,6 +8,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/gloss_size_cue.h"
 #include "core/zoo_dataset.h"
 
 namespace xmogen {
@@ -51,7 +52,8 @@ BoneLengths meanBones(const std::vector<const Species*>& rows) {
 CgaeKernelChoice chooseSpeciesKernel(const torch::Tensor& anchors,
                                      const torch::Tensor& anchor_bones,
                                      const torch::Tensor& log_mean, const torch::Tensor& log_std,
-                                     double tau_given, double shrink_given) {
+                                     double tau_given, double shrink_given,
+                                     const torch::Tensor& anchor_cues, double alpha_given) {
   TORCH_CHECK(anchors.dim() == 2 && anchors.size(0) >= 2 && anchor_bones.size(0) == anchors.size(0),
               "chooseSpeciesKernel: expected >= 2 anchors with one bone row each");
   torch::NoGradGuard no_grad;
@@ -68,11 +70,15 @@ CgaeKernelChoice chooseSpeciesKernel(const torch::Tensor& anchors,
   const auto self = torch::eye(k, torch::kBool);
   const auto others = (1 - torch::eye(k)) / static_cast<double>(k - 1);
   // The decoder's prior of each species from the others, in metres, against its reference.
-  const auto looError = [&](double tau, double shrink) {
+  const auto cues =
+      anchor_cues.defined() ? anchor_cues.to(torch::kFloat32).reshape({k}) : torch::zeros({k});
+  const auto looError = [&](double tau, double shrink, double alpha) {
     auto w = torch::softmax((cosine * tau).masked_fill(self, -1e9), 1);
     w = (1 - shrink) * w + shrink * others;
     const auto prior = w.matmul(prior_table);
-    auto lb = log_mean + log_std * prior.slice(1, 1);
+    // As Cgae::speciesPrior: log-metres shifted by alpha * (own cue - relatives' cue).
+    const auto shift = alpha * (cues - w.matmul(cues));
+    auto lb = log_mean + log_std * prior.slice(1, 1) + shift.unsqueeze(1);
     lb = 0.5 * (lb + lb.index_select(1, mirror));
     const auto has_tail = (prior.select(1, 0) > 0.5).to(torch::kFloat32).unsqueeze(1);
     const auto predicted = torch::exp(lb) * (1 - tail_bones + tail_bones * has_tail);
@@ -80,15 +86,19 @@ CgaeKernelChoice chooseSpeciesKernel(const torch::Tensor& anchors,
   };
   std::vector<double> taus{1, 2, 3, 4, 6, 8, 10, 12, 16, 20, 24, 32, 48, 64};
   std::vector<double> shrinks{0, 0.05, 0.1, 0.2, 0.3, 0.5};
+  std::vector<double> alphas{0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.8};
   if (tau_given > 0) taus = {tau_given};
   if (shrink_given >= 0) shrinks = {shrink_given};
+  if (alpha_given >= 0) alphas = {alpha_given};
+  if (!anchor_cues.defined()) alphas = {0};
   CgaeKernelChoice best;
   best.loo_mae_m = std::numeric_limits<double>::infinity();
   for (double tau : taus)
-    for (double shrink : shrinks) {
-      const double e = looError(tau, shrink);
-      if (e < best.loo_mae_m) best = {tau, shrink, e, 0};
-    }
+    for (double shrink : shrinks)
+      for (double alpha : alphas) {
+        const double e = looError(tau, shrink, alpha);
+        if (e < best.loo_mae_m) best = {tau, shrink, alpha, e, 0};
+      }
   // Mean of the other species, in metres (the baseline the held-out test compares against).
   const auto mean_others = others.matmul(bones);
   best.loo_mean_species_mae_m = (mean_others - bones).abs().mean().item<double>();
@@ -121,10 +131,12 @@ CgaeTrainingSet prepareCgaeTraining(Cgae& model, const SpeciesTable& table,
 
   CgaeTrainingSet set;
   std::vector<std::vector<float>> conditions;
+  std::vector<float> cues;
   for (const Species& s : table.all()) {
     if (std::find(held_out.begin(), held_out.end(), s.id) != held_out.end()) continue;
     set.species.push_back(&s);
     conditions.push_back(speciesCondition(s.wordnet_lemma));
+    cues.push_back(static_cast<float>(speciesSizeCue(s.wordnet_lemma)));
     set.ids.push_back(s.id);
   }
   if (set.species.empty()) throw std::invalid_argument("trainCgae: no species left to train on");
@@ -153,12 +165,14 @@ CgaeTrainingSet prepareCgaeTraining(Cgae& model, const SpeciesTable& table,
     reference.push_back(set.species[k]->bones);
   }
   set.conditions = torch::stack(anchors);
+  set.size_cues = torch::tensor(cues, torch::kFloat32);
   const auto reference_bones = bonesTensor(reference);
-  const CgaeKernelChoice kernel =
-      chooseSpeciesKernel(set.conditions, reference_bones, model->log_mean_, model->log_std_,
-                          options.kernel_tau, options.kernel_shrink);
+  const CgaeKernelChoice kernel = chooseSpeciesKernel(
+      set.conditions, reference_bones, model->log_mean_, model->log_std_, options.kernel_tau,
+      options.kernel_shrink, set.size_cues, options.kernel_alpha);
   set.kernel = kernel;
-  model->setConditionAnchors(set.conditions, reference_bones, kernel.tau, kernel.shrink);
+  model->setConditionAnchors(set.conditions, reference_bones, kernel.tau, kernel.shrink,
+                             set.size_cues, kernel.alpha);
   return set;
 }
 
@@ -203,6 +217,7 @@ CgaeTrainingHistory trainCgae(Cgae& model, const SpeciesTable& table,
   CgaeTrainingHistory history;
   history.kernel_tau = set.kernel.tau;
   history.kernel_shrink = set.kernel.shrink;
+  history.kernel_alpha = set.kernel.alpha;
   history.loo_mae_m = set.kernel.loo_mae_m;
   history.loo_mean_species_mae_m = set.kernel.loo_mean_species_mae_m;
   history.species = set.ids;
@@ -247,7 +262,7 @@ std::vector<CgaeSpeciesError> evaluateCgae(Cgae& model, const SpeciesTable& tabl
     const std::vector<float> c = speciesCondition(s.wordnet_lemma);
     CgaeSpeciesError e;
     e.id = id;
-    const BoneLengths predicted = model->sampleBones(c);
+    const BoneLengths predicted = model->sampleBones(c, {}, speciesSizeCue(s.wordnet_lemma));
     e.cgae_mae_m = maeOf(predicted, s.bones);
     e.cgae_rel = relOf(predicted, s.bones);
     e.mean_species_mae_m = maeOf(mean_all, s.bones);

@@ -43,8 +43,14 @@ struct CgaeTrainingOptions {
   // tests/models/cgae_test.cpp). Also tried, by the same LOO: a blend with the same-plan mean,
   // kNN, a pseudo-count toward the mean, separate widths for size and proportions, and choosing by
   // relative error; all pick tau 16-24 and none changes the held-out picture.
+  //
+  // kernel_alpha: weight of the gloss size cue (Cgae::setConditionAnchors); < 0 = chosen by the
+  // same leave-one-species-out grid, 0 = off. With it the shipped table's choice is tau 20,
+  // shrink 0.05, alpha 0.3 (LOO MAE 0.072 m against 0.083 m without the cue), and the held-out
+  // species beat the mean species (tests/models/cgae_test.cpp).
   double kernel_tau = 0;
   double kernel_shrink = -1;
+  double kernel_alpha = -1;
   uint64_t seed = 1;
   // Species left out of training (ids); default: the five unseen species of the zoo split.
   std::vector<std::string> held_out;
@@ -54,6 +60,7 @@ struct CgaeTrainingOptions {
 struct CgaeTrainingHistory {
   double kernel_tau = 0;     // the kernel width used (chosen or given)
   double kernel_shrink = 0;  // the shrinkage used (chosen or given)
+  double kernel_alpha = 0;   // the size-cue weight used (chosen or given)
   // Leave-one-species-out over the training species of the kernel prior alone (z = 0 before
   // any training): MAE (m) of the chosen kernel and of the mean of the other species.
   double loo_mae_m = 0, loo_mean_species_mae_m = 0;
@@ -67,19 +74,22 @@ struct CgaeTrainingHistory {
 
 // The species kernel chosen by leave-one-species-out: each training species' reference bones are
 // predicted from the other anchors exactly as the decoder's prior does (phi-weighted normalised
-// log-lengths, mirror-averaged, hard tail gate at share 0.5), and the (tau, shrink) of the grid
-// with the smallest mean absolute error in metres wins (the first on ties). tau_given > 0 /
-// shrink_given >= 0 fix that coordinate. anchors (K, 256), anchor_bones (K, 24) metres, K >= 2;
-// log_mean / log_std as Cgae::setBoneStatistics.
+// log-lengths, mirror-averaged, hard tail gate at share 0.5, shifted by the size cue), and the
+// (tau, shrink, alpha) of the grid with the smallest mean absolute error in metres wins (the
+// first on ties). tau_given > 0 / shrink_given >= 0 / alpha_given >= 0 fix that coordinate.
+// anchors (K, 256), anchor_bones (K, 24) metres, anchor_cues (K,) (undefined: alpha is 0),
+// K >= 2; log_mean / log_std as Cgae::setBoneStatistics.
 struct CgaeKernelChoice {
-  double tau = 0, shrink = 0;
+  double tau = 0, shrink = 0, alpha = 0;
   double loo_mae_m = 0;               // of the chosen kernel
   double loo_mean_species_mae_m = 0;  // predicting each species by the mean of the others
 };
 CgaeKernelChoice chooseSpeciesKernel(const torch::Tensor& anchors,
                                      const torch::Tensor& anchor_bones,
                                      const torch::Tensor& log_mean, const torch::Tensor& log_std,
-                                     double tau_given = 0, double shrink_given = -1);
+                                     double tau_given = 0, double shrink_given = -1,
+                                     const torch::Tensor& anchor_cues = {},
+                                     double alpha_given = -1);
 
 // One individual of `species`: reference bones scaled as described above; tail bones of a
 // tailless species stay 0. All lengths > 0 otherwise (factors are clamped to >= 0.5).
@@ -92,6 +102,7 @@ struct CgaeTrainingSet {
   std::vector<const Species*> species;  // rows of the table, not owned
   std::vector<std::string> ids;
   torch::Tensor conditions;  // (K, 256) WordNet vectors of `species`
+  torch::Tensor size_cues;   // (K,) their gloss size cues
   CgaeKernelChoice kernel;   // the kernel used (chosen or given)
 };
 CgaeTrainingSet prepareCgaeTraining(Cgae& model, const SpeciesTable& table,

@@ -120,7 +120,10 @@ StageJob cgaeJob(const StageInputs& in) {
   };
   job.write = [model, set](BundleWriter& w) {
     w.addModule("cgae", *model);
-    w.setExtra("cgae", {{"species", set->ids}, {"kernel_tau", set->kernel.tau}, {"kernel_shrink", set->kernel.shrink}});
+    w.setExtra("cgae", {{"species", set->ids},
+                        {"kernel_tau", set->kernel.tau},
+                        {"kernel_shrink", set->kernel.shrink},
+                        {"kernel_alpha", set->kernel.alpha}});
   };
   return job;
 }
