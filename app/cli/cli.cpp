@@ -29,6 +29,7 @@ const std::vector<const Command*> kCommands = {
     &kGenerateCommand,
     &kEditCommand,
     &kTransitionCommand,
+    &kEvalCommand,
     &kBenchTrainCommand,
     &kBenchGenerateCommand,
 };

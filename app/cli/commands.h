@@ -28,5 +28,6 @@ extern const Command kConvertCommand;
 extern const Command kTposeCommand;
 extern const Command kTrainCommand, kBenchTrainCommand;
 extern const Command kGenerateCommand, kEditCommand, kTransitionCommand, kBenchGenerateCommand;
+extern const Command kEvalCommand;
 
 }  // namespace xmogen::cli

@@ -1,0 +1,184 @@
+// xmogen eval: the paper's tables on a dataset's test split (models/evaluation.h), judged by a
+// separately trained evaluator (models/evaluator.h).
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/cli/args.h"
+#include "app/cli/commands.h"
+#include "app/cli/generation_args.h"
+
+#if XMOGEN_HAVE_TORCH
+#include "core/atomic_file.h"
+#include "core/dataset.h"
+#include "core/eval_table.h"
+#include "models/bundle.h"
+#include "models/bundle_parts.h"
+#include "models/evaluation.h"
+#include "models/evaluator.h"
+#endif
+
+namespace xmogen::cli {
+
+namespace {
+
+const char kUsage[] =
+    "usage: xmogen eval --data DIR [--model BUNDLE] [--evaluator EVAL_BUNDLE]\n"
+    "                   [--table generation|compressors|ablations] [--split test|test_unseen]\n"
+    "                   [--repeats N] [--max-texts N] [--multimodality] [--variants DIR]\n"
+    "                   [--json OUT] [--seed S] [--batch B] [generation options]\n"
+    "\n"
+    "Generates a motion for every caption of a test split and judges it with the evaluator's\n"
+    "text-motion embeddings: R-precision top-1/2/3 (shuffled batches of 32), FID, MM-Dist,\n"
+    "Diversity (300 pairs), MME (m), foot skating (mean contact speed, share of skating contact\n"
+    "frames) and floor penetration; a Real row judges the ground truth the same way. Every\n"
+    "figure is mean ± 1.96σ/√n over the repeats, each with its own caption choice, crops and\n"
+    "generation seeds.\n"
+    "\n"
+    "  --data DIR          dataset folder (xmogen data synth / import) with the split\n"
+    "  --model BUNDLE      model bundle (default resources/models/default)\n"
+    "  --evaluator DIR     evaluator bundle, `xmogen train evaluator` (default\n"
+    "                      resources/models/evaluator)\n"
+    "  --table NAME        generation (default): Real and the model;\n"
+    "                      compressors: reconstructions through the model's AE and the VQ, FSQ,\n"
+    "                      RVQ variants (Top-1, FID, MM-Dist, MME), as the paper's Table 3;\n"
+    "                      ablations: the model against its variants no_words, no_cgae,\n"
+    "                      no_morph, no_mcm and the MARDM-like baseline, as Table 4\n"
+    "  --variants DIR      where variant bundles are, one folder per variant name (default\n"
+    "                      BUNDLE.variants); a missing one is listed with the command to train it\n"
+    "  --split NAME        test (default) or test_unseen (species held out of training)\n"
+    "  --repeats N         repeats (default 10)\n"
+    "  --max-texts N       evaluate a fixed subset of N test clips (default: all)\n"
+    "  --multimodality     also MultiModality: 30 generations of each of 96 texts, 10 pairs\n"
+    "  --json OUT          also write the table as JSON (atomically)\n"
+    "  --seed S            seed of caption choice, crops and generations (default 0)\n"
+    "  --batch B           generations per batch (default 32)\n";
+
+#if XMOGEN_HAVE_TORCH
+
+struct VariantRow {
+  const char* variant;  // folder name under --variants, `xmogen train --variant` name
+  const char* label;
+};
+const VariantRow kAblations[] = {{"no_words", "w/o word features W"},
+                                 {"no_cgae", "w/o CGAE prior (T-pose token)"},
+                                 {"no_morph", "w/o morph loss (AE)"},
+                                 {"no_mcm", "w/o MCM guidance"},
+                                 {"mardm_like", "MARDM-like baseline"}};
+const VariantRow kCompressors[] = {{"ae_vq", "VQ"}, {"ae_fsq", "FSQ"}, {"ae_rvq", "RVQ"}};
+
+std::string trainHint(const std::string& variant, const std::filesystem::path& model,
+                      const std::filesystem::path& dir) {
+  return "not trained: xmogen train all --variant " + variant + " --from " + model.string() +
+         " --out " + (dir / variant).string() + " --data DIR";
+}
+
+std::shared_ptr<MotionCodec> codecOf(const std::filesystem::path& dir) {
+  const Bundle bundle = Bundle::open(dir);
+  const ModelConfig config = bundleConfig(bundle);
+  MotionAe ae(config.ae, bundle.stats());
+  bundle.loadInto("ae", *ae);
+  return std::make_shared<MotionCodec>(ae, bundle.stats());
+}
+
+int run(const std::vector<std::string>& argv) {
+  const Args args(argv,
+                  generationValueOptions({"data", "evaluator", "table", "split", "repeats",
+                                          "max-texts", "variants", "json", "seed", "batch"}),
+                  generationFlagOptions({"multimodality"}));
+  const std::string table_name = args.get("table", "generation");
+  if (table_name != "generation" && table_name != "compressors" && table_name != "ablations")
+    throw UsageError("--table: expected generation, compressors or ablations, got '" + table_name +
+                     "'");
+  const std::string split = args.get("split", "test");
+  if (split != "test" && split != "test_unseen")
+    throw UsageError("--split: expected test or test_unseen, got '" + split + "'");
+  EvalRunOptions o;
+  o.items.split = split;
+  o.repeats = static_cast<int>(args.getInt("repeats", 10, 1, 1000));
+  o.items.max_texts = static_cast<int>(args.getInt("max-texts", 0, 0, 100000000));
+  o.items.seed = static_cast<uint64_t>(args.getInt("seed", 0, 0, 1L << 62));
+  o.generation_batch = static_cast<int>(args.getInt("batch", 32, 1, 4096));
+  if (args.has("multimodality")) o.multimodality_texts = 96;
+  const std::filesystem::path json_out = args.get("json", "");
+  if (!json_out.empty() && json_out.extension() != ".json")
+    throw UsageError("--json: expected a .json path, got '" + json_out.string() + "'");
+
+  const auto start = std::chrono::steady_clock::now();
+  const Dataset data = Dataset::open(args.get("data"));
+  const Evaluator evaluator = Evaluator::open(args.get("evaluator", "resources/models/evaluator"));
+  const std::filesystem::path model_dir =
+      std::filesystem::path(args.get("model", "resources/models/default")).lexically_normal();
+  const std::filesystem::path variants =
+      args.has("variants") ? std::filesystem::path(args.get("variants"))
+                           : std::filesystem::path(model_dir.string() + ".variants");
+  const auto progress = [](const std::string& what, int done, int total) {
+    std::fprintf(stderr, "\r[%d/%d] %s\033[K", done, total, what.c_str());
+    std::fflush(stderr);
+  };
+
+  EvalTable table;
+  if (table_name == "compressors") {
+    std::vector<NamedCodec> codecs{{"AE (model)", codecOf(model_dir), ""}};
+    for (const VariantRow& v : kCompressors) {
+      const auto dir = variants / v.variant;
+      if (std::filesystem::exists(dir / "manifest.json"))
+        codecs.push_back({v.label, codecOf(dir), ""});
+      else
+        codecs.push_back({v.label, nullptr, trainHint(v.variant, model_dir, variants)});
+    }
+    if (args.has("threads"))
+      torch::set_num_threads(static_cast<int>(args.getInt("threads", 0, 1, 256)));
+    table = evaluateCompressors(data, evaluator, codecs, o, progress);
+  } else {
+    const OpenedModel opened = openModel(args);
+    o.settings = opened.settings;
+    std::vector<NamedModel> models{
+        {table_name == "ablations" ? "X-MoGen (full)" : "X-MoGen", opened.model, ""}};
+    if (table_name == "ablations") {
+      for (const VariantRow& v : kAblations) {
+        const auto dir = variants / v.variant;
+        if (std::filesystem::exists(dir / "manifest.json"))
+          models.push_back({v.label, XMoGenModel::open(dir), ""});
+        else
+          models.push_back({v.label, nullptr, trainHint(v.variant, model_dir, variants)});
+      }
+    }
+    table = evaluateGeneration(data, evaluator, models, o, progress);
+  }
+  std::fprintf(stderr, "\r\033[K");
+  table.info["model"] = model_dir.string();
+  table.info["evaluator"] = args.get("evaluator", "resources/models/evaluator");
+  table.info["data"] = data.dir().string();
+  table.info["seed"] = std::to_string(o.items.seed);
+  std::printf("%s", formatEvalTable(table).c_str());
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("%d texts x %d repeats in %.1f s (evaluation %.1f s)%s\n", table.items, table.repeats,
+              seconds, table.seconds,
+              table.skipped ? (", " + std::to_string(table.skipped) +
+                               " clips skipped: no caption long enough")
+                                  .c_str()
+                            : "");
+  if (!json_out.empty()) {
+    writeFileAtomically(json_out, evalTableJson(table).dump(1) + "\n");
+    std::printf("wrote %s\n", json_out.string().c_str());
+  }
+  return 0;
+}
+
+#else
+
+int run(const std::vector<std::string>&) { throwNoModels(); }
+
+#endif
+
+}  // namespace
+
+const Command kEvalCommand{"eval", "", "evaluate a model on a test split (the paper's tables)",
+                           kUsage, run};
+
+}  // namespace xmogen::cli

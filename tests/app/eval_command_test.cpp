@@ -1,0 +1,148 @@
+// `xmogen eval` as a user meets it: a table of every metric with a Real row, the ablation and
+// compressor tables listing variants that are not trained with the command that trains them,
+// JSON written atomically, and bad options refused before any work. A tiny bundle and a tiny
+// evaluator are trained once through the CLI (the evaluator's quality is tested in
+// tests/models/evaluator_test.cpp, the metrics' values in tests/models/eval_metrics_test.cpp).
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "core/species_table.h"
+#include "core/zoo_dataset.h"
+#include "run_command.h"
+#include "test_paths.h"
+
+#if XMOGEN_HAVE_TORCH
+
+namespace fs = std::filesystem;
+using xmogen::test::runCommand;
+using xmogen::test::xmogenExe;
+
+namespace {
+
+struct TinyEval {
+  fs::path root = xmogen::test::freshTempPath("eval_cli");
+  fs::path zoo = root / "zoo", bundle = root / "tiny", evaluator = root / "evaluator";
+  TinyEval() {
+    fs::create_directories(root);
+    xmogen::ZooDatasetOptions o;
+    o.out = zoo;
+    o.clips = 120;
+    o.seed = 4;
+    o.species = {"human_adult_man", "dog_labrador", "horse", "domestic_cat", "okapi"};
+    o.unseen = {"okapi"};
+    o.jobs = 1;
+    xmogen::writeZooDataset(o, xmogen::builtinSpecies());
+    auto r = runCommand(xmogenExe() + " train all --config tiny --steps 20 --threads 1 --data " +
+                        zoo.string() + " --out " + bundle.string());
+    REQUIRE(r.exit_code == 0);
+    r = runCommand(xmogenExe() + " train evaluator --config tiny --steps 60 --threads 1 --data " +
+                   zoo.string() + " --out " + evaluator.string());
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+  }
+  ~TinyEval() {
+    std::error_code ec;
+    fs::remove_all(root, ec);
+  }
+  std::string base(const std::string& extra = "") const {
+    return xmogenExe() + " eval --data " + zoo.string() + " --model " + bundle.string() +
+           " --evaluator " + evaluator.string() + " --threads 1 " + extra;
+  }
+};
+
+const TinyEval& tinyEval() {
+  static TinyEval e;
+  return e;
+}
+
+nlohmann::json readJson(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+}  // namespace
+
+TEST_CASE("eval cli: the generation table has a Real row and every metric over the repeats",
+          "[cli][eval]") {
+  const TinyEval& e = tinyEval();
+  const fs::path json = e.root / "generation.json";
+  const auto r = runCommand(e.base("--repeats 2 --max-texts 12 --json " + json.string()));
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.output.find("Top-1") != std::string::npos);
+  CHECK(r.output.find("Real") != std::string::npos);
+  CHECK(r.output.find("x 2 repeats in") != std::string::npos);
+  const nlohmann::json j = readJson(json);
+  REQUIRE(j["rows"].size() == 2);
+  CHECK(j["rows"][0]["name"] == "Real");
+  CHECK(j["rows"][1]["name"] == "X-MoGen");
+  CHECK(j["repeats"] == 2);
+  for (const auto& row : j["rows"]) {
+    const auto& m = row["metrics"];
+    for (const char* key : {"top1", "top2", "top3", "fid", "mm_dist", "diversity", "mme",
+                            "skate_speed", "skate_share", "penetration"}) {
+      INFO(row["name"] << " " << key);
+      REQUIRE(m.contains(key));
+      CHECK(m[key]["n"] == 2);
+      CHECK(m[key]["mean"].get<double>() >= 0);
+      CHECK(m[key]["half_width"].get<double>() >= 0);
+    }
+    CHECK(m["top1"]["mean"].get<double>() <= m["top2"]["mean"].get<double>());
+    CHECK(m["top2"]["mean"].get<double>() <= m["top3"]["mean"].get<double>());
+    CHECK(m["top3"]["mean"].get<double>() <= 1.0);
+  }
+  // A 20-step model is far from the data: the evaluator must see it.
+  CHECK(j["rows"][0]["metrics"]["fid"]["mean"].get<double>() <
+        j["rows"][1]["metrics"]["fid"]["mean"].get<double>());
+  // The held-out species' split works the same way.
+  const auto unseen = runCommand(e.base("--split test_unseen --repeats 1 --max-texts 6"));
+  INFO(unseen.output);
+  CHECK(unseen.exit_code == 0);
+  CHECK(unseen.output.find("split test_unseen") != std::string::npos);
+}
+
+TEST_CASE("eval cli: ablation and compressor tables list untrained variants with their command",
+          "[cli][eval]") {
+  const TinyEval& e = tinyEval();
+  const auto a = runCommand(e.base("--table ablations --repeats 1 --max-texts 6"));
+  INFO(a.output);
+  REQUIRE(a.exit_code == 0);
+  CHECK(a.output.find("X-MoGen (full)") != std::string::npos);
+  CHECK(a.output.find("MARDM-like baseline") != std::string::npos);
+  CHECK(a.output.find("not trained: xmogen train all --variant no_words --from") !=
+        std::string::npos);
+  const auto c = runCommand(e.base("--table compressors --repeats 1 --max-texts 6"));
+  INFO(c.output);
+  REQUIRE(c.exit_code == 0);
+  CHECK(c.output.find("AE (model)") != std::string::npos);
+  CHECK(c.output.find("--variant ae_rvq") != std::string::npos);
+}
+
+TEST_CASE("eval cli: bad options are refused before any work, nothing written", "[cli][eval]") {
+  const TinyEval& e = tinyEval();
+  const fs::path json = e.root / "never.json";
+  const auto bad_table = runCommand(e.base("--table nope --json " + json.string()));
+  CHECK(bad_table.exit_code != 0);
+  CHECK(bad_table.output.find("expected generation, compressors or ablations") !=
+        std::string::npos);
+  const auto bad_split = runCommand(e.base("--split train"));
+  CHECK(bad_split.exit_code != 0);
+  CHECK(bad_split.output.find("test or test_unseen") != std::string::npos);
+  const auto bad_json = runCommand(e.base("--json out.txt"));
+  CHECK(bad_json.exit_code != 0);
+  const auto no_evaluator =
+      runCommand(xmogenExe() + " eval --data " + e.zoo.string() + " --model " + e.bundle.string() +
+                 " --evaluator " + (e.root / "missing").string() + " --json " + json.string());
+  CHECK(no_evaluator.exit_code == 1);
+  CHECK(no_evaluator.output.find("missing") != std::string::npos);
+  const auto repeats = runCommand(e.base("--repeats 0"));
+  CHECK(repeats.exit_code != 0);
+  CHECK_FALSE(fs::exists(json));
+}
+
+#endif
