@@ -117,7 +117,7 @@ std::vector<EvalColumn> generationColumns(bool multimodality) {
       {"top3", "Top-3", 3, true, false},         {"fid", "FID", 3, false, false},
       {"mm_dist", "MM-Dist", 3, false, false},   {"diversity", "Diversity", 3, false, true},
       {"mme", "MME(m)", 4, false, false},        {"skate_speed", "Skate(m/s)", 3, false, true},
-      {"skate_share", "Skate%", 3, false, true}, {"penetration", "Pen(m)", 4, false, false}};
+      {"skate_share", "SkateShare", 3, false, true}, {"penetration", "Pen(m)", 4, false, false}};
   if (multimodality) c.push_back({"multimodality", "MModality", 3, true, false});
   return c;
 }
@@ -188,8 +188,10 @@ EvalTable evaluateGeneration(const Dataset& data, const Evaluator& evaluator,
         for (int k = 0; k < o.multimodality_generations; ++k)
           draws.push_back(
               evaluator.embedMotions(generateFor(*models[m].model, mm_items, o, r, k + 1)));
-        rows[m]["multimodality"].push_back(multimodality(
-            torch::stack(draws, 1), o.multimodality_pairs, repeatSeed(o.items.seed, r) ^ 0x33));
+        rows[m]["multimodality"].push_back(
+            multimodality(torch::stack(draws, 1),
+                          std::min(o.multimodality_pairs, o.multimodality_generations),
+                          repeatSeed(o.items.seed, r) ^ 0x33));
       }
       ++done;
     }
