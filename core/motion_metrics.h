@@ -1,0 +1,43 @@
+// Physical evaluation metrics of a clip (issue 5, DESIGN §5): bone-length error against the
+// species' reference (MME), foot skating and floor penetration. Plain means over a clip, so the
+// evaluation can average them over clips and repeats. core/motion_quality.h holds the zoo's and
+// importers' stricter checks (maxima, per-joint floors); these follow the literature's metrics.
+#pragma once
+
+#include "core/motion_clip.h"
+
+namespace xmogen {
+
+// MME: mean over frames and existing bones (reference > 0) of |bone length in the frame -
+// reference|, metres. Throws std::invalid_argument for an empty or malformed clip, a negative or
+// non-finite reference, or a reference with no bone > 0.
+double meanBoneLengthError(const MotionClip& clip, const BoneLengths& reference);
+
+// Foot-skating thresholds, the literature's human values (GMD/MDM: toe below 5 cm in both frames of
+// a pair, sliding faster than 2.5 cm/frame at 20 fps = 0.5 m/s). The zoo spans mice to elephants,
+// so both are scaled geometrically by the body's size: hip height / kSkatingReferenceHipHeightM,
+// the hip height being the pelvis height of restPose() for the clip's mean bone lengths (a human
+// of 0.9 m hip height gets the literature's thresholds; a cat's are about a quarter of them).
+constexpr double kSkatingReferenceHipHeightM = 0.9;
+constexpr double kContactHeightM = 0.05;  // above the joint's own standing height
+constexpr double kSkatingSpeedMps = 0.5;  // horizontal, for the reference body
+
+struct FootSkating {
+  double mean_contact_speed_mps = 0;  // mean horizontal foot speed over the contact pairs
+  double skating_share = 0;           // share of contact pairs faster than the skating speed
+  int contact_frames = 0;             // number of (foot joint, frame pair) contacts judged
+};
+
+// Feet = footJoints(plan). A foot joint is in contact over the frame pair (t, t+1) when in both
+// frames its height above the floor y = 0 is below its own standing height in restPose() (0 for a
+// toe, the foot's height for an ankle, a rig's raised paw joint) plus the scaled contact height;
+// its speed over the pair is the horizontal (x, z) displacement * fps. No window smoothing, so a
+// hand-built clip's value is exact. A clip of one frame has no pairs (all zero). Throws
+// std::invalid_argument for an empty or malformed clip or fps <= 0.
+FootSkating footSkating(const MotionClip& clip, BodyPlan plan, double fps = kFps);
+
+// Floor penetration: mean over frames of the depth of the lowest joint below y = 0 (0 when above),
+// metres. Throws std::invalid_argument for an empty or malformed clip.
+double floorPenetration(const MotionClip& clip);
+
+}  // namespace xmogen
