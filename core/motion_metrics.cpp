@@ -65,7 +65,7 @@ FootSkating footSkating(const MotionClip& clip, BodyPlan plan, double fps) {
   // The clip's own body (its mean bones) sets both the size scale and each foot joint's standing
   // height, so an ankle or a raised paw joint is judged against where it stands, not against 0.
   const auto rest = restPose(plan, meanBoneLengths(clip));
-  const double scale = std::max(0.0, rest[kPelvis].y) / kSkatingReferenceHipHeightM;
+  const double scale = std::max(0.0, rest[kPelvis].y) / kSkatingReferencePelvisHeightM;
   const double contact_height = kContactHeightM * scale;
   const double skating_speed = kSkatingSpeedMps * scale;
   double speed_sum = 0;

@@ -14,11 +14,12 @@ namespace xmogen {
 double meanBoneLengthError(const MotionClip& clip, const BoneLengths& reference);
 
 // Foot-skating thresholds, the literature's human values (GMD/MDM: toe below 5 cm in both frames of
-// a pair, sliding faster than 2.5 cm/frame at 20 fps = 0.5 m/s). The zoo spans mice to elephants,
-// so both are scaled geometrically by the body's size: hip height / kSkatingReferenceHipHeightM,
-// the hip height being the pelvis height of restPose() for the clip's mean bone lengths (a human
-// of 0.9 m hip height gets the literature's thresholds; a cat's are about a quarter of them).
-constexpr double kSkatingReferenceHipHeightM = 0.9;
+// a pair, sliding faster than 2.5 cm/frame at 20 fps = 0.5 m/s). The zoo spans rats to elephants,
+// so both are scaled geometrically by the body's size: pelvis height / 1 m, the pelvis height being
+// that of restPose() for the clip's mean bone lengths (an adult man's is 1.02 m here and gets about
+// the literature's thresholds; a domestic cat's 0.28 m gets 14 mm and 0.14 m/s). Geometric rather
+// than Froude (sqrt) scaling because a slide is judged against the body's own size on screen.
+constexpr double kSkatingReferencePelvisHeightM = 1.0;
 constexpr double kContactHeightM = 0.05;  // above the joint's own standing height
 constexpr double kSkatingSpeedMps = 0.5;  // horizontal, for the reference body
 

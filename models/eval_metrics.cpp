@@ -1,5 +1,6 @@
 #include "models/eval_metrics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <sstream>

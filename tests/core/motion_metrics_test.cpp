@@ -92,6 +92,10 @@ TEST_CASE("foot skating of feet sliding at a known speed equals that speed", "[m
   const FootSkating slow = footSkating(restClip(s, 10, {0.2 / kFps, 0, 0}), s.plan);
   CHECK(slow.mean_contact_speed_mps == Approx(0.2).epsilon(1e-4));
   CHECK(slow.skating_share == 0);
+  // The thresholds scale with the body: 0.3 m/s is a skate for a cat (pelvis 0.28 m), not a man.
+  const Species& cat = builtinSpecies().at("domestic_cat");
+  CHECK(footSkating(restClip(cat, 10, {0.3 / kFps, 0, 0}), cat.plan).skating_share == 1);
+  CHECK(footSkating(restClip(s, 10, {0.3 / kFps, 0, 0}), s.plan).skating_share == 0);
   // The same displacement per frame read at 40 fps is twice as fast.
   const FootSkating at40 = footSkating(restClip(s, 10, {0.2 / kFps, 0, 0}), s.plan, 40);
   CHECK(at40.mean_contact_speed_mps == Approx(0.4).epsilon(1e-4));
@@ -112,7 +116,7 @@ TEST_CASE("foot skating averages over contact pairs and ignores lifted feet", "[
   c.setJoint(2, kLeftAnkle, c.joint(2, kLeftAnkle) + Vec3{0, 0.3, 0});
   f = footSkating(c, s.plan);
   CHECK(f.contact_frames == 4 * 4 - 2);
-  CHECK(f.mean_contact_speed_mps == Approx(0.8 / 14).epsilon(1e-4));
+  CHECK(f.mean_contact_speed_mps == Approx(0.8 * 4 / 14).epsilon(1e-4));
 }
 
 TEST_CASE("foot skating: a zoo walk barely skates, the same walk drifting 1 m/s does",
