@@ -103,7 +103,17 @@ TEST_CASE("data synth: an interrupted run leaves no dataset under the target nam
             "200000", "--jobs", "1", static_cast<char*>(nullptr));
     ::_exit(127);
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  // Kill once the run has started writing (its partial folder exists), however loaded the
+  // machine is: a fixed delay was not enough with a dozen compilers on two cores.
+  const auto partialExists = [&] {
+    for (const auto& e : fs::directory_iterator(out.parent_path()))
+      if (e.path().filename().string().rfind(out.filename().string() + ".partial-", 0) == 0)
+        return true;
+    return false;
+  };
+  for (int i = 0; i < 600 && !partialExists(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
   ::kill(pid, SIGKILL);
   int status = 0;
   ::waitpid(pid, &status, 0);
