@@ -51,7 +51,7 @@ torch::Tensor padColumns(const torch::Tensor& t, int64_t length, int64_t dim, bo
 }  // namespace
 
 TextMemory TextMemory::concat(const TextMemory& a, const TextMemory& b) {
-  if (a.keys.size() != b.keys.size())
+  if (a.keys.size() != b.keys.size() || a.modulations.size() != b.modulations.size())
     throw std::invalid_argument("TextMemory::concat: memories of different block counts");
   const int64_t length = std::max(a.padding.size(1), b.padding.size(1));
   TextMemory out;
@@ -62,6 +62,8 @@ TextMemory TextMemory::concat(const TextMemory& a, const TextMemory& b) {
     out.values.push_back(torch::cat(
         {padColumns(a.values[i], length, 2, false), padColumns(b.values[i], length, 2, false)}));
   }
+  for (size_t i = 0; i < a.modulations.size(); ++i)
+    out.modulations.push_back(torch::cat({a.modulations[i], b.modulations[i]}));
   out.padding =
       torch::cat({padColumns(a.padding, length, 1, true), padColumns(b.padding, length, 1, true)});
   return out;
@@ -71,6 +73,7 @@ TextMemory TextMemory::select(const torch::Tensor& index) const {
   TextMemory out;
   for (const torch::Tensor& k : keys) out.keys.push_back(k.index_select(0, index));
   for (const torch::Tensor& v : values) out.values.push_back(v.index_select(0, index));
+  for (const torch::Tensor& m : modulations) out.modulations.push_back(m.index_select(0, index));
   out.padding = padding.index_select(0, index);
   return out;
 }
@@ -80,8 +83,12 @@ XMoGenGeneratorImpl::XMoGenGeneratorImpl(const ModelConfig& config, int64_t text
       width_(config.mtrans.width),
       text_width_(text_width),
       use_words_(config.mtrans.use_words),
-      use_tpose_(config.mtrans.use_tpose) {
+      use_tpose_(config.mtrans.use_tpose),
+      adaln_(config.mtrans.text_mode == "adaln") {
   const MTransConfig& m = config.mtrans;
+  if (m.text_mode != "cross" && m.text_mode != "adaln")
+    throw std::invalid_argument("generator: expected mtrans.text_mode cross or adaln, got '" +
+                                m.text_mode + "'");
   if (latent_dim_ <= 0 || width_ <= 0 || m.heads <= 0 || m.layers <= 0 || m.ffn <= 0 ||
       width_ % m.heads != 0 || text_width <= 0 || config.flow.width <= 0 || config.flow.blocks <= 0)
     throw std::invalid_argument(
@@ -99,9 +106,13 @@ XMoGenGeneratorImpl::XMoGenGeneratorImpl(const ModelConfig& config, int64_t text
   // features need not be layer-normed as our TextEncoder's are.
   memory_norm_ = register_module("memory_norm",
                                  torch::nn::LayerNorm(torch::nn::LayerNormOptions({text_width})));
+  // Registered (and initialised) only in AdaLN mode: the cross mode's random draws are unchanged.
+  if (adaln_)
+    condition_in_ = register_module("condition_in", torch::nn::Linear(text_width, width_));
   blocks_ = register_module("blocks", torch::nn::ModuleList());
   for (int i = 0; i < m.layers; ++i)
-    blocks_->push_back(MTransBlock(width_, m.heads, m.ffn, text_width, m.dropout));
+    blocks_->push_back(adaln_ ? MTransBlock(width_, m.heads, m.ffn, width_, m.dropout, true)
+                              : MTransBlock(width_, m.heads, m.ffn, text_width, m.dropout));
   final_norm_ =
       register_module("final_norm", torch::nn::LayerNorm(torch::nn::LayerNormOptions({width_})));
   head_ =
@@ -143,11 +154,28 @@ TextMemory XMoGenGeneratorImpl::project(const torch::Tensor& memory, const torch
   return out;
 }
 
+TextMemory XMoGenGeneratorImpl::modulate(const torch::Tensor& condition) {
+  const torch::Tensor c = condition_in_(memory_norm_(condition));
+  TextMemory out;
+  for (const auto& block : *blocks_)
+    out.modulations.push_back(block->as<MTransBlock>()->modulation(c));
+  out.padding = torch::zeros({condition.size(0), 1}, torch::kBool);
+  return out;
+}
+
 TextMemory XMoGenGeneratorImpl::encodeText(const TextFeatures& text, const torch::Tensor& drop) {
   const torch::Tensor& s = text.sentence;
   if (!s.defined() || s.dim() != 2 || s.size(1) != text_width_)
     refuse("a sentence feature of shape", "(B, " + std::to_string(text_width_) + ")", s);
   const int64_t batch = s.size(0);
+  if (drop.defined() &&
+      (drop.scalar_type() != torch::kBool || drop.sizes() != torch::IntArrayRef({batch})))
+    refuse("a bool drop mask of shape", "(" + std::to_string(batch) + ")", drop);
+  if (adaln_) {
+    // s alone (W is not read); a dropped row's condition is the null token, as in nullText().
+    const torch::Tensor null = null_text_.view({1, text_width_});
+    return modulate(drop.defined() ? torch::where(drop.view({batch, 1}), null, s) : s);
+  }
   torch::Tensor memory = s.unsqueeze(1);
   torch::Tensor padding = torch::zeros({batch, 1}, torch::kBool);
   if (use_words_) {
@@ -164,8 +192,6 @@ TextMemory XMoGenGeneratorImpl::encodeText(const TextFeatures& text, const torch
     padding = torch::cat({padding, text.padding}, 1);
   }
   if (drop.defined()) {
-    if (drop.scalar_type() != torch::kBool || drop.sizes() != torch::IntArrayRef({batch}))
-      refuse("a bool drop mask of shape", "(" + std::to_string(batch) + ")", drop);
     // A dropped row is the null token followed by padding: the same attention output as
     // nullText() (one real key), whatever its length.
     const int64_t length = memory.size(1);
@@ -179,6 +205,7 @@ TextMemory XMoGenGeneratorImpl::encodeText(const TextFeatures& text, const torch
 
 TextMemory XMoGenGeneratorImpl::nullText(int64_t batch) {
   if (batch < 1) throw std::invalid_argument("generator: nullText needs batch >= 1");
+  if (adaln_) return modulate(null_text_.view({1, text_width_}).expand({batch, text_width_}));
   return project(null_text_.expand({batch, 1, text_width_}),
                  torch::zeros({batch, 1}, torch::kBool));
 }
@@ -197,11 +224,13 @@ torch::Tensor XMoGenGeneratorImpl::hidden(const torch::Tensor& tokens, const tor
   if (valid.defined() &&
       (valid.scalar_type() != torch::kBool || valid.sizes() != torch::IntArrayRef({batch, length})))
     refuse("a bool valid mask of shape", bl, valid);
-  if (memory.batch() != batch || memory.keys.size() != blocks_->size())
+  const size_t memory_blocks = adaln_ ? memory.modulations.size() : memory.keys.size();
+  if (memory.batch() != batch || memory_blocks != blocks_->size())
     throw std::invalid_argument("generator: expected a text memory of " + std::to_string(batch) +
-                                " rows and " + std::to_string(blocks_->size()) + " blocks, got " +
+                                " rows and " + std::to_string(blocks_->size()) + " " +
+                                (adaln_ ? "AdaLN" : "cross-attention") + " blocks, got " +
                                 std::to_string(memory.batch()) + " rows and " +
-                                std::to_string(memory.keys.size()) + " blocks");
+                                std::to_string(memory_blocks) + " blocks");
   if (use_tpose_ &&
       (!tpose.defined() || tpose.sizes() != torch::IntArrayRef({batch, kNumJoints, 3})))
     refuse("a T-pose of shape", "(" + std::to_string(batch) + ", 25, 3)", tpose);
@@ -218,9 +247,11 @@ torch::Tensor XMoGenGeneratorImpl::hidden(const torch::Tensor& tokens, const tor
       padding = torch::cat({torch::zeros({batch, 1}, torch::kBool), padding}, 1);
     offset = 1;
   }
-  for (size_t i = 0; i < blocks_->size(); ++i)
-    x = blocks_[i]->as<MTransBlock>()->forward(x, padding, memory.keys[i], memory.values[i],
-                                               memory.padding);
+  for (size_t i = 0; i < blocks_->size(); ++i) {
+    MTransBlockImpl& block = *blocks_[i]->as<MTransBlock>();
+    x = adaln_ ? block.forwardModulated(x, padding, memory.modulations[i])
+               : block.forward(x, padding, memory.keys[i], memory.values[i], memory.padding);
+  }
   return final_norm_(x).slice(1, offset);
 }
 

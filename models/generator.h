@@ -28,6 +28,14 @@
 // row dropped in encodeText is that token followed by padding, which attends exactly as
 // nullText() does. Attention gives padded keys zero weight, and a row with no attended key at
 // all a zero output (never NaN).
+//
+// AdaLN text mode (mtrans.text_mode "adaln", the MARDM-like baseline of issue 5): no
+// cross-attention and no word features. The condition is the sentence feature s (or, for the
+// null condition and dropped rows, the same learned null token), LayerNorm-ed, through a shared
+// Linear(text_width -> width); each block turns it into its shift/scale/gate (mtrans_block.h).
+// TextMemory then holds those per-block modulations instead of keys and values (padding is one
+// never-padded column, so batch(), concat and select work alike), computed once per text just
+// as the keys and values are. The default "cross" mode builds exactly the modules it did before.
 #pragma once
 
 #include <torch/torch.h>
@@ -47,6 +55,8 @@ struct TextMemory {
   std::vector<torch::Tensor> keys;    // per block: (B, heads, Lw, head_dim)
   std::vector<torch::Tensor> values;  // per block: (B, heads, Lw, head_dim)
   torch::Tensor padding;              // (B, Lw) bool, true = not attended
+  // AdaLN text mode only (keys and values then empty): per block (B, 6, width).
+  std::vector<torch::Tensor> modulations;
   int64_t batch() const { return padding.defined() ? padding.size(0) : 0; }
   // Rows of `a` then rows of `b` (padded to the longer Lw): the conditional and unconditional
   // halves of a classifier-free-guidance batch in one forward pass.
@@ -70,8 +80,9 @@ class XMoGenGeneratorImpl : public torch::nn::Module {
   torch::Tensor normalizeLatents(const torch::Tensor& z) const;    // (..., d)
   torch::Tensor denormalizeLatents(const torch::Tensor& z) const;  // (..., d)
 
-  // Text memory of a batch (Lw = 1 + words, or 1 without use_words). `drop` (B,) bool,
-  // optional: rows that get the null condition (condition dropout in training).
+  // Text memory of a batch (Lw = 1 + words, or 1 without use_words or in AdaLN mode, where the
+  // words are not read). `drop` (B,) bool, optional: rows that get the null condition
+  // (condition dropout in training).
   // Differentiable in the text features (they are frozen, but the projections are trained).
   TextMemory encodeText(const TextFeatures& text, const torch::Tensor& drop = {});
   // The null condition for `batch` rows (Lw = 1).
@@ -99,15 +110,19 @@ class XMoGenGeneratorImpl : public torch::nn::Module {
  private:
   // (B, Lw, text_width) memory input and (B, Lw) padding -> per-block keys and values.
   TextMemory project(const torch::Tensor& memory, const torch::Tensor& padding);
+  // AdaLN mode: (B, text_width) conditions -> per-block modulations.
+  TextMemory modulate(const torch::Tensor& condition);
 
   int64_t latent_dim_, width_, text_width_;
   bool use_words_, use_tpose_;
+  bool adaln_;                           // mtrans.text_mode == "adaln"
   torch::nn::Linear tpose_in_{nullptr};  // 76 T-pose features -> width (absent without use_tpose)
   torch::nn::Linear token_in_{nullptr};  // d -> width
   torch::Tensor mask_token_;             // (d,) [M], in the normalised latent space
   torch::Tensor null_text_;              // (1, 1, text_width): the null condition's memory token
   torch::nn::LayerNorm memory_norm_{nullptr};
-  torch::nn::ModuleList blocks_{nullptr};  // MTransBlock
+  torch::nn::Linear condition_in_{nullptr};  // adaln: text_width -> width (absent for cross)
+  torch::nn::ModuleList blocks_{nullptr};    // MTransBlock
   torch::nn::LayerNorm final_norm_{nullptr};
   FlowHead head_{nullptr};
   torch::Tensor latent_mean_, latent_std_;  // (d,) buffers

@@ -143,6 +143,7 @@ ModelConfig parseModelConfig(const std::string& text, const std::string& where) 
     s.positive("heads", &c.mtrans.heads).positive("ffn", &c.mtrans.ffn);
     s.nonNegative("dropout", &c.mtrans.dropout, 1).nonNegative("cond_drop", &c.mtrans.cond_drop, 1);
     s.boolean("use_words", &c.mtrans.use_words).boolean("use_tpose", &c.mtrans.use_tpose);
+    s.oneOf("text_mode", &c.mtrans.text_mode, {"cross", "adaln"});
     s.divisible("width", c.mtrans.width, "heads", c.mtrans.heads);
   }
   {
@@ -183,13 +184,16 @@ ModelConfig parseModelConfig(const std::string& text, const std::string& where) 
 }
 
 ModelConfig builtinModelConfig(const std::string& name) {
+  // variants.json sits next to the configs but holds overrides (models/config_variants.h).
+  static const char* kVariantsStem = "variants";
   const auto dir = resourceDir() / "configs";
   const auto path = dir / (name + ".json");
-  if (!std::filesystem::exists(path)) {
+  if (name == kVariantsStem || !std::filesystem::exists(path)) {
     std::string have;
     if (std::filesystem::is_directory(dir))
       for (const auto& e : std::filesystem::directory_iterator(dir))
-        if (e.path().extension() == ".json") have += " " + e.path().stem().string();
+        if (e.path().extension() == ".json" && e.path().stem() != kVariantsStem)
+          have += " " + e.path().stem().string();
     throw std::runtime_error("unknown config '" + name + "' (have:" + have + ")");
   }
   return loadModelConfig(path);
@@ -229,7 +233,8 @@ std::string modelConfigJson(const ModelConfig& c) {
                  {"dropout", c.mtrans.dropout},
                  {"cond_drop", c.mtrans.cond_drop},
                  {"use_words", c.mtrans.use_words},
-                 {"use_tpose", c.mtrans.use_tpose}}},
+                 {"use_tpose", c.mtrans.use_tpose},
+                 {"text_mode", c.mtrans.text_mode}}},
                {"flow",
                 {{"width", c.flow.width},
                  {"blocks", c.flow.blocks},

@@ -61,6 +61,10 @@ struct MTransConfig {
   // sentence feature s alone; use_tpose false: no T-pose token in the sequence.
   bool use_words = true;
   bool use_tpose = true;
+  // How the text reaches the blocks (models/generator.h): "cross" (the method: cross-attention
+  // to [s; W]) or "adaln" (the MARDM-like baseline: no cross-attention, the sentence feature s
+  // modulates every block through AdaLN; W and use_words are then unused).
+  std::string text_mode = "cross";
 };
 
 struct FlowHeadConfig {

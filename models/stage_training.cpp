@@ -20,6 +20,7 @@
 #include "core/species_table.h"
 #include "core/zoo_dataset.h"
 #include "models/bundle.h"
+#include "models/config_variants.h"
 #include "models/model_config.h"
 #include "models/train_stage_jobs.h"
 #include "models/trainer.h"
@@ -40,6 +41,12 @@ std::string stageList() {
   std::string out;
   for (const std::string& s : trainStages()) out += (out.empty() ? "" : ", ") + s;
   return out;
+}
+
+// The built-in config, or its variant (the bundle's config name is then "BASE+VARIANT").
+ModelConfig requestConfig(const StageRunOptions& o) {
+  const ModelConfig base = builtinModelConfig(o.config);
+  return o.variant.empty() ? base : variantConfig(base, o.variant);
 }
 
 int stepsOf(const ModelConfig& config, const std::string& stage, int requested) {
@@ -83,9 +90,9 @@ std::optional<Bundle> existingBundle(const fs::path& dir, const ModelConfig& con
         dir.string() + " exists and is not a bundle (no manifest.json): choose another --out");
   Bundle b = Bundle::open(dir);
   if (b.configName() != config.name)
-    throw std::runtime_error("bundle " + dir.string() + " was made with config '" + b.configName() +
-                             "', not '" + config.name + "': use --config " + b.configName() +
-                             " or another --out");
+    throw std::runtime_error(
+        "bundle " + dir.string() + " was made with config '" + b.configName() + "', not '" +
+        config.name + "': use the config (and --variant) it was made with" + " or another --out");
   return b;
 }
 
@@ -114,7 +121,7 @@ CheckedRequest check(const StageRunOptions& o) {
   if (o.steps < 0)
     throw std::invalid_argument("steps: expected a positive count, got " + std::to_string(o.steps));
   if (o.bundle.empty()) throw std::invalid_argument("no output bundle given");
-  ModelConfig config = builtinModelConfig(o.config);
+  ModelConfig config = requestConfig(o);
   if (o.data.empty()) throw std::invalid_argument("no dataset given");
   if (!fs::is_directory(o.data))
     throw std::runtime_error("dataset " + o.data.string() + ": no such folder");
@@ -193,7 +200,7 @@ void checkResumable(const StageRunOptions& o) {
   const auto it = file.metadata().find("step");
   if (it == file.metadata().end())
     throw std::runtime_error(checkpoint.string() + ": metadata 'step' is missing");
-  const int steps = stepsOf(builtinModelConfig(o.config), o.stage, o.steps);
+  const int steps = stepsOf(requestConfig(o), o.stage, o.steps);
   if (std::stoi(it->second) > steps)
     throw std::runtime_error(checkpoint.string() + ": checkpoint at step " + it->second +
                              " is past this run's " + std::to_string(steps) +

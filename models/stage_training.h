@@ -21,9 +21,13 @@
 // replaced (BundleWriter::commit is atomic): the manifest carries the config, vocabulary, species
 // table, feature statistics, and per stage the command line, seed, steps and git commit.
 //
+// Variants (issue 5): with StageRunOptions::variant the stage trains variantConfig(config,
+// variant) (models/config_variants.h), a config named "BASE+VARIANT"; the stages a variant leaves
+// alone can be copied from a trained bundle (models/variant_training.h).
+//
 // Refusals (std::runtime_error / std::invalid_argument, nothing written): unknown stage or
-// config, missing or unreadable dataset, steps < 1, a bundle of another config, a missing
-// upstream part ("run `xmogen train ae` first"), --resume without a checkpoint.
+// config or variant, missing or unreadable dataset, steps < 1, a bundle of another config, a
+// missing upstream part ("run `xmogen train ae` first"), --resume without a checkpoint.
 #pragma once
 
 #include <cstdint>
@@ -60,6 +64,8 @@ struct StageRunOptions {
   std::string stage;
   std::filesystem::path data;      // dataset folder (core/dataset.h)
   std::string config = "default";  // built-in config name
+  std::string variant;             // config_variants.h name; empty: the config itself
+  std::filesystem::path from;      // --from: trained bundle of `config` (models/variant_training.h)
   std::filesystem::path bundle;    // output bundle folder (created or updated)
   int steps = 0;                   // 0: config.train.STAGE_steps
   bool resume = false;

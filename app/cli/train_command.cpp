@@ -11,6 +11,7 @@
 #include "app/cli/commands.h"
 #include "app/cli/progress_bar.h"
 #include "models/stage_training.h"
+#include "models/variant_training.h"
 
 namespace xmogen::cli {
 
@@ -19,6 +20,7 @@ namespace {
 constexpr char kUsage[] =
     "usage: xmogen train textenc|cgae|ae|mcm|gen|all --data DIR --out BUNDLE [--config NAME]\n"
     "                    [--steps N] [--resume] [--threads T] [--seed S]\n"
+    "                    [--variant NAME [--from BUNDLE]]\n"
     "\n"
     "Trains one stage of the model on the dataset DIR and writes (or updates) the bundle folder\n"
     "BUNDLE with that stage's weights; `all` runs textenc, cgae, ae, mcm, gen in order. mcm\n"
@@ -32,7 +34,12 @@ constexpr char kUsage[] =
     "  --resume        continue from the stage's last checkpoint (same --threads for an exact\n"
     "                  continuation); with `all`, every stage that has a checkpoint resumes\n"
     "  --threads T     LibTorch threads (default: all cores but one, for the batch loader)\n"
-    "  --seed S        seed (default 0)\n";
+    "  --seed S        seed (default 0)\n"
+    "  --variant NAME  train a variant of the config (resources/configs/variants.json: no_words,\n"
+    "                  no_cgae, no_morph, no_mcm, mardm_like, ae_vq, ae_fsq, ae_rvq), a config\n"
+    "                  named CONFIG+NAME\n"
+    "  --from BUNDLE   with --variant: copy the stages the variant does not change from this\n"
+    "                  bundle of CONFIG and train only the others (`all`: only those)\n";
 
 std::string joinCommandLine(const std::vector<std::string>& argv) {
   std::string out = "xmogen train";
@@ -54,7 +61,8 @@ struct StageBars {
 };
 
 int run(const std::vector<std::string>& argv) {
-  const Args args(argv, {"data", "out", "config", "steps", "threads", "seed"}, {"resume"});
+  const Args args(argv, {"data", "out", "config", "steps", "threads", "seed", "variant", "from"},
+                  {"resume"});
   if (args.positionals().size() != 1)
     throw UsageError("expected one stage (textenc, cgae, ae, mcm, gen or all)");
   const std::string stage = args.positionals()[0];
@@ -78,12 +86,24 @@ int run(const std::vector<std::string>& argv) {
   o.threads = static_cast<int>(args.getInt("threads", 0, 1, 1024));
   o.seed = static_cast<uint64_t>(args.getInt("seed", 0, 0, 1L << 62));
   o.command_line = joinCommandLine(argv);
+  o.variant = args.get("variant", "");
+  o.from = args.get("from", "");
+  if (!o.from.empty() && o.variant.empty()) throw UsageError("--from needs --variant NAME");
   const bool resume = args.has("resume");
 
 #ifdef XMOGEN_HAVE_TORCH
   auto has_checkpoint = [&](const std::string& s) {
     return std::filesystem::exists(stageRunDir(o.bundle, s) / "checkpoint.safetensors");
   };
+  if (!o.from.empty()) {
+    // A variant from a trained bundle (models/variant_training.h): the stages it leaves alone
+    // are copied into --out, and only the others train (`all`: exactly those).
+    std::string summary;
+    stages = startVariantRun(o, stage == "all" ? std::vector<std::string>{} : stages, &summary);
+    std::printf("%s\n", summary.c_str());
+    std::fflush(stdout);
+    if (stages.empty()) return 0;
+  }
   // Everything checkable is checked before the first stage writes anything.
   o.stage = stages.front();
   o.resume = resume && (stages.size() == 1 || has_checkpoint(o.stage));
