@@ -39,7 +39,8 @@ TEST_CASE("config variants: every shipped variant changes exactly the fields it 
     const ModelConfig v = variantConfig(tiny, name);
     CHECK(v.name == "tiny+" + name);
     std::vector<std::string> keys;
-    for (const auto& [key, value] : configVariantOverrides(name).items()) keys.push_back(key);
+    const json overrides = configVariantOverrides(name);  // items() must not outlive it
+    for (const auto& [key, value] : overrides.items()) keys.push_back(key);
     std::sort(keys.begin(), keys.end());
     CHECK(differingConfigFields(tiny, v) == keys);
   }

@@ -47,9 +47,12 @@ XMoGenGenerator perturbedGenerator(const ModelConfig& c) {
   return g;
 }
 
+// Of M-Trans itself, not the flow head (whose blocks are AdaLN in both modes).
+bool isMTrans(const std::string& key) { return key.rfind("head.", 0) != 0; }
+
 bool hasParameter(const XMoGenGenerator& g, const std::string& part) {
   for (const auto& p : g->named_parameters())
-    if (p.key().find(part) != std::string::npos) return true;
+    if (isMTrans(p.key()) && p.key().find(part) != std::string::npos) return true;
   return false;
 }
 
@@ -73,7 +76,7 @@ TEST_CASE("generator adaln: the shipped configs stay cross; each mode builds onl
   CHECK(hasParameter(adaln, "condition_in.weight"));
   // adaLN-Zero: every block starts as the identity.
   for (const auto& p : adaln->named_parameters())
-    if (p.key().find("modulation") != std::string::npos)
+    if (isMTrans(p.key()) && p.key().find("modulation") != std::string::npos)
       CHECK(p.value().abs().max().item<float>() == 0.0f);
   ModelConfig bad = test::tinyConfig();
   bad.mtrans.text_mode = "film";
@@ -196,7 +199,7 @@ TEST_CASE("generator adaln: the MARDM-like generator's flow loss falls by half; 
   // Training moved the modulation away from zero: the text reaches the blocks.
   double modulation = 0;
   for (const auto& p : g->named_parameters())
-    if (p.key().find("modulation.weight") != std::string::npos)
+    if (isMTrans(p.key()) && p.key().find("modulation.weight") != std::string::npos)
       modulation = std::max(modulation, p.value().abs().max().item<double>());
   CHECK(modulation > 1e-3);
 

@@ -217,11 +217,11 @@ TEST_CASE("variant run: the MARDM-like baseline trains ae, mcm, gen from B and g
     CHECK(name.find("cross_") == std::string::npos);
   const auto model = XMoGenModel::open(out, "tiny+mardm_like");
   const GenerationSettings settings = model->defaultSettings();
-  const std::vector<MotionRequest> requests{{"a cat walks forward", "domestic_cat", 32, 7, 0}};
+  const std::vector<MotionRequest> requests{{"a cat walks forward", "domestic_cat", 48, 7, 0}};
   const auto first = model->generate(requests, settings),
              again = model->generate(requests, settings);
   REQUIRE(first.size() == 1);
-  CHECK(first[0].clip.frames == 32);
+  CHECK(first[0].clip.frames == 48);
   CHECK(first[0].clip.xyz == again[0].clip.xyz);
   removeBundle(base);
   removeBundle(out);
