@@ -95,6 +95,13 @@ void BundleWriter::setConfig(const ModelConfig& config) {
   manifest_["config"] = json::parse(modelConfigJson(config));
 }
 
+void BundleWriter::setConfig(json config) {
+  if (!config.is_object() || !config.contains("name") || !config["name"].is_string())
+    throw std::invalid_argument("bundle " + dir_.string() +
+                                ": config: expected an object with a string name");
+  manifest_["config"] = std::move(config);
+}
+
 void BundleWriter::setVocabulary(json vocabulary) {
   manifest_["vocabulary"] = std::move(vocabulary);
 }

@@ -41,6 +41,8 @@ class BundleWriter {
   void setCreatedBy(const std::string& command_line, uint64_t seed,
                     const std::string& git_commit = "");
   void setConfig(const ModelConfig& config);
+  // A config of another kind of bundle (the evaluator's); a JSON object with a string "name".
+  void setConfig(nlohmann::json config);
   void setVocabulary(nlohmann::json vocabulary);  // opaque: the text part owns its layout
   void setSpecies(nlohmann::json species);        // the species.json content
   void setStats(const FeatureStats& stats);

@@ -1,5 +1,6 @@
 // xmogen train STAGE: one stage of the X-MoGen training pipeline (models/stage_training.h), or
-// all of them in order, into a bundle folder.
+// all of them in order, into a bundle folder; `train evaluator` trains the text-motion evaluator
+// of the metrics (models/evaluator_training.h) into a bundle of its own.
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -10,6 +11,7 @@
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
 #include "app/cli/progress_bar.h"
+#include "models/evaluator_training.h"
 #include "models/stage_training.h"
 
 namespace xmogen::cli {
@@ -19,16 +21,22 @@ namespace {
 constexpr char kUsage[] =
     "usage: xmogen train textenc|cgae|ae|mcm|gen|all --data DIR --out BUNDLE [--config NAME]\n"
     "                    [--steps N] [--resume] [--threads T] [--seed S]\n"
+    "       xmogen train evaluator --data DIR --out EVAL_BUNDLE [--config tiny|default]\n"
+    "                    [--steps N] [--resume] [--threads T] [--seed S]\n"
     "\n"
     "Trains one stage of the model on the dataset DIR and writes (or updates) the bundle folder\n"
     "BUNDLE with that stage's weights; `all` runs textenc, cgae, ae, mcm, gen in order. mcm\n"
     "needs ae in the bundle, gen needs textenc, ae and mcm. Checkpoints and the JSONL log of\n"
     "each stage go to BUNDLE.runs/STAGE/ (kept out of the bundle).\n"
+    "`evaluator` trains the text-motion matching model that `xmogen eval` scores with (its own\n"
+    "architecture, vocabulary, normalisation and seed; configs evaluator-NAME.json) into\n"
+    "EVAL_BUNDLE, with its checkpoints and log in EVAL_BUNDLE.runs/evaluator/.\n"
     "\n"
     "  --data DIR      dataset folder (xmogen data synth / import)\n"
     "  --out BUNDLE    bundle folder; an existing one must have the same config\n"
-    "  --config NAME   tiny, default or paper (default: default)\n"
-    "  --steps N       steps per stage (default: the config's train.STAGE_steps)\n"
+    "  --config NAME   tiny, default or paper (default: default); evaluator: tiny or default\n"
+    "  --steps N       steps per stage (default: the config's train.STAGE_steps or, for the\n"
+    "                  evaluator, train.steps)\n"
     "  --resume        continue from the stage's last checkpoint (same --threads for an exact\n"
     "                  continuation); with `all`, every stage that has a checkpoint resumes\n"
     "  --threads T     LibTorch threads (default: all cores but one, for the batch loader)\n"
@@ -53,11 +61,51 @@ struct StageBars {
   }
 };
 
+// `train evaluator`: one run of trainEvaluator with a progress bar.
+int runEvaluator(const Args& args, const std::vector<std::string>& argv) {
+  EvaluatorTrainOptions o;
+  o.data = args.get("data");
+  o.out = std::filesystem::path(args.get("out")).lexically_normal();
+  if (!o.out.has_filename()) o.out = o.out.parent_path();  // "out/" names "out"
+  o.config = args.get("config", "default");
+  o.steps = static_cast<int>(args.getInt("steps", 0, 1, 100000000));
+  o.threads = static_cast<int>(args.getInt("threads", 0, 1, 1024));
+  o.seed = static_cast<uint64_t>(args.getInt("seed", 0, 0, 1L << 62));
+  o.resume = args.has("resume");
+  o.command_line = joinCommandLine(argv);
+#ifdef XMOGEN_HAVE_TORCH
+  std::unique_ptr<ProgressBar> bar;
+  int start_step = 0, steps = 0;
+  double last_loss = 0;
+  char buf[64];
+  trainEvaluator(o, [&](int step, int total, double loss) {
+    if (!bar) {
+      start_step = step - 1;
+      bar = std::make_unique<ProgressBar>("train evaluator", total, start_step);
+    }
+    std::snprintf(buf, sizeof buf, "loss %.4g", loss);
+    bar->update(step, buf);
+    steps = total;
+    last_loss = loss;
+  });
+  if (bar) bar->finish();
+  std::printf("train evaluator: %d steps%s; loss %.4g -> %s (log %s)\n", steps,
+              start_step > 0 ? (" (resumed at " + std::to_string(start_step) + ")").c_str() : "",
+              last_loss, o.out.string().c_str(),
+              (evaluatorRunDir(o.out) / "log.jsonl").string().c_str());
+  std::fflush(stdout);
+  return 0;
+#else
+  throw std::runtime_error("this xmogen was built without LibTorch (install libtorch-dev)");
+#endif
+}
+
 int run(const std::vector<std::string>& argv) {
   const Args args(argv, {"data", "out", "config", "steps", "threads", "seed"}, {"resume"});
   if (args.positionals().size() != 1)
-    throw UsageError("expected one stage (textenc, cgae, ae, mcm, gen or all)");
+    throw UsageError("expected one stage (textenc, cgae, ae, mcm, gen, all or evaluator)");
   const std::string stage = args.positionals()[0];
+  if (stage == "evaluator") return runEvaluator(args, argv);
   std::vector<std::string> stages;
   if (stage == "all") {
     stages = trainStages();
@@ -66,7 +114,7 @@ int run(const std::vector<std::string>& argv) {
     for (const std::string& s : trainStages()) known = known || s == stage;
     if (!known)
       throw UsageError("unknown stage '" + stage +
-                       "' (expected textenc, cgae, ae, mcm, gen or all)");
+                       "' (expected textenc, cgae, ae, mcm, gen, all or evaluator)");
     stages = {stage};
   }
   StageRunOptions o;
@@ -128,6 +176,7 @@ int run(const std::vector<std::string>& argv) {
 
 }  // namespace
 
-const Command kTrainCommand{"train", "", "train a model stage (or all) into a bundle", kUsage, run};
+const Command kTrainCommand{
+    "train", "", "train a model stage (or all, or the evaluator) into a bundle", kUsage, run};
 
 }  // namespace xmogen::cli
