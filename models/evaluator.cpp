@@ -109,6 +109,20 @@ torch::Tensor runPacked(nn::GRU& gru, const torch::Tensor& x, const torch::Tenso
       nn::utils::rnn::pad_packed_sequence(out, /*batch_first=*/true, 0.0, x.size(1)));
 }
 
+// Identity forward; backward hands on a contiguous gradient. LibTorch 1.13's CPU GELU backward
+// is wrong when its incoming gradient is a non-contiguous view (zeros or values of 1e14 and more,
+// measured here against the same gradient made contiguous), which is what a transpose after a
+// GELU produces: the residual convolution stack below ends in a GELU and is then transposed.
+struct ContiguousGradient : torch::autograd::Function<ContiguousGradient> {
+  static torch::Tensor forward(torch::autograd::AutogradContext*, const torch::Tensor& x) {
+    return x.clone();
+  }
+  static torch::autograd::variable_list backward(torch::autograd::AutogradContext*,
+                                                 torch::autograd::variable_list grad) {
+    return {grad[0].contiguous()};
+  }
+};
+
 torch::Tensor unitRows(const torch::Tensor& x) {
   return nn::functional::normalize(x, nn::functional::NormalizeFuncOptions().dim(1));
 }
@@ -271,7 +285,7 @@ torch::Tensor EvaluatorNetImpl::embedMotion(const torch::Tensor& x, const torch:
   }
   // ceil(length / 4) tokens after two halvings carry real frames.
   const torch::Tensor tokens = (lengths + kTimeMultiple - 1).div(kTimeMultiple, "floor");
-  torch::Tensor seq = h.transpose(1, 2);  // (B, T/4, C)
+  torch::Tensor seq = ContiguousGradient::apply(h).transpose(1, 2);  // (B, T/4, C)
   if (!motion_gru_.is_empty()) seq = torch::cat({seq, runPacked(motion_gru_, seq, tokens)}, 2);
   return unitRows(motion_output_(motion_norm_(meanMaxPool(seq, tokens))));
 }
