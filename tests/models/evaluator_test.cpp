@@ -63,7 +63,7 @@ struct EvaluatorFixture {
           fs::remove_all(e.path());
       ZooDatasetOptions z;
       z.out = zoo;
-      z.clips = 400;  // about 38 test clips
+      z.clips = 800;  // 73 test clips: two batches of 32 per shuffle
       z.seed = 7;
       z.species = {"human_adult_man", "human_child_8y", "domestic_cat",
                    "dog_labrador",    "horse",          "giraffe"};
