@@ -215,7 +215,7 @@ double maxDifference(const TensorMap& a, const TensorMap& b) {
 
 }  // namespace
 
-TEST_CASE("evaluator: the shipped configs load; bad fields are refused naming them",
+TEST_CASE("evaluator: the shipped configs load, bad fields are refused naming them",
           "[evaluator]") {
   const EvaluatorConfig tiny = builtinEvaluatorConfig("tiny");
   const EvaluatorConfig def = builtinEvaluatorConfig("default");
@@ -267,7 +267,7 @@ TEST_CASE("evaluator: real test-split motions retrieve their own captions (R-pre
   // Chance is 3/32: a motion ranked against captions of shuffled clips is no better than that.
 }
 
-TEST_CASE("evaluator: unit embeddings of width D; long clips are cropped centrally; bad input",
+TEST_CASE("evaluator: unit embeddings of width D, long clips cropped centrally, bad input refused",
           "[evaluator]") {
   const Evaluator evaluator = Evaluator::open(fixture().bundle);
   const Dataset dataset = Dataset::open(fixture().zoo);
