@@ -49,7 +49,8 @@ struct EvaluatorFixture {
   EvaluatorFixture() {
     const fs::path exe = fs::read_symlink("/proc/self/exe");
     const std::string stamp = std::to_string(fs::last_write_time(exe).time_since_epoch().count());
-    const fs::path fixtures = exe.parent_path() / "fixtures";
+    // Not in "fixtures": xmogen_model_test clears every other folder there when it retrains.
+    const fs::path fixtures = exe.parent_path() / "evaluator_fixtures";
     const fs::path dir = fixtures / ("evaluator_" + stamp);
     fs::create_directories(dir);
     zoo = dir / "zoo";
