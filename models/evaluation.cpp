@@ -51,7 +51,10 @@ void addEmbeddingMetrics(Samples& s, const torch::Tensor& text, const torch::Ten
   s["top3"].push_back(r.top3);
   s["fid"].push_back(frechetDistance(motion, reference));
   s["mm_dist"].push_back(matchingDistance(text, motion));
-  if (with_diversity) s["diversity"].push_back(diversity(motion, o.diversity_pairs, seed ^ 0xd1ce));
+  // diversity() draws pairs without replacement: at most N pairs from N motions.
+  if (with_diversity)
+    s["diversity"].push_back(diversity(
+        motion, std::min<int>(o.diversity_pairs, static_cast<int>(motion.size(0))), seed ^ 0xd1ce));
 }
 
 // MME against the species' reference, skating pooled over all contact frames, penetration.
@@ -112,12 +115,16 @@ void checkOptions(const EvalRunOptions& o) {
 }  // namespace
 
 std::vector<EvalColumn> generationColumns(bool multimodality) {
-  std::vector<EvalColumn> c{
-      {"top1", "Top-1", 3, true, false},         {"top2", "Top-2", 3, true, false},
-      {"top3", "Top-3", 3, true, false},         {"fid", "FID", 3, false, false},
-      {"mm_dist", "MM-Dist", 3, false, false},   {"diversity", "Diversity", 3, false, true},
-      {"mme", "MME(m)", 4, false, false},        {"skate_speed", "Skate(m/s)", 3, false, true},
-      {"skate_share", "SkateShare", 3, false, true}, {"penetration", "Pen(m)", 4, false, false}};
+  std::vector<EvalColumn> c{{"top1", "Top-1", 3, true, false},
+                            {"top2", "Top-2", 3, true, false},
+                            {"top3", "Top-3", 3, true, false},
+                            {"fid", "FID", 3, false, false},
+                            {"mm_dist", "MM-Dist", 3, false, false},
+                            {"diversity", "Diversity", 3, false, true},
+                            {"mme", "MME(m)", 4, false, false},
+                            {"skate_speed", "Skate(m/s)", 3, false, true},
+                            {"skate_share", "SkateShare", 3, false, true},
+                            {"penetration", "Pen(m)", 4, false, false}};
   if (multimodality) c.push_back({"multimodality", "MModality", 3, true, false});
   return c;
 }
@@ -188,10 +195,9 @@ EvalTable evaluateGeneration(const Dataset& data, const Evaluator& evaluator,
         for (int k = 0; k < o.multimodality_generations; ++k)
           draws.push_back(
               evaluator.embedMotions(generateFor(*models[m].model, mm_items, o, r, k + 1)));
-        rows[m]["multimodality"].push_back(
-            multimodality(torch::stack(draws, 1),
-                          std::min(o.multimodality_pairs, o.multimodality_generations),
-                          repeatSeed(o.items.seed, r) ^ 0x33));
+        rows[m]["multimodality"].push_back(multimodality(
+            torch::stack(draws, 1), std::min(o.multimodality_pairs, o.multimodality_generations),
+            repeatSeed(o.items.seed, r) ^ 0x33));
       }
       ++done;
     }
