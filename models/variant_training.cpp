@@ -187,6 +187,19 @@ std::vector<std::string> startVariantRun(const StageRunOptions& o,
                                " (it differs from " + o.from.string() + " in " +
                                joined(plan.changed) + "): its part is copied, not trained; " +
                                "train one of " + joined(plan.retrained) + " or `all`");
+  // Every stage to train must find its upstream parts (copied, trained earlier in this run, or
+  // already in --out) — checked before anything is written, so a refused run leaves no --out.
+  for (size_t i = 0; i < stages.size(); ++i)
+    for (const std::string& need : stagePrerequisites(stages[i])) {
+      const bool earlier =
+          std::find(stages.begin(), stages.begin() + i, need) != stages.begin() + i;
+      if (contains(plan.copied, need) || earlier ||
+          std::filesystem::exists(o.bundle / (need + ".safetensors")))
+        continue;
+      throw std::runtime_error("variant '" + o.variant + "': stage " + stages[i] + " needs the '" +
+                               need + "' part, which this variant retrains: run `xmogen train " +
+                               need + " --variant " + o.variant + "` (or `all`) first");
+    }
   copyVariantParts(o, plan);
   if (summary)
     *summary = "variant " + plan.config_name + " from " + o.from.string() + " (changes " +

@@ -189,6 +189,13 @@ TEST_CASE("variant run: `train all --variant no_words --from B` copies four part
                        " --config tiny --from " + base.string() + " --out " + again.string());
   CHECK(usage.exit_code == 2);
   CHECK(usage.output.find("--from needs --variant") != std::string::npos);
+  // A stage whose upstream the variant retrains (no_morph changes the AE, gen needs it) is
+  // refused before anything is copied.
+  const auto upstream = test::runCommand(std::string(XMOGEN_XMOGEN_EXE) + " train gen --data " +
+                                         zoo + " --config tiny --variant no_morph --from " +
+                                         base.string() + " --out " + again.string());
+  CHECK(upstream.exit_code == 1);
+  CHECK(upstream.output.find("needs the 'ae' part") != std::string::npos);
   CHECK_FALSE(fs::exists(again));
   removeBundle(base);
   removeBundle(out);
