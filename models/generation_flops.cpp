@@ -26,10 +26,17 @@ GenerationFlops generationFlopsBreakdown(const ModelConfig& config, int64_t toke
   const bool guided = s.guidance != 1.0;
   const double halves = guided ? 2 : 1;
 
-  const double text_macs = layers * 2 * text_d * w * (memory + (guided ? 1 : 0));
-  const double hidden_macs =
-      l * d * w + (config.mtrans.use_tpose ? kTposeInputs * w : 0) +
-      layers * (6 * seq * w * w + 2 * seq * seq * w + 2 * seq * memory * w + 2 * seq * w * f);
+  // Cross mode: per block, K/V of the text memory once per generation; per pass, self-attention
+  // (QKV + out: 4 w^2), cross-attention (Q + out: 2 w^2, scores and mix over the memory).
+  // AdaLN mode (the MARDM-like baseline): per block, 6 modulations of w from s once per
+  // generation and half; no cross-attention in the passes.
+  const bool adaln = config.mtrans.text_mode == "adaln";
+  const double text_macs = adaln ? layers * 6 * text_d * w * halves
+                                 : layers * 2 * text_d * w * (memory + (guided ? 1 : 0));
+  const double attention_macs = adaln ? 4 * seq * w * w + 2 * seq * seq * w
+                                      : 6 * seq * w * w + 2 * seq * seq * w + 2 * seq * memory * w;
+  const double hidden_macs = l * d * w + (config.mtrans.use_tpose ? kTposeInputs * w : 0) +
+                             layers * (attention_macs + 2 * seq * w * f);
   const double head_macs = wh * (2 * d + w + kTimeFrequencies) + wh * wh * (1 + 5 * nb + 2);
 
   // The Sampler skips an iteration that unmasks nothing (possible when tokens < iterations).

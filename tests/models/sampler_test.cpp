@@ -496,6 +496,16 @@ TEST_CASE("generationFlops: a hand count of the tiny config", "[sampler]") {
             (2 * 16 * 64 + 76 * 64 +
              2 * (6 * 3 * 4096 + 2 * 9 * 64 + 2 * 3 * 6 * 64 + 2 * 3 * 64 * 128.0)));
   CHECK_THROWS_AS(generationFlops(c, 0, 5), std::invalid_argument);
+
+  // AdaLN text mode (the MARDM-like baseline): per block 6 modulations of 64 from s (32), for
+  // the conditional and the null half: 2 x 6 x 32 x 64 x 2 = 49,152 MACs; no cross-attention:
+  // per layer 4 x 9 x 64^2 + 10,368 + 147,456 = 305,280; per pass 8,192 + 4,864 + 2 x 305,280.
+  ModelConfig a = tiny();
+  a.mtrans.text_mode = "adaln";
+  const GenerationFlops fa = generationFlopsBreakdown(a, 8, 5);
+  CHECK(fa.text == 2 * 49152.0);
+  CHECK(fa.transformer == 2 * 4 * 2 * 623616.0);
+  CHECK(fa.head == f.head);
 }
 
 // Not a test: `xmogen_models_tests "[.bench]"` prints seconds per 196-frame generation with
