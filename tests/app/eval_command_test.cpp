@@ -123,6 +123,44 @@ TEST_CASE("eval cli: ablation and compressor tables list untrained variants with
   CHECK(c.output.find("--variant ae_rvq") != std::string::npos);
 }
 
+TEST_CASE("eval cli: trained variants get their rows in the ablation and compressor tables",
+          "[cli][eval]") {
+  const TinyEval& e = tinyEval();
+  const fs::path variants = e.root / "variants";
+  for (const char* v : {"no_words", "ae_vq"}) {
+    const auto t = runCommand(xmogenExe() + " train all --config tiny --steps 20 --threads 1" +
+                              " --variant " + v + " --from " + e.bundle.string() + " --data " +
+                              e.zoo.string() + " --out " + (variants / v).string());
+    INFO(t.output);
+    REQUIRE(t.exit_code == 0);
+  }
+  const fs::path json = e.root / "ablations.json";
+  const auto a = runCommand(e.base("--table ablations --repeats 2 --max-texts 8 --variants " +
+                                   variants.string() + " --json " + json.string()));
+  INFO(a.output);
+  REQUIRE(a.exit_code == 0);
+  const nlohmann::json j = readJson(json);
+  bool found = false;
+  for (const auto& row : j["rows"]) {
+    if (row["name"] != "w/o word features W") continue;
+    found = true;
+    CHECK(row["metrics"]["top3"]["n"] == 2);
+    CHECK(row["metrics"]["fid"]["mean"].get<double>() > 0);
+    CHECK_FALSE(row.contains("note"));
+  }
+  CHECK(found);
+  const fs::path cj = e.root / "compressors.json";
+  const auto c = runCommand(e.base("--table compressors --repeats 1 --max-texts 8 --variants " +
+                                   variants.string() + " --json " + cj.string()));
+  INFO(c.output);
+  REQUIRE(c.exit_code == 0);
+  const nlohmann::json k = readJson(cj);
+  REQUIRE(k["rows"].size() == 5);  // Real, AE, VQ, FSQ, RVQ
+  CHECK(k["rows"][2]["name"] == "VQ");
+  CHECK(k["rows"][2]["metrics"]["mme"]["mean"].get<double>() > 0);
+  CHECK(k["rows"][3].contains("note"));  // FSQ not trained
+}
+
 TEST_CASE("eval cli: bad options are refused before any work, nothing written", "[cli][eval]") {
   const TinyEval& e = tinyEval();
   const fs::path json = e.root / "never.json";
