@@ -99,6 +99,16 @@ TEST_CASE("eval cli: the generation table has a Real row and every metric over t
   // A 20-step model is far from the data: the evaluator must see it.
   CHECK(j["rows"][0]["metrics"]["fid"]["mean"].get<double>() <
         j["rows"][1]["metrics"]["fid"]["mean"].get<double>());
+  // MultiModality: 30 generations of each text (here the 4 evaluated), 10 pairs each.
+  const fs::path mm_json = e.root / "mm.json";
+  const auto mm =
+      runCommand(e.base("--multimodality --repeats 1 --max-texts 4 --json " + mm_json.string()));
+  INFO(mm.output);
+  REQUIRE(mm.exit_code == 0);
+  CHECK(mm.output.find("MModality") != std::string::npos);
+  const nlohmann::json mmj = readJson(mm_json);
+  CHECK(mmj["rows"][1]["metrics"]["multimodality"]["mean"].get<double>() > 0);
+  CHECK_FALSE(mmj["rows"][0]["metrics"].contains("multimodality"));  // not for real motions
   // The held-out species' split works the same way.
   const auto unseen = runCommand(e.base("--split test_unseen --repeats 1 --max-texts 6"));
   INFO(unseen.output);
