@@ -29,8 +29,12 @@
 #include "models/evaluator.h"
 #include "models/evaluator_training.h"
 #include "models/tensor_file.h"
+#include "tests/models/checkpoint_kill.h"
 #include "tests/models/child_process.h"
 #include "tests/run_command.h"
+
+using xmogen::test::checkpointStep;
+using xmogen::test::runUntilCheckpointThenKill;
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -175,34 +179,6 @@ RPrecision rPrecision(const Evaluator& evaluator, const Dataset& dataset, const 
   }
   for (double& t : r.top) t /= r.queries;
   return r;
-}
-
-int checkpointStep(const fs::path& path) {
-  try {
-    if (!fs::exists(path)) return -1;
-    return std::stoi(SafetensorsFile::read(path).metadata().at("step"));
-  } catch (const std::exception&) {
-    return -1;  // replaced while being read
-  }
-}
-
-// Runs `command` in the background and SIGKILLs it right after its checkpoint reaches
-// `min_step` (the helper of stage_training_test.cpp). Returns the step of the checkpoint it left.
-int runUntilCheckpointThenKill(const std::string& command, const fs::path& checkpoint,
-                               int min_step) {
-  const pid_t child = ::fork();
-  REQUIRE(child >= 0);
-  if (child == 0) {
-    ::execl("/bin/sh", "sh", "-c", ("exec " + command + " >/dev/null 2>&1").c_str(),
-            static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  const bool saw_checkpoint = test::waitFor([&] { return checkpointStep(checkpoint) >= min_step; },
-                                            std::chrono::seconds(300));
-  ::kill(child, SIGKILL);
-  CHECK(test::waitChild(child) == 128 + SIGKILL);
-  REQUIRE(saw_checkpoint);
-  return checkpointStep(checkpoint);
 }
 
 double maxDifference(const TensorMap& a, const TensorMap& b) {

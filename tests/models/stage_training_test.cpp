@@ -26,8 +26,12 @@
 #include "models/stage_training.h"
 #include "models/tensor_file.h"
 #include "tests/models/ae_test_zoo.h"
+#include "tests/models/checkpoint_kill.h"
 #include "tests/models/child_process.h"
 #include "tests/run_command.h"
+
+using xmogen::test::checkpointStep;
+using xmogen::test::runUntilCheckpointThenKill;
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -80,15 +84,6 @@ double maxDifference(const TensorMap& a, const TensorMap& b) {
   return diff;
 }
 
-int checkpointStep(const fs::path& path) {
-  try {
-    if (!fs::exists(path)) return -1;
-    return std::stoi(SafetensorsFile::read(path).metadata().at("step"));
-  } catch (const std::exception&) {
-    return -1;  // replaced while being read
-  }
-}
-
 // A stage run in this process, for the loss checks.
 StageRunOptions tinyRun(const std::string& stage, const fs::path& out, int steps) {
   StageRunOptions o;
@@ -108,25 +103,6 @@ std::pair<double, double> firstAndLastLoss(const fs::path& log) {
   const auto lines = readLog(log);
   REQUIRE(lines.size() >= 2);
   return {lines.front().at("loss").get<double>(), lines.back().at("loss").get<double>()};
-}
-
-// Runs `command` in the background and SIGKILLs it right after its checkpoint reaches
-// `min_step`, while it trains on. Returns the step of the checkpoint it left.
-int runUntilCheckpointThenKill(const std::string& command, const fs::path& checkpoint,
-                               int min_step) {
-  const pid_t child = ::fork();
-  REQUIRE(child >= 0);
-  if (child == 0) {
-    ::execl("/bin/sh", "sh", "-c", ("exec " + command + " >/dev/null 2>&1").c_str(),
-            static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  const bool saw_checkpoint = test::waitFor([&] { return checkpointStep(checkpoint) >= min_step; },
-                                            std::chrono::seconds(120));
-  ::kill(child, SIGKILL);
-  CHECK(test::waitChild(child) == 128 + SIGKILL);
-  REQUIRE(saw_checkpoint);
-  return checkpointStep(checkpoint);
 }
 
 }  // namespace

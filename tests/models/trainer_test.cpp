@@ -14,7 +14,10 @@
 #include "core/atomic_file.h"
 #include "core/safetensors.h"
 #include "models/tensor_file.h"
+#include "tests/models/checkpoint_kill.h"
 #include "tests/models/child_process.h"
+
+using xmogen::test::checkpointStep;
 
 using namespace xmogen;
 namespace fs = std::filesystem;
@@ -93,14 +96,6 @@ double maxDifference(const TensorMap& a, const TensorMap& b) {
   double m = 0;
   for (const auto& [name, t] : a) m = std::max(m, (t - b.at(name)).abs().max().item<double>());
   return m;
-}
-
-int checkpointStep(const fs::path& path) {
-  try {
-    return std::stoi(SafetensorsFile::read(path).metadata().at("step"));
-  } catch (const std::exception&) {
-    return -1;  // absent, or replaced while read
-  }
 }
 
 std::vector<nlohmann::json> readLog(const fs::path& path) {
