@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: deps configure build test demo clean
+.PHONY: deps configure build test demo model clean
 
 deps:
 	./scripts/install-deps.sh
@@ -19,6 +19,10 @@ test: build
 
 demo: build
 	./scripts/demo.sh $(BUILD)
+
+# Trains the shipped models from scratch (about 2.5 h on 2 cores): scripts/train_default_model.sh.
+model: build
+	./scripts/train_default_model.sh $(BUILD)
 
 clean:
 	rm -rf $(BUILD)

@@ -1,12 +1,16 @@
 #include "models/stage_training.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -138,14 +142,42 @@ CheckedRequest check(const StageRunOptions& o) {
   return {std::move(config), std::move(dataset), std::move(bundle), steps};
 }
 
-// The new bundle: everything of the old one, this stage's parts replaced, the dataset's species
-// table and statistics, and the stage's record.
+// An exclusive flock on BUNDLE.lock (a file beside the bundle, left in place as lock files are)
+// for as long as it lives.
+class BundleLock {
+ public:
+  explicit BundleLock(const fs::path& bundle) {
+    const fs::path path = fs::absolute(bundle).lexically_normal().string() + ".lock";
+    std::error_code ec;
+    fs::create_directories(path.parent_path(), ec);
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0 || ::flock(fd_, LOCK_EX) != 0)
+      throw std::runtime_error(path.string() + ": cannot lock: " + std::strerror(errno));
+  }
+  ~BundleLock() {
+    if (fd_ >= 0) ::close(fd_);  // closing releases the lock
+  }
+  BundleLock(const BundleLock&) = delete;
+  BundleLock& operator=(const BundleLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+// The new bundle: everything of the bundle as it is NOW, this stage's parts replaced, the
+// dataset's species table and statistics, and the stage's record. The bundle is read again under
+// the lock rather than reused from the start of the run, so stages that need none of each other's
+// parts (textenc, cgae and ae; mcm beside the evaluator) can train at once into one bundle: a part
+// another process wrote meanwhile is kept, not overwritten with the copy this run started from.
 void writeBundle(const StageRunOptions& o, const CheckedRequest& r, const StageJob& job) {
+  BundleLock lock(o.bundle);
+  const std::optional<Bundle> current = existingBundle(o.bundle, r.config);
+  if (current) checkStats(*current, r.dataset);
   BundleWriter w(o.bundle);
   w.setConfig(r.config);
   json stages = json::object();
-  if (r.bundle) {
-    const json& m = r.bundle->manifest();
+  if (current) {
+    const json& m = current->manifest();
     if (!m.at("vocabulary").is_null()) w.setVocabulary(m.at("vocabulary"));
     static const char* kReserved[] = {"format_version", "created_by", "config", "vocabulary",
                                       "species",        "stats",      "files"};
@@ -158,7 +190,7 @@ void writeBundle(const StageRunOptions& o, const CheckedRequest& r, const StageJ
       else
         w.setExtra(key, value);
     }
-    for (const std::string& part : r.bundle->parts()) w.addPart(part, r.bundle->tensors(part));
+    for (const std::string& part : current->parts()) w.addPart(part, current->tensors(part));
   }
   w.setSpecies(json::parse(readText(r.dataset.dir() / "species.json")));
   w.setStats(r.dataset.readStats());
