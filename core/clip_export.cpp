@@ -22,6 +22,8 @@ bool isExportableExtension(const std::filesystem::path& path) {
   return e == ".glb" || e == ".bvh" || e == ".npy";
 }
 
+const char* exportableExtensionsText() { return ".npy, .glb or .bvh"; }
+
 void exportClip(const std::filesystem::path& path, BodyPlan plan, const MotionClip& clip,
                 double clip_fps, const ClipExportOptions& options) {
   const std::string e = lowerExtension(path);

@@ -27,5 +27,7 @@ void exportClip(const std::filesystem::path& path, BodyPlan plan, const MotionCl
 
 // True for the extensions exportClip writes.
 bool isExportableExtension(const std::filesystem::path& path);
+// Those extensions for a message: ".npy, .glb or .bvh".
+const char* exportableExtensionsText();
 
 }  // namespace xmogen

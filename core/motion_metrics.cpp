@@ -7,9 +7,7 @@
 
 namespace xmogen {
 
-namespace {
-
-void checkClip(const MotionClip& clip, const char* metric) {
+void checkClipShape(const MotionClip& clip, const char* metric) {
   if (clip.frames <= 0)
     throw std::invalid_argument(std::string(metric) + ": the clip has no frames");
   const size_t expected = static_cast<size_t>(clip.frames) * kNumJoints * 3;
@@ -30,10 +28,8 @@ BoneLengths meanBoneLengths(const MotionClip& clip) {
   return mean;
 }
 
-}  // namespace
-
 double meanBoneLengthError(const MotionClip& clip, const BoneLengths& reference) {
-  checkClip(clip, "meanBoneLengthError");
+  checkClipShape(clip, "meanBoneLengthError");
   int existing = 0;
   for (int i = 0; i < kNumBones; ++i) {
     if (!std::isfinite(reference[i]) || reference[i] < 0)
@@ -56,7 +52,7 @@ double meanBoneLengthError(const MotionClip& clip, const BoneLengths& reference)
 }
 
 FootSkating footSkating(const MotionClip& clip, BodyPlan plan, double fps) {
-  checkClip(clip, "footSkating");
+  checkClipShape(clip, "footSkating");
   if (!(fps > 0) || !std::isfinite(fps))
     throw std::invalid_argument("footSkating: fps is " + std::to_string(fps) +
                                 ", expected a finite value > 0");
@@ -89,7 +85,7 @@ FootSkating footSkating(const MotionClip& clip, BodyPlan plan, double fps) {
 }
 
 double floorPenetration(const MotionClip& clip) {
-  checkClip(clip, "floorPenetration");
+  checkClipShape(clip, "floorPenetration");
   double sum = 0;
   for (int t = 0; t < clip.frames; ++t) {
     double lowest = clip.joint(t, 0).y;

@@ -8,6 +8,13 @@
 
 namespace xmogen {
 
+// Throws std::invalid_argument, the message starting with `what`, for a clip without frames or
+// whose xyz does not hold frames * 25 * 3 floats.
+void checkClipShape(const MotionClip& clip, const char* what);
+
+// Mean over frames of each bone's length (boneLengthsOf), metres.
+BoneLengths meanBoneLengths(const MotionClip& clip);
+
 // MME: mean over frames and existing bones (reference > 0) of |bone length in the frame -
 // reference|, metres. Throws std::invalid_argument for an empty or malformed clip, a negative or
 // non-finite reference, or a reference with no bone > 0.

@@ -17,13 +17,15 @@ namespace {
 std::string usage() {
   return std::string(
              "usage: xmogen generate \"PROMPT\" --species NAME --out FILE.glb|FILE.bvh|FILE.npy\n"
-             "                       [--frames N] [--seed S] [--variants K] [options]\n"
+             "                       [--out FILE2 ...] [--frames N] [--seed S] [--variants K]\n"
+             "                       [options]\n"
              "\n"
              "Generates the motion the prompt describes for a species (a species-table id or any\n"
              "animal or person WordNet knows: unseen ones get their skeleton from the CGAE "
              "prior).\n"
              "The same seed gives the same bytes. With --variants K, K motions (seeds S..S+K-1)\n"
-             "are generated in one batch and written to FILE-1.ext .. FILE-K.ext.\n"
+             "are generated in one batch and written to FILE-1.ext .. FILE-K.ext. --out may be\n"
+             "given several times: the same motion written in each format.\n"
              "\n"
              "  --species NAME       who performs it (default human)\n"
              "  --frames N           length at 20 fps (default: predicted from the prompt)\n"
@@ -48,7 +50,7 @@ int run(const std::vector<std::string>& argv) {
                   generationFlagOptions({}));
   if (args.positionals().size() != 1)
     throw UsageError("expected one prompt (quote it: xmogen generate \"a dog trots\" ...)");
-  const std::filesystem::path out = outputPath(args);
+  const std::vector<std::filesystem::path> outs = outputPaths(args);
   [[maybe_unused]] const int variants = static_cast<int>(args.getInt("variants", 1, 1, 64));
   [[maybe_unused]] const std::string prompt = args.positionals()[0];
   [[maybe_unused]] const std::string species = args.get("species", "human");
@@ -72,9 +74,13 @@ int run(const std::vector<std::string>& argv) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (int k = 0; k < variants; ++k) {
     const GeneratedMotion& m = motions[static_cast<size_t>(k)];
-    const std::filesystem::path path = variantPath(out, k, variants);
-    writeMotion(path, m, args);
-    std::printf("%s: %d frames (%.1f s) of %s (%s)%s\n", path.string().c_str(), m.clip.frames,
+    std::string written;
+    for (const std::filesystem::path& out : outs) {
+      const std::filesystem::path path = variantPath(out, k, variants);
+      writeMotion(path, m, args);
+      written += (written.empty() ? "" : ", ") + path.string();
+    }
+    std::printf("%s: %d frames (%.1f s) of %s (%s)%s\n", written.c_str(), m.clip.frames,
                 m.clip.durationSeconds(), m.species.c_str(), m.resolved_as.c_str(),
                 opened.settings.foot_cleanup
                     ? (", " + std::to_string(m.cleanup.contacts) + " foot contacts locked").c_str()

@@ -35,13 +35,30 @@ const char kGenerationOptionsHelp[] =
     "  --threads N          LibTorch threads (default: all cores)\n"
     "  --fps N              export frame rate (default 30 for .glb/.bvh, 20 for .npy)\n";
 
-std::filesystem::path outputPath(const Args& args) {
-  const std::filesystem::path out = args.get("out");
-  if (!isExportableExtension(out))
-    throw UsageError("--out must end in .npy, .glb or .bvh, got '" + out.string() + "'");
+std::vector<std::filesystem::path> outputPaths(const Args& args) {
+  const std::vector<std::string> given = args.getAll("out");
+  if (given.empty()) throw UsageError("missing --out FILE");
+  std::vector<std::filesystem::path> outs;
+  for (const std::string& g : given) {
+    const std::filesystem::path out = g;
+    if (!isExportableExtension(out))
+      throw UsageError(std::string("--out must end in ") + exportableExtensionsText() + ", got '" +
+                       out.string() + "'");
+    for (const std::filesystem::path& earlier : outs)
+      if (earlier.lexically_normal() == out.lexically_normal())
+        throw UsageError("--out " + out.string() + " is given twice");
+    outs.push_back(out);
+  }
   const double fps = args.getDouble("fps", 30);
   if (!(fps > 0) || fps > 1000) throw UsageError("--fps must be in (0, 1000]");
-  return out;
+  return outs;
+}
+
+std::filesystem::path outputPath(const Args& args) {
+  const std::vector<std::filesystem::path> outs = outputPaths(args);
+  if (outs.size() > 1)
+    throw UsageError("--out: expected one file, got " + std::to_string(outs.size()));
+  return outs.front();
 }
 
 void throwNoModels() {

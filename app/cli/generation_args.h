@@ -6,6 +6,7 @@
 #include <memory>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "app/cli/args.h"
 #if XMOGEN_HAVE_TORCH
@@ -20,7 +21,9 @@ std::set<std::string> generationFlagOptions(std::set<std::string> own);
 // Their help text, for the verbs' usage.
 extern const char kGenerationOptionsHelp[];
 
-// --out must be .npy, .glb or .bvh (UsageError otherwise); checked before any work.
+// Every --out (repeated or comma-separated; each an extension exportClip writes, none twice) or
+// UsageError; checked before any work. outputPath: exactly one.
+std::vector<std::filesystem::path> outputPaths(const Args& args);
 std::filesystem::path outputPath(const Args& args);
 
 // A build without LibTorch has no models; the verbs say so (exit 1).

@@ -78,6 +78,20 @@ TEST_CASE("generate cli: the same seed writes the same bytes; formats by extensi
     CHECK(r.output.find("48 frames") != std::string::npos);
   }
   CHECK(xmogen::sha256File(dir / "a.npy") == xmogen::sha256File(dir / "b.npy"));
+  // Several --out: one generation written in each format, the same bytes as separate runs.
+  // (Same file names in a sub-folder: a .glb names its animation after the file's stem.)
+  fs::create_directories(dir / "multi");
+  const auto multi =
+      runCommand(base + (dir / "multi/a.npy").string() + " --out " +
+                 (dir / "multi/c.glb").string() + " --out " + (dir / "multi/d.bvh").string());
+  INFO(multi.output);
+  REQUIRE(multi.exit_code == 0);
+  CHECK(multi.output.find("generated 1 motion in") != std::string::npos);
+  for (const char* name : {"a.npy", "c.glb", "d.bvh"})
+    CHECK(xmogen::sha256File(dir / "multi" / name) == xmogen::sha256File(dir / name));
+  CHECK(runCommand(base + (dir / "n.npy").string() + " --out " + (dir / "n.npy").string())
+            .exit_code == 2);
+  CHECK_FALSE(fs::exists(dir / "n.npy"));
   const auto other = runCommand(xmogenExe() + " generate 'a dog trots forward' --species " +
                                 "dog_labrador --frames 48 --seed 8" + b.model() + " --out " +
                                 (dir / "e.npy").string());
