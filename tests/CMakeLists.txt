@@ -23,7 +23,9 @@ target_link_libraries(xmogen_app_tests PRIVATE xmogen_core Catch2::Catch2)
 target_include_directories(xmogen_app_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(xmogen_app_tests PRIVATE
   XMOGEN_SHARED_DIR="${XMOGEN_SHARED_DIR}"
-  XMOGEN_XMOGEN_EXE="$<TARGET_FILE:xmogen>")
+  XMOGEN_XMOGEN_EXE="$<TARGET_FILE:xmogen>"
+  XMOGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  XMOGEN_TEST_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tools")
 add_dependencies(xmogen_app_tests xmogen)
 # tpose_command_test writes a CGAE bundle itself.
 if(XMOGEN_HAVE_TORCH)

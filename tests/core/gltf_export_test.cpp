@@ -15,6 +15,7 @@
 #include "core/bvh_import.h"
 #include "core/resample.h"
 #include "export_test_clips.h"
+#include "gltf_validation.h"
 #include "run_command.h"
 #include "test_paths.h"
 
@@ -98,28 +99,6 @@ GltfPosed readBack(const std::string& bytes) {
   return out;
 }
 
-// Runs tests/tools/validate_gltf.mjs; returns false (and WARNs) when the validator is absent.
-bool validateWithKhronos(const fs::path& file) {
-  const fs::path script = fs::path(XMOGEN_TEST_TOOLS_DIR) / "validate_gltf.mjs";
-  if (test::runCommand("node --version").exit_code != 0) {
-    WARN("SKIPPED Khronos validation: node is not installed (scripts/install-deps.sh installs it)");
-    return false;
-  }
-  const auto r = test::runCommand("node " + script.string() + " " + file.string());
-  if (r.exit_code == 2) {
-    WARN("SKIPPED Khronos validation: " << r.output);
-    return false;
-  }
-  INFO(r.output);
-  CHECK(r.exit_code == 0);
-  const auto summary = r.output.rfind("validate_gltf:");
-  std::printf("gltf export: %s\n", r.output.substr(summary).c_str());
-  // Exactly one info is expected: the skin that no mesh uses.
-  CHECK(r.output.find("\"numErrors\": 0") != std::string::npos);
-  CHECK(r.output.find("\"numWarnings\": 0") != std::string::npos);
-  return true;
-}
-
 fs::path tempDir() {
   const fs::path d = fs::temp_directory_path() / "xmogen_gltf_export_test";
   fs::create_directories(d);
@@ -136,7 +115,7 @@ TEST_CASE("gltf export of every body plan passes the Khronos validator", "[gltf]
     const fs::path file = tempDir() / (s->id + ".glb");
     exportGltf(file, s->plan, takes, {30});
     REQUIRE(fs::exists(file));
-    validateWithKhronos(file);
+    test::validateWithKhronos(file);
   }
 }
 
@@ -195,7 +174,7 @@ TEST_CASE("gltf export of imported BVH clips validates and re-imports",
     const MotionClip clip = importBvh(f, {}, &rep);
     const fs::path out = tempDir() / (f.stem().string() + ".glb");
     exportGltf(out, rep.plan, {{f.stem().string(), clip, kFps}}, {20});
-    validateWithKhronos(out);
+    test::validateWithKhronos(out);
     const GltfPosed back = readBack(readFile(out));
     const double e = test::maxJointError(back.clips[0], clip);
     std::printf("gltf export: %s re-imported, max error %.4f mm\n", rel, e * 1000);
