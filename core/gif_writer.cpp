@@ -1,5 +1,6 @@
 #include "core/gif_writer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -92,6 +93,25 @@ int bitsFor(size_t n) {
   int b = 1;
   while ((size_t{1} << b) < n) ++b;
   return b;
+}
+
+// Smallest rectangle holding every pixel where `cur` differs from `prev`; a single pixel when
+// nothing changed (a GIF frame cannot be empty).
+void changedRect(const IndexedImage& prev, const IndexedImage& cur, int* x0, int* y0, int* x1,
+                 int* y1) {
+  *x0 = cur.width;
+  *y0 = cur.height;
+  *x1 = -1;
+  *y1 = -1;
+  for (int y = 0; y < cur.height; ++y)
+    for (int x = 0; x < cur.width; ++x)
+      if (prev.at(x, y) != cur.at(x, y)) {
+        *x0 = std::min(*x0, x);
+        *x1 = std::max(*x1, x);
+        *y0 = std::min(*y0, y);
+        *y1 = std::max(*y1, y);
+      }
+  if (*x1 < 0) *x0 = *y0 = *x1 = *y1 = 0;
 }
 
 void validate(const GifAnimation& a) {
@@ -221,14 +241,26 @@ std::string encodeGif(const GifAnimation& a) {
     putU16(out, a.delays_cs.empty() ? a.default_delay_cs : a.delays_cs[i]);
     out.push_back('\0');
     out.push_back('\0');
-    // Image descriptor: the whole screen, no local colour table, not interlaced.
+    // Image descriptor, no local colour table, not interlaced. With crop_to_changes a frame
+    // after the first stores only the rectangle where it differs from the one before; the rest
+    // stays on screen (disposal 1).
+    int x0 = 0, y0 = 0, x1 = w - 1, y1 = h - 1;
+    if (a.crop_to_changes && i > 0) changedRect(a.frames[i - 1], a.frames[i], &x0, &y0, &x1, &y1);
     out.push_back('\x2C');
-    putU16(out, 0);
-    putU16(out, 0);
-    putU16(out, w);
-    putU16(out, h);
+    putU16(out, x0);
+    putU16(out, y0);
+    putU16(out, x1 - x0 + 1);
+    putU16(out, y1 - y0 + 1);
     out.push_back('\0');
-    out += encodeGifImageData(a.frames[i].pixels, min_code_size);
+    if (x0 == 0 && y0 == 0 && x1 == w - 1 && y1 == h - 1) {
+      out += encodeGifImageData(a.frames[i].pixels, min_code_size);
+      continue;
+    }
+    std::vector<uint8_t> part;
+    part.reserve(static_cast<size_t>(x1 - x0 + 1) * (y1 - y0 + 1));
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) part.push_back(a.frames[i].at(x, y));
+    out += encodeGifImageData(part, min_code_size);
   }
   out.push_back('\x3B');  // trailer
   return out;

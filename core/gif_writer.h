@@ -1,6 +1,7 @@
 // Animated GIF89a encoder (our own): one global palette of up to 256 colours, palette-indexed
 // frames, variable-width LZW (clear code at start, table reset when it reaches 4096 codes), the
-// NETSCAPE2.0 loop extension, and a delay per frame in centiseconds.
+// NETSCAPE2.0 loop extension, a delay per frame in centiseconds, and frames after the first
+// cropped to what changed.
 //
 // Frame timing: GIF delays are whole centiseconds. At 20 fps (kFps) every delay is 5 cs, exact.
 // For other rates gifFrameDelays() spreads the rounding so that frame i starts at
@@ -32,6 +33,10 @@ struct GifAnimation {
   std::vector<int> delays_cs;        // per-frame delay, centiseconds
   int default_delay_cs = 5;          // 20 fps
   int loop_count = 0;                // NETSCAPE2.0 repetitions; 0 = loop forever
+  // Store each frame after the first as the rectangle where it differs from the previous one
+  // (what a stick figure over a still floor needs: several times smaller files). Off: every
+  // frame covers the screen.
+  bool crop_to_changes = true;
 };
 
 // The GIF file's bytes.

@@ -215,14 +215,25 @@ StickFigureRenderer::StickFigureRenderer(const MotionClip& clip, BodyPlan plan,
     const double extent = std::max(x_hi - x_lo, z_hi - z_lo);
     double spacing = 10;
     for (double s : {0.1, 0.25, 0.5, 1.0, 2.0, 5.0, 10.0})
-      if (extent / s <= 10) {
+      if (extent / s <= 6) {
         spacing = s;
         break;
       }
-    const int i0 = static_cast<int>(std::floor(x_lo / spacing)) - 1;
-    const int i1 = static_cast<int>(std::ceil(x_hi / spacing)) + 1;
-    const int k0 = static_cast<int>(std::floor(z_lo / spacing)) - 1;
-    const int k1 = static_cast<int>(std::ceil(z_hi / spacing)) + 1;
+    // Cover the whole visible floor: the ground points under the image's corners.
+    double gx_lo = x_lo, gx_hi = x_hi, gz_lo = z_lo, gz_hi = z_hi;
+    for (double px : {0.0, double(o.width)})
+      for (double py : {0.0, double(o.height)}) {
+        const Vec3 g = groundPointOf(px, py);
+        gx_lo = std::min(gx_lo, g.x);
+        gx_hi = std::max(gx_hi, g.x);
+        gz_lo = std::min(gz_lo, g.z);
+        gz_hi = std::max(gz_hi, g.z);
+      }
+    while (std::max(gx_hi - gx_lo, gz_hi - gz_lo) / spacing > 100) spacing *= 2;
+    const int i0 = static_cast<int>(std::floor(gx_lo / spacing));
+    const int i1 = static_cast<int>(std::ceil(gx_hi / spacing));
+    const int k0 = static_cast<int>(std::floor(gz_lo / spacing));
+    const int k1 = static_cast<int>(std::ceil(gz_hi / spacing));
     auto line = [&](const Vec3& a, const Vec3& b) {
       const ScreenPoint p = project(a), q = project(b);
       canvas.capsule(p.x, p.y, q.x, q.y, 0.5, kGrid);
@@ -246,6 +257,16 @@ ScreenPoint StickFigureRenderer::project(const Vec3& p) const {
           dot(p, forward_)};
 }
 
+Vec3 StickFigureRenderer::groundPointOf(double px, double py) const {
+  // Ground points map affinely onto the screen (orthographic camera): invert that 2x2 map.
+  // The camera looks down at 25 deg, so the map is never singular.
+  const double s = scale_px_per_m_;
+  const double a = s * right_.x, b = s * right_.z, c = -s * up_.x, d = -s * up_.z;
+  const double det = a * d - b * c;
+  const double u = px - offset_x_, v = py - offset_y_;
+  return {(d * u - b * v) / det, 0, (-c * u + a * v) / det};
+}
+
 bool StickFigureRenderer::footPlanted(int t, int joint) const {
   for (size_t k = 0; k < foot_joints_.size(); ++k)
     if (foot_joints_[k] == joint) return planted_[k].at(static_cast<size_t>(t));
@@ -257,14 +278,11 @@ void StickFigureRenderer::draw(std::vector<uint8_t>& samples, int t) const {
   const Canvas canvas{ss, options_.width * ss, options_.height * ss, &samples};
 
   if (options_.foot_contacts) {
-    // A flat disc on the floor under the foot: ground points map affinely to the screen, so
-    // test each sample's ground point (inverse map) against the disc.
+    // A flat disc on the floor under the foot: test each sample's ground point against it.
     const double s = scale_px_per_m_;
-    const double a = s * right_.x, b = s * right_.z, c = -s * up_.x, d = -s * up_.z;
-    const double det = a * d - b * c;
     const double radius_m = 2.2 * bone_radius_px_ / s;
     for (size_t k = 0; k < foot_joints_.size(); ++k) {
-      if (!planted_[k][t] || std::abs(det) < 1e-12) continue;
+      if (!planted_[k][t]) continue;
       const Vec3 f = clip_.joint(t, foot_joints_[k]);
       const ScreenPoint centre = project({f.x, 0, f.z});
       const double reach = radius_m * s + 1;  // the ellipse's semi-axes are at most radius * s
@@ -273,8 +291,8 @@ void StickFigureRenderer::draw(std::vector<uint8_t>& samples, int t) const {
       Canvas::range(centre.y - reach, centre.y + reach, ss, canvas.height, &y0, &y1);
       for (int j = y0; j <= y1; ++j)
         for (int i = x0; i <= x1; ++i) {
-          const double px = (i + 0.5) / ss - centre.x, py = (j + 0.5) / ss - centre.y;
-          const double gx = (d * px - b * py) / det, gz = (-c * px + a * py) / det;
+          const Vec3 g = groundPointOf((i + 0.5) / ss, (j + 0.5) / ss);
+          const double gx = g.x - f.x, gz = g.z - f.z;
           if (gx * gx + gz * gz <= radius_m * radius_m)
             samples[static_cast<size_t>(j) * canvas.width + i] = kContact;
         }

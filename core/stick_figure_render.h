@@ -10,13 +10,13 @@
 // camera. Orthographic rather than perspective: the framing is exact and a joint lands where a
 // simple affine formula says (projectJoint), which is what the tests check.
 //
-// Drawn per frame, back to front: ground grid on y = 0 (spacing 0.1 .. 10 m chosen from the
-// clip's extent), the root's ground trail over the whole clip, foot-contact markers (an ellipse
-// on the floor under a foot that is planted: within 3 cm of its lowest height and slower than
-// 0.3 m/s horizontally, as in core/foot_cleanup.h), then bones as thick segments and joints as
-// discs, depth-sorted (painter's algorithm), coloured per body part. Edges are anti-aliased by
-// supersampling: each pixel's samples pick a material and its coverage selects one of four
-// shades blended with the background, all from the fixed palette().
+// Drawn per frame, back to front: ground grid on y = 0 over the whole visible floor (spacing
+// 0.1 .. 10 m chosen from the clip's extent), the root's ground trail over the whole clip,
+// foot-contact markers (an ellipse on the floor under a foot that is planted: within 3 cm of its
+// lowest height and slower than 0.3 m/s horizontally, as in core/foot_cleanup.h), then bones as
+// thick segments and joints as discs, depth-sorted (painter's algorithm), coloured per body part.
+// Edges are anti-aliased by supersampling: each pixel's samples pick a material and its coverage
+// selects one of four shades blended with the background, all from the fixed palette().
 #pragma once
 
 #include <array>
@@ -63,6 +63,8 @@ class StickFigureRenderer {
   const StickFigureOptions& options() const { return options_; }
 
   ScreenPoint project(const Vec3& world) const;
+  // The point on the floor (y = 0) that pixel position (px, py) shows.
+  Vec3 groundPointOf(double px, double py) const;
   ScreenPoint projectJoint(int frame, int joint) const {
     return project(clip_.joint(frame, joint));
   }

@@ -24,6 +24,7 @@ const std::vector<const Command*> kCommands = {
     &kSpeciesConditionCommand,
     &kExportCommand,
     &kConvertCommand,
+    &kRenderCommand,
     &kTposeCommand,
     &kTrainCommand,
     &kGenerateCommand,

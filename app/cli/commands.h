@@ -25,6 +25,7 @@ extern const Command kSpeciesBuildCommand;
 extern const Command kSpeciesConditionCommand;
 extern const Command kExportCommand;
 extern const Command kConvertCommand;
+extern const Command kRenderCommand;
 extern const Command kTposeCommand;
 extern const Command kTrainCommand, kBenchTrainCommand;
 extern const Command kGenerateCommand, kEditCommand, kTransitionCommand, kBenchGenerateCommand;

@@ -181,3 +181,25 @@ TEST_CASE("gif frame delays are whole centiseconds without drift", "[gif]") {
   CHECK_THROWS_AS(gifFrameDelays(10, 60), std::invalid_argument);
   CHECK_THROWS_AS(gifFrameDelays(10, 0), std::invalid_argument);
 }
+
+TEST_CASE("gif writer stores only what changed between frames", "[gif]") {
+  GifAnimation a;
+  a.palette = distinctPalette(16);
+  const IndexedImage floor = noise(200, 150, 16, 5);
+  for (int f = 0; f < 6; ++f) {
+    IndexedImage img = floor;
+    for (int y = 40; y < 60; ++y)  // a small square moving right; frame 3 repeats frame 2
+      for (int x = 0; x < 20; ++x) img.at(10 + 30 * std::min(f, 2 + (f > 3)) + x, y) = 15;
+    a.frames.push_back(img);
+  }
+  const std::string cropped = encodeGif(a);
+  a.crop_to_changes = false;
+  const std::string full = encodeGif(a);
+  CHECK(cropped.size() * 3 < full.size());
+  for (const std::string* bytes : {&cropped, &full}) {
+    const test::DecodedGif g = test::decodeGif(*bytes);
+    REQUIRE(g.ok);
+    CHECK(g.frames == 6);
+    CHECK(mismatches(a, g) == 0);
+  }
+}
