@@ -45,6 +45,68 @@ int mismatches(const GifAnimation& a, const test::DecodedGif& g) {
   return bad;
 }
 
+// A strict LZW decoder of one image-data block (min code size byte, sub-blocks, terminator),
+// written from the GIF89a specification: unlike stb_image it insists that the end-of-information
+// code comes, at the width the specification dictates, right after the last pixel, and that
+// nothing follows it. Returns false on any deviation.
+bool strictLzwDecode(const std::string& data, size_t pixels, std::vector<uint8_t>* out) {
+  if (data.empty()) return false;
+  const int min_size = static_cast<uint8_t>(data[0]);
+  std::string bytes;
+  size_t pos = 1;
+  while (true) {
+    if (pos >= data.size()) return false;
+    const size_t n = static_cast<uint8_t>(data[pos++]);
+    if (n == 0) break;
+    if (pos + n > data.size()) return false;
+    bytes.append(data, pos, n);
+    pos += n;
+  }
+  if (pos != data.size()) return false;
+  const int clear = 1 << min_size, eoi = clear + 1;
+  std::vector<std::vector<uint8_t>> table;
+  auto reset = [&] {
+    table.assign(static_cast<size_t>(clear + 2), {});
+    for (int i = 0; i < clear; ++i) table[i] = {static_cast<uint8_t>(i)};
+  };
+  reset();
+  int width = min_size + 1, prev = -1;
+  size_t bit = 0;
+  out->clear();
+  while (true) {
+    if (bit + width > bytes.size() * 8) return false;
+    int code = 0;
+    for (int i = 0; i < width; ++i, ++bit)
+      code |= ((static_cast<uint8_t>(bytes[bit / 8]) >> (bit % 8)) & 1) << i;
+    if (code == clear) {
+      reset();
+      width = min_size + 1;
+      prev = -1;
+      continue;
+    }
+    if (code == eoi) break;
+    std::vector<uint8_t> entry;
+    if (code < static_cast<int>(table.size()) && !table[code].empty()) {
+      entry = table[code];
+    } else if (code == static_cast<int>(table.size()) && prev >= 0) {
+      entry = table[prev];
+      entry.push_back(table[prev][0]);
+    } else {
+      return false;
+    }
+    if (prev >= 0 && table.size() < 4096) {
+      std::vector<uint8_t> added = table[prev];
+      added.push_back(entry[0]);
+      table.push_back(added);
+      if (table.size() == (size_t{1} << width) && width < 12) ++width;
+    }
+    out->insert(out->end(), entry.begin(), entry.end());
+    prev = code;
+  }
+  // Only the padding bits of the last byte may follow the end code.
+  return out->size() == pixels && (bit + 7) / 8 == bytes.size();
+}
+
 }  // namespace
 
 TEST_CASE("gif writer round-trips indexed frames through stb_image", "[gif]") {
@@ -88,8 +150,9 @@ TEST_CASE("gif writer LZW survives table resets on big noisy frames", "[gif]") {
     a.frames.push_back(runs);
     a.frames.push_back(noise(311, 197, colours, 99));
     const std::string data = encodeGifImageData(a.frames[0].pixels, colours <= 4 ? 2 : 8);
-    // A 12-bit table holds 4096 codes; noise needs more bits than 4096 codes of 8 bits.
-    CHECK(data.size() > 4096);
+    // Codes are at most 12 bits, so more than 6144 bytes of data means more than 4096 codes:
+    // the table must have been reset at least once.
+    CHECK(data.size() > 4096 * 12 / 8);
     const test::DecodedGif g = test::decodeGif(encodeGif(a));
     REQUIRE(g.ok);
     CHECK(g.frames == 3);
@@ -201,5 +264,28 @@ TEST_CASE("gif writer stores only what changed between frames", "[gif]") {
     REQUIRE(g.ok);
     CHECK(g.frames == 6);
     CHECK(mismatches(a, g) == 0);
+  }
+}
+
+TEST_CASE("gif writer LZW code widths and end code follow the specification exactly", "[gif]") {
+  // Every length up to 1500 pixels crosses each code-width change (and the end code lands on
+  // each side of one); the long ones cross table resets.
+  for (int colours : {2, 4, 7, 16, 256}) {
+    const int min_size = colours <= 4 ? 2 : (colours <= 16 ? 4 : 8);
+    for (size_t n : {size_t{1}, size_t{2}, size_t{3}, size_t{50000}})
+      for (int kind = 0; kind < 2; ++kind) {
+        const IndexedImage img = noise(static_cast<int>(n), 1, kind ? 1 : colours, 11);
+        std::vector<uint8_t> back;
+        CHECK(strictLzwDecode(encodeGifImageData(img.pixels, min_size), n, &back));
+        CHECK(back == img.pixels);
+      }
+    const IndexedImage long_noise = noise(1500, 1, colours, 3);
+    int failures = 0;
+    for (size_t n = 1; n <= long_noise.pixels.size(); ++n) {
+      const std::vector<uint8_t> px(long_noise.pixels.begin(), long_noise.pixels.begin() + n);
+      std::vector<uint8_t> back;
+      failures += !strictLzwDecode(encodeGifImageData(px, min_size), n, &back) || back != px;
+    }
+    CHECK(failures == 0);
   }
 }
