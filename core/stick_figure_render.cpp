@@ -91,7 +91,21 @@ struct Canvas {
     const double dx = bx - ax, dy = by - ay, len2 = dx * dx + dy * dy, r2 = r * r;
     for (int j = y0; j <= y1; ++j) {
       const double py = (j + 0.5) / ss - ay;
-      for (int i = x0; i <= x1; ++i) {
+      // Only the part of the segment within r rows of this one can reach it: bound the row's
+      // x range by it (long diagonal grid lines would otherwise test their whole bounding box).
+      double t_lo = 0, t_hi = 1;
+      if (std::abs(dy) > 1e-12) {
+        const double t1 = (py - r) / dy, t2 = (py + r) / dy;
+        t_lo = std::max(0.0, std::min(t1, t2));
+        t_hi = std::min(1.0, std::max(t1, t2));
+        if (t_lo > t_hi) continue;
+      }
+      int i0, i1;
+      range(ax + std::min(t_lo * dx, t_hi * dx) - r, ax + std::max(t_lo * dx, t_hi * dx) + r, ss,
+            width, &i0, &i1);
+      i0 = std::max(i0, x0);
+      i1 = std::min(i1, x1);
+      for (int i = i0; i <= i1; ++i) {
         const double px = (i + 0.5) / ss - ax;
         const double u = len2 > 0 ? std::clamp((px * dx + py * dy) / len2, 0.0, 1.0) : 0.0;
         const double ex = px - u * dx, ey = py - u * dy;
