@@ -4,8 +4,10 @@
 #include <stdexcept>
 
 #include "core/clip_io.h"
+#include "core/gif_writer.h"
 #include "core/gltf_export.h"
 #include "core/resample.h"
+#include "core/stick_figure_render.h"
 
 namespace xmogen {
 
@@ -19,16 +21,18 @@ std::string lowerExtension(const std::filesystem::path& path) {
 
 bool isExportableExtension(const std::filesystem::path& path) {
   const std::string e = lowerExtension(path);
-  return e == ".glb" || e == ".bvh" || e == ".npy";
+  return e == ".glb" || e == ".bvh" || e == ".npy" || e == ".gif";
 }
 
-const char* exportableExtensionsText() { return ".npy, .glb or .bvh"; }
+const char* exportableExtensionsText() { return ".npy, .glb, .bvh or .gif"; }
 
 void exportClip(const std::filesystem::path& path, BodyPlan plan, const MotionClip& clip,
                 double clip_fps, const ClipExportOptions& options) {
   const std::string e = lowerExtension(path);
   if (options.fps < 0) throw std::invalid_argument("export: fps must be > 0");
-  const double fps = options.fps > 0 ? options.fps : (e == ".npy" ? clip_fps : 30.0);
+  // .npy and .gif keep the clip's rate by default: the dataset's, and 20 fps is the one rate a
+  // GIF's whole-centisecond delays give exactly.
+  const double fps = options.fps > 0 ? options.fps : (e == ".npy" || e == ".gif" ? clip_fps : 30.0);
   if (e == ".glb") {
     GltfExportOptions o;
     o.fps = fps;
@@ -42,9 +46,18 @@ void exportClip(const std::filesystem::path& path, BodyPlan plan, const MotionCl
     exportBvh(path, plan, clip, clip_fps, o);
   } else if (e == ".npy") {
     writeClipNpy(path, fps == clip_fps ? clip : resampleClip(clip, clip_fps, fps));
+  } else if (e == ".gif") {
+    if (fps > 50)
+      throw std::invalid_argument(path.string() +
+                                  ": a GIF plays at most 50 fps (whole-centisecond " +
+                                  "delays), got " + std::to_string(fps));
+    StickFigureOptions o;
+    o.fps = fps;
+    writeGif(path, renderStickFigureGif(fps == clip_fps ? clip : resampleClip(clip, clip_fps, fps),
+                                        plan, o));
   } else {
-    throw std::runtime_error(path.string() +
-                             ": cannot export to this file type (expected .glb, .bvh or .npy)");
+    throw std::runtime_error(path.string() + ": cannot export to this file type (expected " +
+                             exportableExtensionsText() + ")");
   }
 }
 

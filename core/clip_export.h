@@ -1,5 +1,6 @@
 // One entry for "write this clip as that file": picks the exporter from the file extension
-// (.glb -> gltf_export.h, .bvh -> bvh_export.h, .npy -> clip_io.h). Used by `xmogen export`,
+// (.glb -> gltf_export.h, .bvh -> bvh_export.h, .npy -> clip_io.h, .gif -> a stick-figure
+// preview, stick_figure_render.h). Used by `xmogen export`,
 // `xmogen convert` and the studio's Export panel, so that all of them write the same files.
 #pragma once
 
@@ -12,22 +13,22 @@
 namespace xmogen {
 
 struct ClipExportOptions {
-  // Export frame rate (.glb, .bvh, and .npy when it differs from the clip's). 0 = 30 for .glb
-  // and .bvh, the clip's own rate for .npy (datasets are 20 fps).
+  // Export frame rate (.glb, .bvh, and .npy/.gif when it differs from the clip's). 0 = 30 for
+  // .glb and .bvh, the clip's own rate for .npy (datasets are 20 fps) and .gif (at most 50).
   double fps = 0;
   std::string take_name;  // glTF animation name; empty = the output file's stem
   std::string rotation_order = "ZYX";
   BvhLengthUnit bvh_unit = BvhLengthUnit::kMetres;
 };
 
-// Throws std::runtime_error naming the path when the extension is not .glb, .bvh or .npy (or
+// Throws std::runtime_error naming the path when the extension is not one of those (or
 // when writing fails); std::invalid_argument for an empty clip or a bad option.
 void exportClip(const std::filesystem::path& path, BodyPlan plan, const MotionClip& clip,
                 double clip_fps, const ClipExportOptions& options = {});
 
 // True for the extensions exportClip writes.
 bool isExportableExtension(const std::filesystem::path& path);
-// Those extensions for a message: ".npy, .glb or .bvh".
+// Those extensions for a message: ".npy, .glb, .bvh or .gif".
 const char* exportableExtensionsText();
 
 }  // namespace xmogen

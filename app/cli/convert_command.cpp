@@ -57,7 +57,8 @@ int runConvert(const std::vector<std::string>& argv) {
   if (args.positionals().size() != 2) throw UsageError("expected IN and OUT files");
   const std::filesystem::path in = args.positionals()[0], out = args.positionals()[1];
   if (!isExportableExtension(out))
-    throw UsageError("OUT must end in .glb, .bvh or .npy, got '" + out.string() + "'");
+    throw UsageError(std::string("OUT must end in ") + exportableExtensionsText() + ", got '" +
+                     out.string() + "'");
   ClipExportOptions o;
   o.fps = args.getDouble("fps", 0);
   if (o.fps < 0 || o.fps > 1000) throw UsageError("--fps must be in (0, 1000]");

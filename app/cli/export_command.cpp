@@ -24,7 +24,7 @@ const char kUsage[] =
     "joint nodes, an armature skin, one animation) or BVH (.bvh), resampled to --fps.\n"
     "\n"
     "  --species NAME        species id from the species table; gives the body plan\n"
-    "  --out FILE            .glb or .bvh (.npy also accepted: a resampled copy)\n"
+    "  --out FILE            .glb or .bvh (.npy: a resampled copy; .gif: a stick-figure preview)\n"
     "  --fps N               export frame rate, e.g. 20, 24, 30, 60 (default 30)\n"
     "  --name TAKE           glTF animation name (default: the output file's stem)\n"
     "  --rotation-order XYZ  BVH channel order for every joint (default ZYX)\n"

@@ -16,7 +16,7 @@ namespace {
 
 std::string usage() {
   return std::string(
-             "usage: xmogen generate \"PROMPT\" --species NAME --out FILE.glb|FILE.bvh|FILE.npy\n"
+             "usage: xmogen generate \"PROMPT\" --species NAME --out FILE.glb|.bvh|.npy|.gif\n"
              "                       [--out FILE2 ...] [--frames N] [--seed S] [--variants K]\n"
              "                       [options]\n"
              "\n"

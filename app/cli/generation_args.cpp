@@ -33,7 +33,7 @@ const char kGenerationOptionsHelp[] =
     "  --temperature T      scale of the initial noise (default 1)\n"
     "  --no-cleanup         keep the raw generated feet (no foot-contact cleanup)\n"
     "  --threads N          LibTorch threads (default: all cores)\n"
-    "  --fps N              export frame rate (default 30 for .glb/.bvh, 20 for .npy)\n";
+    "  --fps N              export frame rate (default 30 for .glb/.bvh, 20 for .npy/.gif)\n";
 
 std::vector<std::filesystem::path> outputPaths(const Args& args) {
   const std::vector<std::string> given = args.getAll("out");

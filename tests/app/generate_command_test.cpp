@@ -11,9 +11,11 @@
 #include <sstream>
 #include <string>
 
+#include "core/atomic_file.h"
 #include "core/sha256.h"
 #include "core/species_table.h"
 #include "core/zoo_dataset.h"
+#include "gif_decode.h"
 #include "run_command.h"
 #include "test_paths.h"
 
@@ -81,14 +83,18 @@ TEST_CASE("generate cli: the same seed writes the same bytes; formats by extensi
   // Several --out: one generation written in each format, the same bytes as separate runs.
   // (Same file names in a sub-folder: a .glb names its animation after the file's stem.)
   fs::create_directories(dir / "multi");
-  const auto multi =
-      runCommand(base + (dir / "multi/a.npy").string() + " --out " +
-                 (dir / "multi/c.glb").string() + " --out " + (dir / "multi/d.bvh").string());
+  const auto multi = runCommand(
+      base + (dir / "multi/a.npy").string() + " --out " + (dir / "multi/c.glb").string() +
+      " --out " + (dir / "multi/d.bvh").string() + " --out " + (dir / "multi/p.gif").string());
   INFO(multi.output);
   REQUIRE(multi.exit_code == 0);
   CHECK(multi.output.find("generated 1 motion in") != std::string::npos);
   for (const char* name : {"a.npy", "c.glb", "d.bvh"})
     CHECK(xmogen::sha256File(dir / "multi" / name) == xmogen::sha256File(dir / name));
+  // The preview: one GIF frame per generated frame (20 fps, 5 cs each).
+  const xmogen::test::DecodedGif gif =
+      xmogen::test::decodeGif(xmogen::readFile(dir / "multi/p.gif"));
+  CHECK(gif.frames == 48);
   CHECK(runCommand(base + (dir / "n.npy").string() + " --out " + (dir / "n.npy").string())
             .exit_code == 2);
   CHECK_FALSE(fs::exists(dir / "n.npy"));
