@@ -44,7 +44,7 @@ for m in "${motions[@]}"; do
     exit 1
   }
   seconds=$(sed -n 's/^generated 1 motion in \([0-9.]*\) s$/\1/p' <<<"$log")
-  what=$(grep -o 'frames ([0-9.]* s) of .*' <<<"$log" | head -1)
+  what=$(grep -o '[0-9]* frames ([0-9.]* s) of [^ ]*' <<<"$log" | head -1)
   printf 'demo: "%s" -> %s, %s; generated in %s s\n' "$prompt" "$name" "$what" "$seconds"
   total=$(awk -v a="$total" -v b="$seconds" 'BEGIN { print a + b }')
 done
