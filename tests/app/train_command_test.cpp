@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <string>
 
+#include "core/atomic_file.h"
 #include "run_command.h"
 #include "test_paths.h"
 
@@ -70,7 +71,36 @@ TEST_CASE("train cli: a missing dataset or an unknown config exits 1 and writes 
   CHECK_FALSE(fs::exists(out));
   CHECK_FALSE(fs::exists(runs));
 }
-#else
+
+// Stages that need none of each other's parts may train at once into one bundle (the recipe of
+// the shipped model runs textenc beside ae): each re-reads the bundle under a lock when it writes,
+// so the one that finishes last keeps the other's part instead of writing back the empty bundle
+// it started from. Both runs train for a few seconds, so they overlap.
+TEST_CASE("train cli: two stages trained at once into one bundle keep both parts", "[cli][train]") {
+  const fs::path dir = scratch("parallel");
+  fs::create_directories(dir);
+  const std::string zoo = (dir / "zoo").string(), bundle = (dir / "model").string();
+  REQUIRE(
+      runCommand(xmogenExe() + " data synth --out " + zoo + " --clips 120 --seed 3").exit_code ==
+      0);
+  const std::string common = " --data " + zoo + " --out " + bundle + " --config tiny --threads 1";
+  const auto both =
+      runCommand("(" + xmogenExe() + " train cgae --steps 200" + common + " & " + xmogenExe() +
+                 " train ae --steps 60" + common + " & wait %1 && wait %2)");
+  INFO(both.output);
+  REQUIRE(both.exit_code == 0);
+  const std::string manifest = xmogen::readFile(fs::path(bundle) / "manifest.json");
+  CHECK(manifest.find("\"cgae.safetensors\"") != std::string::npos);
+  CHECK(manifest.find("\"ae.safetensors\"") != std::string::npos);
+  CHECK(fs::exists(fs::path(bundle) / "cgae.safetensors"));
+  CHECK(fs::exists(fs::path(bundle) / "ae.safetensors"));
+  // mcm, which needs ae, trains on the merged bundle.
+  CHECK(runCommand(xmogenExe() + " train mcm --steps 5" + common).exit_code == 0);
+  fs::remove_all(dir);
+}
+#endif
+
+#if !XMOGEN_HAVE_TORCH
 TEST_CASE("model verbs: a build without LibTorch says so and exits 1", "[cli][train]") {
   for (const char* verb :
        {" train ae --data /tmp --out /tmp/x", " generate hi --out /tmp/x.npy", " bench generate"}) {
