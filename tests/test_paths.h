@@ -35,4 +35,17 @@ inline std::filesystem::path freshTempPath(const std::string& name) {
   return p;
 }
 
+// A model bundle's temp path, freshTempPath(name), with its run folder PATH.runs removed too.
+inline std::filesystem::path freshBundlePath(const std::string& name) {
+  const std::filesystem::path p = freshTempPath(name);
+  std::filesystem::remove_all(p.string() + ".runs");
+  return p;
+}
+
+// Removes a bundle and its run folder.
+inline void removeBundle(const std::filesystem::path& bundle) {
+  std::filesystem::remove_all(bundle);
+  std::filesystem::remove_all(bundle.string() + ".runs");
+}
+
 }  // namespace xmogen::test

@@ -1,9 +1,10 @@
 // `make demo` as a new user runs it (issue 6): scripts/demo.sh with the shipped model writes a
 // .glb, .bvh, .npy and .gif per motion; each .glb passes the Khronos validator; each motion keeps
 // its species' bones (MME at most 0.02 m for a species of the table, 1.3 x that for the unseen
-// okapi, whose reference is the CGAE's typical okapi, the skeleton generation was given); and each
-// does what its prompt says: "turns left" turns left by at least 45 degrees, "jumps" leaves the
-// floor, "walks forward" travels forward more than 1 m.
+// okapi, whose reference is the CGAE's typical okapi: the skeleton generation was given; how far
+// that skeleton is from the measured okapi is the CGAE's error, reported in docs/RESULTS.md); and
+// each does what its prompt says: "turns left" turns left by at least 45 degrees, "jumps" leaves
+// the floor, "walks forward" travels forward more than 1 m.
 #include <cstdio>
 #include <filesystem>
 #include <string>

@@ -32,6 +32,7 @@
 #include "tests/models/checkpoint_kill.h"
 #include "tests/models/child_process.h"
 #include "tests/run_command.h"
+#include "tests/test_paths.h"
 
 using xmogen::test::checkpointStep;
 using xmogen::test::runUntilCheckpointThenKill;
@@ -96,18 +97,7 @@ const EvaluatorFixture& fixture() {
   return f;
 }
 
-fs::path freshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("xmogen_evaluator_" + name + "_" +
-                                                  std::to_string(static_cast<long>(::getpid())));
-  fs::remove_all(d);
-  fs::remove_all(d.string() + ".runs");
-  return d;
-}
-
-void removeBundle(const fs::path& b) {
-  fs::remove_all(b);
-  fs::remove_all(b.string() + ".runs");
-}
+fs::path freshDir(const std::string& name) { return test::freshBundlePath("evaluator_" + name); }
 
 std::vector<json> readLog(const fs::path& path) {
   std::vector<json> lines;
@@ -324,9 +314,9 @@ TEST_CASE("evaluator: a SIGKILLed `xmogen train evaluator` resumes to the same w
   CHECK(no_checkpoint.exit_code != 0);
   CHECK_THAT(no_checkpoint.output, Catch::Contains("no checkpoint to resume from"));
   CHECK_FALSE(fs::exists(none / "manifest.json"));
-  removeBundle(ref);
-  removeBundle(out);
-  removeBundle(none);
+  test::removeBundle(ref);
+  test::removeBundle(out);
+  test::removeBundle(none);
 }
 
 TEST_CASE("evaluator: a damaged bundle is refused naming the file or tensor", "[evaluator]") {
@@ -374,7 +364,7 @@ TEST_CASE("evaluator: a damaged bundle is refused naming the file or tensor", "[
   SECTION("no folder") {
     CHECK_THAT(openError(dir / "nope"), Catch::Contains("nope") && Catch::Contains("manifest"));
   }
-  removeBundle(dir);
+  test::removeBundle(dir);
 }
 
 }  // namespace xmogen

@@ -29,6 +29,7 @@
 #include "tests/models/checkpoint_kill.h"
 #include "tests/models/child_process.h"
 #include "tests/run_command.h"
+#include "tests/test_paths.h"
 
 using xmogen::test::checkpointStep;
 using xmogen::test::runUntilCheckpointThenKill;
@@ -39,18 +40,7 @@ using nlohmann::json;
 namespace xmogen {
 namespace {
 
-fs::path freshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() /
-                     ("xmogen_stage_" + name + "_" + std::to_string(static_cast<long>(::getpid())));
-  fs::remove_all(d);
-  fs::remove_all(d.string() + ".runs");
-  return d;
-}
-
-void removeBundle(const fs::path& b) {
-  fs::remove_all(b);
-  fs::remove_all(b.string() + ".runs");
-}
+fs::path freshDir(const std::string& name) { return test::freshBundlePath("stage_" + name); }
 
 std::string trainCommand(const std::string& stage, const fs::path& out, const std::string& extra) {
   return std::string(XMOGEN_XMOGEN_EXE) + " train " + stage + " --data " +
@@ -162,7 +152,7 @@ TEST_CASE("train pipeline: ae then mcm through the CLI give a bundle with both p
   CHECK_THAT(no_checkpoint.output, Catch::Contains("no checkpoint to resume from"));
   CHECK(folderHashes(out) == before);
   CHECK_FALSE(fs::exists(out.string() + ".runs/cgae"));
-  removeBundle(out);
+  test::removeBundle(out);
 }
 
 TEST_CASE("train pipeline: mcm without an ae part is refused and writes nothing",
@@ -190,7 +180,7 @@ TEST_CASE("train pipeline: the text encoder's and the CGAE's losses fall", "[sta
   CHECK(bundle.hasPart("textenc"));
   CHECK(bundle.hasPart("cgae"));
   CHECK(bundle.vocabulary().at("tokens").size() > 10);
-  removeBundle(out);
+  test::removeBundle(out);
 }
 
 TEST_CASE("train pipeline: the AE's loss falls by half", "[stage_training]") {
@@ -199,7 +189,7 @@ TEST_CASE("train pipeline: the AE's loss falls by half", "[stage_training]") {
   const auto [first, last] = firstAndLastLoss(r.run_dir / "log.jsonl");
   WARN("ae loss " << first << " -> " << last);
   CHECK(last < 0.5 * first);
-  removeBundle(out);
+  test::removeBundle(out);
 }
 
 TEST_CASE("train pipeline: a SIGKILLed `xmogen train ae` resumes to the same weights",
@@ -228,8 +218,8 @@ TEST_CASE("train pipeline: a SIGKILLed `xmogen train ae` resumes to the same wei
   const auto log = readLog(stageRunDir(out, "ae") / "log.jsonl");
   REQUIRE(log.size() == kSteps / 10);
   for (size_t i = 0; i < log.size(); ++i) CHECK(log[i].at("step") == int(10 * (i + 1)));
-  removeBundle(ref);
-  removeBundle(out);
+  test::removeBundle(ref);
+  test::removeBundle(out);
 }
 
 TEST_CASE("train pipeline: a SIGKILLed `xmogen train gen` resumes to the same weights",
@@ -261,9 +251,9 @@ TEST_CASE("train pipeline: a SIGKILLed `xmogen train gen` resumes to the same we
                                                     << " max weight difference " << diff);
     CHECK(diff <= 1e-6);
   }
-  removeBundle(base);
-  removeBundle(ref);
-  removeBundle(out);
+  test::removeBundle(base);
+  test::removeBundle(ref);
+  test::removeBundle(out);
 }
 
 TEST_CASE("train pipeline: the generator's flow loss falls by half", "[stage_training][gen]") {
@@ -293,7 +283,7 @@ TEST_CASE("train pipeline: the generator's flow loss falls by half", "[stage_tra
   const TensorMap shipped = bundle.tensors("gen");
   CHECK(maxDifference(shipped, ema) == 0);
   CHECK(maxDifference(shipped, live) > 0);
-  removeBundle(out);
+  test::removeBundle(out);
 }
 
 TEST_CASE("train pipeline: `train all` runs every stage in order into one bundle",
@@ -315,7 +305,7 @@ TEST_CASE("train pipeline: `train all` runs every stage in order into one bundle
   CHECK(r.output.find("train ae:") < r.output.find("train mcm:"));
   CHECK(r.output.find("train mcm:") < r.output.find("train gen:"));
   CHECK(r.output.find("train textenc:") < r.output.find("train gen:"));
-  removeBundle(out);
+  test::removeBundle(out);
 }
 
 }  // namespace xmogen

@@ -20,6 +20,7 @@
 #include "models/xmogen_model.h"
 #include "tests/models/ae_test_zoo.h"
 #include "tests/run_command.h"
+#include "tests/test_paths.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -27,22 +28,11 @@ using nlohmann::json;
 namespace xmogen {
 namespace {
 
-fs::path freshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("xmogen_variant_" + name + "_" +
-                                                  std::to_string(static_cast<long>(::getpid())));
-  fs::remove_all(d);
-  fs::remove_all(d.string() + ".runs");
-  return d;
-}
+fs::path freshDir(const std::string& name) { return test::freshBundlePath("variant_" + name); }
 
-void removeBundle(const fs::path& b) {
-  fs::remove_all(b);
-  fs::remove_all(b.string() + ".runs");
-}
-
-// A bundle of the tiny config with a placeholder tensor per part: enough for the plan, which
+// A bundle of the tiny config with a one-element tensor per part: enough for the plan, which
 // reads the config, the statistics and which parts exist.
-fs::path placeholderBundle(const std::string& name, const std::vector<std::string>& parts) {
+fs::path minimalBundle(const std::string& name, const std::vector<std::string>& parts) {
   const fs::path dir = freshDir(name);
   BundleWriter w(dir);
   w.setConfig(builtinModelConfig("tiny"));
@@ -88,7 +78,7 @@ fs::path trainBase(const std::string& name, int steps) {
 TEST_CASE("variant plan: the stages each shipped variant copies, trains and leaves out",
           "[variants]") {
   const fs::path from =
-      placeholderBundle("plan_from", {"textenc", "cgae", "ae", "mcm", "gen", "length"});
+      minimalBundle("plan_from", {"textenc", "cgae", "ae", "mcm", "gen", "length"});
   const fs::path out = freshDir("plan_out");
   struct Expected {
     const char* variant;
@@ -113,7 +103,7 @@ TEST_CASE("variant plan: the stages each shipped variant copies, trains and leav
     CHECK(plan.dropped == e.dropped);
   }
   // A part missing from --from is trained; so is everything that reads it.
-  const fs::path partial = placeholderBundle("plan_partial", {"textenc", "cgae", "mcm", "gen"});
+  const fs::path partial = minimalBundle("plan_partial", {"textenc", "cgae", "mcm", "gen"});
   const VariantPlan p = planVariantRun(variantRun("no_words", partial, out));
   CHECK(p.copied == Stages{"textenc", "cgae"});
   CHECK(p.retrained == Stages{"ae", "mcm", "gen"});
@@ -129,8 +119,8 @@ TEST_CASE("variant plan: the stages each shipped variant copies, trains and leav
   CHECK_THROWS_WITH(planVariantRun(variantRun("no_words", from, from)),
                     Catch::Contains("made with config 'tiny', not 'tiny+no_words'"));
   CHECK_FALSE(fs::exists(out));
-  removeBundle(from);
-  removeBundle(partial);
+  test::removeBundle(from);
+  test::removeBundle(partial);
 }
 
 TEST_CASE("variant run: `train all --variant no_words --from B` copies four parts, trains gen",
@@ -197,8 +187,8 @@ TEST_CASE("variant run: `train all --variant no_words --from B` copies four part
   CHECK(upstream.exit_code == 1);
   CHECK(upstream.output.find("needs the 'ae' part") != std::string::npos);
   CHECK_FALSE(fs::exists(again));
-  removeBundle(base);
-  removeBundle(out);
+  test::removeBundle(base);
+  test::removeBundle(out);
 }
 
 TEST_CASE("variant run: the MARDM-like baseline trains ae, mcm, gen from B and generates",
@@ -230,8 +220,8 @@ TEST_CASE("variant run: the MARDM-like baseline trains ae, mcm, gen from B and g
   REQUIRE(first.size() == 1);
   CHECK(first[0].clip.frames == 48);
   CHECK(first[0].clip.xyz == again[0].clip.xyz);
-  removeBundle(base);
-  removeBundle(out);
+  test::removeBundle(base);
+  test::removeBundle(out);
 }
 
 }  // namespace xmogen
