@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/median.h"
 #include "core/motion_metrics.h"
 #include "core/vec3.h"
 
@@ -14,12 +15,6 @@ namespace xmogen {
 namespace {
 
 constexpr int kEndFrames = 5;  // frames whose median heading stands for a clip's start or end
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 // facingHeading of every frame, unwrapped so that consecutive frames never differ by more than pi.
 std::vector<double> unwrappedHeadings(const MotionClip& clip) {
