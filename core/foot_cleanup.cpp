@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <vector>
 
 #include "core/ik.h"
+#include "core/motion_metrics.h"
 #include "core/zoo_common.h"
 
 namespace xmogen {
@@ -13,8 +13,9 @@ namespace xmogen {
 namespace {
 
 // One leg: the contact joint held on the ground, the two-bone chain that reaches it, and the
-// joint below the chain's end that moves rigidly with it (the toe, or the quadruped hind paw
-// below the hock), if any.
+// joint below the chain's end that moves rigidly with it (the human toe, the quadruped hind paw
+// below the hock), if any. A human foot is held by its toe: through heel-off the toe stays put
+// while the heel rises, so holding the ankle would drag the toe backward.
 struct Leg {
   int root, mid, end;  // two-bone chain root -> mid -> end
   int contact;         // the joint judged and locked
@@ -24,8 +25,8 @@ struct Leg {
 
 std::vector<Leg> legsOf(BodyPlan plan) {
   if (plan == BodyPlan::kBiped)
-    return {{kLeftHip, kLeftKnee, kLeftAnkle, kLeftAnkle, kLeftFoot},
-            {kRightHip, kRightKnee, kRightAnkle, kRightAnkle, kRightFoot}};
+    return {{kLeftHip, kLeftKnee, kLeftAnkle, kLeftFoot, kLeftFoot},
+            {kRightHip, kRightKnee, kRightAnkle, kRightFoot, kRightFoot}};
   return {{kLeftHip, kLeftKnee, kLeftAnkle, kLeftFoot, kLeftFoot},
           {kRightHip, kRightKnee, kRightAnkle, kRightFoot, kRightFoot},
           {kLeftShoulder, kLeftElbow, kLeftWrist, kLeftWrist, -1},
@@ -34,43 +35,159 @@ std::vector<Leg> legsOf(BodyPlan plan) {
 
 struct Segment {
   int first, last;  // inclusive frames
-  Vec3 lock;        // where the contact joint is held
+  Vec3 lock;        // where the contact joint stands: mean x/z of the segment
 };
 
-std::vector<Segment> contactSegments(const MotionClip& clip, int joint,
-                                     const FootCleanupOptions& o) {
-  double floor_y = std::numeric_limits<double>::infinity();
-  for (int t = 0; t < clip.frames; ++t) floor_y = std::min(floor_y, clip.joint(t, joint).y);
-  const double max_step = o.contact_speed_mps / kFps;
-  std::vector<bool> planted(clip.frames, false);
+double horizontalDistance(const Vec3& a, const Vec3& b) { return std::hypot(a.x - b.x, a.z - b.z); }
+
+// Horizontal speed of `joint` at each frame (m/s): displacement over the frames t-h..t+h,
+// clamped at the clip's ends.
+std::vector<double> horizontalSpeeds(const MotionClip& clip, int joint, int h) {
+  std::vector<double> v(clip.frames, 0.0);
   for (int t = 0; t < clip.frames; ++t) {
-    const Vec3 p = clip.joint(t, joint);
-    const Vec3 q = clip.joint(t > 0 ? t - 1 : std::min(1, clip.frames - 1), joint);
-    planted[t] = p.y - floor_y < o.contact_height_m && std::hypot(p.x - q.x, p.z - q.z) < max_step;
+    const int a = std::max(0, t - h), b = std::min(clip.frames - 1, t + h);
+    if (b > a)
+      v[t] = horizontalDistance(clip.joint(b, joint), clip.joint(a, joint)) * kFps / (b - a);
   }
-  std::vector<Segment> out;
-  for (int t = 0; t < clip.frames;) {
+  return v;
+}
+
+// Runs of planted frames, runs shorter than `min_run` dropped.
+std::vector<std::pair<int, int>> plantedRuns(const std::vector<bool>& planted, int min_run) {
+  std::vector<std::pair<int, int>> runs;
+  const int n = static_cast<int>(planted.size());
+  for (int t = 0; t < n;) {
     if (!planted[t]) {
       ++t;
       continue;
     }
     int e = t;
-    while (e + 1 < clip.frames && planted[e + 1]) ++e;
-    if (e - t + 1 >= o.min_contact_frames) {
-      Vec3 sum{};
-      for (int k = t; k <= e; ++k) sum += clip.joint(k, joint);
-      out.push_back({t, e, sum / (e - t + 1)});
-    }
+    while (e + 1 < n && planted[e + 1]) ++e;
+    if (e - t + 1 >= min_run) runs.push_back({t, e});
     t = e + 1;
+  }
+  return runs;
+}
+
+std::vector<Segment> contactSegments(const MotionClip& clip, int joint, double floor_y,
+                                     double scale, const std::vector<double>& body_speed,
+                                     const FootCleanupOptions& o) {
+  const std::vector<double> speed = horizontalSpeeds(clip, joint, 1);
+  // Hysteresis: a swing starts when the foot moves clearly faster than a stance foot can jitter
+  // (swing_speed_share of the body's speed) and lasts until it is back below the stance limit,
+  // so a noisy stance is not cut into pieces and a swing is not cut at its slow ends.
+  std::vector<bool> planted(clip.frames, false);
+  bool swinging = false;
+  for (int t = 0; t < clip.frames; ++t) {
+    const double stance_limit = std::max(o.still_speed * scale, o.body_speed_share * body_speed[t]);
+    const double swing_limit =
+        std::max(2.0 * o.still_speed * scale, o.swing_speed_share * body_speed[t]);
+    if (swinging ? speed[t] < stance_limit : speed[t] > swing_limit) swinging = !swinging;
+    planted[t] = !swinging && clip.joint(t, joint).y - floor_y < o.contact_height * scale;
+  }
+  // Two contacts a few frames apart where the foot did not go anywhere are one contact broken by
+  // noise; a small animal's real swing is as short, but it moves the foot.
+  std::vector<std::pair<int, int>> runs;
+  for (const auto& run : plantedRuns(planted, o.min_contact_frames)) {
+    if (!runs.empty() && run.first - runs.back().second - 1 <= o.max_gap_frames &&
+        horizontalDistance(clip.joint(run.first, joint), clip.joint(runs.back().second, joint)) <
+            o.same_place * scale)
+      runs.back().second = run.second;
+    else
+      runs.push_back(run);
+  }
+  std::vector<Segment> out;
+  for (const auto& [first, last] : runs) {
+    double x = 0, z = 0;
+    for (int k = first; k <= last; ++k) {
+      x += clip.joint(k, joint).x;
+      z += clip.joint(k, joint).z;
+    }
+    const double n = last - first + 1;
+    out.push_back({first, last, Vec3{x / n, floor_y, z / n}});
   }
   return out;
 }
 
-// Weight of the lock at frame t: 1 inside the segment, easing to 0 over `blend` frames outside.
-double lockWeight(const Segment& s, int t, int blend) {
-  if (t >= s.first && t <= s.last) return 1.0;
-  const int gap = t < s.first ? s.first - t : t - s.last;
-  return gap > blend ? 0.0 : smoothstep(1.0 - double(gap) / (blend + 1));
+// The move of the contact joint at every frame: onto the lock inside a contact; between two
+// contacts the move needed at the end of one eases into the move needed at the start of the next
+// (the swing keeps its own shape, shifted); before the first and after the last contact the move
+// fades out over `blend` frames.
+// A move is at most `max_shift` horizontally: where the generated foot drifts farther than that
+// from its lock, the leg could only reach by stretching, so the foot is let slide instead.
+std::vector<Vec3> contactCorrections(const MotionClip& clip, int joint,
+                                     const std::vector<Segment>& segments, int blend,
+                                     double max_shift) {
+  std::vector<Vec3> c(clip.frames, Vec3{});
+  if (segments.empty()) return c;
+  auto moveAt = [&](const Segment& s, int t) {
+    Vec3 m = s.lock - clip.joint(t, joint);
+    // Only sideways: a planted foot keeps its own height (lifted out of the floor below), so a
+    // foot still settling when the contact starts is not snapped down, nor a swing pulled down
+    // by the interpolation toward it.
+    m.y = 0;
+    const double h = std::hypot(m.x, m.z);
+    if (h > max_shift) {
+      m.x *= max_shift / h;
+      m.z *= max_shift / h;
+    }
+    return m;
+  };
+  for (size_t k = 0; k < segments.size(); ++k) {
+    const Segment& s = segments[k];
+    for (int t = s.first; t <= s.last; ++t) c[t] = moveAt(s, t);
+    if (k + 1 < segments.size()) {
+      const Segment& next = segments[k + 1];
+      const Vec3 from = moveAt(s, s.last), to = moveAt(next, next.first);
+      const int span = next.first - s.last;
+      for (int t = s.last + 1; t < next.first; ++t)
+        c[t] = from + (to - from) * smoothstep(double(t - s.last) / span);
+    }
+  }
+  const Segment& first = segments.front();
+  const Segment& last = segments.back();
+  for (int t = first.first - 1; t >= 0 && first.first - t <= blend; --t)
+    c[t] = moveAt(first, first.first) * smoothstep(1.0 - double(first.first - t) / (blend + 1));
+  for (int t = last.last + 1; t < clip.frames && t - last.last <= blend; ++t)
+    c[t] = moveAt(last, last.last) * smoothstep(1.0 - double(t - last.last) / (blend + 1));
+  return c;
+}
+
+// The lowest the contact joint may be at every frame: its floor, and between two contacts an arc
+// that clears the floor. A generated swing is blurred toward the ground (the model averages over
+// the phase of a few-frame swing), so a foot can glide between two footfalls at walking speed a
+// centimetre above the floor: that is a dragging foot, however well the footfalls are planted.
+// The arc rises and falls steeply (sqrt of a sine), as the zoo's swings and real ones do, to
+// `lift` x pelvis height for a step of at least `full_step` x pelvis height, less for a shorter
+// shuffle. It is only a floor: a foot the model lifts higher keeps its own path.
+std::vector<double> lowestHeights(const MotionClip& clip, int joint,
+                                  const std::vector<Segment>& segments, double floor_y,
+                                  double scale, const FootCleanupOptions& o) {
+  std::vector<double> low(clip.frames, floor_y);
+  // The swings: between two contacts, and from the first frame / to the last one when the foot
+  // stands on the floor there but not long enough to count as a contact (a clip cut mid-stride).
+  struct Swing {
+    int from, to;     // the frames on the floor before and after
+    Vec3 start, end;  // where the foot leaves and lands
+  };
+  std::vector<Swing> swings;
+  auto onFloor = [&](int t) { return clip.joint(t, joint).y - floor_y < o.contact_height * scale; };
+  if (!segments.empty() && segments.front().first > 1 && onFloor(0))
+    swings.push_back({0, segments.front().first, clip.joint(0, joint), segments.front().lock});
+  for (size_t k = 0; k + 1 < segments.size(); ++k)
+    swings.push_back(
+        {segments[k].last, segments[k + 1].first, segments[k].lock, segments[k + 1].lock});
+  const int end = clip.frames - 1;
+  if (!segments.empty() && segments.back().last < end - 1 && onFloor(end))
+    swings.push_back({segments.back().last, end, segments.back().lock, clip.joint(end, joint)});
+  for (const Swing& w : swings) {
+    const double step = horizontalDistance(w.start, w.end);
+    const double lift = o.swing_lift * scale * std::min(1.0, step / (o.full_step * scale));
+    const int span = w.to - w.from;
+    for (int t = w.from + 1; t < w.to; ++t)
+      low[t] = floor_y + lift * std::sqrt(std::sin(kPi * double(t - w.from) / span));
+  }
+  return low;
 }
 
 }  // namespace
@@ -79,32 +196,33 @@ MotionClip cleanFootContacts(const MotionClip& clip, BodyPlan plan, const FootCl
                              FootCleanupReport* report) {
   MotionClip out = clip;
   FootCleanupReport rep;
+  if (clip.frames < 2) {
+    if (report) *report = rep;
+    return out;
+  }
+  // The clip's own body sets the scale and each contact joint's floor (its standing height: 0 for
+  // a paw or toe, the ankle's height for a human ankle).
+  const auto rest = restPose(plan, meanBoneLengths(clip));
+  const double scale = std::max(rest[kPelvis].y, 1e-3);
+  const std::vector<double> body_speed = horizontalSpeeds(clip, kPelvis, 2);
   for (const Leg& leg : legsOf(plan)) {
-    const std::vector<Segment> segments = contactSegments(clip, leg.contact, o);
+    const double floor_y = rest[leg.contact].y;
+    const std::vector<Segment> segments =
+        contactSegments(clip, leg.contact, floor_y, scale, body_speed, o);
     rep.contacts += static_cast<int>(segments.size());
+    const double leg_length =
+        (rest[leg.mid] - rest[leg.root]).norm() + (rest[leg.end] - rest[leg.mid]).norm();
+    const std::vector<Vec3> moves =
+        contactCorrections(clip, leg.contact, segments, o.blend_frames, o.max_shift * leg_length);
+    const std::vector<double> lowest =
+        lowestHeights(clip, leg.contact, segments, floor_y, scale, o);
     for (int t = 0; t < clip.frames; ++t) {
-      // The strongest lock acting on this frame (segments are separated, so at most two overlap
-      // in their blend windows; the nearer one wins).
-      const Segment* best = nullptr;
-      double w = 0;
-      for (const Segment& s : segments) {
-        const double ws = lockWeight(s, t, o.blend_frames);
-        if (ws > w) {
-          w = ws;
-          best = &s;
-        }
-      }
-      if (!best) continue;
       const Vec3 root = clip.joint(t, leg.root), mid = clip.joint(t, leg.mid),
                  end = clip.joint(t, leg.end), contact = clip.joint(t, leg.contact);
-      // Skating is horizontal: only x and z are held, the height stays the clip's own (so a heel
-      // rising at toe-off is not pushed into the floor). Inside the contact the foot sits on the
-      // lock; outside, the correction it needed at the nearer end of the contact fades out, so a
-      // swinging foot keeps its own motion instead of being pulled back.
-      const int edge = t < best->first ? best->first : (t > best->last ? best->last : t);
-      const Vec3 at_edge = clip.joint(edge, leg.contact);
-      const Vec3 correction{best->lock.x - at_edge.x, 0, best->lock.z - at_edge.z};
-      const Vec3 contact_target = contact + correction * w;
+      Vec3 contact_target = contact + moves[t];
+      // A foot never goes through the floor, and clears it between footfalls.
+      contact_target.y = std::max(contact_target.y, lowest[t]);
+      if ((contact_target - contact).norm() < 1e-7) continue;
       // The chain end keeps its offset to the contact joint (the hind metatarsus), so its target
       // moves with the contact.
       const Vec3 end_target = end + (contact_target - contact);
@@ -113,6 +231,7 @@ MotionClip cleanFootContacts(const MotionClip& clip, BodyPlan plan, const FootCl
       const Vec3 pole = (mid - root) - axis * dot(mid - root, axis);
       const TwoBoneResult r = solveTwoBone(root, (mid - root).norm(), (end - mid).norm(),
                                            end_target, pole.norm() > 1e-9 ? pole : Vec3{0, 0, 1});
+      rep.unreachable_frames += !r.reached;
       const Vec3 shift = r.end - end;
       out.setJoint(t, leg.mid, r.mid);
       out.setJoint(t, leg.end, r.end);

@@ -1,7 +1,15 @@
-// Foot-contact cleanup for generated motion (DESIGN §4 Inference; on by default in the CLI):
-// detect where a foot is planted, hold it still there (horizontally) with two-bone IK on its leg,
-// and blend in and out at the ends of each contact. The root and everything above the legs stay
-// untouched, bone lengths are kept exactly.
+// Foot planting for generated motion (DESIGN §4 Inference; on by default in the CLI): find where
+// each foot stands, hold it still on the floor there with two-bone IK on its leg, and carry the
+// correction smoothly through the swing to the next footfall, so nothing pops. The root and
+// everything above the legs stay untouched; bone lengths are kept exactly.
+//
+// Why the detector is relative: a generated stance foot is never still. Its decoded position
+// jitters by a centimetre or two per frame (0.3-1.5 m/s at 20 fps) while a swinging foot moves
+// at two to three times the body's speed, so a fixed speed threshold either misses every stance
+// or takes swings for stances. A foot is planted while it is near the floor and slower than both
+// an absolute floor speed and a share of the body's own speed; thresholds scale with the pelvis
+// height, like the skating metric's (core/motion_metrics.h), so a cat and an elephant are judged
+// alike. Between two footfalls the foot clears the floor (see lowestHeights in the .cpp).
 #pragma once
 
 #include "core/motion_clip.h"
@@ -10,19 +18,26 @@
 namespace xmogen {
 
 struct FootCleanupOptions {
-  // A foot is planted while it stays within this height of its own lowest point in the clip...
-  double contact_height_m = 0.03;
-  // ...and moves horizontally slower than this (skating generated feet drift slowly; swinging
-  // feet move at walking speed or more).
-  double contact_speed_mps = 0.3;
-  int min_contact_frames = 3;  // shorter touches are left alone
-  int blend_frames = 3;        // frames over which the lock fades in and out
+  // Lengths and speeds are for a body whose pelvis stands 1 m high; they scale with the clip's
+  // own pelvis height (restPose of its mean bones).
+  double contact_height = 0.05;    // above the joint's standing height, x pelvis height
+  double still_speed = 0.35;       // slower than this is planted (x pelvis height per second)...
+  double body_speed_share = 0.8;   // ...or slower than this share of the body's own speed;
+  double swing_speed_share = 1.6;  // a swing starts above this share of it (and twice still_speed)
+  int min_contact_frames = 3;      // shorter touches are left alone
+  int max_gap_frames = 2;          // a contact broken for at most this many frames...
+  double same_place = 0.05;        // ...with the foot back within this (x pelvis height) is one
+  int blend_frames = 3;            // frames over which the first / last lock fades in / out
+  double max_shift = 0.3;          // a foot is moved at most this x its leg's length sideways
+  double swing_lift = 0.08;        // a swing between two contacts clears the floor by this...
+  double full_step = 0.15;         // ...when the foot moves this far; a shorter step lifts less
 };
 
 struct FootCleanupReport {
   int contacts = 0;             // planted segments locked
   double max_foot_shift_m = 0;  // largest distance a foot joint was moved
   double max_root_shift_m = 0;  // always 0: the root is never moved
+  int unreachable_frames = 0;   // frames where a leg could not reach its target (kept short)
 };
 
 MotionClip cleanFootContacts(const MotionClip& clip, BodyPlan plan,

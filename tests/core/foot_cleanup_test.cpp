@@ -2,6 +2,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "core/ik.h"
+#include "core/motion_metrics.h"
 #include "core/motion_quality.h"
 #include "core/species_table.h"
 #include "core/zoo.h"
@@ -10,18 +12,72 @@ using namespace xmogen;
 
 namespace {
 
-// A zoo walk with the whole body drifting sideways by `drift_m` per frame: planted feet now skate
-// the way a generated clip's feet can, while the walk itself is intact.
-MotionClip skatingWalk(const Species& s, double drift_m) {
+MotionClip zooWalk(const Species& s) {
   ActionSpec walk;
   walk.kind = ActionKind::kWalk;
   walk.duration_s = 5;
   walk.speed_mps = s.gait.walk_speed_mps;
   Rng rng(3);
-  MotionClip c = synthesizeMotion(s, {walk}, rng);
+  return synthesizeMotion(s, {walk}, rng);
+}
+
+// A zoo walk with the whole body drifting sideways by `drift_m` per frame: planted feet now skate
+// the way a generated clip's feet can, while the walk itself is intact.
+MotionClip skatingWalk(const Species& s, double drift_m) {
+  MotionClip c = zooWalk(s);
   for (int t = 0; t < c.frames; ++t)
     for (int j = 0; j < kNumJoints; ++j) c.setJoint(t, j, c.joint(t, j) + Vec3{drift_m * t, 0, 0});
   return c;
+}
+
+// A zoo walk whose every frame is shifted rigidly by a random offset (horizontal +-`jitter` x the
+// pelvis height, vertical half that): the frame-to-frame noise of a decoded generated clip, bones
+// intact.
+MotionClip jitteringWalk(const Species& s, double jitter) {
+  MotionClip c = zooWalk(s);
+  const double jitter_m = jitter * restPose(s.plan, s.bones)[kPelvis].y;
+  Rng rng(11);
+  for (int t = 0; t < c.frames; ++t) {
+    const Vec3 d{jitter_m * (2 * rng.uniform() - 1), 0.5 * jitter_m * (2 * rng.uniform() - 1),
+                 jitter_m * (2 * rng.uniform() - 1)};
+    for (int j = 0; j < kNumJoints; ++j) c.setJoint(t, j, c.joint(t, j) + d);
+  }
+  return c;
+}
+
+// A quadruped zoo walk whose paws are pulled down onto the floor in every frame (two-bone IK, so
+// bones keep their lengths): the swings now drag along the ground, as a blurred generated swing
+// does.
+MotionClip draggingWalk(const Species& s) {
+  MotionClip c = zooWalk(s);
+  struct Chain {
+    int root, mid, end, paw;
+  };
+  const Chain chains[] = {{kLeftHip, kLeftKnee, kLeftAnkle, kLeftFoot},
+                          {kRightHip, kRightKnee, kRightAnkle, kRightFoot},
+                          {kLeftShoulder, kLeftElbow, kLeftWrist, kLeftWrist},
+                          {kRightShoulder, kRightElbow, kRightWrist, kRightWrist}};
+  for (int t = 0; t < c.frames; ++t)
+    for (const Chain& k : chains) {
+      const Vec3 root = c.joint(t, k.root), mid = c.joint(t, k.mid), end = c.joint(t, k.end);
+      const Vec3 down{0, -c.joint(t, k.paw).y, 0};
+      const Vec3 axis = (end - root).normalized();
+      const Vec3 pole = (mid - root) - axis * dot(mid - root, axis);
+      const TwoBoneResult r =
+          solveTwoBone(root, (mid - root).norm(), (end - mid).norm(), end + down, pole);
+      const Vec3 shift = r.end - end;
+      c.setJoint(t, k.mid, r.mid);
+      c.setJoint(t, k.end, r.end);
+      if (k.paw != k.end) c.setJoint(t, k.paw, c.joint(t, k.paw) + shift);
+    }
+  return c;
+}
+
+double maxRootShift(const MotionClip& a, const MotionClip& b) {
+  double shift = 0;
+  for (int t = 0; t < a.frames; ++t)
+    shift = std::max(shift, (a.joint(t, kPelvis) - b.joint(t, kPelvis)).norm());
+  return shift;
 }
 
 }  // namespace
@@ -39,11 +95,7 @@ TEST_CASE("foot cleanup lowers skating without moving the root or changing bones
             << before.skating_share << " -> " << after.skating_share);
     CHECK(rep.contacts >= 4);
     CHECK(after.mean_contact_slide_m < 0.5 * before.mean_contact_slide_m);
-    double root_shift = 0;
-    for (int t = 0; t < clean.frames; ++t)
-      root_shift =
-          std::max(root_shift, (clean.joint(t, kPelvis) - skating.joint(t, kPelvis)).norm());
-    CHECK(root_shift < 0.02);
+    CHECK(maxRootShift(clean, skating) == 0);
     CHECK(after.max_bone_std_m < 1e-4);
     CHECK(after.max_penetration_m < 0.01);
     // Only legs move.
@@ -53,11 +105,83 @@ TEST_CASE("foot cleanup lowers skating without moving the root or changing bones
   }
 }
 
+TEST_CASE("foot cleanup plants jittering feet: the evaluation's skating falls", "[cleanup]") {
+  // 1.5 cm of frame-to-frame noise for a 1 m pelvis is what the decoded generated clips show
+  // (0.3-1.5 m/s of stance-foot speed at 20 fps).
+  for (const char* id : {"human_adult_woman", "dog_labrador", "horse", "domestic_cat"}) {
+    const Species& s = builtinSpecies().at(id);
+    const MotionClip clean_walk = zooWalk(s);
+    const MotionClip noisy = jitteringWalk(s, 0.015);
+    FootCleanupReport rep;
+    const MotionClip fixed = cleanFootContacts(noisy, s.plan, {}, &rep);
+    const FootSkating zoo = footSkating(clean_walk, s.plan), before = footSkating(noisy, s.plan),
+                      after = footSkating(fixed, s.plan);
+    INFO(id << ": contacts " << rep.contacts << ", skating " << zoo.mean_contact_speed_mps
+            << " (zoo) / " << before.mean_contact_speed_mps << " (noisy) -> "
+            << after.mean_contact_speed_mps << " m/s, share " << before.skating_share << " -> "
+            << after.skating_share << ", max foot shift " << rep.max_foot_shift_m);
+    CHECK(before.mean_contact_speed_mps > 0.1);
+    CHECK(after.mean_contact_speed_mps < 0.35 * before.mean_contact_speed_mps);
+    CHECK(maxRootShift(fixed, noisy) == 0);
+    CHECK(measureMotionQuality(fixed, footJoints(s.plan)).max_bone_std_m < 1e-4);
+    // Feet are put on the floor, never under it.
+    CHECK(floorPenetration(fixed) <= floorPenetration(noisy) + 1e-9);
+  }
+}
+
+TEST_CASE("foot cleanup lifts dragging swings off the floor", "[cleanup]") {
+  for (const char* id : {"dog_labrador", "horse", "tiger"}) {
+    const Species& s = builtinSpecies().at(id);
+    const MotionClip walk = zooWalk(s);
+    const MotionClip dragging = draggingWalk(s);
+    FootCleanupReport rep;
+    const MotionClip fixed = cleanFootContacts(dragging, s.plan, {}, &rep);
+    const FootSkating zoo = footSkating(walk, s.plan), before = footSkating(dragging, s.plan),
+                      after = footSkating(fixed, s.plan);
+    INFO(id << ": contacts " << rep.contacts << ", skating " << zoo.mean_contact_speed_mps
+            << " (zoo) / " << before.mean_contact_speed_mps << " (dragging) -> "
+            << after.mean_contact_speed_mps << " m/s");
+    CHECK(before.mean_contact_speed_mps > 0.3);
+    // Within the 1.5 x of the zoo's own walk the evaluation asks of generated motion, plus the
+    // metric's resolution for a foot that lands (one frame pair at the end of a swing).
+    CHECK(after.mean_contact_speed_mps < 1.5 * zoo.mean_contact_speed_mps + 0.1);
+    CHECK(maxRootShift(fixed, dragging) == 0);
+    CHECK(measureMotionQuality(fixed, footJoints(s.plan)).max_bone_std_m < 1e-4);
+  }
+}
+
 TEST_CASE("foot cleanup leaves clean motion almost unchanged", "[cleanup]") {
-  const Species& s = builtinSpecies().at("human_adult_man");
-  const MotionClip walk = skatingWalk(s, 0.0);
+  for (const char* id : {"human_adult_man", "dog_labrador"}) {
+    const Species& s = builtinSpecies().at(id);
+    const MotionClip walk = zooWalk(s);
+    const MotionClip out = cleanFootContacts(walk, s.plan);
+    // The zoo's planted feet already stand still on the floor: the lock moves them sideways by at
+    // most their tiny sway. Its swings may be lifted a little to the cleanup's clearance arc
+    // (8% of the pelvis height), never lowered.
+    double sideways = 0, lowered = 0, raised = 0;
+    for (int t = 0; t < walk.frames; ++t)
+      for (int j = 0; j < kNumJoints; ++j) {
+        const Vec3 d = out.joint(t, j) - walk.joint(t, j);
+        sideways = std::max(sideways, std::hypot(d.x, d.z));
+        if (j == kLeftFoot || j == kRightFoot || j == kLeftWrist || j == kRightWrist) {
+          lowered = std::max(lowered, -d.y);
+          raised = std::max(raised, d.y);
+        }
+      }
+    INFO(id << ": sideways " << sideways << " m, feet lowered " << lowered << ", raised "
+            << raised);
+    CHECK(sideways < 0.03);
+    CHECK(lowered < 0.005);
+    CHECK(raised < 0.08 * restPose(s.plan, s.bones)[kPelvis].y);
+  }
+}
+
+TEST_CASE("foot cleanup of a clip too short to judge returns it unchanged", "[cleanup]") {
+  const Species& s = builtinSpecies().at("dog_labrador");
+  MotionClip one(1);
+  one.setFrame(0, restPose(s.plan, s.bones));
   FootCleanupReport rep;
-  cleanFootContacts(walk, s.plan, {}, &rep);
-  // The zoo's planted feet already stand still; the lock moves them by at most their tiny sway.
-  CHECK(rep.max_foot_shift_m < 0.02);
+  const MotionClip out = cleanFootContacts(one, s.plan, {}, &rep);
+  CHECK(out.xyz == one.xyz);
+  CHECK(rep.contacts == 0);
 }
