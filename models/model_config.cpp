@@ -127,7 +127,7 @@ ModelConfig parseModelConfig(const std::string& text, const std::string& where) 
     Section s(doc, "ae", f);
     s.positive("width", &c.ae.width).positive("latent", &c.ae.latent);
     s.positive("res_blocks", &c.ae.res_blocks).positive("dilation_growth", &c.ae.dilation_growth);
-    s.nonNegative("morph_weight", &c.ae.morph_weight);
+    s.nonNegative("morph_weight", &c.ae.morph_weight).nonNegative("foot_weight", &c.ae.foot_weight);
     s.oneOf("recon_weighting", &c.ae.recon_weighting, {"uniform", "group_balanced"});
     s.oneOf("bottleneck", &c.ae.bottleneck, {"none", "vq", "fsq", "rvq"});
     s.positive("codebook_size", &c.ae.codebook_size).positive("rvq_levels", &c.ae.rvq_levels);
@@ -219,6 +219,7 @@ std::string modelConfigJson(const ModelConfig& c) {
                  {"res_blocks", c.ae.res_blocks},
                  {"dilation_growth", c.ae.dilation_growth},
                  {"morph_weight", c.ae.morph_weight},
+                 {"foot_weight", c.ae.foot_weight},
                  {"recon_weighting", c.ae.recon_weighting},
                  {"bottleneck", c.ae.bottleneck},
                  {"codebook_size", c.ae.codebook_size},

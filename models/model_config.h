@@ -35,6 +35,8 @@ struct MotionAeConfig {
   int res_blocks = 2;  // dilated residual blocks per stage
   int dilation_growth = 3;
   double morph_weight = 0.5;  // lambda of the bone-length loss
+  // lambda of the foot-contact loss (models/motion_ae.h footContactLoss); 0 = the paper's AE.
+  double foot_weight = 0;
   // "uniform": plain MSE over the 76 features (the paper's loss); "group_balanced": each of the
   // four feature groups gets a quarter of the loss (root yaw and velocity are otherwise learned
   // last: see models/motion_ae.h).

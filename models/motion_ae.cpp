@@ -4,7 +4,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/motion_clip.h"
 #include "core/motion_features.h"
+#include "core/skeleton.h"
 
 namespace xmogen {
 
@@ -137,6 +139,12 @@ AeOutput MotionAeImpl::forward(const torch::Tensor& x) {
   out.recon = ((out.x_hat - x).pow(2) * recon_weight_).mean();
   out.morph = morphLoss(decoder_features_, out.x_hat, x);
   out.loss = out.recon + config_.morph_weight * out.morph + out.commitment;
+  if (config_.foot_weight > 0) {
+    out.foot = footContactLoss(decoder_features_, out.x_hat, x);
+    out.loss = out.loss + config_.foot_weight * out.foot;
+  } else {
+    out.foot = torch::zeros({}, out.recon.options());
+  }
   return out;
 }
 
@@ -147,6 +155,39 @@ torch::Tensor morphLoss(const FeatureDecoder& decoder, const torch::Tensor& a,
   // the cumulative sums that would couple every frame's gradient to all earlier frames.
   const torch::Tensor diff = featureBoneLengths(decoder, a) - featureBoneLengths(decoder, b);
   return diff.pow(2).sum(-1).mean();
+}
+
+torch::Tensor footContactLoss(const FeatureDecoder& decoder, const torch::Tensor& x_hat,
+                              const torch::Tensor& x) {
+  using torch::indexing::None;
+  using torch::indexing::Slice;
+  if (x.size(1) < 2) return torch::zeros({}, x_hat.options());
+  // The joints a body stands on in either plan: ankles and feet (human heel and toe; quadruped
+  // hock and hind paw), wrists (quadruped fore paw; a human's hands are seldom low and still).
+  static const std::vector<int64_t> kStanding{kLeftAnkle, kRightAnkle, kLeftFoot,
+                                              kRightFoot, kLeftWrist,  kRightWrist};
+  const torch::Tensor joints = torch::tensor(kStanding, torch::kLong).to(x.device());
+  torch::Tensor truth;
+  {
+    torch::NoGradGuard no_grad;
+    truth = decoder.positions(x).index_select(2, joints);  // (B, T, J, 3)
+  }
+  const torch::Tensor made = decoder.positions(x_hat).index_select(2, joints);
+  auto horizontalStep = [](const torch::Tensor& p) {
+    const torch::Tensor d = p.index({Slice(), Slice(1)}) - p.index({Slice(), Slice(None, -1)});
+    return d.index({"...", torch::tensor(std::vector<int64_t>{0, 2}, torch::kLong).to(p.device())});
+  };
+  torch::Tensor mask;
+  {
+    torch::NoGradGuard no_grad;
+    const torch::Tensor y = truth.index({"...", 1});                   // (B, T, J)
+    const torch::Tensor low = y - std::get<0>(y.min(1, true)) < 0.03;  // near its lowest
+    const torch::Tensor still = horizontalStep(truth).norm(2, -1) < 0.005;
+    mask = (still & low.index({Slice(), Slice(1)}) & low.index({Slice(), Slice(None, -1)}))
+               .to(x_hat.scalar_type());
+  }
+  const torch::Tensor speed2 = horizontalStep(made).pow(2).sum(-1) * double(kFps * kFps);
+  return (speed2 * mask).sum() / mask.sum().clamp_min(1.0);
 }
 
 }  // namespace xmogen

@@ -71,7 +71,8 @@ struct AeOutput {
   torch::Tensor recon;       // scalar MSE(x_hat, x)
   torch::Tensor morph;       // scalar mean over frames of ||B(x_hat_t) - B(x_t)||^2, metres^2
   torch::Tensor commitment;  // scalar bottleneck loss (0 for none/fsq)
-  torch::Tensor loss;        // recon + morph_weight * morph + commitment
+  torch::Tensor foot;        // scalar footContactLoss, (m/s)^2 (0 when foot_weight is 0)
+  torch::Tensor loss;        // recon + morph_weight * morph + foot_weight * foot + commitment
 };
 
 class MotionAeImpl : public torch::nn::Module {
@@ -112,5 +113,16 @@ TORCH_MODULE(MotionAe);
 // mean over (B, T) of ||B(a_t) - B(b_t)||^2 for normalised features a, b (B, T, 76).
 torch::Tensor morphLoss(const FeatureDecoder& decoder, const torch::Tensor& a,
                         const torch::Tensor& b);
+
+// Foot contacts, the term that keeps planted feet planted (MDM's foot-contact loss, on the
+// ground truth's contacts instead of predicted ones): wherever a joint of the ground truth stands
+// still near its lowest point in the window (a planted paw, toe or hoof: horizontal step below
+// 5 mm/frame within 3 cm of its lowest height), the reconstruction's joint must not move
+// horizontally either. World positions (decoded from the same start), so a mismatch between the
+// root's velocity and the joints' root-relative positions, the cause of foot skating in this
+// representation, is seen. Mean over the contacts of the squared horizontal speed, (m/s)^2; 0
+// when the window has none. (B, T, 76) normalised features, T >= 2.
+torch::Tensor footContactLoss(const FeatureDecoder& decoder, const torch::Tensor& x_hat,
+                              const torch::Tensor& x);
 
 }  // namespace xmogen

@@ -34,21 +34,26 @@ TEST_CASE("config variants: every shipped variant changes exactly the fields it 
        {"no_words", "no_cgae", "no_morph", "no_mcm", "mardm_like", "ae_vq", "ae_fsq", "ae_rvq"})
     CHECK(std::count(names.begin(), names.end(), expected) == 1);
   const ModelConfig tiny = builtinModelConfig("tiny");
+  // Against default, the config the variants are trained from (mardm_like switches off its foot
+  // term, which tiny does not have).
+  const ModelConfig base = builtinModelConfig("default");
   for (const std::string& name : names) {
     INFO(name);
-    const ModelConfig v = variantConfig(tiny, name);
-    CHECK(v.name == "tiny+" + name);
+    const ModelConfig v = variantConfig(base, name);
+    CHECK(v.name == "default+" + name);
     std::vector<std::string> keys;
     const json overrides = configVariantOverrides(name);  // items() must not outlive it
     for (const auto& [key, value] : overrides.items()) keys.push_back(key);
     std::sort(keys.begin(), keys.end());
-    CHECK(differingConfigFields(tiny, v) == keys);
+    CHECK(differingConfigFields(base, v) == keys);
   }
   const ModelConfig mardm = variantConfig(builtinModelConfig("default"), "mardm_like");
   CHECK(mardm.name == "default+mardm_like");
   CHECK(mardm.mtrans.text_mode == "adaln");
   CHECK_FALSE(mardm.mtrans.use_tpose);
   CHECK(mardm.ae.morph_weight == 0);
+  CHECK(mardm.ae.foot_weight == 0);
+  CHECK(builtinModelConfig("default").ae.foot_weight > 0);
   CHECK(mardm.flow.guide_weight == 0);
   CHECK(mardm.mtrans.width == builtinModelConfig("default").mtrans.width);
   CHECK_FALSE(variantConfig(tiny, "no_words").mtrans.use_words);

@@ -2,9 +2,12 @@
 
 #include <catch2/catch.hpp>
 
+#include "core/species_table.h"
+#include "core/zoo.h"
 #include "models/ae_test_helpers.h"
 #include "models/ae_test_zoo.h"
 #include "models/ae_training.h"
+#include "models/feature_decoder.h"
 
 using namespace xmogen;
 
@@ -104,4 +107,62 @@ TEST_CASE("ae: named parameters and buffers carry the whole model (VQ codebook i
   const torch::Tensor x = train.wholeClip(0).features;
   CHECK(torch::equal(fresh->decode(fresh->encode(x)), trained->decode(trained->encode(x))));
   CHECK(torch::equal(fresh->featureDecoder().mean(), trained->featureDecoder().mean()));
+}
+
+namespace {
+
+// A dog's zoo walk as raw features (1, T, 76): its planted paws stand exactly still.
+torch::Tensor dogWalkFeatures() {
+  const Species& s = builtinSpecies().at("dog_labrador");
+  ActionSpec walk;
+  walk.kind = ActionKind::kWalk;
+  walk.duration_s = 3;
+  walk.speed_mps = s.gait.walk_speed_mps;
+  Rng rng(5);
+  const MotionFeatures f = encodeFeatures(synthesizeMotion(s, {walk}, rng));
+  return torch::from_blob(const_cast<float*>(f.values.data()), {1, f.rows, kFeatureDim},
+                          torch::kFloat32)
+      .clone();
+}
+
+}  // namespace
+
+TEST_CASE("ae: the foot-contact loss is the squared speed of feet the ground truth plants",
+          "[ae]") {
+  const FeatureDecoder raw(torch::zeros({kFeatureDim}), torch::ones({kFeatureDim}));
+  const torch::Tensor x = dogWalkFeatures();
+  // A perfect reconstruction keeps every planted paw still.
+  CHECK(footContactLoss(raw, x, x).item<double>() == Approx(0.0).margin(1e-10));
+  // The whole body drifting 1 cm per frame forward (root velocity z, in the facing frame) slides
+  // every planted paw at 0.2 m/s: (0.2 m/s)^2.
+  torch::Tensor drift = x.clone();
+  drift.index({torch::indexing::Slice(), torch::indexing::Slice(), kRootVelocityFeature + 1}) +=
+      0.01;
+  drift.requires_grad_(true);
+  const torch::Tensor loss = footContactLoss(raw, drift, x);
+  CHECK(loss.item<double>() == Approx(0.04).epsilon(0.02));
+  loss.backward();
+  CHECK(torch::isfinite(drift.grad()).all().item<bool>());
+  CHECK(drift.grad().abs().sum().item<double>() > 0);
+  // A ground truth that never stands still has no contacts, so nothing to hold.
+  CHECK(footContactLoss(raw, x, drift.detach()).item<double>() == 0.0);
+}
+
+TEST_CASE("ae: foot_weight adds the foot-contact term to the loss, 0 leaves it out", "[ae]") {
+  ModelConfig c = test::tinyConfig();
+  FeatureStats identity;  // raw features in, raw features out
+  identity.std.fill(1.0f);
+  torch::manual_seed(0);
+  MotionAe plain(c.ae, identity);
+  c.ae.foot_weight = 2.0;
+  torch::manual_seed(0);
+  MotionAe footed(c.ae, identity);
+  const torch::Tensor x =
+      dogWalkFeatures().index({torch::indexing::Slice(), torch::indexing::Slice(0, 32)});
+  const AeOutput a = plain->forward(x), b = footed->forward(x);
+  CHECK(a.foot.item<double>() == 0.0);
+  // An untrained AE's paws do not stand still where the walk's do.
+  CHECK(b.foot.item<double>() > 0.0);
+  CHECK(b.loss.item<double>() ==
+        Approx(a.loss.item<double>() + 2.0 * b.foot.item<double>()).epsilon(1e-5));
 }
