@@ -120,8 +120,10 @@ torch::Tensor morphLoss(const FeatureDecoder& decoder, const torch::Tensor& a,
 // 5 mm/frame within 3 cm of its lowest height), the reconstruction's joint must not move
 // horizontally either. World positions (decoded from the same start), so a mismatch between the
 // root's velocity and the joints' root-relative positions, the cause of foot skating in this
-// representation, is seen. Mean over the contacts of the squared horizontal speed, (m/s)^2; 0
-// when the window has none. (B, T, 76) normalised features, T >= 2.
+// representation, is seen. Mean over the contacts of the reconstruction's squared horizontal
+// speed (as MDM: the speed itself, not its difference from the ground truth's, which within a
+// contact is under 5 mm/frame), (m/s)^2; 0 when the window has none. (B, T, 76) normalised
+// features, T >= 2.
 torch::Tensor footContactLoss(const FeatureDecoder& decoder, const torch::Tensor& x_hat,
                               const torch::Tensor& x);
 

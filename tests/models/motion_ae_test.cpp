@@ -131,16 +131,19 @@ TEST_CASE("ae: the foot-contact loss is the squared speed of feet the ground tru
           "[ae]") {
   const FeatureDecoder raw(torch::zeros({kFeatureDim}), torch::ones({kFeatureDim}));
   const torch::Tensor x = dogWalkFeatures();
-  // A perfect reconstruction keeps every planted paw still.
-  CHECK(footContactLoss(raw, x, x).item<double>() == Approx(0.0).margin(1e-10));
+  // A perfect reconstruction moves only as the ground truth does within its contacts: a planted
+  // paw not at all, a hock rolling over it by less than the contact rule's 5 mm/frame, so the
+  // loss is below (0.1 m/s)^2.
+  const double perfect = footContactLoss(raw, x, x).item<double>();
+  CHECK(perfect < 0.01);
   // The whole body drifting 1 cm per frame forward (root velocity z, in the facing frame) slides
-  // every planted paw at 0.2 m/s: (0.2 m/s)^2.
+  // every planted joint by a further 0.2 m/s: about (0.2 m/s)^2 more.
   torch::Tensor drift = x.clone();
   drift.index({torch::indexing::Slice(), torch::indexing::Slice(), kRootVelocityFeature + 1}) +=
       0.01;
   drift.requires_grad_(true);
   const torch::Tensor loss = footContactLoss(raw, drift, x);
-  CHECK(loss.item<double>() == Approx(0.04).epsilon(0.02));
+  CHECK(loss.item<double>() - perfect == Approx(0.04).epsilon(0.25));
   loss.backward();
   CHECK(torch::isfinite(drift.grad()).all().item<bool>());
   CHECK(drift.grad().abs().sum().item<double>() > 0);
