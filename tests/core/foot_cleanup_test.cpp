@@ -73,6 +73,23 @@ MotionClip draggingWalk(const Species& s) {
   return c;
 }
 
+// The evaluation's skating of a zoo walk, of `spoiled` (that walk made worse) and of the cleanup
+// of `spoiled`.
+struct Cleaned {
+  MotionClip clip;
+  FootCleanupReport report;
+  FootSkating zoo, before, after;
+};
+
+Cleaned cleanAndMeasure(const Species& s, const MotionClip& walk, const MotionClip& spoiled) {
+  Cleaned c;
+  c.clip = cleanFootContacts(spoiled, s.plan, {}, &c.report);
+  c.zoo = footSkating(walk, s.plan);
+  c.before = footSkating(spoiled, s.plan);
+  c.after = footSkating(c.clip, s.plan);
+  return c;
+}
+
 double maxRootShift(const MotionClip& a, const MotionClip& b) {
   double shift = 0;
   for (int t = 0; t < a.frames; ++t)
@@ -110,43 +127,35 @@ TEST_CASE("foot cleanup plants jittering feet: the evaluation's skating falls", 
   // (0.3-1.5 m/s of stance-foot speed at 20 fps).
   for (const char* id : {"human_adult_woman", "dog_labrador", "horse", "domestic_cat"}) {
     const Species& s = builtinSpecies().at(id);
-    const MotionClip clean_walk = zooWalk(s);
     const MotionClip noisy = jitteringWalk(s, 0.015);
-    FootCleanupReport rep;
-    const MotionClip fixed = cleanFootContacts(noisy, s.plan, {}, &rep);
-    const FootSkating zoo = footSkating(clean_walk, s.plan), before = footSkating(noisy, s.plan),
-                      after = footSkating(fixed, s.plan);
-    INFO(id << ": contacts " << rep.contacts << ", skating " << zoo.mean_contact_speed_mps
-            << " (zoo) / " << before.mean_contact_speed_mps << " (noisy) -> "
-            << after.mean_contact_speed_mps << " m/s, share " << before.skating_share << " -> "
-            << after.skating_share << ", max foot shift " << rep.max_foot_shift_m);
-    CHECK(before.mean_contact_speed_mps > 0.1);
-    CHECK(after.mean_contact_speed_mps < 0.35 * before.mean_contact_speed_mps);
-    CHECK(maxRootShift(fixed, noisy) == 0);
-    CHECK(measureMotionQuality(fixed, footJoints(s.plan)).max_bone_std_m < 1e-4);
+    const Cleaned c = cleanAndMeasure(s, zooWalk(s), noisy);
+    INFO(id << ": contacts " << c.report.contacts << ", skating " << c.zoo.mean_contact_speed_mps
+            << " (zoo) / " << c.before.mean_contact_speed_mps << " (noisy) -> "
+            << c.after.mean_contact_speed_mps << " m/s, share " << c.before.skating_share << " -> "
+            << c.after.skating_share << ", max foot shift " << c.report.max_foot_shift_m);
+    CHECK(c.before.mean_contact_speed_mps > 0.1);
+    CHECK(c.after.mean_contact_speed_mps < 0.35 * c.before.mean_contact_speed_mps);
+    CHECK(maxRootShift(c.clip, noisy) == 0);
+    CHECK(measureMotionQuality(c.clip, footJoints(s.plan)).max_bone_std_m < 1e-4);
     // Feet are put on the floor, never under it.
-    CHECK(floorPenetration(fixed) <= floorPenetration(noisy) + 1e-9);
+    CHECK(floorPenetration(c.clip) <= floorPenetration(noisy) + 1e-9);
   }
 }
 
 TEST_CASE("foot cleanup lifts dragging swings off the floor", "[cleanup]") {
   for (const char* id : {"dog_labrador", "horse", "tiger"}) {
     const Species& s = builtinSpecies().at(id);
-    const MotionClip walk = zooWalk(s);
     const MotionClip dragging = draggingWalk(s);
-    FootCleanupReport rep;
-    const MotionClip fixed = cleanFootContacts(dragging, s.plan, {}, &rep);
-    const FootSkating zoo = footSkating(walk, s.plan), before = footSkating(dragging, s.plan),
-                      after = footSkating(fixed, s.plan);
-    INFO(id << ": contacts " << rep.contacts << ", skating " << zoo.mean_contact_speed_mps
-            << " (zoo) / " << before.mean_contact_speed_mps << " (dragging) -> "
-            << after.mean_contact_speed_mps << " m/s");
-    CHECK(before.mean_contact_speed_mps > 0.3);
+    const Cleaned c = cleanAndMeasure(s, zooWalk(s), dragging);
+    INFO(id << ": contacts " << c.report.contacts << ", skating " << c.zoo.mean_contact_speed_mps
+            << " (zoo) / " << c.before.mean_contact_speed_mps << " (dragging) -> "
+            << c.after.mean_contact_speed_mps << " m/s");
+    CHECK(c.before.mean_contact_speed_mps > 0.3);
     // Within the 1.5 x of the zoo's own walk the evaluation asks of generated motion, plus the
     // metric's resolution for a foot that lands (one frame pair at the end of a swing).
-    CHECK(after.mean_contact_speed_mps < 1.5 * zoo.mean_contact_speed_mps + 0.1);
-    CHECK(maxRootShift(fixed, dragging) == 0);
-    CHECK(measureMotionQuality(fixed, footJoints(s.plan)).max_bone_std_m < 1e-4);
+    CHECK(c.after.mean_contact_speed_mps < 1.5 * c.zoo.mean_contact_speed_mps + 0.1);
+    CHECK(maxRootShift(c.clip, dragging) == 0);
+    CHECK(measureMotionQuality(c.clip, footJoints(s.plan)).max_bone_std_m < 1e-4);
   }
 }
 
