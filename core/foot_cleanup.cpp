@@ -12,30 +12,29 @@ namespace xmogen {
 
 namespace {
 
-// One leg: the contact joint held on the ground, the two-bone chain that reaches it, and the
-// joint below the chain's end that moves rigidly with it (the human toe, the quadruped hind paw
-// below the hock), if any. A human foot is held by its toe: through heel-off the toe stays put
-// while the heel rises, so holding the ankle would drag the toe backward.
+// One leg: the two-bone chain root -> mid -> end and the contact joint held on the ground: the
+// chain's end (a fore paw) or the joint below it that moves rigidly with it (the human toe below
+// the ankle, the hind paw below the hock). A human foot is held by its toe: through heel-off the
+// toe stays put while the heel rises, so holding the ankle would drag the toe backward.
 struct Leg {
-  int root, mid, end;  // two-bone chain root -> mid -> end
-  int contact;         // the joint judged and locked
-  int carried;         // joint rigidly attached below `end` (-1 = none); for hind paws the
-                       // contact itself sits below `end`
+  int root, mid, end;
+  int contact;
 };
 
 std::vector<Leg> legsOf(BodyPlan plan) {
-  if (plan == BodyPlan::kBiped)
-    return {{kLeftHip, kLeftKnee, kLeftAnkle, kLeftFoot, kLeftFoot},
-            {kRightHip, kRightKnee, kRightAnkle, kRightFoot, kRightFoot}};
-  return {{kLeftHip, kLeftKnee, kLeftAnkle, kLeftFoot, kLeftFoot},
-          {kRightHip, kRightKnee, kRightAnkle, kRightFoot, kRightFoot},
-          {kLeftShoulder, kLeftElbow, kLeftWrist, kLeftWrist, -1},
-          {kRightShoulder, kRightElbow, kRightWrist, kRightWrist, -1}};
+  std::vector<Leg> legs{{kLeftHip, kLeftKnee, kLeftAnkle, kLeftFoot},
+                        {kRightHip, kRightKnee, kRightAnkle, kRightFoot}};
+  if (plan == BodyPlan::kQuadruped) {
+    legs.push_back({kLeftShoulder, kLeftElbow, kLeftWrist, kLeftWrist});
+    legs.push_back({kRightShoulder, kRightElbow, kRightWrist, kRightWrist});
+  }
+  return legs;
 }
 
 struct Segment {
   int first, last;  // inclusive frames
-  Vec3 lock;        // where the contact joint stands: mean x/z of the segment
+  Vec3 lock;        // where the contact joint stands: mean x/z of the segment (y unused: heights
+                    // stay the clip's own)
 };
 
 double horizontalDistance(const Vec3& a, const Vec3& b) { return std::hypot(a.x - b.x, a.z - b.z); }
@@ -50,6 +49,12 @@ std::vector<double> horizontalSpeeds(const MotionClip& clip, int joint, int h) {
       v[t] = horizontalDistance(clip.joint(b, joint), clip.joint(a, joint)) * kFps / (b - a);
   }
   return v;
+}
+
+// Whether the joint is within the contact height of its floor at frame t.
+bool nearFloor(const MotionClip& clip, int joint, int t, double floor_y, double scale,
+               const FootCleanupOptions& o) {
+  return clip.joint(t, joint).y - floor_y < o.contact_height * scale;
 }
 
 // Runs of planted frames, runs shorter than `min_run` dropped.
@@ -83,7 +88,7 @@ std::vector<Segment> contactSegments(const MotionClip& clip, int joint, double f
     const double swing_limit =
         std::max(2.0 * o.still_speed * scale, o.swing_speed_share * body_speed[t]);
     if (swinging ? speed[t] < stance_limit : speed[t] > swing_limit) swinging = !swinging;
-    planted[t] = !swinging && clip.joint(t, joint).y - floor_y < o.contact_height * scale;
+    planted[t] = !swinging && nearFloor(clip, joint, t, floor_y, scale, o);
   }
   // Two contacts a few frames apart where the foot did not go anywhere are one contact broken by
   // noise; a small animal's real swing is as short, but it moves the foot.
@@ -104,7 +109,7 @@ std::vector<Segment> contactSegments(const MotionClip& clip, int joint, double f
       z += clip.joint(k, joint).z;
     }
     const double n = last - first + 1;
-    out.push_back({first, last, Vec3{x / n, floor_y, z / n}});
+    out.push_back({first, last, Vec3{x / n, 0, z / n}});
   }
   return out;
 }
@@ -171,14 +176,15 @@ std::vector<double> lowestHeights(const MotionClip& clip, int joint,
     Vec3 start, end;  // where the foot leaves and lands
   };
   std::vector<Swing> swings;
-  auto onFloor = [&](int t) { return clip.joint(t, joint).y - floor_y < o.contact_height * scale; };
-  if (!segments.empty() && segments.front().first > 1 && onFloor(0))
+  if (!segments.empty() && segments.front().first > 1 &&
+      nearFloor(clip, joint, 0, floor_y, scale, o))
     swings.push_back({0, segments.front().first, clip.joint(0, joint), segments.front().lock});
   for (size_t k = 0; k + 1 < segments.size(); ++k)
     swings.push_back(
         {segments[k].last, segments[k + 1].first, segments[k].lock, segments[k + 1].lock});
   const int end = clip.frames - 1;
-  if (!segments.empty() && segments.back().last < end - 1 && onFloor(end))
+  if (!segments.empty() && segments.back().last < end - 1 &&
+      nearFloor(clip, joint, end, floor_y, scale, o))
     swings.push_back({segments.back().last, end, segments.back().lock, clip.joint(end, joint)});
   for (const Swing& w : swings) {
     const double step = horizontalDistance(w.start, w.end);
@@ -235,8 +241,7 @@ MotionClip cleanFootContacts(const MotionClip& clip, BodyPlan plan, const FootCl
       const Vec3 shift = r.end - end;
       out.setJoint(t, leg.mid, r.mid);
       out.setJoint(t, leg.end, r.end);
-      if (leg.carried >= 0 && leg.carried != leg.end)
-        out.setJoint(t, leg.carried, clip.joint(t, leg.carried) + shift);
+      if (leg.contact != leg.end) out.setJoint(t, leg.contact, contact + shift);
       rep.max_foot_shift_m = std::max(rep.max_foot_shift_m, shift.norm());
     }
   }

@@ -13,7 +13,8 @@
 // Drawn per frame, back to front: ground grid on y = 0 over the whole visible floor (spacing
 // 0.1 .. 10 m chosen from the clip's extent), the root's ground trail over the whole clip,
 // foot-contact markers (an ellipse on the floor under a foot that is planted: within 3 cm of its
-// lowest height and slower than 0.3 m/s horizontally, as in core/foot_cleanup.h), then bones as
+// lowest height and slower than 0.3 m/s horizontally: stricter than core/foot_cleanup.h's detector,
+// so a marked foot stands still), then bones as
 // thick segments and joints as discs, depth-sorted (painter's algorithm), coloured per body part.
 // Edges are anti-aliased by supersampling: each pixel's samples pick a material and its coverage
 // selects one of four shades blended with the background, all from the fixed palette().

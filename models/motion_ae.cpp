@@ -162,10 +162,15 @@ torch::Tensor footContactLoss(const FeatureDecoder& decoder, const torch::Tensor
   using torch::indexing::None;
   using torch::indexing::Slice;
   if (x.size(1) < 2) return torch::zeros({}, x_hat.options());
-  // The joints a body stands on in either plan: ankles and feet (human heel and toe; quadruped
-  // hock and hind paw), wrists (quadruped fore paw; a human's hands are seldom low and still).
-  static const std::vector<int64_t> kStanding{kLeftAnkle, kRightAnkle, kLeftFoot,
-                                              kRightFoot, kLeftWrist,  kRightWrist};
+  // The foot joints of either plan (footJoints: human ankles and toes, quadruped hind and fore
+  // paws): a batch mixes plans, and a human's wrists are seldom low and still.
+  static const std::vector<int64_t> kStanding = [] {
+    std::vector<int64_t> j;
+    for (BodyPlan plan : {BodyPlan::kBiped, BodyPlan::kQuadruped})
+      for (int f : footJoints(plan))
+        if (std::find(j.begin(), j.end(), f) == j.end()) j.push_back(f);
+    return j;
+  }();
   const torch::Tensor joints = torch::tensor(kStanding, torch::kLong).to(x.device());
   torch::Tensor truth;
   {
@@ -175,7 +180,7 @@ torch::Tensor footContactLoss(const FeatureDecoder& decoder, const torch::Tensor
   const torch::Tensor made = decoder.positions(x_hat).index_select(2, joints);
   auto horizontalStep = [](const torch::Tensor& p) {
     const torch::Tensor d = p.index({Slice(), Slice(1)}) - p.index({Slice(), Slice(None, -1)});
-    return d.index({"...", torch::tensor(std::vector<int64_t>{0, 2}, torch::kLong).to(p.device())});
+    return d.index({"...", Slice(None, None, 2)});  // x and z
   };
   torch::Tensor mask;
   {

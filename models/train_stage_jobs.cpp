@@ -145,7 +145,7 @@ StageJob aeJob(const StageInputs& in) {
              {"recon", out.recon.item<double>()},
              {"morph", out.morph.item<double>()}};
     if (out.commitment.defined()) l["commitment"] = out.commitment.item<double>();
-    if (out.foot.defined()) l["foot"] = out.foot.item<double>();
+    l["foot"] = out.foot.item<double>();
     return l;
   };
   job.write = [ae](BundleWriter& w) { w.addModule("ae", *ae); };
