@@ -3,6 +3,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "models/tensor_file.h"
+
 namespace xmogen {
 
 namespace {
@@ -36,10 +38,23 @@ SpeciesTable bundleSpecies(const Bundle& bundle) {
 
 Cgae loadCgaePart(const Bundle& bundle, const CgaeConfig& config) {
   requirePart(bundle, "cgae", "cgae");
-  const TensorMap saved = bundle.tensors("cgae");
+  TensorMap saved = bundle.tensors("cgae");
   Cgae model(config);
   model->reserveAnchors(savedTensor(saved, bundle, "cgae", "anchors", 2).size(0));
-  bundle.loadInto("cgae", *model);
+  // A CGAE saved before the neck, legs and tail cues (models/cgae.h) has one size cue per anchor
+  // and one weight: it loads as size-only cues (its new names' size cues now read comparatives
+  // against the animal they name, core/gloss_body_cues.h).
+  if (auto cue = saved.find("anchor_cue"), alpha = saved.find("cue_alpha");
+      cue != saved.end() && alpha != saved.end() && cue->second.dim() == 1 &&
+      alpha->second.dim() == 0) {
+    auto cues = torch::zeros({cue->second.size(0), kNumBodyCues});
+    cues.select(1, kCueSize).copy_(cue->second);
+    auto alphas = torch::zeros({kNumBodyCues});
+    alphas[kCueSize] = alpha->second;
+    cue->second = cues;
+    alpha->second = alphas;
+  }
+  loadModuleTensors(*model, saved, (bundle.dir() / "cgae.safetensors").string());
   model->eval();
   return model;
 }

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "core/gloss_size_cue.h"
+#include "core/gloss_body_cues.h"
 
 namespace xmogen {
 
@@ -86,8 +86,9 @@ CgaeImpl::CgaeImpl(const CgaeConfig& config, uint64_t seed) : config_(config) {
   anchor_prior_ = register_buffer("anchor_prior", torch::zeros({0, kNumJoints}));
   kernel_tau_ = register_buffer("kernel_tau", torch::zeros({}));
   kernel_shrink_ = register_buffer("kernel_shrink", torch::zeros({}));
-  anchor_cue_ = register_buffer("anchor_cue", torch::zeros({0}));
-  cue_alpha_ = register_buffer("cue_alpha", torch::zeros({}));
+  anchor_cue_ = register_buffer("anchor_cue", torch::zeros({0, kNumBodyCues}));
+  cue_alpha_ = register_buffer("cue_alpha", torch::zeros({kNumBodyCues}));
+  cue_bones_ = bodyCueBoneMask();
   dec_prior_ = register_module("dec_prior", torch::nn::Linear(2, h));
   dec_layers_ = register_module("dec_layers", torch::nn::ModuleList());
   for (int i = 0; i < config.layers; ++i) dec_layers_->push_back(GraphConv(h, h));
@@ -122,7 +123,7 @@ void CgaeImpl::setBoneStatistics(const torch::Tensor& log_mean, const torch::Ten
 
 void CgaeImpl::setConditionAnchors(const torch::Tensor& anchors, const torch::Tensor& anchor_bones,
                                    double tau, double shrink, const torch::Tensor& anchor_cues,
-                                   double cue_alpha) {
+                                   const BodyCues& cue_alphas) {
   TORCH_CHECK(anchors.dim() == 2 && anchors.size(1) == kSpeciesConditionDim,
               "Cgae::setConditionAnchors: expected anchors (K, 256), got ", anchors.sizes());
   TORCH_CHECK(anchor_bones.dim() == 2 && anchor_bones.size(0) == anchors.size(0) &&
@@ -131,10 +132,12 @@ void CgaeImpl::setConditionAnchors(const torch::Tensor& anchors, const torch::Te
               anchor_bones.sizes());
   TORCH_CHECK(std::isfinite(tau) && tau > 0, "Cgae::setConditionAnchors: expected tau > 0");
   TORCH_CHECK(shrink >= 0 && shrink <= 1, "Cgae::setConditionAnchors: expected shrink in [0, 1]");
-  TORCH_CHECK(!anchor_cues.defined() || anchor_cues.numel() == anchors.size(0),
-              "Cgae::setConditionAnchors: expected one size cue per anchor");
-  TORCH_CHECK(std::isfinite(cue_alpha) && cue_alpha >= 0,
-              "Cgae::setConditionAnchors: expected cue_alpha >= 0");
+  TORCH_CHECK(
+      !anchor_cues.defined() || (anchor_cues.dim() == 2 && anchor_cues.size(0) == anchors.size(0) &&
+                                 anchor_cues.size(1) == kNumBodyCues),
+      "Cgae::setConditionAnchors: expected anchor cues (K, 4), one row per anchor");
+  for (double a : cue_alphas)
+    TORCH_CHECK(std::isfinite(a) && a >= 0, "Cgae::setConditionAnchors: expected cue alphas >= 0");
   const auto b = anchor_bones.to(torch::kFloat32);
   const auto exists = existingBoneMask(b);
   const auto normalised = exists * (torch::log(b.clamp_min(1e-6)) - log_mean_) / log_std_;
@@ -146,17 +149,19 @@ void CgaeImpl::setConditionAnchors(const torch::Tensor& anchors, const torch::Te
   anchor_prior_.set_data(torch::cat({tail, normalised}, 1).contiguous());
   kernel_tau_.set_data(torch::full({}, tau, torch::kFloat32));
   kernel_shrink_.set_data(torch::full({}, shrink, torch::kFloat32));
-  anchor_cue_.set_data(anchor_cues.defined()
-                           ? anchor_cues.to(torch::kFloat32).reshape({anchors.size(0)}).clone()
-                           : torch::zeros({anchors.size(0)}));
-  cue_alpha_.set_data(torch::full({}, anchor_cues.defined() ? cue_alpha : 0.0, torch::kFloat32));
+  anchor_cue_.set_data(anchor_cues.defined() ? anchor_cues.to(torch::kFloat32).contiguous().clone()
+                                             : torch::zeros({anchors.size(0), kNumBodyCues}));
+  auto alphas = torch::zeros({kNumBodyCues});
+  if (anchor_cues.defined())
+    for (int d = 0; d < kNumBodyCues; ++d) alphas[d] = cue_alphas[d];
+  cue_alpha_.set_data(alphas);
 }
 
 void CgaeImpl::reserveAnchors(int64_t count) {
   TORCH_CHECK(count >= 0, "Cgae::reserveAnchors: expected count >= 0");
   anchors_.set_data(torch::zeros({count, kSpeciesConditionDim}));
   anchor_prior_.set_data(torch::zeros({count, kNumJoints}));
-  anchor_cue_.set_data(torch::zeros({count}));
+  anchor_cue_.set_data(torch::zeros({count, kNumBodyCues}));
 }
 
 torch::Tensor CgaeImpl::conditionKernel(const torch::Tensor& c) const {
@@ -177,12 +182,13 @@ torch::Tensor CgaeImpl::speciesPrior(const torch::Tensor& c, const torch::Tensor
   const auto phi = conditionKernel(c);
   auto prior = torch::matmul(phi, anchor_prior_);
   if (!cue.defined()) return prior;
-  TORCH_CHECK(cue.numel() == c.size(0) || cue.numel() == 1,
-              "Cgae: expected one size cue per condition, got ", cue.numel(), " for ", c.size(0));
-  // Log-metre shift of every bone, in each bone's normalised units.
+  TORCH_CHECK(cue.dim() == 2 && cue.size(1) == kNumBodyCues &&
+                  (cue.size(0) == c.size(0) || cue.size(0) == 1),
+              "Cgae: expected body cues (B, 4) for ", c.size(0), " conditions, got ", cue.sizes());
+  // Log-metre shift of each bone by the cues about it, in each bone's normalised units.
   const auto relatives = torch::matmul(phi, anchor_cue_);
-  const auto shift = cue_alpha_ * (cue.to(torch::kFloat32).reshape({-1}) - relatives);
-  const auto bones = prior.slice(1, 1) + shift.unsqueeze(1) / log_std_;
+  const auto shift = torch::matmul((cue.to(torch::kFloat32) - relatives) * cue_alpha_, cue_bones_);
+  const auto bones = prior.slice(1, 1) + shift / log_std_;
   return torch::cat({prior.slice(1, 0, 1), bones}, 1);
 }
 
@@ -280,20 +286,26 @@ torch::Tensor CgaeImpl::sample(const torch::Tensor& c, const torch::Tensor& z,
   z2 = z2.to(torch::kFloat32).expand({batch, config_.latent});
   torch::Tensor cue2;
   if (cue.defined()) {
-    TORCH_CHECK(cue.numel() == 1 || cue.numel() == batch,
-                "Cgae::sample: expected one size cue or one per row, got ", cue.numel());
-    cue2 = cue.to(torch::kFloat32).reshape({-1}).expand({batch});
+    cue2 = cue.dim() == 1 ? cue.unsqueeze(0) : cue;
+    TORCH_CHECK(cue2.dim() == 2 && cue2.size(1) == kNumBodyCues &&
+                    (cue2.size(0) == 1 || cue2.size(0) == batch),
+                "Cgae::sample: expected body cues (4) or (B, 4), got ", cue.sizes());
+    cue2 = cue2.to(torch::kFloat32).expand({batch, kNumBodyCues});
   }
   return bonesInMetres(decode(z2, c2, cue2));
 }
 
 BoneLengths CgaeImpl::sampleBones(const std::vector<float>& c, const std::vector<float>& z,
-                                  std::optional<double> size_cue) {
+                                  std::optional<BodyCues> cues) {
   if (!z.empty() && z.size() != static_cast<size_t>(config_.latent))
     throw std::invalid_argument("Cgae: expected z of " + std::to_string(config_.latent) +
                                 " floats (or none for z = 0), got " + std::to_string(z.size()));
   const auto zt = z.empty() ? torch::zeros({config_.latent}) : torch::tensor(z, torch::kFloat32);
-  const auto cue = size_cue ? torch::full({1}, *size_cue, torch::kFloat32) : torch::Tensor();
+  torch::Tensor cue;
+  if (cues) {
+    cue = torch::empty({kNumBodyCues});
+    for (int d = 0; d < kNumBodyCues; ++d) cue[d] = (*cues)[d];
+  }
   const auto b = sample(conditionTensor(c), zt, cue).to(torch::kFloat64).contiguous();
   BoneLengths out{};
   for (int i = 0; i < kNumBones; ++i) out[i] = b[0][i].item<double>();
@@ -302,13 +314,13 @@ BoneLengths CgaeImpl::sampleBones(const std::vector<float>& c, const std::vector
 
 std::array<Vec3, kNumJoints> CgaeImpl::tpose(const std::vector<float>& c, BodyPlan plan,
                                              const std::vector<float>& z,
-                                             std::optional<double> size_cue) {
-  return restPose(plan, sampleBones(c, z, size_cue));
+                                             std::optional<BodyCues> cues) {
+  return restPose(plan, sampleBones(c, z, cues));
 }
 
 std::array<Vec3, kNumJoints> CgaeImpl::tpose(std::string_view name, const std::vector<float>& z) {
   const ResolvedSpecies s = resolveSpecies(name);
-  return tpose(s.condition, s.plan, z, s.size_cue);
+  return tpose(s.condition, s.plan, z, s.cues);
 }
 
 CgaeLossTerms cgaeLoss(const CgaeForward& out, const torch::Tensor& bones,
@@ -333,7 +345,7 @@ ResolvedSpecies resolveSpecies(std::string_view name, const SpeciesTable& table)
       return {std::string(name),
               &s,
               speciesCondition(s.wordnet_lemma),
-              speciesSizeCue(s.wordnet_lemma),
+              speciesBodyCues(s.wordnet_lemma),
               s.plan,
               s.id};
   }
@@ -345,7 +357,7 @@ ResolvedSpecies resolveSpecies(std::string_view name, const SpeciesTable& table)
   ResolvedSpecies r{std::string(name),
                     nullptr,
                     speciesCondition(name, candidates),
-                    speciesSizeCue(name, candidates),
+                    speciesBodyCues(name, candidates),
                     BodyPlan::kQuadruped,
                     ""};
   double best = -2.0;
@@ -377,7 +389,7 @@ std::vector<TposeSample> sampleTposes(Cgae& model, std::string_view name, int co
       const auto z = (torch::randn({model->latentDim()}, gen) * temperature).contiguous();
       for (int i = 0; i < model->latentDim(); ++i) t.z[i] = z[i].item<float>();
     }
-    t.bones = model->sampleBones(s.condition, t.z, s.size_cue);
+    t.bones = model->sampleBones(s.condition, t.z, s.cues);
     t.joints = restPose(s.plan, t.bones);
     out.push_back(std::move(t));
   }

@@ -29,6 +29,7 @@
 
 #include <torch/torch.h>
 
+#include "core/gloss_body_cues.h"
 #include "core/skeleton.h"
 #include "core/species_condition.h"
 #include "core/species_table.h"
@@ -77,34 +78,36 @@ struct CgaeImpl : torch::nn::Module {
   // onto giraffe, worse than the mean species). Kernel regression in WordNet space blends a new
   // name's relatives instead, while a seen name gets its own anchor exactly. (With the width
   // chosen honestly, by leave-one-species-out, the blend for okapi is still mostly giraffe:
-  // see tests/models/cgae_test.cpp; the size cue below is what shrinks it to an okapi.) tau sets
+  // see tests/models/cgae_test.cpp; the body cues below are what shrink it to an okapi.) tau sets
   // the kernel width (cosine 0.9 vs 0.7 -> weight ratio exp(0.2 tau)); shrink in [0, 1] pulls a new
   // name's blend toward the mean of all anchors (shrinkage of the kernel estimate: a new name whose
   // closest relative is misleading still lands near an average animal). trainCgae chooses both by
   // leave-one-species-out (cgae_training.h).
   //
-  // Size cue (core/gloss_size_cue.h): WordNet says who a new name's relatives are, not that the
-  // okapi is much smaller than the giraffe it sits next to; its definition often does. With the
-  // anchors' cues g_k (K,) and a weight alpha, a condition given with its own cue g gets every
-  // log-length shifted by alpha * (g - phi(c) . g_k): larger than its relatives when its gloss
-  // says so more than theirs do. A seen name (exact anchor, same gloss) is unchanged; a condition
-  // given without a cue gets no shift. alpha is chosen by leave-one-species-out with tau and
-  // shrink (cgae_training.h); alpha = 0 turns the cue off.
+  // Body cues (core/gloss_body_cues.h): WordNet says who a new name's relatives are, not that the
+  // okapi is much smaller than the giraffe it sits next to, with a much shorter neck; its
+  // definition often does. With the anchors' cues g_k (K, 4: size, neck, legs, tail) and a weight
+  // alpha_d per cue, a condition given with its own cues g gets the log-length of every bone that
+  // cue d is about (bodyCueAppliesTo: size all bones, neck the neck, ...) shifted by
+  // alpha_d * (g_d - phi(c) . g_k,d): a longer neck than its relatives' when its gloss says so more
+  // than theirs do. A seen name (exact anchor, same gloss) is unchanged; a condition given without
+  // cues gets no shift. The alphas are chosen by leave-one-species-out with tau and shrink
+  // (cgae_training.h); alpha_d = 0 turns cue d off.
   // Call after setBoneStatistics. Until called the decoder ignores c.
   void setConditionAnchors(const torch::Tensor& anchors, const torch::Tensor& anchor_bones,
                            double tau, double shrink = 0.0, const torch::Tensor& anchor_cues = {},
-                           double cue_alpha = 0.0);
+                           const BodyCues& cue_alphas = {});
   // Zero anchors of the given count, so that a saved model with that many anchors loads into this
   // one (Bundle::loadInto checks shapes; the count is dim 0 of the saved tensor "anchors").
   void reserveAnchors(int64_t count);
   // phi(c): (B, K) kernel weights over the anchors; (B, 0) when no anchors are set.
   torch::Tensor conditionKernel(const torch::Tensor& c) const;
   // phi(c) @ anchor prior: (B, 25) = [tail share, normalised log-length of bones 1..24], with
-  // the size-cue shift when `cue` (B,) is given (undefined = no shift).
+  // the body-cue shift when `cue` (B, 4) is given (undefined = no shift).
   torch::Tensor speciesPrior(const torch::Tensor& c, const torch::Tensor& cue = {}) const;
 
   // q(z | b, c). bones (B, 24) metres (tail bones 0 for tailless individuals), c (B, 256).
-  // Returns {mu, logvar}, each (B, latent). `cue` (B,) as speciesPrior, everywhere below.
+  // Returns {mu, logvar}, each (B, latent). `cue` (B, 4) as speciesPrior, everywhere below.
   std::pair<torch::Tensor, torch::Tensor> encode(const torch::Tensor& bones, const torch::Tensor& c,
                                                  const torch::Tensor& cue = {});
   // p(b | z, c). z (B, latent), c (B, 256).
@@ -118,16 +121,16 @@ struct CgaeImpl : torch::nn::Module {
 
   // Bone lengths (B, 24, metres) of individuals: c (256) or (B, 256), z (latent) or (B, latent),
   // broadcast against each other. z = 0 is the typical member. No gradient. `cue`: the name's
-  // size cue (a scalar or (B,)), or undefined / nullopt for none.
+  // body cues ((4) or (B, 4)), or undefined / nullopt for none.
   torch::Tensor sample(const torch::Tensor& c, const torch::Tensor& z,
                        const torch::Tensor& cue = {});
   BoneLengths sampleBones(const std::vector<float>& c, const std::vector<float>& z = {},
-                          std::optional<double> size_cue = std::nullopt);
+                          std::optional<BodyCues> cues = std::nullopt);
 
   // T-pose positions (25 joints, metres, floor at y = 0) of the individual z (empty = z = 0).
   std::array<Vec3, kNumJoints> tpose(const std::vector<float>& c, BodyPlan plan,
                                      const std::vector<float>& z = {},
-                                     std::optional<double> size_cue = std::nullopt);
+                                     std::optional<BodyCues> cues = std::nullopt);
   // Same for a name resolved by resolveSpecies (a table species or any WordNet animal/person).
   // Throws UnknownSpeciesName with suggestions for a name WordNet cannot resolve.
   std::array<Vec3, kNumJoints> tpose(std::string_view name, const std::vector<float>& z = {});
@@ -143,8 +146,9 @@ struct CgaeImpl : torch::nn::Module {
   torch::Tensor anchor_prior_;   // (K, 25) buffer: normalised log-lengths per node, tail flag
   torch::Tensor kernel_tau_;     // scalar buffer
   torch::Tensor kernel_shrink_;  // scalar buffer
-  torch::Tensor anchor_cue_;     // (K,) buffer: the anchors' size cues
-  torch::Tensor cue_alpha_;      // scalar buffer: log-length shift per unit of cue difference
+  torch::Tensor anchor_cue_;     // (K, 4) buffer: the anchors' body cues
+  torch::Tensor cue_alpha_;      // (4,) buffer: log-length shift per unit of cue difference
+  torch::Tensor cue_bones_;      // (4, 24) constant: 1 where cue d is about bone b
   torch::nn::Linear dec_prior_{nullptr};
   torch::nn::ModuleList dec_layers_{nullptr};
   torch::nn::Linear dec_length_{nullptr}, dec_tail_{nullptr};
@@ -167,7 +171,7 @@ struct ResolvedSpecies {
   std::string name;              // as asked
   const Species* table_entry;    // the table row when the name is one (id, display name, lemma)
   std::vector<float> condition;  // c (256), from the row's WordNet lemma or from the name itself
-  double size_cue = 0;           // the gloss size cue of the same sense (core/gloss_size_cue.h)
+  BodyCues cues{};               // the gloss body cues of the same sense (core/gloss_body_cues.h)
   BodyPlan plan;                 // the row's plan, else that of the most similar row by c
   std::string plan_source;       // id of the row the plan comes from
 };

@@ -8,7 +8,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "core/gloss_size_cue.h"
+#include "core/gloss_body_cues.h"
 #include "core/zoo_dataset.h"
 
 namespace xmogen {
@@ -69,36 +69,68 @@ CgaeKernelChoice chooseSpeciesKernel(const torch::Tensor& anchors,
   const auto cosine = anchors.matmul(anchors.t());
   const auto self = torch::eye(k, torch::kBool);
   const auto others = (1 - torch::eye(k)) / static_cast<double>(k - 1);
-  // The decoder's prior of each species from the others, in metres, against its reference.
-  const auto cues =
-      anchor_cues.defined() ? anchor_cues.to(torch::kFloat32).reshape({k}) : torch::zeros({k});
-  const auto looError = [&](double tau, double shrink, double alpha) {
+  const auto cues = anchor_cues.defined()
+                        ? anchor_cues.to(torch::kFloat32).reshape({k, kNumBodyCues})
+                        : torch::zeros({k, kNumBodyCues});
+  const auto cue_bones = bodyCueBoneMask();
+  // For one (tau, shrink): the decoder's prior of each species from the others in log-metres
+  // before the cues, its cue difference from those relatives, and its tail gate.
+  struct Loo {
+    torch::Tensor log_bones, cue_diff, keep;
+  };
+  const auto looOf = [&](double tau, double shrink) {
     auto w = torch::softmax((cosine * tau).masked_fill(self, -1e9), 1);
     w = (1 - shrink) * w + shrink * others;
     const auto prior = w.matmul(prior_table);
-    // As Cgae::speciesPrior: log-metres shifted by alpha * (own cue - relatives' cue).
-    const auto shift = alpha * (cues - w.matmul(cues));
-    auto lb = log_mean + log_std * prior.slice(1, 1) + shift.unsqueeze(1);
-    lb = 0.5 * (lb + lb.index_select(1, mirror));
     const auto has_tail = (prior.select(1, 0) > 0.5).to(torch::kFloat32).unsqueeze(1);
-    const auto predicted = torch::exp(lb) * (1 - tail_bones + tail_bones * has_tail);
-    return (predicted - bones).abs().mean().item<double>();
+    return Loo{log_mean + log_std * prior.slice(1, 1), cues - w.matmul(cues),
+               1 - tail_bones + tail_bones * has_tail};
+  };
+  // MAE in metres against the reference bones, with the cues shifted as Cgae::speciesPrior does.
+  const auto errorOf = [&](const Loo& l, const BodyCues& alphas) {
+    auto a = torch::empty({kNumBodyCues});
+    for (int d = 0; d < kNumBodyCues; ++d) a[d] = alphas[d];
+    auto lb = l.log_bones + (l.cue_diff * a).matmul(cue_bones);
+    lb = 0.5 * (lb + lb.index_select(1, mirror));
+    return (torch::exp(lb) * l.keep - bones).abs().mean().item<double>();
   };
   std::vector<double> taus{1, 2, 3, 4, 6, 8, 10, 12, 16, 20, 24, 32, 48, 64};
   std::vector<double> shrinks{0, 0.05, 0.1, 0.2, 0.3, 0.5};
-  std::vector<double> alphas{0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.8};
+  std::vector<double> size_alphas{0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.8};
+  // A part's cue is about a few bones, where the glosses that name it speak of a giraffe's neck or
+  // a kangaroo's tail: its weight needs a wider range.
+  std::vector<double> part_alphas{0, 0.25, 0.5, 0.75, 1, 1.25, 1.5, 2, 2.5, 3};
   if (tau_given > 0) taus = {tau_given};
   if (shrink_given >= 0) shrinks = {shrink_given};
-  if (alpha_given >= 0) alphas = {alpha_given};
-  if (!anchor_cues.defined()) alphas = {0};
+  if (alpha_given >= 0) size_alphas = part_alphas = {alpha_given};
+  if (!anchor_cues.defined()) size_alphas = part_alphas = {0};
   CgaeKernelChoice best;
   best.loo_mae_m = std::numeric_limits<double>::infinity();
   for (double tau : taus)
-    for (double shrink : shrinks)
-      for (double alpha : alphas) {
-        const double e = looError(tau, shrink, alpha);
-        if (e < best.loo_mae_m) best = {tau, shrink, alpha, e, 0};
+    for (double shrink : shrinks) {
+      const Loo l = looOf(tau, shrink);
+      for (double size_alpha : size_alphas) {
+        // The part cues are about disjoint bones, so given the size weight each is chosen on its
+        // own (the first on ties: 0 unless the cue helps).
+        BodyCues alphas{};
+        alphas[kCueSize] = size_alpha;
+        for (int d = 0; d < kNumBodyCues; ++d) {
+          if (d == kCueSize) continue;
+          double best_part = std::numeric_limits<double>::infinity();
+          BodyCues trial = alphas;
+          for (double a : part_alphas) {
+            trial[d] = a;
+            const double e = errorOf(l, trial);
+            if (e < best_part) {
+              best_part = e;
+              alphas[d] = a;
+            }
+          }
+        }
+        const double e = errorOf(l, alphas);
+        if (e < best.loo_mae_m) best = {tau, shrink, alphas, e, 0};
       }
+    }
   // Mean of the other species, in metres (the baseline the held-out test compares against).
   const auto mean_others = others.matmul(bones);
   best.loo_mean_species_mae_m = (mean_others - bones).abs().mean().item<double>();
@@ -131,12 +163,12 @@ CgaeTrainingSet prepareCgaeTraining(Cgae& model, const SpeciesTable& table,
 
   CgaeTrainingSet set;
   std::vector<std::vector<float>> conditions;
-  std::vector<float> cues;
+  std::vector<float> cues;  // K rows of kNumBodyCues
   for (const Species& s : table.all()) {
     if (std::find(held_out.begin(), held_out.end(), s.id) != held_out.end()) continue;
     set.species.push_back(&s);
     conditions.push_back(speciesCondition(s.wordnet_lemma));
-    cues.push_back(static_cast<float>(speciesSizeCue(s.wordnet_lemma)));
+    for (double cue : speciesBodyCues(s.wordnet_lemma)) cues.push_back(static_cast<float>(cue));
     set.ids.push_back(s.id);
   }
   if (set.species.empty()) throw std::invalid_argument("trainCgae: no species left to train on");
@@ -165,14 +197,14 @@ CgaeTrainingSet prepareCgaeTraining(Cgae& model, const SpeciesTable& table,
     reference.push_back(set.species[k]->bones);
   }
   set.conditions = torch::stack(anchors);
-  set.size_cues = torch::tensor(cues, torch::kFloat32);
+  set.body_cues = torch::tensor(cues, torch::kFloat32).reshape({-1, kNumBodyCues});
   const auto reference_bones = bonesTensor(reference);
   const CgaeKernelChoice kernel = chooseSpeciesKernel(
       set.conditions, reference_bones, model->log_mean_, model->log_std_, options.kernel_tau,
-      options.kernel_shrink, set.size_cues, options.kernel_alpha);
+      options.kernel_shrink, set.body_cues, options.kernel_alpha);
   set.kernel = kernel;
   model->setConditionAnchors(set.conditions, reference_bones, kernel.tau, kernel.shrink,
-                             set.size_cues, kernel.alpha);
+                             set.body_cues, kernel.alphas);
   return set;
 }
 
@@ -217,7 +249,7 @@ CgaeTrainingHistory trainCgae(Cgae& model, const SpeciesTable& table,
   CgaeTrainingHistory history;
   history.kernel_tau = set.kernel.tau;
   history.kernel_shrink = set.kernel.shrink;
-  history.kernel_alpha = set.kernel.alpha;
+  history.kernel_alphas = set.kernel.alphas;
   history.loo_mae_m = set.kernel.loo_mae_m;
   history.loo_mean_species_mae_m = set.kernel.loo_mean_species_mae_m;
   history.species = set.ids;
@@ -262,7 +294,7 @@ std::vector<CgaeSpeciesError> evaluateCgae(Cgae& model, const SpeciesTable& tabl
     const std::vector<float> c = speciesCondition(s.wordnet_lemma);
     CgaeSpeciesError e;
     e.id = id;
-    const BoneLengths predicted = model->sampleBones(c, {}, speciesSizeCue(s.wordnet_lemma));
+    const BoneLengths predicted = model->sampleBones(c, {}, speciesBodyCues(s.wordnet_lemma));
     e.cgae_mae_m = maeOf(predicted, s.bones);
     e.cgae_rel = relOf(predicted, s.bones);
     e.mean_species_mae_m = maeOf(mean_all, s.bones);

@@ -44,10 +44,11 @@ struct CgaeTrainingOptions {
   // kNN, a pseudo-count toward the mean, separate widths for size and proportions, and choosing by
   // relative error; all pick tau 16-24 and none changes the held-out picture.
   //
-  // kernel_alpha: weight of the gloss size cue (Cgae::setConditionAnchors); < 0 = chosen by the
-  // same leave-one-species-out grid, 0 = off. With it the shipped table's choice is tau 20,
-  // shrink 0.05, alpha 0.3 (LOO MAE 0.072 m against 0.083 m without the cue), and the held-out
-  // species beat the mean species (tests/models/cgae_test.cpp).
+  // kernel_alpha: weights of the gloss body cues (Cgae::setConditionAnchors); < 0 = chosen by the
+  // same leave-one-species-out grid, >= 0 = every cue's weight (0 = off). With the size cue alone
+  // the shipped table's choice was tau 20, shrink 0.05, alpha 0.3 (LOO MAE 0.072 m against 0.083
+  // m without it); with the neck, legs and tail cues see docs/RESULTS.md and
+  // tests/models/cgae_test.cpp.
   double kernel_tau = 0;
   double kernel_shrink = -1;
   double kernel_alpha = -1;
@@ -60,7 +61,7 @@ struct CgaeTrainingOptions {
 struct CgaeTrainingHistory {
   double kernel_tau = 0;     // the kernel width used (chosen or given)
   double kernel_shrink = 0;  // the shrinkage used (chosen or given)
-  double kernel_alpha = 0;   // the size-cue weight used (chosen or given)
+  BodyCues kernel_alphas{};  // the body-cue weights used (chosen or given)
   // Leave-one-species-out over the training species of the kernel prior alone (z = 0 before
   // any training): MAE (m) of the chosen kernel and of the mean of the other species.
   double loo_mae_m = 0, loo_mean_species_mae_m = 0;
@@ -74,13 +75,16 @@ struct CgaeTrainingHistory {
 
 // The species kernel chosen by leave-one-species-out: each training species' reference bones are
 // predicted from the other anchors exactly as the decoder's prior does (phi-weighted normalised
-// log-lengths, mirror-averaged, hard tail gate at share 0.5, shifted by the size cue), and the
-// (tau, shrink, alpha) of the grid with the smallest mean absolute error in metres wins (the
-// first on ties). tau_given > 0 / shrink_given >= 0 / alpha_given >= 0 fix that coordinate.
-// anchors (K, 256), anchor_bones (K, 24) metres, anchor_cues (K,) (undefined: alpha is 0),
-// K >= 2; log_mean / log_std as Cgae::setBoneStatistics.
+// log-lengths, mirror-averaged, hard tail gate at share 0.5, shifted by the body cues), and the
+// (tau, shrink, alphas) of the grid with the smallest mean absolute error in metres wins (the
+// first on ties; the neck, legs and tail weights are chosen one at a time for each size weight,
+// as they are about disjoint bones). tau_given > 0 / shrink_given >= 0 fix that coordinate,
+// alpha_given >= 0 every cue's weight. anchors (K, 256), anchor_bones (K, 24) metres,
+// anchor_cues (K, 4) (undefined: the alphas are 0), K >= 2; log_mean / log_std as
+// Cgae::setBoneStatistics.
 struct CgaeKernelChoice {
-  double tau = 0, shrink = 0, alpha = 0;
+  double tau = 0, shrink = 0;
+  BodyCues alphas{};
   double loo_mae_m = 0;               // of the chosen kernel
   double loo_mean_species_mae_m = 0;  // predicting each species by the mean of the others
 };
@@ -102,7 +106,7 @@ struct CgaeTrainingSet {
   std::vector<const Species*> species;  // rows of the table, not owned
   std::vector<std::string> ids;
   torch::Tensor conditions;  // (K, 256) WordNet vectors of `species`
-  torch::Tensor size_cues;   // (K,) their gloss size cues
+  torch::Tensor body_cues;   // (K, 4) their gloss body cues
   CgaeKernelChoice kernel;   // the kernel used (chosen or given)
 };
 CgaeTrainingSet prepareCgaeTraining(Cgae& model, const SpeciesTable& table,

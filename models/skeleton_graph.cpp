@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 
+#include "core/gloss_body_cues.h"
+
 namespace xmogen {
 
 namespace {
@@ -75,6 +77,14 @@ torch::Tensor jointIdentityFeatures() {
 torch::Tensor tailBoneMask() {
   auto m = torch::zeros({kNumBones}, torch::kFloat32);
   for (int j : {kTail1, kTail2, kTail3}) m[j - 1] = 1.0f;
+  return m;
+}
+
+torch::Tensor bodyCueBoneMask() {
+  auto m = torch::zeros({kNumBodyCues, kNumBones}, torch::kFloat32);
+  for (int d = 0; d < kNumBodyCues; ++d)
+    for (int b = 0; b < kNumBones; ++b)
+      if (bodyCueAppliesTo(d, b)) m[d][b] = 1.0f;
   return m;
 }
 

@@ -34,6 +34,8 @@ torch::Tensor jointIdentityFeatures();
 
 // 1 for the tail bones (joints tail1..tail3, bone index j-1), 0 elsewhere; float32 (24,).
 torch::Tensor tailBoneMask();
+// 1 where body cue d (core/gloss_body_cues.h) is about bone b, 0 elsewhere; float32 (4, 24).
+torch::Tensor bodyCueBoneMask();
 // Bone index of each bone's mirror partner (itself for midline bones); int64 (24,).
 torch::Tensor mirrorBoneIndex();
 

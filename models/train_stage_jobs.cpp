@@ -22,6 +22,13 @@ namespace {
 
 using Losses = std::map<std::string, double>;
 
+// {"size": alpha, "neck": ..., "legs": ..., "tail": ...}
+nlohmann::json bodyCueJson(const BodyCues& values) {
+  nlohmann::json out = nlohmann::json::object();
+  for (int d = 0; d < kNumBodyCues; ++d) out[bodyCueName(d)] = values[d];
+  return out;
+}
+
 const Bundle& upstream(const StageInputs& in, const std::string& stage, const std::string& part) {
   if (!in.bundle || !in.bundle->hasPart(part))
     throw std::runtime_error("stage " + stage + " needs the '" + part +
@@ -123,7 +130,7 @@ StageJob cgaeJob(const StageInputs& in) {
     w.setExtra("cgae", {{"species", set->ids},
                         {"kernel_tau", set->kernel.tau},
                         {"kernel_shrink", set->kernel.shrink},
-                        {"kernel_alpha", set->kernel.alpha}});
+                        {"kernel_alphas", bodyCueJson(set->kernel.alphas)}});
   };
   return job;
 }

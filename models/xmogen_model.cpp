@@ -127,7 +127,7 @@ GeneratedMotion XMoGenModel::skeletonFor(const std::string& species, uint64_t se
   out.species = species;
   out.resolved_as = resolved.table_entry ? resolved.table_entry->id : resolved.name;
   out.plan = resolved.plan;
-  out.bones = state_->cgae->sampleBones(resolved.condition, z, resolved.size_cue);
+  out.bones = state_->cgae->sampleBones(resolved.condition, z, resolved.cues);
   return out;
 }
 
