@@ -1,0 +1,202 @@
+#include "core/project_file.h"
+
+#include <cstring>
+
+#include "core/atomic_file.h"
+#include "core/base64.h"
+
+namespace xmogen {
+
+namespace {
+
+static_assert(sizeof(float) == 4, "project files store float32");
+
+bool littleEndian() {
+  const uint32_t one = 1;
+  unsigned char first;
+  std::memcpy(&first, &one, 1);
+  return first == 1;
+}
+
+std::string encodeMotion(const MotionClip& clip) {
+  if (!littleEndian()) throw std::runtime_error("project files need a little-endian machine");
+  return base64Encode(std::string_view(reinterpret_cast<const char*>(clip.xyz.data()),
+                                       clip.xyz.size() * sizeof(float)));
+}
+
+// Reads fields of one JSON object, naming `where` ("takes[2]") in every error.
+class Fields {
+ public:
+  Fields(const nlohmann::json& j, std::string source, std::string where)
+      : j_(j), source_(std::move(source)), where_(std::move(where)) {
+    if (!j_.is_object()) fail("", "expected an object");
+  }
+
+  [[noreturn]] void fail(const std::string& field, const std::string& what) const {
+    std::string path = where_;
+    if (!field.empty()) path += (path.empty() ? "" : ".") + field;
+    throw ProjectFileError(source_ + ": " + (path.empty() ? "" : path + ": ") + what);
+  }
+
+  const nlohmann::json& at(const std::string& field) const {
+    const auto it = j_.find(field);
+    if (it == j_.end()) fail(field, "missing");
+    return *it;
+  }
+  std::string text(const std::string& field) const {
+    const auto& v = at(field);
+    if (!v.is_string()) fail(field, "expected a string");
+    return v.get<std::string>();
+  }
+  int64_t integer(const std::string& field, int64_t min, int64_t max) const {
+    const auto& v = at(field);
+    if (!v.is_number_integer()) fail(field, "expected an integer");
+    const int64_t x = v.get<int64_t>();
+    if (x < min || x > max)
+      fail(field, "expected " + std::to_string(min) + " .. " + std::to_string(max) + ", got " +
+                      std::to_string(x));
+    return x;
+  }
+  uint64_t unsignedInteger(const std::string& field) const {
+    const auto& v = at(field);
+    if (!v.is_number_unsigned()) fail(field, "expected an integer >= 0");
+    return v.get<uint64_t>();
+  }
+  double number(const std::string& field) const {
+    const auto& v = at(field);
+    if (!v.is_number()) fail(field, "expected a number");
+    return v.get<double>();
+  }
+  const std::string& source() const { return source_; }
+  std::string child(const std::string& field) const {
+    return where_.empty() ? field : where_ + "." + field;
+  }
+
+ private:
+  const nlohmann::json& j_;
+  std::string source_, where_;
+};
+
+constexpr int64_t kMaxInt = 1'000'000'000;
+
+MotionClip decodeMotion(const Fields& f) {
+  const Fields m(f.at("motion"), f.source(), f.child("motion"));
+  const int frames = static_cast<int>(m.integer("frames", 1, kMaxInt));
+  if (m.text("encoding") != "float32le-base64") m.fail("encoding", "expected \"float32le-base64\"");
+  std::string bytes;
+  try {
+    bytes = base64Decode(m.text("data"));
+  } catch (const std::invalid_argument& e) {
+    m.fail("data", e.what());
+  }
+  MotionClip clip(frames);
+  if (bytes.size() != clip.xyz.size() * sizeof(float))
+    m.fail("data", "expected " + std::to_string(clip.xyz.size() * sizeof(float)) + " bytes for " +
+                       std::to_string(frames) + " frames of 25 joints, got " +
+                       std::to_string(bytes.size()));
+  if (!littleEndian()) throw std::runtime_error("project files need a little-endian machine");
+  std::memcpy(clip.xyz.data(), bytes.data(), bytes.size());
+  return clip;
+}
+
+}  // namespace
+
+nlohmann::json projectToJson(const Project& project) {
+  nlohmann::json takes = nlohmann::json::array();
+  for (const Take& t : project.takes) {
+    takes.push_back({{"id", t.id},
+                     {"name", t.name},
+                     {"origin", takeOriginName(t.origin)},
+                     {"sources", t.sources},
+                     {"prompt", t.prompt},
+                     {"species", t.species},
+                     {"seed", t.seed},
+                     {"guidance", t.guidance},
+                     {"steps", t.steps},
+                     {"status", takeStatusName(t.status)},
+                     {"track", t.track},
+                     {"start_frame", t.start_frame},
+                     {"motion",
+                      {{"frames", t.frames()},
+                       {"encoding", "float32le-base64"},
+                       {"data", t.motion ? encodeMotion(*t.motion) : ""}}}});
+  }
+  nlohmann::json mask = nullptr;
+  if (project.mask)
+    mask = {
+        {"take", project.mask->take}, {"begin", project.mask->begin}, {"end", project.mask->end}};
+  return {{"format", "xmogen-project"},
+          {"version", kProjectFormatVersion},
+          {"fps", kFps},
+          {"next_take_id", project.next_take_id},
+          {"selected_take", project.selected_take},
+          {"mask", mask},
+          {"takes", takes}};
+}
+
+Project projectFromJson(const nlohmann::json& j, const std::string& source) {
+  const Fields f(j, source, "");
+  if (f.text("format") != "xmogen-project") f.fail("format", "expected \"xmogen-project\"");
+  if (f.integer("version", 0, kMaxInt) != kProjectFormatVersion)
+    f.fail("version", "expected " + std::to_string(kProjectFormatVersion) +
+                          " (a project of another xmogen version)");
+  if (f.integer("fps", 1, 1000) != kFps) f.fail("fps", "expected " + std::to_string(kFps));
+  Project p;
+  p.next_take_id = static_cast<int>(f.integer("next_take_id", 1, kMaxInt));
+  p.selected_take = static_cast<int>(f.integer("selected_take", 0, kMaxInt));
+  if (const auto& m = f.at("mask"); !m.is_null()) {
+    const Fields mf(m, source, "mask");
+    p.mask = Mask{static_cast<int>(mf.integer("take", 1, kMaxInt)),
+                  static_cast<int>(mf.integer("begin", 0, kMaxInt)),
+                  static_cast<int>(mf.integer("end", 0, kMaxInt))};
+  }
+  const auto& takes = f.at("takes");
+  if (!takes.is_array()) f.fail("takes", "expected an array");
+  for (size_t i = 0; i < takes.size(); ++i) {
+    const Fields t(takes[i], source, "takes[" + std::to_string(i) + "]");
+    Take take;
+    take.id = static_cast<int>(t.integer("id", 1, kMaxInt));
+    take.name = t.text("name");
+    if (!parseTakeOrigin(t.text("origin"), &take.origin))
+      t.fail("origin", "expected generated, edited, transition or imported");
+    const auto& sources = t.at("sources");
+    if (!sources.is_array()) t.fail("sources", "expected an array of take ids");
+    for (const auto& s : sources) {
+      if (!s.is_number_integer()) t.fail("sources", "expected an array of take ids");
+      take.sources.push_back(s.get<int>());
+    }
+    take.prompt = t.text("prompt");
+    take.species = t.text("species");
+    take.seed = t.unsignedInteger("seed");
+    take.guidance = t.number("guidance");
+    take.steps = static_cast<int>(t.integer("steps", 0, kMaxInt));
+    if (!parseTakeStatus(t.text("status"), &take.status))
+      t.fail("status", "expected new, accepted or rejected");
+    take.track = static_cast<int>(t.integer("track", 0, kMaxInt));
+    take.start_frame = static_cast<int>(t.integer("start_frame", 0, kMaxInt));
+    take.motion = std::make_shared<const MotionClip>(decodeMotion(t));
+    p.takes.push_back(std::move(take));
+  }
+  if (const std::string broken = validateProject(p); !broken.empty())
+    throw ProjectFileError(source + ": " + broken);
+  return p;
+}
+
+void saveProject(const std::filesystem::path& path, const Project& project) {
+  if (const std::string broken = validateProject(project); !broken.empty())
+    throw ProjectFileError(path.string() + ": not saved, the project breaks " + broken);
+  writeFileAtomically(path, projectToJson(project).dump(1) + "\n");
+}
+
+Project loadProject(const std::filesystem::path& path) {
+  const std::string text = readFile(path);
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw ProjectFileError(path.string() + ": not a project file (JSON: " + e.what() + ")");
+  }
+  return projectFromJson(j, path.string());
+}
+
+}  // namespace xmogen

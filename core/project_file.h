@@ -1,0 +1,42 @@
+// Studio projects on disk: one JSON file (DESIGN §6), written atomically (core/atomic_file.h), so
+// a save that fails or is killed leaves the previous file as it was.
+//
+//   {"format": "xmogen-project", "version": 1, "fps": 20, "next_take_id": 4, "selected_take": 3,
+//    "mask": {"take": 3, "begin": 10, "end": 40} | null,
+//    "takes": [{"id": 1, "name": "...", "origin": "generated", "sources": [], "prompt": "...",
+//               "species": "tiger", "seed": 7, "guidance": 3.0, "steps": 10, "status": "new",
+//               "track": 0, "start_frame": 0,
+//               "motion": {"frames": 80, "encoding": "float32le-base64", "data": "..."}}]}
+//
+// Joint positions travel as little-endian float32 in base64: exact (a save and a load give the
+// same bits) and a third of the size of JSON numbers. A file that is not such a project, or whose
+// project breaks a rule of core/studio_project.h, is refused with an error that names the file and
+// the field; nothing is changed on disk by a load.
+#pragma once
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "core/studio_project.h"
+
+namespace xmogen {
+
+constexpr int kProjectFormatVersion = 1;
+
+class ProjectFileError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+nlohmann::json projectToJson(const Project& project);
+// `source` names the file in errors ("FILE: takes[2].motion.data: ...").
+Project projectFromJson(const nlohmann::json& j, const std::string& source);
+
+// Refuses (ProjectFileError) a project that breaks a rule, before touching the file.
+void saveProject(const std::filesystem::path& path, const Project& project);
+Project loadProject(const std::filesystem::path& path);
+
+}  // namespace xmogen

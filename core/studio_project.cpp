@@ -1,0 +1,111 @@
+#include "core/studio_project.h"
+
+#include <cmath>
+#include <set>
+
+namespace xmogen {
+
+const char* takeStatusName(TakeStatus status) {
+  switch (status) {
+    case TakeStatus::kNew:
+      return "new";
+    case TakeStatus::kAccepted:
+      return "accepted";
+    case TakeStatus::kRejected:
+      return "rejected";
+  }
+  return "?";
+}
+
+bool parseTakeStatus(std::string_view name, TakeStatus* status) {
+  for (TakeStatus s : {TakeStatus::kNew, TakeStatus::kAccepted, TakeStatus::kRejected})
+    if (name == takeStatusName(s)) {
+      *status = s;
+      return true;
+    }
+  return false;
+}
+
+const char* takeOriginName(TakeOrigin origin) {
+  switch (origin) {
+    case TakeOrigin::kGenerated:
+      return "generated";
+    case TakeOrigin::kEdited:
+      return "edited";
+    case TakeOrigin::kTransition:
+      return "transition";
+    case TakeOrigin::kImported:
+      return "imported";
+  }
+  return "?";
+}
+
+bool parseTakeOrigin(std::string_view name, TakeOrigin* origin) {
+  for (TakeOrigin o : {TakeOrigin::kGenerated, TakeOrigin::kEdited, TakeOrigin::kTransition,
+                       TakeOrigin::kImported})
+    if (name == takeOriginName(o)) {
+      *origin = o;
+      return true;
+    }
+  return false;
+}
+
+const Take* Project::find(int id) const {
+  for (const Take& t : takes)
+    if (t.id == id) return &t;
+  return nullptr;
+}
+
+Take* Project::find(int id) {
+  for (Take& t : takes)
+    if (t.id == id) return &t;
+  return nullptr;
+}
+
+int Project::add(Take take) {
+  take.id = next_take_id++;
+  takes.push_back(std::move(take));
+  return takes.back().id;
+}
+
+std::string validateProject(const Project& project) {
+  std::set<int> ids;
+  for (const Take& t : project.takes) {
+    const std::string which = "take " + std::to_string(t.id);
+    if (t.id < 1 || !ids.insert(t.id).second)
+      return "rule 1: " + which + ": ids must be unique and >= 1";
+    if (t.id >= project.next_take_id)
+      return "rule 1: " + which + ": next_take_id " + std::to_string(project.next_take_id) +
+             " must be greater than every take id";
+    if (!t.motion || t.motion->frames < 1)
+      return "rule 2: " + which + ": expected motion of at least 1 frame";
+    const size_t expected = static_cast<size_t>(t.motion->frames) * kNumJoints * 3;
+    if (t.motion->xyz.size() != expected)
+      return "rule 2: " + which + ": expected " + std::to_string(expected) + " floats for " +
+             std::to_string(t.motion->frames) + " frames, got " +
+             std::to_string(t.motion->xyz.size());
+    for (float v : t.motion->xyz)
+      if (!std::isfinite(v)) return "rule 2: " + which + ": joint positions must be finite";
+    if (t.track < 0 || t.start_frame < 0)
+      return "rule 4: " + which + ": track and start_frame must be >= 0";
+  }
+  for (const Take& t : project.takes)
+    for (int s : t.sources)
+      if (s == t.id || !ids.count(s))
+        return "rule 3: take " + std::to_string(t.id) + ": source " + std::to_string(s) +
+               " is not another take of the project";
+  if (project.selected_take != 0 && !ids.count(project.selected_take))
+    return "rule 5: selected_take " + std::to_string(project.selected_take) + " is not a take";
+  if (project.mask) {
+    const Mask& m = *project.mask;
+    const Take* t = project.find(m.take);
+    if (!t) return "rule 6: the mask's take " + std::to_string(m.take) + " is not a take";
+    if (m.begin < 0 || m.begin >= m.end || m.end > t->frames())
+      return "rule 6: mask [" + std::to_string(m.begin) + ", " + std::to_string(m.end) +
+             ") must satisfy 0 <= begin < end <= " + std::to_string(t->frames()) + " (take " +
+             std::to_string(m.take) + "'s frames)";
+  }
+  return "";
+}
+
+}  // namespace xmogen

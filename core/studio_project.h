@@ -1,0 +1,78 @@
+// The studio's document (DESIGN §6): takes of generated or imported motion on tracks, the
+// selection and the mask an edit regenerates. Plain data with value semantics, so a snapshot of
+// the whole project is one copy (core/project_history.h keeps them for undo); the joint positions
+// of a take are shared between snapshots, never copied, because a take's motion never changes
+// after it is made (an edit makes a new take).
+//
+// Validity rules of a Project (validateProject checks them; the project file refuses a project
+// that breaks one):
+//  1. take ids are unique and >= 1, and next_take_id is greater than every one;
+//  2. every take has motion of >= 1 frame, finite, frames * 25 * 3 floats (metres, 20 fps);
+//  3. a take's sources are ids of other takes in the project;
+//  4. track >= 0 and start_frame >= 0 (where the take sits on the timeline, frames);
+//  5. selected_take is 0 (none) or a take's id;
+//  6. a mask names a take and 0 <= begin < end <= that take's frames (frames, end exclusive).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/motion_clip.h"
+
+namespace xmogen {
+
+enum class TakeStatus { kNew, kAccepted, kRejected };
+// "new", "accepted", "rejected".
+const char* takeStatusName(TakeStatus status);
+bool parseTakeStatus(std::string_view name, TakeStatus* status);
+
+// How a take was made.
+enum class TakeOrigin { kGenerated, kEdited, kTransition, kImported };
+// "generated", "edited", "transition", "imported".
+const char* takeOriginName(TakeOrigin origin);
+bool parseTakeOrigin(std::string_view name, TakeOrigin* origin);
+
+struct Take {
+  int id = 0;
+  std::string name;  // shown on the track ("tiger walk 2")
+  TakeOrigin origin = TakeOrigin::kGenerated;
+  std::vector<int> sources;  // edited: the take it edits; transition: the two it bridges
+  // What made it (empty / 0 for an imported take).
+  std::string prompt;
+  std::string species;  // as asked: a table id or any WordNet animal name
+  uint64_t seed = 0;
+  double guidance = 0;
+  int steps = 0;  // sampler iterations (the quality preset)
+  TakeStatus status = TakeStatus::kNew;
+  int track = 0;                             // timeline row
+  int start_frame = 0;                       // where the take starts on the timeline
+  std::shared_ptr<const MotionClip> motion;  // shared between snapshots; never null when valid
+
+  int frames() const { return motion ? motion->frames : 0; }
+};
+
+struct Mask {
+  int take = 0;   // id of the take the range is on
+  int begin = 0;  // first frame of the range
+  int end = 0;    // one past the last frame
+};
+
+struct Project {
+  std::vector<Take> takes;  // in creation order
+  int next_take_id = 1;
+  int selected_take = 0;  // 0: none
+  std::optional<Mask> mask;
+
+  const Take* find(int id) const;
+  Take* find(int id);
+  // Appends `take` with the next id (its own id is ignored) and returns that id.
+  int add(Take take);
+};
+
+// The first broken rule, as "rule N: what is wrong" naming the take; empty when valid.
+std::string validateProject(const Project& project);
+
+}  // namespace xmogen

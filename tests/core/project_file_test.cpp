@@ -1,0 +1,165 @@
+#include "core/project_file.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <catch2/catch.hpp>
+
+#include "core/atomic_file.h"
+
+using namespace xmogen;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path freshDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("xmogen_project_test_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::shared_ptr<const MotionClip> motionOf(int frames, float scale) {
+  auto clip = std::make_shared<MotionClip>(frames);
+  for (size_t i = 0; i < clip->xyz.size(); ++i)
+    clip->xyz[i] = scale * std::sin(0.37f * float(i)) + 1e-7f * float(i);
+  return clip;
+}
+
+Project sampleProject() {
+  Project p;
+  Take a;
+  a.name = "tiger walk";
+  a.prompt = "a tiger walks forward then turns left";
+  a.species = "tiger";
+  a.seed = 18446744073709551557ull;  // seeds are full 64-bit
+  a.guidance = 3.0;
+  a.steps = 10;
+  a.motion = motionOf(80, 1.5f);
+  const int ia = p.add(a);
+  Take b = a;
+  b.name = "tiger walk, jump";
+  b.origin = TakeOrigin::kEdited;
+  b.sources = {ia};
+  b.prompt = "a tiger jumps";
+  b.status = TakeStatus::kAccepted;
+  b.track = 1;
+  b.start_frame = 12;
+  b.motion = motionOf(64, -0.8f);
+  const int ib = p.add(b);
+  p.selected_take = ib;
+  p.mask = Mask{ib, 10, 40};
+  return p;
+}
+
+void checkSame(const Project& a, const Project& b) {
+  REQUIRE(a.takes.size() == b.takes.size());
+  CHECK(a.next_take_id == b.next_take_id);
+  CHECK(a.selected_take == b.selected_take);
+  REQUIRE(a.mask.has_value() == b.mask.has_value());
+  if (a.mask)
+    CHECK((a.mask->take == b.mask->take && a.mask->begin == b.mask->begin &&
+           a.mask->end == b.mask->end));
+  for (size_t i = 0; i < a.takes.size(); ++i) {
+    const Take &x = a.takes[i], &y = b.takes[i];
+    CHECK(x.id == y.id);
+    CHECK(x.name == y.name);
+    CHECK(x.origin == y.origin);
+    CHECK(x.sources == y.sources);
+    CHECK(x.prompt == y.prompt);
+    CHECK(x.species == y.species);
+    CHECK(x.seed == y.seed);
+    CHECK(x.guidance == y.guidance);
+    CHECK(x.steps == y.steps);
+    CHECK(x.status == y.status);
+    CHECK(x.track == y.track);
+    CHECK(x.start_frame == y.start_frame);
+    REQUIRE(x.frames() == y.frames());
+    CHECK(x.motion->xyz == y.motion->xyz);  // bit-exact floats
+  }
+}
+
+std::string loadError(const fs::path& path) {
+  try {
+    loadProject(path);
+  } catch (const ProjectFileError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("project file: save and load give back the same project, floats bit-exact", "[project]") {
+  const fs::path dir = freshDir("roundtrip");
+  const Project p = sampleProject();
+  REQUIRE(validateProject(p).empty());
+  saveProject(dir / "a.xmogen.json", p);
+  checkSame(p, loadProject(dir / "a.xmogen.json"));
+  // An empty project round-trips too.
+  saveProject(dir / "empty.json", Project{});
+  CHECK(loadProject(dir / "empty.json").takes.empty());
+  fs::remove_all(dir);
+}
+
+TEST_CASE("project file: a corrupt or invalid file is refused naming the file and the field",
+          "[project]") {
+  const fs::path dir = freshDir("corrupt");
+  const fs::path path = dir / "p.json";
+  const nlohmann::json good = projectToJson(sampleProject());
+  const auto withChange = [&](auto change) {
+    nlohmann::json j = good;
+    change(j);
+    writeFileAtomically(path, j.dump());
+    return loadError(path);
+  };
+  writeFileAtomically(path, good.dump().substr(0, 300));  // truncated
+  CHECK_THAT(loadError(path), Catch::Contains(path.string()) && Catch::Contains("not a project"));
+  CHECK_THAT(withChange([](auto& j) { j["format"] = "something"; }),
+             Catch::Contains("format") && Catch::Contains("xmogen-project"));
+  CHECK_THAT(withChange([](auto& j) { j["version"] = 2; }), Catch::Contains("version"));
+  CHECK_THAT(withChange([](auto& j) { j["takes"][1].erase("species"); }),
+             Catch::Contains("takes[1].species: missing"));
+  CHECK_THAT(withChange([](auto& j) { j["takes"][0]["status"] = "maybe"; }),
+             Catch::Contains("takes[0].status"));
+  CHECK_THAT(withChange([](auto& j) { j["takes"][0]["motion"]["data"] = "Zm9v!mFy"; }),
+             Catch::Contains("takes[0].motion.data"));
+  CHECK_THAT(withChange([](auto& j) { j["takes"][0]["motion"]["frames"] = 81; }),
+             Catch::Contains("takes[0].motion.data: expected 24300 bytes"));
+  // Valid JSON whose project breaks a rule.
+  CHECK_THAT(withChange([](auto& j) { j["takes"][1]["id"] = 1; }), Catch::Contains("rule 1"));
+  CHECK_THAT(withChange([](auto& j) { j["takes"][1]["sources"] = {9}; }),
+             Catch::Contains("rule 3"));
+  CHECK_THAT(withChange([](auto& j) { j["mask"]["end"] = 65; }), Catch::Contains("rule 6"));
+  CHECK_THAT(withChange([](auto& j) { j["selected_take"] = 7; }), Catch::Contains("rule 5"));
+  // Non-finite joint positions (a NaN written as float32 bits) are refused, not loaded.
+  {
+    Project bad = sampleProject();
+    auto clip = std::make_shared<MotionClip>(*bad.takes[0].motion);
+    clip->xyz[5] = std::nanf("");
+    bad.takes[0].motion = clip;
+    nlohmann::json j = projectToJson(bad);
+    writeFileAtomically(path, j.dump());
+    CHECK_THAT(loadError(path), Catch::Contains("rule 2") && Catch::Contains("finite"));
+  }
+  CHECK_THROWS_WITH(loadProject(dir / "missing.json"), Catch::Contains("missing.json"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("project file: an invalid project is not saved and the old file is kept", "[project]") {
+  const fs::path dir = freshDir("keep");
+  const fs::path path = dir / "p.json";
+  saveProject(path, sampleProject());
+  const std::string before = readFile(path);
+  Project bad = sampleProject();
+  bad.mask = Mask{bad.takes[0].id, 30, 20};
+  CHECK_THROWS_WITH(saveProject(path, bad),
+                    Catch::Contains("not saved") && Catch::Contains("rule 6"));
+  CHECK(readFile(path) == before);
+  // No temporary file left beside it.
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(dir)) files += e.is_regular_file();
+  CHECK(files == 1);
+  fs::remove_all(dir);
+}
