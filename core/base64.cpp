@@ -62,11 +62,15 @@ std::string base64Decode(std::string_view text) {
         continue;
       }
       const int d = table[static_cast<unsigned char>(ch)];
-      if (d < 0 || pad > 0)
+      if (d < 0)
         throw std::invalid_argument("base64: unexpected character at offset " +
                                     std::to_string(i + k));
       v = (v << 6) | static_cast<unsigned>(d);
     }
+    // Canonical form only (RFC 4648 3.5): the bits a padded group does not use must be 0.
+    if ((pad == 2 && (v & 0xFFFF) != 0) || (pad == 1 && (v & 0xFF) != 0))
+      throw std::invalid_argument("base64: non-zero unused bits before the padding at offset " +
+                                  std::to_string(i));
     out += static_cast<char>((v >> 16) & 255);
     if (pad < 2) out += static_cast<char>((v >> 8) & 255);
     if (pad < 1) out += static_cast<char>(v & 255);

@@ -27,8 +27,12 @@ void PlaybackController::setSpeed(double speed) {
 void PlaybackController::update(double dt_s) {
   if (!playing_ || !(dt_s > 0) || !std::isfinite(dt_s)) return;
   const double span = last() - first();
-  if (span <= 0) return;
+  if (span <= 0) {
+    if (mode_ == LoopMode::kOnce) playing_ = false;
+    return;
+  }
   const double step = dt_s * speed_;
+  const double hold = 1.0 / fps_;  // how long each frame, the ends included, stays on screen
   switch (mode_) {
     case LoopMode::kOnce:
       time_s_ += step;
@@ -39,17 +43,17 @@ void PlaybackController::update(double dt_s) {
       break;
     case LoopMode::kLoop: {
       // The loop closes from the last frame back to the first in one frame's time.
-      const double period = span + 1.0 / fps_;
-      time_s_ = first() + std::fmod(time_s_ - first() + step, period);
-      time_s_ = std::min(time_s_, last());
+      time_s_ = first() + std::fmod(time_s_ - first() + step, span + hold);
       break;
     }
     case LoopMode::kPingPong: {
-      // Position on a there-and-back path of length 2 * span.
-      double u = (direction_ > 0 ? time_s_ - first() : 2 * span - (time_s_ - first())) + step;
-      u = std::fmod(u, 2 * span);
-      direction_ = u <= span ? 1 : -1;
-      time_s_ = first() + (u <= span ? u : 2 * span - u);
+      // Position u on a there-and-back path: forward over [0, span + hold) (the last frame held
+      // for `hold`), then back over the same length (the first frame held likewise).
+      const double half = span + hold;
+      double u = direction_ > 0 ? time_s_ - first() : half + (last() - time_s_);
+      u = std::fmod(u + step, 2 * half);
+      direction_ = u < half ? 1 : -1;
+      time_s_ = u < half ? first() + std::min(u, span) : last() - std::min(u - half, span);
       break;
     }
   }

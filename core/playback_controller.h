@@ -3,8 +3,8 @@
 //
 // Validity rules, kept by every member:
 //  1. the range is [begin, end) frames with end > begin (an empty clip plays frame 0 only);
-//  2. time_s lies in [begin / fps, (end - 1) / fps]: the playhead is always on a frame of the
-//  range;
+//  2. time_s lies in [begin / fps, end / fps): frame() is always a frame of the range (looping,
+//     the last frame stays on screen for a frame's time before the first comes back);
 //  3. 0.25 <= speed <= 2 (a speed outside is clamped).
 #pragma once
 

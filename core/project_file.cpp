@@ -1,6 +1,7 @@
 #include "core/project_file.h"
 
 #include <cstring>
+#include <limits>
 
 #include "core/atomic_file.h"
 #include "core/base64.h"
@@ -77,7 +78,7 @@ class Fields {
   std::string source_, where_;
 };
 
-constexpr int64_t kMaxInt = 1'000'000'000;
+constexpr int64_t kMaxInt = std::numeric_limits<int>::max();
 
 MotionClip decodeMotion(const Fields& f) {
   const Fields m(f.at("motion"), f.source(), f.child("motion"));
@@ -89,11 +90,12 @@ MotionClip decodeMotion(const Fields& f) {
   } catch (const std::invalid_argument& e) {
     m.fail("data", e.what());
   }
+  // Checked before allocating: a damaged frame count must not ask for gigabytes.
+  const uint64_t expected = static_cast<uint64_t>(frames) * kNumJoints * 3 * sizeof(float);
+  if (bytes.size() != expected)
+    m.fail("data", "expected " + std::to_string(expected) + " bytes for " + std::to_string(frames) +
+                       " frames of 25 joints, got " + std::to_string(bytes.size()));
   MotionClip clip(frames);
-  if (bytes.size() != clip.xyz.size() * sizeof(float))
-    m.fail("data", "expected " + std::to_string(clip.xyz.size() * sizeof(float)) + " bytes for " +
-                       std::to_string(frames) + " frames of 25 joints, got " +
-                       std::to_string(bytes.size()));
   if (!littleEndian()) throw std::runtime_error("project files need a little-endian machine");
   std::memcpy(clip.xyz.data(), bytes.data(), bytes.size());
   return clip;
@@ -162,8 +164,9 @@ Project projectFromJson(const nlohmann::json& j, const std::string& source) {
     const auto& sources = t.at("sources");
     if (!sources.is_array()) t.fail("sources", "expected an array of take ids");
     for (const auto& s : sources) {
-      if (!s.is_number_integer()) t.fail("sources", "expected an array of take ids");
-      take.sources.push_back(s.get<int>());
+      if (!s.is_number_integer() || s.get<int64_t>() < 1 || s.get<int64_t>() > kMaxInt)
+        t.fail("sources", "expected an array of take ids (integers >= 1)");
+      take.sources.push_back(static_cast<int>(s.get<int64_t>()));
     }
     take.prompt = t.text("prompt");
     take.species = t.text("species");

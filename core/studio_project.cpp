@@ -69,6 +69,7 @@ int Project::add(Take take) {
 }
 
 std::string validateProject(const Project& project) {
+  if (project.next_take_id < 1) return "rule 1: next_take_id must be >= 1";
   std::set<int> ids;
   for (const Take& t : project.takes) {
     const std::string which = "take " + std::to_string(t.id);
@@ -88,6 +89,8 @@ std::string validateProject(const Project& project) {
       if (!std::isfinite(v)) return "rule 2: " + which + ": joint positions must be finite";
     if (t.track < 0 || t.start_frame < 0)
       return "rule 4: " + which + ": track and start_frame must be >= 0";
+    if (t.steps < 0 || !std::isfinite(t.guidance))
+      return "rule 4: " + which + ": steps must be >= 0 and guidance finite";
   }
   for (const Take& t : project.takes)
     for (int s : t.sources)

@@ -6,10 +6,11 @@
 //
 // Validity rules of a Project (validateProject checks them; the project file refuses a project
 // that breaks one):
-//  1. take ids are unique and >= 1, and next_take_id is greater than every one;
+//  1. take ids are unique and >= 1, and next_take_id is >= 1 and greater than every one;
 //  2. every take has motion of >= 1 frame, finite, frames * 25 * 3 floats (metres, 20 fps);
 //  3. a take's sources are ids of other takes in the project;
-//  4. track >= 0 and start_frame >= 0 (where the take sits on the timeline, frames);
+//  4. track >= 0 and start_frame >= 0 (where the take sits on the timeline, frames), steps >= 0,
+//     guidance finite;
 //  5. selected_take is 0 (none) or a take's id;
 //  6. a mask names a take and 0 <= begin < end <= that take's frames (frames, end exclusive).
 #pragma once

@@ -26,6 +26,7 @@ void TimelineView::frameRange(int begin, int end) {
 }
 
 void TimelineView::zoom(double notches, double x_px, bool fine, bool fast) {
+  if (!std::isfinite(notches) || !std::isfinite(x_px)) return;
   const double base = fine ? 1.05 : fast ? 2.0 : 1.25;
   const double anchor = xToFrame(x_px);
   frames_visible_ /= std::pow(base, notches);
@@ -35,6 +36,7 @@ void TimelineView::zoom(double notches, double x_px, bool fine, bool fast) {
 }
 
 void TimelineView::pan(double dx_px) {
+  if (!std::isfinite(dx_px)) return;
   first_frame_ -= dx_px / pixelsPerFrame();
   keepRules();
 }

@@ -35,7 +35,8 @@ class TimelineView {
   void frameRange(int begin, int end);
 
   // One wheel notch (`notches` > 0 zooms in) about the pixel x_px, which keeps showing the same
-  // frame. A notch is x1.25; with Ctrl (fine) x1.05, with Shift (fast) x2.
+  // frame unless rule 3 stops the view (zooming out near frame 0). A notch is x1.25; with Ctrl
+  // (fine) x1.05, with Shift (fast) x2. Non-finite input is ignored, here and in pan.
   void zoom(double notches, double x_px, bool fine, bool fast);
 
   // A right-drag by dx_px pixels: the content follows the mouse.

@@ -26,4 +26,9 @@ TEST_CASE("base64: RFC 4648 vectors, every byte value round-trips, bad input is 
   CHECK_THROWS_WITH(base64Decode("Zm9v!mFy"), Catch::Contains("offset 4"));
   CHECK_THROWS_AS(base64Decode("Zg==Zm8="), std::invalid_argument);  // padding mid-stream
   CHECK_THROWS_AS(base64Decode("Z=g="), std::invalid_argument);
+  CHECK_THROWS_WITH(base64Decode("Zg=a"), Catch::Contains("offset 2"));
+  CHECK_THROWS_WITH(base64Decode("===="), Catch::Contains("offset 0"));
+  CHECK(base64Decode("Zm8=") == "fo");
+  CHECK_THROWS_WITH(base64Decode("Zm9="), Catch::Contains("unused bits"));  // not canonical
+  CHECK_THROWS_WITH(base64Decode("Zh=="), Catch::Contains("unused bits"));
 }

@@ -28,12 +28,39 @@ TEST_CASE("playback: loop wraps, once stops at the end, ping-pong turns at both 
 
   p.setMode(LoopMode::kPingPong);
   p.seekFrame(18);
-  p.update(0.25);  // 2 frames to the end, 3 back
-  CHECK(p.frame() == 17);
+  p.update(0.25);  // 2 frames to the end, the end held 1 frame, 2 back
+  CHECK(p.frame() == 18);
   p.update(0.5);  // still going back
-  CHECK(p.frame() == 7);
-  p.update(0.5);  // past the start and forward again
-  CHECK(p.frame() == 3);
+  CHECK(p.frame() == 8);
+  p.update(0.5);  // past the start (held a frame) and forward again
+  CHECK(p.frame() == 1);
+}
+
+// At display rates a frame update is shorter than a motion frame: the loop must still wrap.
+TEST_CASE("playback: loops and ping-pongs at 60 Hz updates show every end frame", "[playback]") {
+  for (LoopMode mode : {LoopMode::kLoop, LoopMode::kPingPong}) {
+    PlaybackController p;
+    p.setRange(0, 21);
+    p.setMode(mode);
+    p.play();
+    int wraps = 0, last_shown = 0, prev = 0;
+    for (int tick = 0; tick < 60 * 5; ++tick) {
+      p.update(1.0 / 60);
+      if (p.frame() == 20) ++last_shown;
+      if (mode == LoopMode::kLoop && p.frame() < prev) ++wraps;
+      prev = p.frame();
+    }
+    INFO("mode " << int(mode));
+    if (mode == LoopMode::kLoop) CHECK(wraps >= 4);  // 5 s of a 1.05 s loop
+    CHECK(last_shown >= 4 * 2);  // the last frame stays a frame's time (3 ticks) per pass
+  }
+  // Once on a one-frame clip finishes at once.
+  PlaybackController single;
+  single.setRange(0, 1);
+  single.setMode(LoopMode::kOnce);
+  single.play();
+  single.update(0.1);
+  CHECK_FALSE(single.playing());
 }
 
 TEST_CASE("playback: speed, stepping, seeking and ranges stay inside their rules", "[playback]") {

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <thread>
@@ -25,8 +26,8 @@ fs::path freshDir(const std::string& name) {
   return d;
 }
 
-// `takes` takes of `frames` frames each; take k's positions are all k (so a loaded autosave says
-// which version it is).
+// `takes` takes of `frames` frames each, every position `value` (so a loaded autosave says which
+// version it is).
 Project projectOf(int takes, int frames, float value) {
   Project p;
   for (int k = 0; k < takes; ++k) {
@@ -94,6 +95,9 @@ TEST_CASE("autosave: a write killed half-way leaves the last good autosave", "[p
   int status = 0;
   ::waitpid(child, &status, 0);
   CHECK(WIFSIGNALED(status));
+  // Its temporary file stays behind when the kill landed mid-write (likely, not certain: the
+  // write is most of the child's loop); either way the autosave below must be whole.
+  INFO("killed mid-write: " << fs::exists(tmp));
   // The autosave is one of the two complete versions, never a mix or a fragment.
   const auto offered = recoveryFor(project);
   REQUIRE(offered);

@@ -133,6 +133,14 @@ TEST_CASE("project file: a corrupt or invalid file is refused naming the file an
              Catch::Contains("rule 3"));
   CHECK_THAT(withChange([](auto& j) { j["mask"]["end"] = 65; }), Catch::Contains("rule 6"));
   CHECK_THAT(withChange([](auto& j) { j["selected_take"] = 7; }), Catch::Contains("rule 5"));
+  CHECK_THAT(withChange([](auto& j) { j["next_take_id"] = 2; }), Catch::Contains("rule 1"));
+  CHECK_THAT(withChange([](auto& j) { j["takes"][1]["sources"] = {2}; }),
+             Catch::Contains("rule 3"));  // a take cannot be its own source
+  CHECK_THAT(withChange([](auto& j) { j["takes"][1]["sources"] = {4294967297ll}; }),
+             Catch::Contains("takes[1].sources"));  // would wrap to take 1 as an int
+  // A damaged frame count is refused before anything that size is allocated.
+  CHECK_THAT(withChange([](auto& j) { j["takes"][0]["motion"]["frames"] = 2000000000; }),
+             Catch::Contains("takes[0].motion.data: expected"));
   // Non-finite joint positions (a NaN written as float32 bits) are refused, not loaded.
   {
     Project bad = sampleProject();
@@ -156,6 +164,22 @@ TEST_CASE("project file: an invalid project is not saved and the old file is kep
   bad.mask = Mask{bad.takes[0].id, 30, 20};
   CHECK_THROWS_WITH(saveProject(path, bad),
                     Catch::Contains("not saved") && Catch::Contains("rule 6"));
+  CHECK(readFile(path) == before);
+  // Whatever save accepts, load accepts: the loader's limits are rules that save checks.
+  Project odd = sampleProject();
+  odd.takes[1].track = 1500000000;
+  saveProject(dir / "odd.json", odd);
+  CHECK(loadProject(dir / "odd.json").takes[1].track == 1500000000);
+  fs::remove(dir / "odd.json");
+  for (int change = 0; change < 4; ++change) {
+    Project q = sampleProject();
+    if (change == 0) q.next_take_id = 0, q.takes.clear(), q.mask.reset(), q.selected_take = 0;
+    if (change == 1) q.takes[0].steps = -1;
+    if (change == 2) q.takes[0].guidance = std::nan("");
+    if (change == 3) q.takes[0].start_frame = -3;
+    INFO("change " << change);
+    CHECK_THROWS_WITH(saveProject(path, q), Catch::Contains("not saved"));
+  }
   CHECK(readFile(path) == before);
   // No temporary file left beside it.
   int files = 0;
