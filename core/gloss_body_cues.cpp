@@ -117,7 +117,10 @@ bool describedParts(const std::vector<std::string>& t, size_t i, std::vector<int
   }
   if (j >= t.size() || j > i + 3) return false;
   for (;;) {
-    while (j + 1 < t.size() && isPartQualifier(t[j])) ++j;
+    // "hind legs", "fore and hind legs": qualifiers, alone or joined, lead to the part.
+    while (j + 1 < t.size() &&
+           (isPartQualifier(t[j]) || (t[j] == "and" && isPartQualifier(t[j + 1]))))
+      ++j;
     if (const int cue = partCue(t[j]); cue >= 0) cues->push_back(cue);
     if (j + 2 < t.size() && t[j + 1] == "and" && isBodyPart(t[j + 2])) {
       j += 2;
@@ -132,7 +135,8 @@ std::vector<std::string> nameAfter(const std::vector<std::string>& t, size_t fro
   size_t j = from;
   while (j < t.size() && isOneOf(t[j], {"a", "an", "the", "to"})) ++j;
   std::vector<std::string> out;
-  for (; j < t.size() && out.size() < 2 && !endsPhrase(t[j]); ++j) out.push_back(t[j]);
+  for (; j < t.size() && out.size() < 2 && !endsPhrase(t[j]); ++j)
+    if (t[j] != "s") out.push_back(t[j]);  // "the giraffe's" tokenises as "giraffe", "s"
   return out;
 }
 
@@ -216,7 +220,7 @@ BodyCues glossBodyCues(std::string_view gloss, const BodyCues* compared) {
     if (size == 0 && length == 0) continue;
     parts.clear();
     if (describedParts(t, i, &parts)) {
-      for (int cue : parts) add(cue, size != 0 ? size : length, isComparative(w));
+      for (int cue : parts) add(cue, (size != 0 ? size : length) * weight, isComparative(w));
     } else if (size != 0) {
       add(kCueSize, size * weight, isComparative(w));
     }

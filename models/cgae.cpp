@@ -187,7 +187,12 @@ torch::Tensor CgaeImpl::speciesPrior(const torch::Tensor& c, const torch::Tensor
               "Cgae: expected body cues (B, 4) for ", c.size(0), " conditions, got ", cue.sizes());
   // Log-metre shift of each bone by the cues about it, in each bone's normalised units.
   const auto relatives = torch::matmul(phi, anchor_cue_);
-  const auto shift = torch::matmul((cue.to(torch::kFloat32) - relatives) * cue_alpha_, cue_bones_);
+  auto shift = torch::matmul((cue.to(torch::kFloat32) - relatives) * cue_alpha_,
+                             cue_bones_.to(cue.device()));
+  // A seen name is its own anchor and stays exactly that, even when its cues are read differently
+  // from the ones stored with it (a bundle from an older gloss reader).
+  const auto seen = (torch::matmul(c, anchors_.t()) > 1.0 - 1e-5).any(1, true);
+  shift = shift * (~seen).to(shift.dtype());
   const auto bones = prior.slice(1, 1) + shift / log_std_;
   return torch::cat({prior.slice(1, 0, 1), bones}, 1);
 }

@@ -90,7 +90,7 @@ struct CgaeImpl : torch::nn::Module {
   // alpha_d per cue, a condition given with its own cues g gets the log-length of every bone that
   // cue d is about (bodyCueAppliesTo: size all bones, neck the neck, ...) shifted by
   // alpha_d * (g_d - phi(c) . g_k,d): a longer neck than its relatives' when its gloss says so more
-  // than theirs do. A seen name (exact anchor, same gloss) is unchanged; a condition given without
+  // than theirs do. A seen name (an exact anchor) is never shifted; a condition given without
   // cues gets no shift. The alphas are chosen by leave-one-species-out with tau and shrink
   // (cgae_training.h); alpha_d = 0 turns cue d off.
   // Call after setBoneStatistics. Until called the decoder ignores c.

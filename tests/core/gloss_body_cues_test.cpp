@@ -48,6 +48,8 @@ TEST_CASE("gloss body cues: neck, legs and tail from length and size words and c
   CHECK(glossBodyCues("marsupials having large powerful hind legs and a long thick tail") ==
         cues(0, 0, 1, 1));
   CHECK(glossBodyCues("stout-bodied short-legged omnivorous animals") == cues(0, 0, -1, 0));
+  CHECK(glossBodyCues("deer with long fore and hind legs") == cues(0, 0, 1, 0));
+  CHECK(glossBodyCues("rodent with a medium-long tail") == cues(0, 0, 0, 0.5));
   CHECK(glossBodyCues("a short-necked long-necked beast") == cues(0, 0, 0, 0));
   CHECK(glossBodyCues("antelope having a head with horns like an ox and a long tufted tail") ==
         cues(0, 0, 0, 1));
@@ -67,6 +69,8 @@ TEST_CASE("gloss body cues: a comparative against a named animal is one step fro
   CHECK(comparedAnimalWords("related to camels but smaller and lacking a hump") ==
         std::vector<std::string>{"camels"});
   CHECK(comparedAnimalWords("large feline of forests in most of Asia").empty());
+  CHECK(comparedAnimalWords("with a neck shorter than the giraffe's") ==
+        std::vector<std::string>{"giraffe"});
   // Without the compared animal's cues a comparative is its plain word.
   CHECK(glossBodyCues(okapi) == cues(-1, -1, 0, 0));
   const BodyCues giraffe = cues(1, 1, 1, 0);

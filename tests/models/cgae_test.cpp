@@ -16,6 +16,7 @@
 #include "models/cgae_training.h"
 #include "models/model_config.h"
 #include "models/tensor_file.h"
+#include "test_paths.h"
 
 using namespace xmogen;
 namespace fs = std::filesystem;
@@ -199,6 +200,8 @@ TEST_CASE("cgae: a body cue shifts only its own bones, by alpha per unit", "[cga
   auto own_t = torch::empty({1, kNumBodyCues});
   for (int d = 0; d < kNumBodyCues; ++d) own_t[0][d] = own[d];
   CHECK(torch::allclose(t.model->speciesPrior(tiger, own_t), t.model->speciesPrior(tiger)));
+  // Nor with cues other than its anchor's (an older bundle's gloss reading).
+  CHECK(torch::equal(t.model->speciesPrior(tiger, all * 2), t.model->speciesPrior(tiger)));
 }
 
 // A CGAE saved before the neck, legs and tail cues (one size cue per anchor, one weight) still
@@ -208,8 +211,7 @@ TEST_CASE("cgae: a bundle with the size cue alone loads as size-only body cues",
   TensorMap legacy = moduleTensors(*t.model);
   legacy["anchor_cue"] = legacy.at("anchor_cue").select(1, kCueSize).contiguous();
   legacy["cue_alpha"] = legacy.at("cue_alpha")[kCueSize].clone();
-  const fs::path dir = fs::temp_directory_path() / "xmogen_cgae_legacy_cue";
-  fs::remove_all(dir);
+  const fs::path dir = test::freshBundlePath("cgae_legacy_cue");
   {
     BundleWriter w(dir);
     w.setCreatedBy("xmogen train cgae", 5);
@@ -229,7 +231,7 @@ TEST_CASE("cgae: a bundle with the size cue alone loads as size-only body cues",
   const ResolvedSpecies okapi = resolveSpecies("okapi");
   CHECK(loaded->sampleBones(okapi.condition, {}, okapi.cues) ==
         t.model->sampleBones(okapi.condition, {}, okapi.cues));
-  fs::remove_all(dir);
+  test::removeBundle(dir);
 }
 
 TEST_CASE("cgae: tailless species get no tail, tailed ones keep theirs", "[cgae]") {
