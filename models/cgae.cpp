@@ -165,11 +165,20 @@ void CgaeImpl::reserveAnchors(int64_t count) {
 }
 
 torch::Tensor CgaeImpl::conditionKernel(const torch::Tensor& c) const {
-  if (anchors_.size(0) == 0) return torch::zeros({c.size(0), 0}, c.options());
+  torch::Tensor seen;
+  return conditionKernel(c, &seen);
+}
+
+torch::Tensor CgaeImpl::conditionKernel(const torch::Tensor& c, torch::Tensor* seen) const {
+  if (anchors_.size(0) == 0) {
+    *seen = torch::zeros({c.size(0), 1}, torch::kBool);
+    return torch::zeros({c.size(0), 0}, c.options());
+  }
   const auto cosine = torch::matmul(c, anchors_.t());
   const auto same = cosine > 1.0 - 1e-5;
   const auto exact = torch::where(same, torch::zeros_like(cosine), torch::full_like(cosine, -1e9));
   const auto exact_row = same.any(1, true);
+  *seen = exact_row;
   const auto logits = torch::where(exact_row, exact, kernel_tau_ * cosine);
   const auto soft = torch::softmax(logits, 1);
   // Shrinkage toward the mean anchor applies to new names only: a seen name keeps its own anchor.
@@ -179,7 +188,8 @@ torch::Tensor CgaeImpl::conditionKernel(const torch::Tensor& c) const {
 
 torch::Tensor CgaeImpl::speciesPrior(const torch::Tensor& c, const torch::Tensor& cue) const {
   if (anchors_.size(0) == 0) return torch::zeros({c.size(0), kNumJoints}, c.options());
-  const auto phi = conditionKernel(c);
+  torch::Tensor seen;
+  const auto phi = conditionKernel(c, &seen);
   auto prior = torch::matmul(phi, anchor_prior_);
   if (!cue.defined()) return prior;
   TORCH_CHECK(cue.dim() == 2 && cue.size(1) == kNumBodyCues &&
@@ -191,7 +201,6 @@ torch::Tensor CgaeImpl::speciesPrior(const torch::Tensor& c, const torch::Tensor
                              cue_bones_.to(cue.device()));
   // A seen name is its own anchor and stays exactly that, even when its cues are read differently
   // from the ones stored with it (a bundle from an older gloss reader).
-  const auto seen = (torch::matmul(c, anchors_.t()) > 1.0 - 1e-5).any(1, true);
   shift = shift * (~seen).to(shift.dtype());
   const auto bones = prior.slice(1, 1) + shift / log_std_;
   return torch::cat({prior.slice(1, 0, 1), bones}, 1);

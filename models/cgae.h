@@ -102,6 +102,8 @@ struct CgaeImpl : torch::nn::Module {
   void reserveAnchors(int64_t count);
   // phi(c): (B, K) kernel weights over the anchors; (B, 0) when no anchors are set.
   torch::Tensor conditionKernel(const torch::Tensor& c) const;
+  // The same, with `seen` set to (B, 1) bool: the rows whose c is an anchor's (a seen name).
+  torch::Tensor conditionKernel(const torch::Tensor& c, torch::Tensor* seen) const;
   // phi(c) @ anchor prior: (B, 25) = [tail share, normalised log-length of bones 1..24], with
   // the body-cue shift when `cue` (B, 4) is given (undefined = no shift).
   torch::Tensor speciesPrior(const torch::Tensor& c, const torch::Tensor& cue = {}) const;

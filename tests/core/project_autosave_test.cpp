@@ -13,6 +13,7 @@
 
 #include "core/atomic_file.h"
 #include "core/project_file.h"
+#include "test_paths.h"
 
 using namespace xmogen;
 namespace fs = std::filesystem;
@@ -20,8 +21,7 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path freshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("xmogen_autosave_test_" + name);
-  fs::remove_all(d);
+  const fs::path d = test::freshTempPath("autosave_test_" + name);
   fs::create_directories(d);
   return d;
 }

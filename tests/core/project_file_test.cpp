@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include "core/atomic_file.h"
+#include "test_paths.h"
 
 using namespace xmogen;
 namespace fs = std::filesystem;
@@ -14,8 +15,7 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path freshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("xmogen_project_test_" + name);
-  fs::remove_all(d);
+  const fs::path d = test::freshTempPath("project_test_" + name);
   fs::create_directories(d);
   return d;
 }
