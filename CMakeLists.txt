@@ -41,6 +41,25 @@ else()
   message(STATUS "LibTorch not found: building core and the data CLI only (install libtorch-dev)")
 endif()
 
+# render/ (offscreen OpenGL previews): built when EGL or OSMesa, the GL headers and glm are there
+# (scripts/install-deps.sh installs them); without it `xmogen render` and the .gif previews fall
+# back to the software stick figure.
+find_path(XMOGEN_EGL_INCLUDE_DIR EGL/egl.h)
+find_library(XMOGEN_EGL_LIBRARY EGL)
+find_path(XMOGEN_OSMESA_INCLUDE_DIR GL/osmesa.h)
+find_library(XMOGEN_OSMESA_LIBRARY OSMesa)
+find_path(XMOGEN_GLCOREARB_INCLUDE_DIR GL/glcorearb.h)
+find_package(glm QUIET)
+if(XMOGEN_EGL_LIBRARY AND XMOGEN_EGL_INCLUDE_DIR AND XMOGEN_OSMESA_LIBRARY AND
+   XMOGEN_OSMESA_INCLUDE_DIR AND XMOGEN_GLCOREARB_INCLUDE_DIR AND glm_FOUND)
+  set(XMOGEN_HAVE_RENDER ON)
+  add_subdirectory(render)
+else()
+  set(XMOGEN_HAVE_RENDER OFF)
+  message(STATUS "EGL/OSMesa/glm not found: no GL renderer, software previews only "
+                 "(scripts/install-deps.sh installs libegl-dev libosmesa6-dev libglm-dev)")
+endif()
+
 add_subdirectory(app)
 
 include(CTest)

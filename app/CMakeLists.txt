@@ -8,3 +8,8 @@ if(XMOGEN_HAVE_TORCH)
   target_link_libraries(xmogen PRIVATE xmogen_models)
   target_compile_definitions(xmogen PRIVATE XMOGEN_HAVE_TORCH=1)
 endif()
+# `xmogen render` and the .gif previews draw with the GL renderer when it is built.
+if(XMOGEN_HAVE_RENDER)
+  target_link_libraries(xmogen PRIVATE xmogen_render)
+  target_compile_definitions(xmogen PRIVATE XMOGEN_HAVE_RENDER=1)
+endif()

@@ -51,10 +51,14 @@ void exportClip(const std::filesystem::path& path, BodyPlan plan, const MotionCl
       throw std::invalid_argument(path.string() +
                                   ": a GIF plays at most 50 fps (whole-centisecond " +
                                   "delays), got " + std::to_string(fps));
-    StickFigureOptions o;
-    o.fps = fps;
-    writeGif(path, renderStickFigureGif(fps == clip_fps ? clip : resampleClip(clip, clip_fps, fps),
-                                        plan, o));
+    const MotionClip at_fps = fps == clip_fps ? clip : resampleClip(clip, clip_fps, fps);
+    if (options.gif_preview) {
+      writeGif(path, options.gif_preview(at_fps, plan, fps));
+    } else {
+      StickFigureOptions o;
+      o.fps = fps;
+      writeGif(path, renderStickFigureGif(at_fps, plan, o));
+    }
   } else {
     throw std::runtime_error(path.string() + ": cannot export to this file type (expected " +
                              exportableExtensionsText() + ")");

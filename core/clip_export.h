@@ -1,13 +1,15 @@
 // One entry for "write this clip as that file": picks the exporter from the file extension
-// (.glb -> gltf_export.h, .bvh -> bvh_export.h, .npy -> clip_io.h, .gif -> a stick-figure
-// preview, stick_figure_render.h). Used by `xmogen export`,
+// (.glb -> gltf_export.h, .bvh -> bvh_export.h, .npy -> clip_io.h, .gif -> a preview: the
+// caller's renderer or the stick figure of stick_figure_render.h). Used by `xmogen export`,
 // `xmogen convert` and the studio's Export panel, so that all of them write the same files.
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <string>
 
 #include "core/bvh_export.h"
+#include "core/gif_writer.h"
 #include "core/motion_clip.h"
 
 namespace xmogen {
@@ -19,6 +21,9 @@ struct ClipExportOptions {
   std::string take_name;  // glTF animation name; empty = the output file's stem
   std::string rotation_order = "ZYX";
   BvhLengthUnit bvh_unit = BvhLengthUnit::kMetres;
+  // Draws a .gif preview of a clip at `fps` (the GL renderer, render/clip_preview.h, which
+  // core cannot link: the CLI passes it in). Empty: the software stick figure.
+  std::function<GifAnimation(const MotionClip& clip, BodyPlan plan, double fps)> gif_preview;
 };
 
 // Throws std::runtime_error naming the path when the extension is not one of those (or

@@ -24,12 +24,24 @@ void appendBytes(void* context, void* data, int size) {
                                              static_cast<size_t>(size));
 }
 
+void checkSize(int width, int height) {
+  if (width < 1 || height < 1)
+    throw std::invalid_argument("PNG image: size " + std::to_string(width) + "x" +
+                                std::to_string(height) + ", expected at least 1x1");
+}
+
+// Colour type 2 (RGB, 8 bits per channel) from width * height * 3 bytes, top row first.
+std::string encodeRgb(int width, int height, const uint8_t* rgb) {
+  std::string out;
+  if (!stbi_write_png_to_func(appendBytes, &out, width, height, 3, rgb, width * 3))
+    throw std::runtime_error("PNG encoding failed");
+  return out;
+}
+
 }  // namespace
 
 std::string encodePng(const IndexedImage& image, const std::vector<Rgb>& palette) {
-  if (image.width < 1 || image.height < 1)
-    throw std::invalid_argument("PNG image: size " + std::to_string(image.width) + "x" +
-                                std::to_string(image.height) + ", expected at least 1x1");
+  checkSize(image.width, image.height);
   if (image.pixels.size() != static_cast<size_t>(image.width) * image.height)
     throw std::invalid_argument("PNG image.pixels: " + std::to_string(image.pixels.size()) +
                                 ", expected width*height");
@@ -44,16 +56,25 @@ std::string encodePng(const IndexedImage& image, const std::vector<Rgb>& palette
     rgb[3 * i + 1] = c.g;
     rgb[3 * i + 2] = c.b;
   }
-  std::string out;
-  if (!stbi_write_png_to_func(appendBytes, &out, image.width, image.height, 3, rgb.data(),
-                              image.width * 3))
-    throw std::runtime_error("PNG encoding failed");
-  return out;
+  return encodeRgb(image.width, image.height, rgb.data());
+}
+
+std::string encodePng(const RgbImage& image) {
+  checkSize(image.width, image.height);
+  const size_t bytes = static_cast<size_t>(image.width) * image.height * 3;
+  if (image.rgb.size() != bytes)
+    throw std::invalid_argument("PNG image.rgb: " + std::to_string(image.rgb.size()) +
+                                " bytes, expected width*height*3 = " + std::to_string(bytes));
+  return encodeRgb(image.width, image.height, image.rgb.data());
 }
 
 void writePng(const std::filesystem::path& path, const IndexedImage& image,
               const std::vector<Rgb>& palette) {
   writeFileAtomically(path, encodePng(image, palette));
+}
+
+void writePng(const std::filesystem::path& path, const RgbImage& image) {
+  writeFileAtomically(path, encodePng(image));
 }
 
 }  // namespace xmogen

@@ -1,5 +1,5 @@
-// One palette-indexed image as an RGB PNG (stb_image_write, the implementation compiled in
-// png_writer.cpp and nowhere else), written atomically.
+// Palette-indexed or full-colour images as RGB PNGs (stb_image_write, the implementation compiled
+// in png_writer.cpp and nowhere else), written atomically.
 #pragma once
 
 #include <filesystem>
@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/indexed_image.h"
+#include "core/rgb_image.h"
 
 namespace xmogen {
 
@@ -17,5 +18,10 @@ std::string encodePng(const IndexedImage& image, const std::vector<Rgb>& palette
 // Encodes, then writes atomically (core/atomic_file.h): nothing is written on failure.
 void writePng(const std::filesystem::path& path, const IndexedImage& image,
               const std::vector<Rgb>& palette);
+
+// The same for a full-colour image (the GL renderer's). Throws std::invalid_argument naming the
+// field for an empty image or an rgb byte count that is not width * height * 3.
+std::string encodePng(const RgbImage& image);
+void writePng(const std::filesystem::path& path, const RgbImage& image);
 
 }  // namespace xmogen

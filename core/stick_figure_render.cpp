@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/planted_feet.h"
+
 namespace xmogen {
 
 namespace {
@@ -23,8 +25,6 @@ constexpr int kShades = 4;  // coverage levels 1/4 .. 4/4 of every material but 
 
 constexpr double kAzimuthRad = 35.0 * kPi / 180.0;
 constexpr double kElevationRad = 25.0 * kPi / 180.0;
-constexpr double kContactHeightM = 0.03;  // core/foot_cleanup.h's defaults
-constexpr double kContactSpeedMps = 0.3;
 constexpr double kMinBoneM = 1e-4;  // shorter bones (tails of tailless species) are not drawn
 
 uint8_t paletteIndex(int material, int level) {
@@ -117,14 +117,6 @@ struct Canvas {
 
 }  // namespace
 
-BodyPart bodyPartOf(int joint) {
-  if (joint == kTail1 || joint == kTail2 || joint == kTail3) return BodyPart::kTail;
-  const std::string_view name = jointName(joint);
-  if (name.substr(0, 5) == "left_") return BodyPart::kLeft;
-  if (name.substr(0, 6) == "right_") return BodyPart::kRight;
-  return BodyPart::kTrunk;
-}
-
 const std::vector<Rgb>& StickFigureRenderer::palette() {
   static const std::vector<Rgb> p = buildPalette();
   return p;
@@ -204,21 +196,8 @@ StickFigureRenderer::StickFigureRenderer(const MotionClip& clip, BodyPlan plan,
   bone_radius_px_ = std::min(bone_radius_px_, std::max(1.0, 0.035 * scale_px_per_m_));
   joint_radius_px_ = 1.5 * bone_radius_px_;
 
-  // Planted feet.
   foot_joints_ = footJoints(plan_);
-  const double dt = 1.0 / o.fps;
-  for (int j : foot_joints_) {
-    double lowest = 1e300;
-    for (int t = 0; t < clip_.frames; ++t) lowest = std::min(lowest, clip_.joint(t, j).y);
-    std::vector<uint8_t> planted(static_cast<size_t>(clip_.frames), 0);
-    for (int t = 0; t < clip_.frames; ++t) {
-      const int a = std::max(0, t - 1), b = std::min(clip_.frames - 1, t + 1);
-      const Vec3 d = clip_.joint(b, j) - clip_.joint(a, j);
-      const double speed = b > a ? std::hypot(d.x, d.z) / ((b - a) * dt) : 0.0;
-      planted[t] = clip_.joint(t, j).y <= lowest + kContactHeightM && speed < kContactSpeedMps;
-    }
-    planted_.push_back(std::move(planted));
-  }
+  planted_ = plantedFeet(clip_, plan_, o.fps);
 
   // Grid and trail do not change from frame to frame: draw them once.
   static_layer_.assign(static_cast<size_t>(o.width) * o.supersample * o.height * o.supersample,

@@ -26,17 +26,13 @@
 #include <optional>
 #include <vector>
 
+#include "core/body_parts.h"
 #include "core/gif_writer.h"
 #include "core/indexed_image.h"
 #include "core/motion_clip.h"
 #include "core/skeleton.h"
 
 namespace xmogen {
-
-enum class BodyPart { kTrunk, kLeft, kRight, kTail };  // trunk = pelvis, spine, neck, head
-
-// Body part of bone parent(j)->j, coloured by its child joint j (the pelvis counts as trunk).
-BodyPart bodyPartOf(int joint);
 
 // Validity: 1. 16 <= width, height <= 4096; 2. 1 <= supersample <= 4; 3. 0 < fps <= 1000.
 struct StickFigureOptions {

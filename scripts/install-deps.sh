@@ -18,6 +18,10 @@ packages=(
   # c10d Gloo for data-parallel training (models/distributed.cpp): LibTorch's c10d headers
   # include <gloo/...>; without it training is single-process only.
   libgloo-dev
+  # render/ (offscreen OpenGL previews): EGL's device platform with Mesa's llvmpipe driver, OSMesa
+  # as the fallback, the GL 3.3 core header and glm. Without them previews are the software stick
+  # figure.
+  libegl-dev libegl-mesa0 libgl1-mesa-dri libosmesa6-dev libgl-dev libglm-dev
 )
 
 missing=()

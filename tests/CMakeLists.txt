@@ -32,6 +32,9 @@ if(XMOGEN_HAVE_TORCH)
   target_link_libraries(xmogen_app_tests PRIVATE xmogen_models)
   target_compile_definitions(xmogen_app_tests PRIVATE XMOGEN_HAVE_TORCH=1)
 endif()
+if(XMOGEN_HAVE_RENDER)
+  target_compile_definitions(xmogen_app_tests PRIVATE XMOGEN_HAVE_RENDER=1)
+endif()
 catch_discover_tests(xmogen_app_tests
   PROPERTIES ENVIRONMENT "XMOGEN_RESOURCE_DIR=${XMOGEN_RESOURCE_DIR}")
 
@@ -46,5 +49,17 @@ if(XMOGEN_HAVE_TORCH)
     XMOGEN_XMOGEN_EXE="$<TARGET_FILE:xmogen>")
   target_precompile_headers(xmogen_models_tests PRIVATE <torch/torch.h>)
   catch_discover_tests(xmogen_models_tests
+    PROPERTIES ENVIRONMENT "XMOGEN_RESOURCE_DIR=${XMOGEN_RESOURCE_DIR}")
+endif()
+
+# Tests of the GL renderer, offscreen (EGL device or OSMesa: no display needed).
+if(XMOGEN_HAVE_RENDER)
+  file(GLOB XMOGEN_RENDER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp)
+  add_executable(xmogen_render_tests ${XMOGEN_RENDER_TEST_SOURCES} $<TARGET_OBJECTS:xmogen_test_main>)
+  target_link_libraries(xmogen_render_tests PRIVATE xmogen_render Catch2::Catch2)
+  target_include_directories(xmogen_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(xmogen_render_tests PRIVATE
+    XMOGEN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/render/data")
+  catch_discover_tests(xmogen_render_tests
     PROPERTIES ENVIRONMENT "XMOGEN_RESOURCE_DIR=${XMOGEN_RESOURCE_DIR}")
 endif()

@@ -9,6 +9,7 @@
 
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
+#include "app/cli/preview_renderer.h"
 #include "core/bvh.h"
 #include "core/bvh_export.h"
 #include "core/bvh_import.h"
@@ -63,6 +64,7 @@ int runConvert(const std::vector<std::string>& argv) {
   o.fps = args.getDouble("fps", 0);
   if (o.fps < 0 || o.fps > 1000) throw UsageError("--fps must be in (0, 1000]");
   o.take_name = args.get("name", "");
+  o.gif_preview = gifPreview();
   o.rotation_order = args.get("rotation-order", "ZYX");
   if (args.has("units") && !parseBvhLengthUnit(args.get("units"), &o.bvh_unit))
     throw UsageError("--units expects m or cm, got '" + args.get("units") + "'");

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "app/cli/preview_renderer.h"
 #include "core/clip_export.h"
 #include "core/species_table.h"
 
@@ -99,6 +100,7 @@ void writeMotion(const std::filesystem::path& out, const GeneratedMotion& motion
   ClipExportOptions options;
   // 0: 30 fps for .glb/.bvh, the clip's own 20 fps for .npy (the dataset rate).
   options.fps = args.getDouble("fps", 0);
+  options.gif_preview = gifPreview();
   exportClip(out, motion.plan, motion.clip, kFps, options);
 }
 

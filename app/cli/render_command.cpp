@@ -1,18 +1,22 @@
-// xmogen render IN.npy --species NAME --gif OUT.gif | --png OUT.png | --out DIR: stick-figure
-// previews drawn in software (core/stick_figure_render.h), until the GL renderer of issue 7
-// takes over the same command line.
+// xmogen render IN.npy --species NAME --gif OUT.gif | --png OUT.png | --out DIR: previews drawn
+// by the GL renderer offscreen (render/clip_preview.h, EGL device or OSMesa: no display needed),
+// or by the software stick figure (core/stick_figure_render.h) with --software or when this
+// build or machine has no OpenGL.
 #include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <regex>
 #include <string>
 #include <vector>
 
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
+#include "app/cli/preview_renderer.h"
 #include "core/atomic_file.h"
 #include "core/clip_io.h"
+#include "core/color_quantize.h"
 #include "core/gif_writer.h"
 #include "core/png_writer.h"
 #include "core/resample.h"
@@ -27,12 +31,14 @@ namespace fs = std::filesystem;
 
 const char kUsage[] =
     "usage: xmogen render IN.npy --species NAME (--gif OUT.gif | --png OUT.png | --out DIR)\n"
-    "                     [--fps 20] [--size 480x360] [--frame N]\n"
+    "                     [--fps 20] [--size 480x360] [--frame N] [--software]\n"
     "\n"
     "Draws a clip of joint positions (IN: float32 (T, 25, 3) or HumanML3D (T, 22, 3), metres,\n"
-    "20 fps) as a stick figure: bones coloured by body part (trunk grey, left blue, right\n"
-    "orange, tail purple), ground grid, root trail, planted-foot markers, seen in 3/4 view from\n"
-    "the front-left by a fixed camera that frames the whole clip.\n"
+    "20 fps): shaded bones and joints coloured by body part (trunk grey, left blue, right\n"
+    "orange, tail purple), ground grid with soft contact shadows, root trail, planted-foot\n"
+    "markers, seen in 3/4 view from the front-left by a fixed camera that frames the whole\n"
+    "clip. Rendered with OpenGL offscreen (EGL device, else OSMesa; XMOGEN_GL_BACKEND=egl or\n"
+    "osmesa forces one), anti-aliased; the GIF's palette is fitted to its frames.\n"
     "\n"
     "  --species NAME  species id from the species table; gives the body plan (feet)\n"
     "  --gif OUT.gif   animated GIF of every frame, looping\n"
@@ -42,7 +48,9 @@ const char kUsage[] =
     "  --fps N         frame rate of the output, the clip resampled to it (default 20; GIF at\n"
     "                  most 50: GIF delays are whole centiseconds, 20 fps is 5 cs exactly)\n"
     "  --size WxH      image size in pixels, 16..4096 each (default 480x360)\n"
-    "  --frame N       which frame --png draws, counted at --fps (default 0)\n";
+    "  --frame N       which frame --png draws, counted at --fps (default 0)\n"
+    "  --software      the software stick figure instead (also used when no GL context comes\n"
+    "                  up; a warning says why)\n";
 
 void parseSize(const std::string& text, StickFigureOptions* o) {
   static const std::regex kSize("([0-9]{1,5})x([0-9]{1,5})");
@@ -75,7 +83,7 @@ std::vector<fs::path> staleFrames(const fs::path& dir, int frames) {
 }
 
 int runRender(const std::vector<std::string>& argv) {
-  const Args args(argv, {"species", "gif", "png", "out", "fps", "size", "frame"}, {});
+  const Args args(argv, {"species", "gif", "png", "out", "fps", "size", "frame"}, {"software"});
   if (args.positionals().size() != 1) throw UsageError("expected one input file IN.npy");
   const fs::path in = args.positionals()[0];
   const int outputs = args.has("gif") + args.has("png") + args.has("out");
@@ -113,20 +121,40 @@ int runRender(const std::vector<std::string>& argv) {
   const std::string what = in.string() + ": " + std::to_string(clip.frames) + " frames of " +
                            species.id + " at " + args.get("fps", "20") + " fps, " +
                            std::to_string(o.width) + "x" + std::to_string(o.height);
+  // GL when built and a context comes up (else nullptr: a warning said why), else software.
+  std::unique_ptr<GlFrameSource> gl;
+  if (!args.has("software")) gl = glFrameSource(clip, species.plan, o.fps, o.width, o.height);
+  const char* drawn_by = gl ? "GL" : "stick figure";
   if (args.has("gif")) {
     const fs::path out = args.get("gif");
-    const std::string bytes = encodeGif(renderStickFigureGif(clip, species.plan, o));
+    GifAnimation gif;
+    if (gl) {
+      std::vector<RgbImage> frames;
+      for (int t = 0; t < clip.frames; ++t) frames.push_back(gl->frame(t));
+      gif = quantizeFrames(frames);
+      gif.delays_cs = gifFrameDelays(clip.frames, o.fps);
+    } else {
+      gif = renderStickFigureGif(clip, species.plan, o);
+    }
+    const std::string bytes = encodeGif(gif);
     writeFileAtomically(out, bytes);
-    std::printf("%s -> %s (%.1f KiB, %.2f s)\n", what.c_str(), out.string().c_str(),
+    std::printf("%s -> %s (%s, %.1f KiB, %.2f s)\n", what.c_str(), out.string().c_str(), drawn_by,
                 bytes.size() / 1024.0, seconds());
     return 0;
   }
-  const StickFigureRenderer renderer(clip, species.plan, o);
+  std::unique_ptr<StickFigureRenderer> software;
+  if (!gl) software = std::make_unique<StickFigureRenderer>(clip, species.plan, o);
+  const auto writeFrame = [&](const fs::path& path, int t) {
+    if (gl)
+      writePng(path, gl->frame(t));
+    else
+      writePng(path, software->renderFrame(t), StickFigureRenderer::palette());
+  };
   if (args.has("png")) {
     const fs::path out = args.get("png");
-    writePng(out, renderer.renderFrame(static_cast<int>(frame)), StickFigureRenderer::palette());
-    std::printf("%s -> %s (frame %ld, %.2f s)\n", what.c_str(), out.string().c_str(), frame,
-                seconds());
+    writeFrame(out, static_cast<int>(frame));
+    std::printf("%s -> %s (%s, frame %ld, %.2f s)\n", what.c_str(), out.string().c_str(), drawn_by,
+                frame, seconds());
     return 0;
   }
   const fs::path dir = args.get("out");
@@ -134,17 +162,18 @@ int runRender(const std::vector<std::string>& argv) {
   for (int t = 0; t < clip.frames; ++t) {
     char name[32];
     std::snprintf(name, sizeof name, "frame_%04d.png", t);
-    writePng(dir / name, renderer.renderFrame(t), StickFigureRenderer::palette());
+    writeFrame(dir / name, t);
   }
   for (const fs::path& p : staleFrames(dir, clip.frames)) fs::remove(p);
-  std::printf("%s -> %s/frame_0000.png .. frame_%04d.png (%.2f s)\n", what.c_str(),
-              dir.string().c_str(), clip.frames - 1, seconds());
+  std::printf("%s -> %s/frame_0000.png .. frame_%04d.png (%s, %.2f s)\n", what.c_str(),
+              dir.string().c_str(), clip.frames - 1, drawn_by, seconds());
   return 0;
 }
 
 }  // namespace
 
-const Command kRenderCommand{
-    "render", "", "stick-figure preview of a joints .npy as GIF or PNG frames", kUsage, runRender};
+const Command kRenderCommand{"render", "",
+                             "preview of a joints .npy as GIF or PNG frames (GL offscreen)", kUsage,
+                             runRender};
 
 }  // namespace xmogen::cli

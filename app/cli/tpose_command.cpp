@@ -13,6 +13,7 @@
 
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
+#include "app/cli/preview_renderer.h"
 #include "core/species_table.h"
 
 #if XMOGEN_HAVE_TORCH
@@ -121,7 +122,9 @@ int runTpose(const std::vector<std::string>& argv) {
           {k == 0 ? "typical" : "sample" + std::to_string(k), oneFrame(poses[k]), kFps});
     exportGltf(out, resolved.plan, takes);
   } else {
-    exportClip(out, resolved.plan, oneFrame(poses.front()), kFps);
+    ClipExportOptions o;
+    o.gif_preview = gifPreview();
+    exportClip(out, resolved.plan, oneFrame(poses.front()), kFps, o);
   }
   std::printf("wrote %d T-pose%s of %s (%s, plan from %s) to %s\n", samples,
               samples == 1 ? "" : "s", name.c_str(),

@@ -1,6 +1,7 @@
 // `xmogen render` end to end: GIF, PNG and frame folders come out and decode (stb_image), and
 // bad arguments exit non-zero with a message and write nothing.
 #include <filesystem>
+#include <set>
 
 #include <catch2/catch.hpp>
 
@@ -50,6 +51,41 @@ TEST_CASE("render cli writes a GIF with one frame per clip frame", "[render][cli
   CHECK(g.width == 200);
   CHECK(g.height == 150);
   CHECK(g.delays_ms == std::vector<int>(22, 100));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("render cli draws with GL offscreen, or the stick figure with --software",
+          "[render][cli]") {
+  const fs::path dir = test::freshTempPath("render_cli_backend");
+  fs::create_directories(dir);
+  writeClipNpy(dir / "tiger.npy", test::zooLikeClip(builtinSpecies().at("tiger"), 12));
+  const std::string exe = test::xmogenExe() + " render " + (dir / "tiger.npy").string() +
+                          " --species tiger --size 160x120 --frame 5 --png ";
+  const auto distinctColours = [&](const fs::path& png) {
+    const test::DecodedPng p = test::decodePng(readFile(png));
+    REQUIRE(p.ok);
+    std::set<int> colours;
+    for (size_t i = 0; i < p.rgb.size(); i += 3)
+      colours.insert(p.rgb[i] << 16 | p.rgb[i + 1] << 8 | p.rgb[i + 2]);
+    return colours.size();
+  };
+  auto r = test::runCommand(exe + (dir / "soft.png").string() + " --software");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.output, Catch::Contains("stick figure"));
+  // The stick figure's fixed palette has fewer than 64 colours.
+  CHECK(distinctColours(dir / "soft.png") < 64);
+#ifdef XMOGEN_HAVE_RENDER
+  r = test::runCommand(exe + (dir / "gl.png").string());
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.output, Catch::Contains("(GL"));
+  // Shading and anti-aliasing: hundreds of colours.
+  CHECK(distinctColours(dir / "gl.png") > 200);
+  // A wrong backend name is refused by name, and --software still works without GL.
+  r = test::runCommand("XMOGEN_GL_BACKEND=vulkan " + exe + (dir / "x.png").string());
+  CHECK_THAT(r.output, Catch::Contains("XMOGEN_GL_BACKEND"));
+#endif
   fs::remove_all(dir);
 }
 

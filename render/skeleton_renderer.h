@@ -1,0 +1,58 @@
+// Draws a SceneFrame (render/skeleton_scene.h) with OpenGL 3.3 core into the bound framebuffer:
+// the floor (grid, contact shadows, fade), the trail and contact discs on it, the figure's
+// bones and joints (instanced cylinders and spheres), then its ghosts blended over.
+#pragma once
+
+#include <memory>
+
+#include "render/gl_api.h"
+#include "render/orbit_camera.h"
+#include "render/shader_program.h"
+#include "render/skeleton_scene.h"
+
+namespace xmogen::render {
+
+struct ViewColours {
+  glm::vec3 background{0.965f, 0.957f, 0.937f};
+  glm::vec3 floor{0.925f, 0.918f, 0.898f};
+  glm::vec3 grid_line{0.70f, 0.71f, 0.73f};
+  glm::vec4 trail{0.50f, 0.53f, 0.59f, 0.9f};
+};
+
+class SkeletonRenderer {
+ public:
+  // Compiles the shaders and builds the meshes in the current context. Throws
+  // std::runtime_error naming the shader when one does not compile.
+  explicit SkeletonRenderer(const GlApi& gl);
+  ~SkeletonRenderer();
+  SkeletonRenderer(const SkeletonRenderer&) = delete;
+  SkeletonRenderer& operator=(const SkeletonRenderer&) = delete;
+
+  // Clears and draws into the bound framebuffer's (x, y, width, height) viewport (GL's
+  // bottom-left origin). The floor is a disc of floor_radius around floor_centre (x, z) fading
+  // into the background at its edge. When check_errors is set (tests do), any GL error raised
+  // while drawing throws std::runtime_error naming it.
+  void draw(const SceneFrame& scene, const OrbitCamera& camera, int x, int y, int width, int height,
+            glm::vec2 floor_centre, float floor_radius);
+
+  ViewColours colours;
+  bool check_errors = false;
+
+ private:
+  struct Mesh {
+    GLuint vao = 0, vertices = 0, indices = 0;
+    GLsizei index_count = 0;
+  };
+  Mesh makeMesh(const std::vector<float>& vertices, const std::vector<unsigned>& indices);
+  void drawInstances(const Mesh& mesh, const std::vector<glm::mat4>& models,
+                     const std::vector<glm::vec4>& colours);
+  void drawFigure(const std::vector<Capsule>& bones, const std::vector<Sphere>& joints);
+
+  const GlApi& gl_;
+  std::unique_ptr<ShaderProgram> mesh_program_, ground_program_, flat_program_;
+  Mesh cylinder_, sphere_, disc_;
+  GLuint instance_buffer_ = 0;
+  GLuint ground_vao_ = 0, ground_buffer_ = 0, trail_vao_ = 0, trail_buffer_ = 0;
+};
+
+}  // namespace xmogen::render
