@@ -8,7 +8,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
 
-option(XMOGEN_BUILD_STUDIO "Build the GL/GLFW/ImGui studio" OFF)
+option(XMOGEN_BUILD_STUDIO "Build the GL/GLFW/ImGui studio (when its libraries are installed)" ON)
 option(XMOGEN_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
@@ -58,6 +58,23 @@ else()
   set(XMOGEN_HAVE_RENDER OFF)
   message(STATUS "EGL/OSMesa/glm not found: no GL renderer, software previews only "
                  "(scripts/install-deps.sh installs libegl-dev libosmesa6-dev libglm-dev)")
+endif()
+
+# The studio (ui/ + app/xmogen-studio): needs the renderer, LibTorch, Dear ImGui and GLFW.
+set(XMOGEN_HAVE_STUDIO OFF)
+if(XMOGEN_BUILD_STUDIO)
+  find_package(PkgConfig)
+  if(PkgConfig_FOUND)
+    pkg_check_modules(IMGUI IMPORTED_TARGET imgui stb)
+  endif()
+  find_package(glfw3 3.3 QUIET)
+  if(XMOGEN_HAVE_RENDER AND XMOGEN_HAVE_TORCH AND IMGUI_FOUND AND glfw3_FOUND)
+    set(XMOGEN_HAVE_STUDIO ON)
+    add_subdirectory(ui)
+  else()
+    message(STATUS "Studio not built: it needs render/ (EGL, OSMesa, glm), LibTorch, "
+                   "libimgui-dev and libglfw3-dev (scripts/install-deps.sh installs them)")
+  endif()
 endif()
 
 add_subdirectory(app)

@@ -13,3 +13,11 @@ if(XMOGEN_HAVE_RENDER)
   target_link_libraries(xmogen PRIVATE xmogen_render)
   target_compile_definitions(xmogen PRIVATE XMOGEN_HAVE_RENDER=1)
 endif()
+
+# xmogen-studio: the authoring app (GLFW window, or --headless through ui/headless_host.h).
+if(XMOGEN_HAVE_STUDIO)
+  file(GLOB XMOGEN_STUDIO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/studio/*.cpp)
+  add_executable(xmogen-studio ${XMOGEN_STUDIO_SOURCES})
+  target_include_directories(xmogen-studio PRIVATE ${CMAKE_SOURCE_DIR})
+  target_link_libraries(xmogen-studio PRIVATE xmogen_ui glfw)
+endif()

@@ -41,10 +41,10 @@ void TimelineView::pan(double dx_px) {
   keepRules();
 }
 
-FrameRange TimelineView::dragSelection(double x0_px, double x1_px, int frames) const {
+FrameSpan TimelineView::dragSelection(double x0_px, double x1_px, int frames) const {
   const double a = xToFrame(std::min(x0_px, x1_px)), b = xToFrame(std::max(x0_px, x1_px));
   if (b - a < 0.5) return {};
-  FrameRange r{static_cast<int>(std::lround(a)), static_cast<int>(std::lround(b))};
+  FrameSpan r{static_cast<int>(std::lround(a)), static_cast<int>(std::lround(b))};
   r.begin = std::clamp(r.begin, 0, frames);
   r.end = std::clamp(r.end, 0, frames);
   return r;

@@ -13,7 +13,7 @@
 
 namespace xmogen {
 
-struct FrameRange {
+struct FrameSpan {
   int begin = 0, end = 0;  // frames, end exclusive
   bool empty() const { return end <= begin; }
 };
@@ -44,7 +44,7 @@ class TimelineView {
 
   // A drag on the ruler from x0 to x1 (either order) selects the frames it covers, clamped to
   // [0, frames): a click without a drag (under half a frame) selects nothing.
-  FrameRange dragSelection(double x0_px, double x1_px, int frames) const;
+  FrameSpan dragSelection(double x0_px, double x1_px, int frames) const;
 
   // Ruler ticks: a step of 1, 2, 5, 10, 20, 50, ... frames with at least min_spacing_px between
   // ticks, and the frames of the visible ticks.

@@ -35,6 +35,8 @@ class SkeletonRenderer {
   void draw(const SceneFrame& scene, const OrbitCamera& camera, int x, int y, int width, int height,
             glm::vec2 floor_centre, float floor_radius);
 
+  const GlApi& gl() const { return gl_; }
+
   ViewColours colours;
   bool check_errors = false;
 

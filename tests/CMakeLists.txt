@@ -63,3 +63,16 @@ if(XMOGEN_HAVE_RENDER)
   catch_discover_tests(xmogen_render_tests
     PROPERTIES ENVIRONMENT "XMOGEN_RESOURCE_DIR=${XMOGEN_RESOURCE_DIR}")
 endif()
+
+# Tests of the studio: the controller and the panels driven headless (EGL offscreen), with the
+# shipped model.
+if(XMOGEN_HAVE_STUDIO)
+  file(GLOB XMOGEN_UI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ui/*.cpp)
+  add_executable(xmogen_ui_tests ${XMOGEN_UI_TEST_SOURCES} $<TARGET_OBJECTS:xmogen_test_main>)
+  target_link_libraries(xmogen_ui_tests PRIVATE xmogen_ui Catch2::Catch2)
+  target_include_directories(xmogen_ui_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(xmogen_ui_tests PRIVATE XMOGEN_SHARED_DIR="${XMOGEN_SHARED_DIR}"
+    XMOGEN_XMOGEN_EXE="$<TARGET_FILE:xmogen>")
+  catch_discover_tests(xmogen_ui_tests
+    PROPERTIES ENVIRONMENT "XMOGEN_RESOURCE_DIR=${XMOGEN_RESOURCE_DIR}")
+endif()

@@ -40,11 +40,11 @@ TEST_CASE("timeline view: pan follows the mouse, drag selects frames, ticks are 
   CHECK(v.firstFrame() == Approx(-v.framesVisible() / 2));
 
   v.frameRange(0, 100);
-  const FrameRange r = v.dragSelection(v.frameToX(60), v.frameToX(20), 100);
+  const FrameSpan r = v.dragSelection(v.frameToX(60), v.frameToX(20), 100);
   CHECK(r.begin == 20);
   CHECK(r.end == 60);
   CHECK(v.dragSelection(v.frameToX(30), v.frameToX(30.2), 100).empty());  // a click
-  const FrameRange clamped = v.dragSelection(v.frameToX(-10), v.frameToX(150), 100);
+  const FrameSpan clamped = v.dragSelection(v.frameToX(-10), v.frameToX(150), 100);
   CHECK(clamped.begin == 0);
   CHECK(clamped.end == 100);
 

@@ -1,0 +1,181 @@
+// ui/studio_controller.h: the studio's document operations, its background jobs and its files,
+// without a window.
+#include "ui/studio_controller.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+#include <csignal>
+
+#include <catch2/catch.hpp>
+
+#include "core/atomic_file.h"
+#include "core/project_autosave.h"
+#include "studio_fixtures.h"
+
+namespace xmogen::ui {
+namespace {
+
+namespace fs = std::filesystem;
+
+GenerateRequest quickRequest(const std::string& prompt, const std::string& species,
+                             int variants = 1) {
+  GenerateRequest r;
+  r.prompt = prompt;
+  r.species = species;
+  r.frames = 40;
+  r.variants = variants;
+  r.quality = QualityPreset::kDraft;
+  return r;
+}
+
+TEST_CASE("generation, regeneration of a mask and a transition each add a take",
+          "[studio][controller]") {
+  const auto dir = test::freshTempPath("studio_controller_jobs");
+  fs::create_directories(dir);
+  StudioController c(test::openShippedModel(), dir / "p.json");
+  c.generate(quickRequest("a tiger walks forward", "tiger", 2));
+  c.waitForJobs();
+  INFO((c.messages().empty() ? "" : c.messages().back()));
+  REQUIRE(c.project().takes.size() == 2);
+  CHECK(c.project().takes[0].seed + 1 == c.project().takes[1].seed);
+  CHECK(c.project().takes[0].track != c.project().takes[1].track);
+  CHECK(c.planOf(c.project().takes[0]) == BodyPlan::kQuadruped);
+
+  // Regenerate frames 12..27 of take 1: a new edited take, the other frames kept bit for bit.
+  c.selectTake(1);
+  c.setMask(1, {12, 28});
+  c.regenerateMask("a tiger jumps", 5, QualityPreset::kDraft);
+  c.waitForJobs();
+  REQUIRE(c.project().takes.size() == 3);
+  const Take& edited = c.project().takes[2];
+  const Take& source = c.project().takes[0];
+  CHECK(edited.origin == TakeOrigin::kEdited);
+  CHECK(edited.sources == std::vector<int>{1});
+  REQUIRE(edited.frames() == source.frames());
+  for (int t : {0, 5, 11, 28, 39})
+    for (int j = 0; j < kNumJoints; ++j)
+      CHECK((edited.motion->joint(t, j) - source.motion->joint(t, j)).norm() == 0);
+  double moved = 0;
+  for (int t = 12; t < 28; ++t)
+    moved += (edited.motion->joint(t, 0) - source.motion->joint(t, 0)).norm();
+  CHECK(moved > 0);
+
+  // Transition take 1 -> take 2 with a 16-frame bridge.
+  c.transition(1, 2, 16, "", 3, QualityPreset::kDraft);
+  c.waitForJobs();
+  REQUIRE(c.project().takes.size() == 4);
+  CHECK(c.project().takes[3].origin == TakeOrigin::kTransition);
+  CHECK(c.project().takes[3].frames() > 60);
+
+  // Undo removes the transition, redo brings it back.
+  CHECK(c.undo());
+  CHECK(c.project().takes.size() == 3);
+  CHECK(c.redo());
+  CHECK(c.project().takes.size() == 4);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("export writes each format in the background, the range when asked",
+          "[studio][controller]") {
+  const auto dir = test::freshTempPath("studio_controller_export");
+  StudioController c(nullptr, test::writeProjectOf(dir, 1, 60));
+  c.open(dir / "project.json");
+  for (const char* name : {"t.glb", "t.bvh", "t.npy", "t.gif", "t.png"})
+    c.exportTake(1, dir / name, 30);
+  c.exportTake(1, dir / "part.npy", 20, FrameSpan{10, 25});
+  c.waitForJobs();
+  for (const char* name : {"t.glb", "t.bvh", "t.npy", "t.gif", "t.png", "part.npy"}) {
+    INFO(name);
+    CHECK(fs::file_size(dir / name) > 100);
+  }
+  // .npy: 20 fps as asked, 15 frames of the range: header + 15 * 25 * 3 float32.
+  CHECK(fs::file_size(dir / "part.npy") < fs::file_size(dir / "t.npy"));
+  // A file it cannot write is a message, not a crash.
+  c.exportTake(1, dir / "t.xyz", 30);
+  c.waitForJobs();
+  CHECK_THAT(c.messages().back(), Catch::Contains("t.xyz"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a corrupt project is refused with its reason, the open one kept, the file untouched",
+          "[studio][controller]") {
+  const auto dir = test::freshTempPath("studio_controller_corrupt");
+  StudioController c(nullptr, test::writeProjectOf(dir, 2));
+  c.open(dir / "project.json");
+  REQUIRE(c.project().takes.size() == 2);
+  const fs::path bad = dir / "bad.json";
+  writeFileAtomically(bad, "{\"version\": 1, \"takes\": [ {\"id\": 1} ]");
+  const std::string bytes = readFile(bad);
+  c.open(bad);
+  CHECK(c.project().takes.size() == 2);
+  CHECK(c.projectPath() == dir / "project.json");
+  CHECK_THAT(c.messages().back(), Catch::Contains("bad.json"));
+  CHECK(readFile(bad) == bytes);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("autosave: every minute when dirty, offered after a crash, removed by a save",
+          "[studio][controller]") {
+  const auto dir = test::freshTempPath("studio_controller_autosave");
+  const fs::path project = test::writeProjectOf(dir, 1);
+  {
+    StudioController c(nullptr, project);
+    c.open(project);
+    c.tick(61);
+    CHECK_FALSE(fs::exists(autosavePathFor(project)));  // clean: nothing to autosave
+    c.setStatus(1, TakeStatus::kAccepted);
+    c.tick(30);
+    CHECK_FALSE(fs::exists(autosavePathFor(project)));
+    c.tick(31);
+    REQUIRE(fs::exists(autosavePathFor(project)));
+  }  // "crash": the controller goes without saving
+  StudioController again(nullptr, project);
+  again.open(project);
+  const auto offer = again.recoveryOffer();
+  REQUIRE(offer.has_value());
+  again.recover(*offer);
+  CHECK(again.project().takes[0].status == TakeStatus::kAccepted);
+  CHECK(again.history().dirty());
+  again.save();
+  CHECK_FALSE(fs::exists(autosavePathFor(project)));
+  CHECK(loadProject(project).takes[0].status == TakeStatus::kAccepted);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a studio killed in the middle of autosaving leaves the last good autosave",
+          "[studio][controller]") {
+  const auto dir = test::freshTempPath("studio_controller_kill");
+  // Big takes, so one autosave takes long enough to be killed half-way.
+  const fs::path project = test::writeProjectOf(dir, 6, 2000);
+  {
+    StudioController c(nullptr, project);
+    c.open(project);
+    c.setStatus(1, TakeStatus::kAccepted);
+    c.autosaveNow();  // the last good autosave
+  }
+  const Project good = loadProject(autosavePathFor(project));
+  const pid_t child = fork();
+  if (child == 0) {
+    StudioController c(nullptr, project);
+    c.open(project);
+    for (int k = 0;; ++k) {  // keep autosaving different states until killed
+      c.setStatus(1 + k % 6, k % 2 ? TakeStatus::kRejected : TakeStatus::kAccepted);
+      c.autosaveNow();
+    }
+  }
+  usleep(150000);
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  // Whatever the child was writing, the autosave on disk is one whole, loadable state.
+  std::string why;
+  const auto offer = recoveryFor(project, &why);
+  INFO(why);
+  REQUIRE(offer.has_value());
+  const Project recovered = loadProject(*offer);
+  CHECK(recovered.takes.size() == good.takes.size());
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace xmogen::ui

@@ -1,0 +1,55 @@
+// Shared by the studio tests: the shipped model opened once per process, a project of known
+// takes that needs no model, and a headless studio over a controller.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+
+#include <catch2/catch.hpp>
+
+#include "core/project_file.h"
+#include "core/species_table.h"
+#include "test_paths.h"
+#include "ui/headless_host.h"
+#include "ui/motion_service.h"
+#include "ui/studio_controller.h"
+
+namespace xmogen::test {
+
+inline std::filesystem::path shippedModel() {
+  return std::filesystem::path(XMOGEN_RESOURCE_DIR) / "models" / "default";
+}
+
+inline std::unique_ptr<ui::MotionService> openShippedModel() {
+  return ui::MotionService::open(shippedModel(), 1);
+}
+
+// A take of the tiger's rest pose gliding forward, `frames` long.
+inline Take restTake(const std::string& name, int frames, int track = 0) {
+  const Species& s = builtinSpecies().at("tiger");
+  const auto pose = restPose(s.plan, s.bones);
+  auto clip = std::make_shared<MotionClip>(frames);
+  for (int t = 0; t < frames; ++t)
+    for (int j = 0; j < kNumJoints; ++j) clip->setJoint(t, j, pose[j] + Vec3{0, 0, 0.02 * t});
+  Take take;
+  take.name = name;
+  take.origin = TakeOrigin::kImported;
+  take.species = "tiger";
+  take.track = track;
+  take.motion = clip;
+  return take;
+}
+
+// A project file with `count` takes of `frames` frames (the first selected) in `dir`.
+inline std::filesystem::path writeProjectOf(const std::filesystem::path& dir, int count,
+                                            int frames = 60) {
+  Project p;
+  for (int k = 0; k < count; ++k) p.add(restTake("take " + std::to_string(k + 1), frames, k));
+  p.selected_take = 1;
+  std::filesystem::create_directories(dir);
+  const auto path = dir / "project.json";
+  saveProject(path, p);
+  return path;
+}
+
+}  // namespace xmogen::test

@@ -1,0 +1,185 @@
+// ui/studio_ui.h driven headless (ui/headless_host.h: ImGui with no platform backend, drawn
+// offscreen through EGL), input injected as the GLFW backend feeds it; the assertions are on
+// the document.
+#include "ui/studio_ui.h"
+
+#include <chrono>
+#include <thread>
+
+#include <catch2/catch.hpp>
+
+#include "core/project_autosave.h"
+#include "studio_fixtures.h"
+#include "ui/key_codes.h"
+
+namespace xmogen::ui {
+namespace {
+
+namespace keys = xmogen::ui::keys;
+
+// Where the prompt field is: the first widget of the Prompt panel.
+constexpr float kPromptX = 170, kPromptY = 50;
+
+TEST_CASE("typing a prompt and pressing Ctrl+Enter creates a take", "[studio][ui]") {
+  const auto dir = test::freshTempPath("studio_ui_generate");
+  std::filesystem::create_directories(dir);
+  StudioController controller(test::openShippedModel(), dir / "p.json");
+  HeadlessStudio studio(controller, 1280, 800);
+  studio.ui().request().frames = 40;
+  studio.frames(2);
+  studio.click(kPromptX, kPromptY);
+  studio.type("a person walks forward");
+  studio.press(keys::kEnter, /*ctrl=*/true);
+  CHECK(studio.ui().request().prompt == "a person walks forward");  // no new line added
+  // The generation runs on the job thread; frames keep coming meanwhile (paced like a display,
+  // so the test does not spend the cores on frames).
+  int frames_while_busy = 0;
+  for (; frames_while_busy < 2000 && controller.busy(); ++frames_while_busy) {
+    studio.frame();
+    std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  }
+  CHECK(frames_while_busy > 0);
+  controller.waitForJobs();
+  studio.frame();
+  INFO((controller.messages().empty() ? "" : controller.messages().back()));
+  REQUIRE(controller.project().takes.size() == 1);
+  const Take& take = controller.project().takes[0];
+  CHECK(take.prompt == "a person walks forward");
+  CHECK(take.origin == TakeOrigin::kGenerated);
+  CHECK(take.frames() == 40);
+  CHECK(controller.project().selected_take == take.id);
+  CHECK(studio.ui().shownTake() == take.id);
+  // Every generation is autosaved.
+  CHECK(std::filesystem::exists(autosavePathFor(dir / "p.json")));
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("Space while typing inserts a space and does not play", "[studio][ui]") {
+  const auto dir = test::freshTempPath("studio_ui_space");
+  StudioController controller(nullptr, test::writeProjectOf(dir, 1));
+  controller.open(dir / "project.json");
+  HeadlessStudio studio(controller);
+  studio.frames(2);
+  studio.click(kPromptX, kPromptY);
+  studio.type("a");
+  // GLFW reports a key and a character for Space: both, as the window would.
+  studio.key(keys::kSpace, true);
+  studio.type(" ");
+  studio.key(keys::kSpace, false);
+  studio.type("b");
+  CHECK(studio.ui().request().prompt == "a b");
+  CHECK_FALSE(controller.playback.playing());
+  // Out of the text field (a click in the viewport), Space plays.
+  const UiRect v = studio.ui().viewportRect();
+  studio.click(v.x + v.w / 2, v.y + v.h / 2);
+  studio.press(keys::kSpace);
+  CHECK(controller.playback.playing());
+  studio.press(keys::kSpace);
+  CHECK_FALSE(controller.playback.playing());
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("arrows step the playhead, Shift+arrows and Home/End jump", "[studio][ui]") {
+  const auto dir = test::freshTempPath("studio_ui_arrows");
+  StudioController controller(nullptr, test::writeProjectOf(dir, 1, 50));
+  controller.open(dir / "project.json");
+  HeadlessStudio studio(controller);
+  studio.frames(2);
+  studio.press(keys::kRight);
+  studio.press(keys::kRight);
+  CHECK(controller.playback.frame() == 2);
+  studio.press(keys::kLeft);
+  CHECK(controller.playback.frame() == 1);
+  studio.press(keys::kRight, false, /*shift=*/true);
+  CHECK(controller.playback.frame() == 49);
+  studio.press(keys::kHome);
+  CHECK(controller.playback.frame() == 0);
+  studio.press(keys::kEnd);
+  CHECK(controller.playback.frame() == 49);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("dragging on the timeline sets the mask; a click on the ruler scrubs", "[studio][ui]") {
+  const auto dir = test::freshTempPath("studio_ui_mask");
+  StudioController controller(nullptr, test::writeProjectOf(dir, 1, 80));
+  controller.open(dir / "project.json");
+  HeadlessStudio studio(controller);
+  studio.frames(3);
+  const UiRect tracks = studio.ui().timelineTracksRect();
+  const float y = tracks.y + 12;  // the first track's row
+  studio.drag(studio.ui().timelineX(10.2), y, studio.ui().timelineX(30.2), y);
+  REQUIRE(controller.project().mask.has_value());
+  CHECK(controller.project().mask->take == 1);
+  CHECK(controller.project().mask->begin == 10);
+  CHECK(controller.project().mask->end == 30);
+  // Undo takes the mask away again.
+  studio.press(keys::kZ, /*ctrl=*/true);
+  CHECK_FALSE(controller.project().mask.has_value());
+  // The ruler scrubs.
+  studio.click(studio.ui().timelineX(42.5), tracks.y - 8);
+  CHECK(controller.playback.frame() == 42);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("Ctrl+Z restores the previous take and Ctrl+Shift+Z brings the next back",
+          "[studio][ui]") {
+  const auto dir = test::freshTempPath("studio_ui_undo");
+  StudioController controller(nullptr, test::writeProjectOf(dir, 2));
+  controller.open(dir / "project.json");
+  HeadlessStudio studio(controller);
+  studio.frames(2);
+  // Click take 2 on the second track: it becomes the selected take.
+  const UiRect tracks = studio.ui().timelineTracksRect();
+  studio.click(studio.ui().timelineX(5), tracks.y + 26 + 12);
+  REQUIRE(controller.project().selected_take == 2);
+  studio.press(keys::kZ, true);
+  CHECK(controller.project().selected_take == 1);
+  studio.press(keys::kZ, true, true);
+  CHECK(controller.project().selected_take == 2);
+  // Ctrl+S saves: the project on disk now has take 2 selected and the window is clean.
+  studio.press(keys::kS, true);
+  CHECK_FALSE(controller.history().dirty());
+  CHECK(loadProject(dir / "project.json").selected_take == 2);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("Invent shows an unknown name's near matches, a known one's T-pose", "[studio][ui]") {
+  const auto dir = test::freshTempPath("studio_ui_invent");
+  StudioController controller(test::openShippedModel(), dir / "p.json");
+  HeadlessStudio studio(controller);
+  studio.frames(2);
+  studio.ui().inventName() = "tigre";
+  controller.previewSpecies("tigre", 0, 0);
+  controller.waitForJobs();
+  studio.frame();
+  CHECK_FALSE(controller.speciesPreview().has_value());
+  CHECK_THAT(controller.speciesPreviewError(), Catch::Contains("tigre"));
+  controller.previewSpecies("okapi", 0, 0);
+  controller.waitForJobs();
+  studio.frames(2);
+  REQUIRE(controller.speciesPreview().has_value());
+  CHECK(controller.speciesPreview()->plan == BodyPlan::kQuadruped);
+  // The viewport draws it: pixels in the viewport differ from its empty background.
+  const RgbImage shot = studio.screenshot();
+  const UiRect v = studio.ui().viewportRect();
+  int figure = 0;
+  const render::ViewColours colours;
+  const Rgb floor{static_cast<uint8_t>(255 * colours.floor.r),
+                  static_cast<uint8_t>(255 * colours.floor.g),
+                  static_cast<uint8_t>(255 * colours.floor.b)};
+  for (int y = static_cast<int>(v.y + v.h * 0.2f); y < v.y + v.h * 0.8f; ++y)
+    for (int x = static_cast<int>(v.x + v.w * 0.2f); x < v.x + v.w * 0.8f; ++x) {
+      const Rgb c = shot.at(x, y);
+      figure += std::abs(c.r - c.b) > 60;  // blue or orange limbs; the floor is grey
+    }
+  (void)floor;
+  CHECK(figure > 200);
+  // A longer-leg slider stretches the legs' bones of the preview.
+  const double before = controller.speciesPreview()->bones[kLeftKnee - 1];
+  controller.scalePreviewBone(kLeftKnee - 1, 1.5);
+  CHECK(controller.speciesPreview()->bones[kLeftKnee - 1] == Approx(1.5 * before));
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace xmogen::ui

@@ -1,0 +1,50 @@
+// The History panel: every generation is a take (with what made it); accept or reject takes;
+// undo and redo with the edit they undo named.
+#include <imgui.h>
+
+#include <cstdio>
+
+#include "ui/studio_ui.h"
+
+namespace xmogen::ui {
+
+void StudioUi::historyPanel() {
+  beginPanel("History", layout_.history);
+  const ProjectHistory& history = controller_.history();
+  if (!history.canUndo()) ImGui::BeginDisabled();
+  if (ImGui::Button("Undo")) controller_.undo();
+  if (!history.canUndo()) ImGui::EndDisabled();
+  ImGui::SameLine();
+  if (!history.canRedo()) ImGui::BeginDisabled();
+  if (ImGui::Button("Redo")) controller_.redo();
+  if (!history.canRedo()) ImGui::EndDisabled();
+  ImGui::SameLine();
+  ImGui::TextDisabled("%s", history.canUndo() ? history.undoLabel().c_str() : "");
+  ImGui::Separator();
+  const Take* selected = controller_.selectedTake();
+  ImGui::BeginChild("takes");
+  // Newest first: the take just generated is on top.
+  const auto& takes = controller_.project().takes;
+  for (auto it = takes.rbegin(); it != takes.rend(); ++it) {
+    const Take& t = *it;
+    ImGui::PushID(t.id);
+    char label[160];
+    std::snprintf(label, sizeof label, "%d  %s  [%s, %s]", t.id, t.name.c_str(),
+                  takeOriginName(t.origin), takeStatusName(t.status));
+    if (ImGui::Selectable(label, selected && selected->id == t.id)) controller_.selectTake(t.id);
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("%s\nspecies %s, seed %llu, guidance %.1f, %d steps, %d frames",
+                        t.prompt.c_str(), t.species.c_str(),
+                        static_cast<unsigned long long>(t.seed), t.guidance, t.steps, t.frames());
+    if (selected && selected->id == t.id) {
+      if (ImGui::SmallButton("Accept")) controller_.setStatus(t.id, TakeStatus::kAccepted);
+      ImGui::SameLine();
+      if (ImGui::SmallButton("Reject")) controller_.setStatus(t.id, TakeStatus::kRejected);
+    }
+    ImGui::PopID();
+  }
+  ImGui::EndChild();
+  ImGui::End();
+}
+
+}  // namespace xmogen::ui

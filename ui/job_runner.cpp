@@ -1,0 +1,103 @@
+#include "ui/job_runner.h"
+
+namespace xmogen::ui {
+
+JobRunner::JobRunner() : thread_([this] { loop(); }) {}
+
+JobRunner::~JobRunner() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+    queue_.clear();
+    if (current_) current_->cancel = true;
+  }
+  wake_.notify_all();
+  thread_.join();
+}
+
+void JobRunner::submit(std::string label, Work work) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    queue_.emplace_back(std::move(label), std::move(work));
+  }
+  wake_.notify_all();
+}
+
+std::vector<std::string> JobRunner::poll() {
+  std::vector<std::function<void()>> finished;
+  std::vector<std::string> errors;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    finished.swap(finished_);
+    errors.swap(errors_);
+  }
+  for (auto& apply : finished) {
+    try {
+      if (apply) apply();
+    } catch (const std::exception& e) {
+      errors.push_back(e.what());
+    }
+  }
+  return errors;
+}
+
+bool JobRunner::busy() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return running_ || !queue_.empty();
+}
+
+std::string JobRunner::currentLabel() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return running_ ? current_label_ : std::string();
+}
+
+float JobRunner::progress() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!current_ || current_->total <= 0) return 0;
+  return static_cast<float>(current_->done) / static_cast<float>(current_->total);
+}
+
+void JobRunner::cancelCurrent() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (current_) current_->cancel = true;
+}
+
+void JobRunner::waitIdle() const {
+  std::unique_lock<std::mutex> lock(mutex_);
+  idle_.wait(lock, [&] { return !running_ && queue_.empty(); });
+}
+
+void JobRunner::loop() {
+  for (;;) {
+    std::pair<std::string, Work> job;
+    JobContext context;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait(lock, [&] { return stop_ || !queue_.empty(); });
+      if (stop_) return;
+      job = std::move(queue_.front());
+      queue_.pop_front();
+      running_ = true;
+      current_label_ = job.first;
+      current_ = &context;
+    }
+    std::function<void()> apply;
+    std::string error;
+    try {
+      apply = job.second(context);
+    } catch (const std::exception& e) {
+      error = job.first + ": " + e.what();
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (apply) finished_.push_back(std::move(apply));
+      if (!error.empty()) errors_.push_back(error);
+      running_ = false;
+      current_ = nullptr;
+      current_label_.clear();
+    }
+    idle_.notify_all();
+  }
+}
+
+}  // namespace xmogen::ui

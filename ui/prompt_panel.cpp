@@ -1,0 +1,62 @@
+// The Prompt panel: what to generate and the Generate / Cancel controls.
+#include <imgui.h>
+#include <imgui_stdlib.h>
+
+#include <algorithm>
+#include <cstdio>
+
+#include "ui/panel_layout.h"
+#include "ui/studio_ui.h"
+
+namespace xmogen::ui {
+
+void StudioUi::promptPanel() {
+  beginPanel("Prompt", layout_.prompt);
+  // EnterReturnsTrue on a multi-line field: Enter types a new line, Ctrl+Enter returns true
+  // (and adds no line). That is the field's own binding for Generate; the global shortcuts
+  // stay off while any text field has focus.
+  const bool ctrl_enter =
+      ImGui::InputTextMultiline("##prompt", &request_.prompt, {-1, ImGui::GetTextLineHeight() * 4},
+                                ImGuiInputTextFlags_EnterReturnsTrue);
+  if (request_.prompt.empty() && !ImGui::IsItemActive()) {
+    const ImVec2 at = ImGui::GetItemRectMin();
+    ImGui::GetWindowDrawList()->AddText({at.x + 6, at.y + 4},
+                                        ImGui::GetColorU32(ImGuiCol_TextDisabled),
+                                        "a tiger walks forward then turns left");
+  }
+  const MotionService* service = controller_.service();
+  const int lo = service ? service->minFrames() : 8, hi = service ? service->maxFrames() : 400;
+  ImGui::SliderInt("frames", &request_.frames, lo, hi);
+  request_.frames = std::clamp(request_.frames - request_.frames % 4, lo, hi);  // whole tokens
+  ImGui::SameLine();
+  ImGui::TextDisabled("%.2f s", request_.frames / static_cast<double>(kFps));
+  int seed = static_cast<int>(request_.seed);
+  if (ImGui::InputInt("seed", &seed)) request_.seed = static_cast<uint64_t>(std::max(0, seed));
+  ImGui::SameLine();
+  if (ImGui::Button("Reroll")) request_.seed = (request_.seed * 2654435761u + 97) % 100000;
+  float guidance = static_cast<float>(request_.guidance);
+  if (ImGui::SliderFloat("guidance", &guidance, 1.0f, 6.0f, "%.1f")) request_.guidance = guidance;
+  int quality = request_.quality == QualityPreset::kDraft ? 0 : 1;
+  ImGui::Combo("quality", &quality, "Draft (fast)\0Final\0");
+  request_.quality = quality == 0 ? QualityPreset::kDraft : QualityPreset::kFinal;
+  ImGui::SliderInt("variants", &request_.variants, 1, 4);
+  ImGui::TextDisabled("species: %s", request_.species.c_str());
+
+  const bool busy = controller_.busy();
+  if (busy) ImGui::BeginDisabled();
+  const bool clicked = ImGui::Button("Generate  (Ctrl+Enter)", {-1, 0});
+  if (busy) ImGui::EndDisabled();
+  if ((clicked || ctrl_enter) && !busy) controller_.generate(request_);
+  if (busy) {
+    char label[96];
+    std::snprintf(label, sizeof label, "%s %.0f%%", controller_.jobLabel().c_str(),
+                  100 * controller_.jobProgress());
+    ImGui::ProgressBar(controller_.jobProgress(), {-80, 0}, label);
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel")) controller_.cancelJob();
+  }
+  if (!controller_.hasModel()) ImGui::TextColored({1, 0.5f, 0.3f, 1}, "no model loaded");
+  ImGui::End();
+}
+
+}  // namespace xmogen::ui

@@ -1,0 +1,99 @@
+// The Species panel: the table's species grouped by body plan (search by name or family), and
+// Invent: any animal name -> the CGAE's T-pose in the viewport, reroll, bone-length sliders.
+#include <imgui.h>
+#include <imgui_stdlib.h>
+
+#include <algorithm>
+#include <cctype>
+
+#include "core/species_table.h"
+#include "ui/studio_ui.h"
+
+namespace xmogen::ui {
+
+namespace {
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// Bone groups the Invent sliders scale (by child joint of each bone).
+struct BoneGroup {
+  const char* name;
+  std::vector<int> joints;
+};
+const std::vector<BoneGroup>& boneGroups() {
+  static const std::vector<BoneGroup> groups = {
+      {"legs", {kLeftKnee, kRightKnee, kLeftAnkle, kRightAnkle, kLeftFoot, kRightFoot}},
+      {"arms / forelegs",
+       {kLeftShoulder, kRightShoulder, kLeftElbow, kRightElbow, kLeftWrist, kRightWrist}},
+      {"spine", {kSpine1, kSpine2, kSpine3}},
+      {"neck and head", {kNeck, kHead}},
+      {"tail", {kTail1, kTail2, kTail3}},
+  };
+  return groups;
+}
+
+}  // namespace
+
+void StudioUi::speciesPanel() {
+  beginPanel("Species", layout_.species);
+  ImGui::InputTextWithHint("##filter", "search species or family", &species_filter_);
+  const std::string filter = lower(species_filter_);
+  ImGui::BeginChild("list", {0, std::max(80.0f, ImGui::GetContentRegionAvail().y - 150)}, true);
+  for (BodyPlan plan : {BodyPlan::kBiped, BodyPlan::kQuadruped}) {
+    const char* header = plan == BodyPlan::kBiped ? "Bipeds" : "Quadrupeds";
+    if (!ImGui::CollapsingHeader(header, ImGuiTreeNodeFlags_DefaultOpen)) continue;
+    for (const Species& s : builtinSpecies().all()) {
+      if (s.plan != plan) continue;
+      if (!filter.empty() &&
+          lower(s.id + " " + s.display_name + " " + s.family).find(filter) == std::string::npos)
+        continue;
+      const std::string label = s.display_name + "  (" + s.family + ")##" + s.id;
+      if (ImGui::Selectable(label.c_str(), request_.species == s.id)) request_.species = s.id;
+    }
+  }
+  ImGui::EndChild();
+
+  ImGui::TextUnformatted("Invent: any animal name");
+  const bool enter =
+      ImGui::InputText("##invent", &invent_name_, ImGuiInputTextFlags_EnterReturnsTrue);
+  ImGui::SameLine();
+  if (ImGui::Button("Invent") || enter) {
+    invent_seed_ = 0;
+    invent_temperature_ = 0;
+    for (float& s : invent_scales_) s = 1;
+    controller_.previewSpecies(invent_name_, invent_seed_, invent_temperature_);
+    controller_.selectTake(0);  // the viewport shows the preview
+  }
+  const auto& preview = controller_.speciesPreview();
+  if (!controller_.speciesPreviewError().empty()) {
+    ImGui::PushTextWrapPos(0);
+    ImGui::TextColored({1, 0.55f, 0.35f, 1}, "%s", controller_.speciesPreviewError().c_str());
+    ImGui::PopTextWrapPos();
+  } else if (preview) {
+    ImGui::Text("%s as %s (%s)", preview->species.c_str(), preview->resolved_as.c_str(),
+                preview->plan == BodyPlan::kBiped ? "biped" : "quadruped");
+    if (ImGui::Button("Reroll individual")) {
+      ++invent_seed_;
+      invent_temperature_ = 0.7;
+      for (float& s : invent_scales_) s = 1;
+      controller_.previewSpecies(preview->species, invent_seed_, invent_temperature_);
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Use for generation")) request_.species = preview->species;
+    const auto& groups = boneGroups();
+    for (size_t g = 0; g < groups.size(); ++g) {
+      float scale = invent_scales_[g];
+      if (ImGui::SliderFloat(groups[g].name, &scale, 0.5f, 2.0f, "x%.2f") && scale > 0) {
+        for (int j : groups[g].joints)
+          controller_.scalePreviewBone(j - 1, scale / invent_scales_[g]);
+        invent_scales_[g] = scale;
+      }
+    }
+  }
+  ImGui::End();
+}
+
+}  // namespace xmogen::ui

@@ -1,0 +1,369 @@
+#include "ui/studio_controller.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "core/clip_export.h"
+#include "core/png_writer.h"
+#include "core/project_autosave.h"
+#include "core/project_file.h"
+#include "core/species_condition.h"
+#include "core/species_table.h"
+#include "render/clip_preview.h"
+#include "render/offscreen_context.h"
+
+namespace xmogen::ui {
+
+namespace {
+
+MotionClip subClip(const MotionClip& clip, FrameSpan range) {
+  range.begin = std::clamp(range.begin, 0, clip.frames);
+  range.end = std::clamp(range.end, range.begin, clip.frames);
+  MotionClip out(range.end - range.begin);
+  for (int t = range.begin; t < range.end; ++t) out.setFrame(t - range.begin, clip.frame(t));
+  return out;
+}
+
+std::string shortName(const std::string& prompt) {
+  std::string s = prompt.substr(0, 28);
+  return s.size() < prompt.size() ? s + "..." : s;
+}
+
+}  // namespace
+
+BodyPlan inferPlan(const MotionClip& clip) {
+  if (clip.frames == 0) return BodyPlan::kBiped;
+  const double head = std::max(1e-3, clip.joint(0, kHead).y);
+  const double wrists = std::min(clip.joint(0, kLeftWrist).y, clip.joint(0, kRightWrist).y);
+  return wrists < 0.25 * head ? BodyPlan::kQuadruped : BodyPlan::kBiped;
+}
+
+StudioController::StudioController(std::unique_ptr<MotionService> service,
+                                   std::filesystem::path project_path)
+    : service_(std::move(service)), project_path_(std::move(project_path)) {}
+
+StudioController::~StudioController() = default;
+
+BodyPlan StudioController::planOf(const Take& take) const {
+  const auto it = plans_.find(take.id);
+  if (it != plans_.end()) return it->second;
+  const auto table = builtinSpecies().find(take.species);
+  if (table) return table->plan;
+  return take.motion ? inferPlan(*take.motion) : BodyPlan::kBiped;
+}
+
+void StudioController::say(std::string message) {
+  messages_.push_back(std::move(message));
+  if (messages_.size() > 200) messages_.erase(messages_.begin());
+}
+
+void StudioController::commit(std::string label, Project next) {
+  history_.commit(std::move(label), std::move(next));
+}
+
+void StudioController::fitPlaybackToSelection() {
+  const Take* take = selectedTake();
+  const int frames = take ? std::max(1, take->frames()) : 1;
+  const int keep = playback.frame();
+  playback.setRange(0, frames, kFps);
+  playback.seekFrame(std::min(keep, frames - 1));
+  timeline.frameRange(0, frames);
+}
+
+void StudioController::selectTake(int id) {
+  if (project().selected_take == id || (id != 0 && !project().find(id))) return;
+  Project next = project();
+  next.selected_take = id;
+  commit("select take", std::move(next));
+  fitPlaybackToSelection();
+}
+
+void StudioController::setStatus(int id, TakeStatus status) {
+  Project next = project();
+  Take* take = next.find(id);
+  if (!take || take->status == status) return;
+  take->status = status;
+  commit(std::string(takeStatusName(status)) + " " + take->name, std::move(next));
+}
+
+void StudioController::setMask(int take_id, FrameSpan range) {
+  const Take* take = project().find(take_id);
+  if (!take) return;
+  if (range.empty()) return clearMask();
+  range.begin = std::clamp(range.begin, 0, take->frames());
+  range.end = std::clamp(range.end, range.begin, take->frames());
+  if (range.empty()) return clearMask();
+  Project next = project();
+  next.mask = Mask{take_id, range.begin, range.end};
+  commit("mask frames " + std::to_string(range.begin) + "-" + std::to_string(range.end),
+         std::move(next));
+}
+
+void StudioController::clearMask() {
+  if (!project().mask) return;
+  Project next = project();
+  next.mask.reset();
+  commit("clear mask", std::move(next));
+}
+
+bool StudioController::undo() {
+  const bool done = history_.undo();
+  if (done) fitPlaybackToSelection();
+  return done;
+}
+
+bool StudioController::redo() {
+  const bool done = history_.redo();
+  if (done) fitPlaybackToSelection();
+  return done;
+}
+
+void StudioController::addMotions(const std::string& label, std::vector<Take> takes,
+                                  const std::vector<BodyPlan>& plans) {
+  if (takes.empty()) return;
+  Project next = project();
+  // Each generation goes on a new track below the others, so takes never overlap.
+  int track = 0;
+  for (const Take& t : next.takes) track = std::max(track, t.track + 1);
+  int first = 0;
+  for (size_t k = 0; k < takes.size(); ++k) {
+    takes[k].track = track + static_cast<int>(k);
+    const int id = next.add(std::move(takes[k]));
+    plans_[id] = plans[k];
+    if (!first) first = id;
+  }
+  next.selected_take = first;
+  commit(label, std::move(next));
+  fitPlaybackToSelection();
+  playback.seekFrame(0);
+  autosaveNow();  // every generation is autosaved
+}
+
+void StudioController::generate(const GenerateRequest& request) {
+  if (!service_) return say("generate: no model is loaded (start with --model DIR)");
+  if (request.prompt.find_first_not_of(" \t\n") == std::string::npos)
+    return say("generate: type a prompt first");
+  const GenerateRequest r = request;
+  jobs_.submit("generate", [this, r](JobContext& job) -> std::function<void()> {
+    job.total = service_->iterations(r.quality);
+    auto motions = service_->generate(
+        r,
+        [&](int done, int total) {
+          job.done = done;
+          job.total = total;
+        },
+        &job.cancel);
+    const int steps = service_->iterations(r.quality);
+    return [this, r, motions = std::move(motions), steps] {
+      std::vector<Take> takes;
+      std::vector<BodyPlan> plans;
+      for (const ServiceMotion& m : motions) {
+        if (m.cancelled) continue;
+        Take t;
+        t.name = shortName(r.prompt) + (motions.size() > 1 ? " #" + std::to_string(m.seed) : "");
+        t.origin = TakeOrigin::kGenerated;
+        t.prompt = r.prompt;
+        t.species = r.species;
+        t.seed = m.seed;
+        t.guidance = r.guidance;
+        t.steps = steps;
+        t.motion = std::make_shared<const MotionClip>(m.clip);
+        takes.push_back(std::move(t));
+        plans.push_back(m.plan);
+      }
+      if (takes.empty()) return say("generate: cancelled");
+      addMotions("generate \"" + shortName(r.prompt) + "\"", std::move(takes), plans);
+      say("generated " + std::to_string(plans.size()) + " take(s) of " + r.species);
+    };
+  });
+}
+
+QualityPreset StudioController::presetOf(const Take& take, const MotionService* service) {
+  return service && take.steps > service->iterations(QualityPreset::kDraft) ? QualityPreset::kFinal
+                                                                            : QualityPreset::kDraft;
+}
+
+void StudioController::regenerateMask(const std::string& prompt, uint64_t seed,
+                                      QualityPreset quality) {
+  if (!service_) return say("regenerate: no model is loaded");
+  if (!project().mask) return say("regenerate: drag on the timeline to mask a range first");
+  const Mask mask = *project().mask;
+  const Take* source = project().find(mask.take);
+  if (!source) return say("regenerate: the masked take is gone");
+  const Take base = *source;
+  const BodyPlan plan = planOf(base);
+  jobs_.submit("regenerate", [=](JobContext&) -> std::function<void()> {
+    ServiceMotion m = service_->regenerate(*base.motion, base.species,
+                                           FrameSpan{mask.begin, mask.end}, prompt, seed, quality);
+    return [this, base, m = std::move(m), prompt, seed, plan, quality] {
+      Take t;
+      t.name = base.name + " (edit)";
+      t.origin = TakeOrigin::kEdited;
+      t.sources = {base.id};
+      t.prompt = prompt;
+      t.species = base.species;
+      t.seed = seed;
+      t.guidance = base.guidance;
+      t.steps = service_->iterations(quality);
+      t.motion = std::make_shared<const MotionClip>(m.clip);
+      addMotions("regenerate frames", {std::move(t)}, {plan});
+    };
+  });
+}
+
+void StudioController::transition(int take_a, int take_b, int bridge_frames,
+                                  const std::string& prompt, uint64_t seed, QualityPreset quality) {
+  if (!service_) return say("transition: no model is loaded");
+  const Take* a = project().find(take_a);
+  const Take* b = project().find(take_b);
+  if (!a || !b || take_a == take_b) return say("transition: select two different takes");
+  const Take ta = *a, tb = *b;
+  jobs_.submit("transition", [=](JobContext&) -> std::function<void()> {
+    ServiceMotion m = service_->transition(*ta.motion, ta.species, *tb.motion, tb.species,
+                                           bridge_frames, prompt, seed, quality);
+    return [this, ta, tb, m = std::move(m), prompt, seed, quality] {
+      Take t;
+      t.name = ta.name + " -> " + tb.name;
+      t.origin = TakeOrigin::kTransition;
+      t.sources = {ta.id, tb.id};
+      t.prompt = prompt;
+      t.species = ta.species;
+      t.seed = seed;
+      t.guidance = ta.guidance;
+      t.steps = service_->iterations(quality);
+      t.motion = std::make_shared<const MotionClip>(m.clip);
+      addMotions("transition", {std::move(t)}, {m.plan});
+    };
+  });
+}
+
+void StudioController::previewSpecies(const std::string& name, uint64_t seed, double temperature) {
+  if (!service_) {
+    species_preview_error_ = "no model is loaded: Invent needs the CGAE";
+    return;
+  }
+  jobs_.submit("species preview", [=](JobContext&) -> std::function<void()> {
+    try {
+      SkeletonPreview p = service_->skeleton(name, seed, temperature);
+      return [this, p = std::move(p)] {
+        species_preview_ = p;
+        species_preview_error_.clear();
+      };
+    } catch (const UnknownSpeciesName& e) {
+      const std::string why = e.what();
+      return [this, why] {
+        species_preview_.reset();
+        species_preview_error_ = why;
+      };
+    }
+  });
+}
+
+void StudioController::scalePreviewBone(int bone, double scale) {
+  if (!species_preview_ || bone < 0 || bone >= kNumBones || !(scale > 0)) return;
+  species_preview_->bones[bone] *= scale;
+  species_preview_->pose = restPose(species_preview_->plan, species_preview_->bones);
+}
+
+void StudioController::exportTake(int take_id, const std::filesystem::path& path, double fps,
+                                  std::optional<FrameSpan> range) {
+  const Take* take = project().find(take_id);
+  if (!take) return say("export: select a take first");
+  const MotionClip clip = range ? subClip(*take->motion, *range) : *take->motion;
+  const BodyPlan plan = planOf(*take);
+  const int playhead =
+      std::clamp(playback.frame() - (range ? range->begin : 0), 0, std::max(0, clip.frames - 1));
+  const std::string name = take->name;
+  jobs_.submit("export", [=](JobContext&) -> std::function<void()> {
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+    // GL previews need a context of the job thread's own.
+    std::unique_ptr<render::OffscreenContext> context;
+    if (ext == ".gif" || ext == ".png") context = render::OffscreenContext::create();
+    if (ext == ".png") {
+      render::ClipPreview preview(*context, clip, plan, kFps);
+      writePng(path, preview.renderFrame(playhead));
+    } else {
+      ClipExportOptions o;
+      o.fps = fps;
+      o.take_name = name;
+      if (context)
+        o.gif_preview = [&](const MotionClip& c, BodyPlan p, double f) {
+          return render::renderClipGif(*context, c, p, f);
+        };
+      exportClip(path, plan, clip, kFps, o);
+    }
+    return [this, path] { say("exported " + path.string()); };
+  });
+}
+
+void StudioController::waitForJobs() {
+  jobs_.waitIdle();
+  tick(0);
+}
+
+void StudioController::save() { saveAs(project_path_); }
+
+void StudioController::saveAs(const std::filesystem::path& path) {
+  try {
+    saveProject(path, project());
+  } catch (const std::exception& e) {
+    return say(std::string("save: ") + e.what());
+  }
+  if (path != project_path_) discardAutosave(project_path_);
+  project_path_ = path;
+  discardAutosave(project_path_);
+  history_.markSaved();
+  since_autosave_s_ = 0;
+  say("saved " + path.string());
+}
+
+void StudioController::open(const std::filesystem::path& path) {
+  Project loaded;
+  try {
+    loaded = loadProject(path);
+  } catch (const std::exception& e) {
+    return say(std::string("open: ") + e.what());  // the open project stays as it was
+  }
+  history_ = ProjectHistory(std::move(loaded));
+  history_.markSaved();
+  plans_.clear();
+  project_path_ = path;
+  fitPlaybackToSelection();
+  say("opened " + path.string());
+}
+
+std::optional<std::filesystem::path> StudioController::recoveryOffer(std::string* why) const {
+  return recoveryFor(project_path_, why);
+}
+
+void StudioController::recover(const std::filesystem::path& autosave) {
+  try {
+    // An edit on top of the file's state: dirty (not saved yet), and Undo goes back to the file.
+    commit("recover autosave", loadProject(autosave));
+    plans_.clear();
+    fitPlaybackToSelection();
+    say("recovered " + autosave.string() + " (save to keep it)");
+  } catch (const std::exception& e) {
+    say(std::string("recover: ") + e.what());
+  }
+}
+
+void StudioController::autosaveNow() {
+  since_autosave_s_ = 0;
+  if (!history_.dirty()) return;
+  try {
+    writeAutosave(project_path_, project());
+  } catch (const std::exception& e) {
+    say(std::string("autosave: ") + e.what());
+  }
+}
+
+void StudioController::tick(double dt_s) {
+  playback.update(dt_s);
+  for (std::string& e : jobs_.poll()) say(std::move(e));
+  since_autosave_s_ += dt_s;
+  if (since_autosave_s_ >= autosaveInterval()) autosaveNow();
+}
+
+}  // namespace xmogen::ui

@@ -1,0 +1,113 @@
+// The studio's document and everything that changes it, with no ImGui in it: the panels call
+// these, the tests and `xmogen-studio --script` call them directly. Owns the project and its
+// undo history, the playback and timeline state, the background jobs (generation, previews,
+// export) and the autosave. Single-threaded by contract: call it from the UI thread only; jobs
+// come back through tick().
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/playback_controller.h"
+#include "core/project_history.h"
+#include "core/timeline_view.h"
+#include "ui/job_runner.h"
+#include "ui/motion_service.h"
+
+namespace xmogen::ui {
+
+class StudioController {
+ public:
+  // `service` may be null (no model bundle): generation then says so instead of running.
+  // `project_path` is where Ctrl+S saves and the autosave lives beside (FILE.autosave).
+  StudioController(std::unique_ptr<MotionService> service, std::filesystem::path project_path);
+  ~StudioController();
+
+  // ---- the document
+  const Project& project() const { return history_.current(); }
+  const ProjectHistory& history() const { return history_; }
+  const Take* selectedTake() const { return project().find(project().selected_take); }
+  BodyPlan planOf(const Take& take) const;
+  void selectTake(int id);
+  void setStatus(int id, TakeStatus status);  // accept / reject
+  void setMask(int take, FrameSpan range);    // empty range: clears the mask
+  void clearMask();
+  bool undo();
+  bool redo();
+
+  // ---- generation (background; each result is a new take, selected, and autosaved)
+  bool hasModel() const { return service_ != nullptr; }
+  const MotionService* service() const { return service_.get(); }
+  void generate(const GenerateRequest& request);
+  // Regenerates the mask's range of its take from `prompt` (a new take, origin edited).
+  void regenerateMask(const std::string& prompt, uint64_t seed, QualityPreset quality);
+  // A new take: take a, a bridge of bridge_frames, take b.
+  void transition(int take_a, int take_b, int bridge_frames, const std::string& prompt,
+                  uint64_t seed, QualityPreset quality);
+  // The CGAE's T-pose of any animal name (speciesPreview() when it is back; an unknown name
+  // leaves the reason and near matches in speciesPreviewError()).
+  void previewSpecies(const std::string& name, uint64_t seed, double temperature);
+  const std::optional<SkeletonPreview>& speciesPreview() const { return species_preview_; }
+  const std::string& speciesPreviewError() const { return species_preview_error_; }
+  // Bone-length overrides of the preview (the Invent sliders): scales bone j-1 of the preview.
+  void scalePreviewBone(int bone, double scale);
+
+  // ---- export (background): the selected take, or its [begin, end) frames, at fps
+  // (.glb/.bvh/.npy/.gif; .png: the playhead's frame).
+  void exportTake(int take, const std::filesystem::path& path, double fps,
+                  std::optional<FrameSpan> range = std::nullopt);
+
+  bool busy() const { return jobs_.busy(); }
+  std::string jobLabel() const { return jobs_.currentLabel(); }
+  float jobProgress() const { return jobs_.progress(); }
+  void cancelJob() { jobs_.cancelCurrent(); }
+  void waitForJobs();  // blocks until the queue is empty, then applies the results (scripts)
+
+  // ---- files
+  const std::filesystem::path& projectPath() const { return project_path_; }
+  void save();  // to projectPath(); discards the autosave
+  void saveAs(const std::filesystem::path& path);
+  // Loads a project; a refused file (ProjectFileError) leaves the open project as it was.
+  void open(const std::filesystem::path& path);
+  // The autosave offered at start (core/project_autosave.h), if any.
+  std::optional<std::filesystem::path> recoveryOffer(std::string* why = nullptr) const;
+  void recover(const std::filesystem::path& autosave);
+  void autosaveNow();
+  double autosaveInterval() const { return 60.0; }
+
+  // ---- per frame (UI thread): playback, finished jobs, the autosave timer.
+  void tick(double dt_s);
+
+  PlaybackController playback;
+  TimelineView timeline;
+  // Messages for the status bar and the log (errors of jobs and files), newest last.
+  const std::vector<std::string>& messages() const { return messages_; }
+  void say(std::string message);
+
+ private:
+  void commit(std::string label, Project next);
+  void addMotions(const std::string& label, std::vector<Take> takes,
+                  const std::vector<BodyPlan>& plans);
+  void fitPlaybackToSelection();
+  static QualityPreset presetOf(const Take& take, const MotionService* service);
+
+  std::unique_ptr<MotionService> service_;
+  ProjectHistory history_;
+  JobRunner jobs_;
+  std::filesystem::path project_path_;
+  std::map<int, BodyPlan> plans_;  // per take id, from generation (else inferred)
+  std::optional<SkeletonPreview> species_preview_;
+  std::string species_preview_error_;
+  double since_autosave_s_ = 0;
+  std::vector<std::string> messages_;
+};
+
+// A take's body plan when nothing recorded it (a loaded project): quadrupeds stand on their
+// wrists, bipeds hold them well above the floor.
+BodyPlan inferPlan(const MotionClip& clip);
+
+}  // namespace xmogen::ui

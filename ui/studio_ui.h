@@ -1,0 +1,101 @@
+// The studio's panels (Dear ImGui 1.86) over a StudioController: Prompt, Species (list and
+// Invent), Viewport, Timeline, History, Export, and the keyboard shortcuts. Backend-agnostic: a
+// host (the GLFW window of app/, or ui/headless_host.h for tests and --headless) feeds ImGui its
+// input, calls frame() between ImGui::NewFrame() and ImGui::Render(), then draw() to put the
+// viewport and the UI into the bound framebuffer.
+//
+// Keys: the hosts fill io.KeysDown[] with GLFW key codes and io.KeyMap as ImGui's GLFW backend
+// does (ImGui 1.86 has no io.AddKeyEvent; ui/key_codes.h names the codes used here).
+#pragma once
+
+#include <array>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "render/gl_api.h"
+#include "render/orbit_camera.h"
+#include "render/skeleton_renderer.h"
+#include "render/skeleton_scene.h"
+#include "ui/panel_layout.h"
+#include "ui/studio_controller.h"
+
+struct ImVec2;
+
+namespace xmogen::ui {
+
+struct UiRect {
+  float x = 0, y = 0, w = 0, h = 0;  // ImGui display coordinates (top-left origin)
+  bool contains(float px, float py) const { return px >= x && py >= y && px < x + w && py < y + h; }
+};
+
+class StudioUi {
+ public:
+  explicit StudioUi(StudioController& controller);
+  ~StudioUi();
+
+  // Builds every panel for this frame and handles the shortcuts; advances the controller by
+  // io.DeltaTime.
+  void frame();
+  // After ImGui::Render(): the viewport (figure, floor, ...) into its rectangle of the bound
+  // framebuffer, then ImGui's draw data over it. `renderer` must belong to the current context;
+  // `framebuffer_scale` is pixels per ImGui unit (1 headless).
+  void draw(render::SkeletonRenderer& renderer, int framebuffer_width, int framebuffer_height,
+            float framebuffer_scale = 1);
+
+  StudioController& controller() { return controller_; }
+  // The prompt panel's fields (tests and scripts set them as a user would by typing).
+  GenerateRequest& request() { return request_; }
+  std::string& inventName() { return invent_name_; }
+  render::OrbitCamera& camera() { return camera_; }
+  const UiRect& viewportRect() const { return viewport_; }
+  const UiRect& timelineTracksRect() const { return tracks_; }
+  // Where frame f of the timeline is, in display x (for tests that drag on it).
+  float timelineX(double frame) const;
+  // The take whose pose the viewport shows (0: the Invent preview or nothing).
+  int shownTake() const { return shown_take_; }
+  int transitionPartner() const { return second_take_; }  // Ctrl+click on a second take
+  const char* exportFormat() const;
+  std::string exportPath() const { return export_path_; }
+
+ private:
+  void layout();
+  void beginPanel(const char* name, const PanelRect& rect, int extra_flags = 0);
+  void promptPanel();
+  void speciesPanel();
+  void viewportPanel();
+  void timelinePanel();
+  void historyPanel();
+  void exportPanel();
+  void statusBar();
+  void shortcuts();
+  void frameCameraOnShown();
+  const render::ClipScene* sceneOfShown();
+
+  StudioController& controller_;
+  GenerateRequest request_;
+  std::string species_filter_, invent_name_ = "okapi", regen_prompt_, transition_prompt_;
+  uint64_t invent_seed_ = 0;
+  double invent_temperature_ = 0;
+  std::array<float, 5> invent_scales_{1, 1, 1, 1, 1};  // the Invent sliders, per bone group
+  int bridge_frames_ = 20;
+  int export_format_ = 0, export_fps_ = 2;  // indices into the panels' lists
+  bool export_selection_only_ = false, show_seconds_ = false;
+  std::string export_path_ = "out/take.glb";
+  render::OrbitCamera camera_;
+  bool camera_framed_ = false;
+  render::SceneStyle style_;
+  PanelLayout layout_;
+  UiRect viewport_, tracks_, ruler_;
+  int shown_take_ = 0, second_take_ = 0, framed_take_ = -1;
+  // Viewport scene cache: rebuilt when the shown take (or its motion) changes.
+  std::unique_ptr<render::ClipScene> scene_;
+  const MotionClip* scene_motion_ = nullptr;
+  bool scene_is_preview_ = false;
+  // Timeline drag state.
+  enum class Drag { kNone, kScrub, kSelect, kPan } drag_ = Drag::kNone;
+  float drag_x0_ = 0;
+};
+
+}  // namespace xmogen::ui
