@@ -15,8 +15,8 @@ if(XMOGEN_HAVE_RENDER)
 endif()
 
 # xmogen-studio: the authoring app (GLFW window, or --headless through ui/headless_host.h).
-if(XMOGEN_HAVE_STUDIO)
-  file(GLOB XMOGEN_STUDIO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/studio/*.cpp)
+file(GLOB XMOGEN_STUDIO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/studio/*.cpp)
+if(XMOGEN_HAVE_STUDIO AND XMOGEN_STUDIO_SOURCES)
   add_executable(xmogen-studio ${XMOGEN_STUDIO_SOURCES})
   target_include_directories(xmogen-studio PRIVATE ${CMAKE_SOURCE_DIR})
   target_link_libraries(xmogen-studio PRIVATE xmogen_ui glfw)
