@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: deps configure build test demo model clean
+.PHONY: deps configure build test demo studio model clean
 
 deps:
 	./scripts/install-deps.sh
@@ -19,6 +19,11 @@ test: build
 
 demo: build
 	./scripts/demo.sh $(BUILD)
+
+# The authoring app with the shipped model; without a display it runs headless and writes a
+# screenshot (scripts/studio.sh).
+studio: build
+	./scripts/studio.sh $(BUILD)
 
 # Trains the shipped models from scratch (about 2.5 h on 2 cores): scripts/train_default_model.sh.
 model: build

@@ -134,7 +134,8 @@ GeneratedMotion XMoGenModel::skeletonFor(const std::string& species, uint64_t se
 std::vector<GeneratedMotion> XMoGenModel::generate(const std::vector<MotionRequest>& requests,
                                                    const GenerationSettings& settings,
                                                    const GenerationProgress& progress,
-                                                   const std::atomic<bool>* cancel) const {
+                                                   const std::atomic<bool>* cancel,
+                                                   const GenerationPreview& preview) const {
   State& s = *state_;
   if (requests.empty()) throw std::invalid_argument("generate: no requests");
   settings.sampler.validate();
@@ -183,6 +184,15 @@ std::vector<GeneratedMotion> XMoGenModel::generate(const std::vector<MotionReque
       batch,
       [&](const SampleProgress& p) {
         if (progress) progress(p.iteration, p.iterations);
+        if (preview) {
+          const int64_t n = batch.tokens[0];
+          const torch::Tensor filled = ~p.masked[0].slice(0, 0, n);
+          const torch::Tensor latents =
+              s.generator->denormalizeLatents(p.tokens[0].slice(0, 0, n)) *
+              filled.unsqueeze(-1).to(torch::kFloat);
+          const MotionClip decoded = s.codec->decodeTokens(latents, out[0].bones);
+          preview(p.iteration, p.iterations, clipFrames(decoded, {0, frames[0] - 1}));
+        }
       },
       cancel);
   for (size_t i = 0; i < requests.size(); ++i) {

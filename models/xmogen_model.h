@@ -61,6 +61,11 @@ struct GeneratedMotion {
 
 // After each sampler iteration of a generate() call: 1-based iteration of `iterations`.
 using GenerationProgress = std::function<void(int iteration, int iterations)>;
+// After each sampler iteration: the first request's motion decoded from the tokens filled in so
+// far (tokens still masked decode as zero latents, a neutral pose), for the studio's live
+// preview of the iterations. Costs one AE decode per iteration.
+using GenerationPreview =
+    std::function<void(int iteration, int iterations, const MotionClip& partial)>;
 
 class XMoGenModel {
  public:
@@ -89,7 +94,8 @@ class XMoGenModel {
   std::vector<GeneratedMotion> generate(const std::vector<MotionRequest>& requests,
                                         const GenerationSettings& settings,
                                         const GenerationProgress& progress = {},
-                                        const std::atomic<bool>* cancel = nullptr) const;
+                                        const std::atomic<bool>* cancel = nullptr,
+                                        const GenerationPreview& preview = {}) const;
 
   // Regenerates the frames of `mask` of a clip performed by `species` (its own bone lengths are
   // kept) from `prompt`; frames outside the mask are the clip's, bit for bit.

@@ -22,6 +22,9 @@ packages=(
   # as the fallback, the GL 3.3 core header and glm. Without them previews are the software stick
   # figure.
   libegl-dev libegl-mesa0 libgl1-mesa-dri libosmesa6-dev libgl-dev libglm-dev
+  # The studio (ui/, app/xmogen-studio): Dear ImGui 1.86 with its GLFW and OpenGL3 backends (it
+  # links stb), GLFW 3, and Xvfb for the test that screenshots the real window.
+  libimgui-dev libstb-dev libglfw3-dev xvfb xauth
 )
 
 missing=()

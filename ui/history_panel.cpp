@@ -1,6 +1,7 @@
 // The History panel: every generation is a take (with what made it); accept or reject takes;
 // undo and redo with the edit they undo named.
 #include <imgui.h>
+#include <imgui_stdlib.h>
 
 #include <cstdio>
 
@@ -10,6 +11,15 @@ namespace xmogen::ui {
 
 void StudioUi::historyPanel() {
   beginPanel("History", layout_.history);
+  // The project file: Save (Ctrl+S) writes it; Open replaces the document (a refused file says
+  // why in the status bar and changes nothing).
+  if (project_path_field_.empty()) project_path_field_ = controller_.projectPath().string();
+  ImGui::SetNextItemWidth(-110);
+  ImGui::InputText("##project", &project_path_field_);
+  ImGui::SameLine();
+  if (ImGui::Button("Save")) controller_.saveAs(project_path_field_);
+  ImGui::SameLine();
+  if (ImGui::Button("Open")) controller_.open(project_path_field_);
   const ProjectHistory& history = controller_.history();
   if (!history.canUndo()) ImGui::BeginDisabled();
   if (ImGui::Button("Undo")) controller_.undo();

@@ -21,7 +21,8 @@ class ModelService final : public MotionService {
   }
 
   std::vector<ServiceMotion> generate(const GenerateRequest& request, const ProgressFn& progress,
-                                      const std::atomic<bool>* cancel) override {
+                                      const std::atomic<bool>* cancel,
+                                      const PreviewFn& preview) override {
     std::vector<MotionRequest> requests;
     for (int k = 0; k < std::max(1, request.variants); ++k) {
       MotionRequest r;
@@ -36,7 +37,7 @@ class ModelService final : public MotionService {
         [&](int i, int n) {
           if (progress) progress(i, n);
         },
-        cancel);
+        cancel, preview ? GenerationPreview(preview) : GenerationPreview());
     std::vector<ServiceMotion> out;
     for (size_t k = 0; k < motions.size(); ++k)
       out.push_back(toService(motions[k], requests[k].seed));

@@ -47,6 +47,9 @@ struct SkeletonPreview {
 };
 
 using ProgressFn = std::function<void(int done, int total)>;
+// The first variant's motion after each sampler iteration, tokens still masked as a neutral pose
+// (models/xmogen_model.h GenerationPreview): the Prompt panel's live preview.
+using PreviewFn = std::function<void(int done, int total, const MotionClip& partial)>;
 
 class MotionService {
  public:
@@ -61,7 +64,8 @@ class MotionService {
 
   virtual std::vector<ServiceMotion> generate(const GenerateRequest& request,
                                               const ProgressFn& progress,
-                                              const std::atomic<bool>* cancel) = 0;
+                                              const std::atomic<bool>* cancel,
+                                              const PreviewFn& preview = {}) = 0;
   // The frames [mask.begin, mask.end) regenerated from `prompt`; outside them the clip is kept
   // bit for bit.
   virtual ServiceMotion regenerate(const MotionClip& clip, const std::string& species,

@@ -146,13 +146,29 @@ void StudioController::generate(const GenerateRequest& request) {
   const GenerateRequest r = request;
   jobs_.submit("generate", [this, r](JobContext& job) -> std::function<void()> {
     job.total = service_->iterations(r.quality);
+    const Species* table = builtinSpecies().find(r.species);
+    // However the job ends (done, cancelled, an error), the live preview goes with it.
+    struct ClearLive {
+      StudioController* c;
+      ~ClearLive() {
+        std::lock_guard<std::mutex> lock(c->live_mutex_);
+        c->live_ = {};
+      }
+    } clear_live{this};
     auto motions = service_->generate(
         r,
         [&](int done, int total) {
           job.done = done;
           job.total = total;
         },
-        &job.cancel);
+        &job.cancel,
+        [&](int done, int total, const MotionClip& partial) {
+          std::lock_guard<std::mutex> lock(live_mutex_);
+          live_.clip = std::make_shared<const MotionClip>(partial);
+          live_.plan = table ? table->plan : inferPlan(partial);
+          live_.iteration = done;
+          live_.iterations = total;
+        });
     const int steps = service_->iterations(r.quality);
     return [this, r, motions = std::move(motions), steps] {
       std::vector<Take> takes;
@@ -295,6 +311,11 @@ void StudioController::exportTake(int take_id, const std::filesystem::path& path
     }
     return [this, path] { say("exported " + path.string()); };
   });
+}
+
+StudioController::LivePreview StudioController::livePreview() const {
+  std::lock_guard<std::mutex> lock(live_mutex_);
+  return live_;
 }
 
 void StudioController::waitForJobs() {

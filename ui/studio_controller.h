@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -61,6 +62,15 @@ class StudioController {
   void exportTake(int take, const std::filesystem::path& path, double fps,
                   std::optional<FrameSpan> range = std::nullopt);
 
+  // While a generation runs: its first variant as filled in so far, after each sampler iteration
+  // (null when none runs). Set from the job thread, read by the viewport.
+  struct LivePreview {
+    std::shared_ptr<const MotionClip> clip;
+    BodyPlan plan = BodyPlan::kBiped;
+    int iteration = 0, iterations = 0;
+  };
+  LivePreview livePreview() const;
+
   bool busy() const { return jobs_.busy(); }
   std::string jobLabel() const { return jobs_.currentLabel(); }
   float jobProgress() const { return jobs_.progress(); }
@@ -103,6 +113,8 @@ class StudioController {
   std::optional<SkeletonPreview> species_preview_;
   std::string species_preview_error_;
   double since_autosave_s_ = 0;
+  mutable std::mutex live_mutex_;
+  LivePreview live_;
   std::vector<std::string> messages_;
 };
 

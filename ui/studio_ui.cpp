@@ -27,7 +27,34 @@ void StudioUi::frame() {
   historyPanel();
   exportPanel();
   statusBar();
+  recoveryPrompt();
   shortcuts();
+}
+
+void StudioUi::recoveryPrompt() {
+  if (!recovery_checked_) {
+    recovery_checked_ = true;
+    std::string why;
+    recovery_offer_ = controller_.recoveryOffer(&why);
+    if (!why.empty()) controller_.say(why);  // a damaged autosave: said, kept, not offered
+    if (recovery_offer_) ImGui::OpenPopup("Recover unsaved work?");
+  }
+  if (ImGui::BeginPopupModal("Recover unsaved work?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::Text("%s is newer than the project: the studio stopped before it was saved.",
+                recovery_offer_ ? recovery_offer_->string().c_str() : "the autosave");
+    if (ImGui::Button("Recover")) answerRecovery(true);
+    ImGui::SameLine();
+    if (ImGui::Button("Keep the saved project")) answerRecovery(false);
+    if (!recovery_offer_) ImGui::CloseCurrentPopup();
+    ImGui::EndPopup();
+  }
+}
+
+void StudioUi::answerRecovery(bool recover) {
+  // Declining keeps the autosave file (it is only replaced by the next autosave), so nothing
+  // is lost by a wrong click.
+  if (recover && recovery_offer_) controller_.recover(*recovery_offer_);
+  recovery_offer_.reset();
 }
 
 // Fixed panels around the viewport (DESIGN §6's picture): prompt and species on the left,
@@ -48,6 +75,19 @@ void StudioUi::beginPanel(const char* name, const PanelRect& rect, int extra_fla
 }
 
 const render::ClipScene* StudioUi::sceneOfShown() {
+  // A generation in progress shows its iterations as they fill in.
+  const StudioController::LivePreview live = controller_.livePreview();
+  if (live.clip) {
+    if (!scene_ || scene_motion_ != live.clip.get()) {
+      live_clip_ = live.clip;  // keeps the clip alive while the scene shows it
+      scene_ = std::make_unique<render::ClipScene>(*live.clip, live.plan);
+      scene_motion_ = live.clip.get();
+      scene_is_preview_ = false;
+    }
+    shown_take_ = 0;
+    return scene_.get();
+  }
+  live_clip_.reset();
   const Take* take = controller_.selectedTake();
   const auto& preview = controller_.speciesPreview();
   // The Invent preview shows while no take is selected, or right after it arrived.

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <array>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <optional>
@@ -56,6 +57,9 @@ class StudioUi {
   // The take whose pose the viewport shows (0: the Invent preview or nothing).
   int shownTake() const { return shown_take_; }
   int transitionPartner() const { return second_take_; }  // Ctrl+click on a second take
+  // The autosave the recovery prompt offers (nullopt when none, or once answered).
+  const std::optional<std::filesystem::path>& recoveryOffer() const { return recovery_offer_; }
+  void answerRecovery(bool recover);
   const char* exportFormat() const;
   std::string exportPath() const { return export_path_; }
 
@@ -83,6 +87,11 @@ class StudioUi {
   int export_format_ = 0, export_fps_ = 2;  // indices into the panels' lists
   bool export_selection_only_ = false, show_seconds_ = false;
   std::string export_path_ = "out/take.glb";
+  std::string project_path_field_;
+  // Crash recovery: asked once, at the first frame, when an autosave is newer than the project.
+  bool recovery_checked_ = false;
+  std::optional<std::filesystem::path> recovery_offer_;
+  void recoveryPrompt();
   render::OrbitCamera camera_;
   bool camera_framed_ = false;
   render::SceneStyle style_;
@@ -92,6 +101,7 @@ class StudioUi {
   // Viewport scene cache: rebuilt when the shown take (or its motion) changes.
   std::unique_ptr<render::ClipScene> scene_;
   const MotionClip* scene_motion_ = nullptr;
+  std::shared_ptr<const MotionClip> live_clip_;  // the live preview being shown
   bool scene_is_preview_ = false;
   // Timeline drag state.
   enum class Drag { kNone, kScrub, kSelect, kPan } drag_ = Drag::kNone;

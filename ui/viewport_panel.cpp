@@ -43,7 +43,11 @@ void StudioUi::viewportPanel() {
       camera_.pan(io.MouseDelta.x, io.MouseDelta.y, viewport_.h);
   }
   if (ImGui::IsItemHovered() && io.MouseWheel != 0) camera_.zoom(std::pow(1.15f, io.MouseWheel));
-  if (const Take* take = controller_.selectedTake()) {
+  const StudioController::LivePreview live = controller_.livePreview();
+  if (live.clip) {
+    ImGui::SetCursorPos({10, viewport_.h - 28});
+    ImGui::TextDisabled("live preview: iteration %d / %d", live.iteration, live.iterations);
+  } else if (const Take* take = controller_.selectedTake()) {
     ImGui::SetCursorPos({10, viewport_.h - 28});
     ImGui::TextDisabled("%s  |  frame %d / %d", take->name.c_str(), controller_.playback.frame(),
                         take->frames());

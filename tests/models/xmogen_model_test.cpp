@@ -163,6 +163,31 @@ TEST_CASE("model: same seed same bytes; frames and bone lengths as asked, seen a
   CHECK(diff < 1e-3);
 }
 
+TEST_CASE("model: the live preview fills in tokens and ends at the generated motion", "[model]") {
+  const XMoGenModel& model = *tinyModel().model;
+  GenerationSettings settings = model.defaultSettings();
+  settings.foot_cleanup = false;  // the last preview is then the result itself
+  std::vector<MotionRequest> requests{{"a person walks forward", "human_adult_man", 48, 7, 0}};
+  std::vector<MotionClip> previews;
+  std::vector<int> iterations;
+  const auto result =
+      model.generate(requests, settings, {}, nullptr, [&](int i, int n, const MotionClip& partial) {
+        previews.push_back(partial);
+        iterations.push_back(i);
+        CHECK(n == settings.sampler.iterations);
+      });
+  REQUIRE(previews.size() == static_cast<size_t>(settings.sampler.iterations));
+  CHECK(iterations.front() == 1);
+  CHECK(iterations.back() == settings.sampler.iterations);
+  for (const MotionClip& p : previews) {
+    CHECK(p.frames == 48);
+    for (float v : p.xyz) REQUIRE(std::isfinite(v));
+  }
+  CHECK(sameBytes(previews.back(), result[0].clip));
+  // Early iterations have tokens still masked: their preview differs from the result.
+  CHECK_FALSE(sameBytes(previews.front(), result[0].clip));
+}
+
 TEST_CASE("model: bad requests and bundles are refused with what was expected", "[model]") {
   const TinyModel& tiny = tinyModel();
   const XMoGenModel& model = *tiny.model;

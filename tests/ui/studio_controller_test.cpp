@@ -4,7 +4,9 @@
 
 #include <sys/wait.h>
 #include <unistd.h>
+#include <chrono>
 #include <csignal>
+#include <thread>
 
 #include <catch2/catch.hpp>
 
@@ -34,7 +36,20 @@ TEST_CASE("generation, regeneration of a mask and a transition each add a take",
   fs::create_directories(dir);
   StudioController c(test::openShippedModel(), dir / "p.json");
   c.generate(quickRequest("a tiger walks forward", "tiger", 2));
+  // The live preview shows the iterations as they fill in, then goes when the takes arrive.
+  int last_iteration = 0;
+  while (c.busy()) {
+    const StudioController::LivePreview live = c.livePreview();
+    if (live.clip) {
+      CHECK(live.clip->frames == 40);
+      CHECK(live.iterations == c.service()->iterations(QualityPreset::kDraft));
+      last_iteration = std::max(last_iteration, live.iteration);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  CHECK(last_iteration >= 1);
   c.waitForJobs();
+  CHECK_FALSE(c.livePreview().clip);
   INFO((c.messages().empty() ? "" : c.messages().back()));
   REQUIRE(c.project().takes.size() == 2);
   CHECK(c.project().takes[0].seed + 1 == c.project().takes[1].seed);

@@ -2,8 +2,10 @@
 // takes that needs no model, and a headless studio over a controller.
 #pragma once
 
+#include <chrono>
 #include <filesystem>
 #include <memory>
+#include <thread>
 
 #include <catch2/catch.hpp>
 
@@ -49,6 +51,9 @@ inline std::filesystem::path writeProjectOf(const std::filesystem::path& dir, in
   std::filesystem::create_directories(dir);
   const auto path = dir / "project.json";
   saveProject(path, p);
+  // An autosave is offered only when its file time is later than the project's: keep the
+  // tests' autosaves from landing in the same timestamp tick.
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
   return path;
 }
 

@@ -143,6 +143,30 @@ TEST_CASE("Ctrl+Z restores the previous take and Ctrl+Shift+Z brings the next ba
   std::filesystem::remove_all(dir);
 }
 
+TEST_CASE("after a crash the studio offers the autosave, and Recover restores it", "[studio][ui]") {
+  const auto dir = test::freshTempPath("studio_ui_recover");
+  const auto project = test::writeProjectOf(dir, 1);
+  {
+    StudioController crashed(nullptr, project);
+    crashed.open(project);
+    crashed.setStatus(1, TakeStatus::kRejected);
+    crashed.autosaveNow();
+  }
+  StudioController controller(nullptr, project);
+  controller.open(project);
+  HeadlessStudio studio(controller);
+  studio.frames(2);
+  REQUIRE(studio.ui().recoveryOffer().has_value());
+  // While the prompt is open, no shortcut reaches the document behind it.
+  CHECK(controller.project().takes[0].status == TakeStatus::kNew);
+  studio.ui().answerRecovery(true);
+  studio.frames(2);
+  CHECK_FALSE(studio.ui().recoveryOffer().has_value());
+  CHECK(controller.project().takes[0].status == TakeStatus::kRejected);
+  CHECK(controller.history().dirty());
+  std::filesystem::remove_all(dir);
+}
+
 TEST_CASE("Invent shows an unknown name's near matches, a known one's T-pose", "[studio][ui]") {
   const auto dir = test::freshTempPath("studio_ui_invent");
   StudioController controller(test::openShippedModel(), dir / "p.json");
