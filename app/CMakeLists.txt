@@ -14,10 +14,15 @@ if(XMOGEN_HAVE_RENDER)
   target_compile_definitions(xmogen PRIVATE XMOGEN_HAVE_RENDER=1)
 endif()
 
-# xmogen-studio: the authoring app (GLFW window, or --headless through ui/headless_host.h).
+# xmogen-studio: the authoring app (GLFW window, or --headless through ui/headless_host.h). Its
+# parts (options, hosts, script, bench) are a library the studio tests link too; the
+# executable is the thin main.
 file(GLOB XMOGEN_STUDIO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/studio/*.cpp)
+list(REMOVE_ITEM XMOGEN_STUDIO_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/studio/studio_main.cpp)
 if(XMOGEN_HAVE_STUDIO AND XMOGEN_STUDIO_SOURCES)
-  add_executable(xmogen-studio ${XMOGEN_STUDIO_SOURCES})
-  target_include_directories(xmogen-studio PRIVATE ${CMAKE_SOURCE_DIR})
-  target_link_libraries(xmogen-studio PRIVATE xmogen_ui glfw)
+  add_library(xmogen_studio_app STATIC ${XMOGEN_STUDIO_SOURCES})
+  target_include_directories(xmogen_studio_app PUBLIC ${CMAKE_SOURCE_DIR})
+  target_link_libraries(xmogen_studio_app PUBLIC xmogen_ui glfw)
+  add_executable(xmogen-studio studio/studio_main.cpp)
+  target_link_libraries(xmogen-studio PRIVATE xmogen_studio_app)
 endif()

@@ -64,11 +64,23 @@ void RenderTarget::bind() const {
   gl_.Viewport(0, 0, width_, height_);
 }
 
-RgbImage RenderTarget::read() const {
+void RenderTarget::resolve() const {
   gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo_);
   gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_);
   gl_.BlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT,
                       GL_NEAREST);
+}
+
+void RenderTarget::blitResolved(GLuint fbo, int x, int y) const {
+  gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo_);
+  gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo);
+  gl_.BlitFramebuffer(0, 0, width_, height_, x, y, x + width_, y + height_, GL_COLOR_BUFFER_BIT,
+                      GL_NEAREST);
+  gl_.BindFramebuffer(GL_FRAMEBUFFER, fbo);
+}
+
+RgbImage RenderTarget::read() const {
+  resolve();
   gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo_);
   gl_.PixelStorei(GL_PACK_ALIGNMENT, 1);
   std::vector<uint8_t> rgba(static_cast<size_t>(width_) * height_ * 4);

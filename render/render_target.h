@@ -22,6 +22,11 @@ class RenderTarget {
 
   // Binds the multisampled framebuffer and sets the viewport to all of it.
   void bind() const;
+  // Resolves the samples into the single-sample copy.
+  void resolve() const;
+  // Copies the resolved image into framebuffer `fbo` with its bottom-left corner at (x, y)
+  // (resolve() first); leaves `fbo` bound.
+  void blitResolved(GLuint fbo, int x, int y) const;
   // Resolves the samples and reads the image back, top row first.
   RgbImage read() const;
 

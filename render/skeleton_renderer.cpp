@@ -215,6 +215,15 @@ void SkeletonRenderer::draw(const SceneFrame& scene, const OrbitCamera& camera, 
     shadows.push_back({s.centre_xz, s.radius, s.strength});
   }
   gl_.Uniform1i(ground_program_->uniform("u_shadow_count"), static_cast<GLint>(shadows.size()));
+  // A disc holding every blob out to 3 radii (exp(-9): invisible beyond).
+  glm::vec2 lo(1e30f), hi(-1e30f);
+  for (const glm::vec4& b : shadows) {
+    lo = glm::min(lo, glm::vec2(b.x, b.y) - 3 * b.z);
+    hi = glm::max(hi, glm::vec2(b.x, b.y) + 3 * b.z);
+  }
+  const glm::vec3 reach =
+      shadows.empty() ? glm::vec3(0) : glm::vec3(0.5f * (lo + hi), 0.5f * glm::length(hi - lo));
+  gl_.Uniform3fv(ground_program_->uniform("u_shadow_reach"), 1, glm::value_ptr(reach));
   if (!shadows.empty())
     gl_.Uniform4fv(ground_program_->uniform("u_shadows"), static_cast<GLsizei>(shadows.size()),
                    glm::value_ptr(shadows[0]));

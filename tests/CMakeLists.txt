@@ -76,3 +76,8 @@ if(XMOGEN_HAVE_STUDIO)
   catch_discover_tests(xmogen_ui_tests
     PROPERTIES ENVIRONMENT "XMOGEN_RESOURCE_DIR=${XMOGEN_RESOURCE_DIR}")
 endif()
+
+# Tests of xmogen-studio itself: options, scripts, the executable headless and under Xvfb.
+if(XMOGEN_HAVE_STUDIO)
+  add_subdirectory(studio)
+endif()

@@ -86,6 +86,9 @@ void HeadlessStudio::frame(double dt) {
   ImGui::Render();
   target_->bind();
   ui_->draw(*renderer_, width_, height_, 1);
+  // Wait until the frame is drawn, as a window's swap does: llvmpipe would otherwise queue
+  // frames (timings would measure queueing, and the queue drains only at exit).
+  context_->gl().Finish();
   render::throwOnGlErrors(context_->gl(), "a studio frame");
   io.MouseWheel = 0;  // a wheel notch lasts one frame
 }

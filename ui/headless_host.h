@@ -27,6 +27,8 @@ class HeadlessStudio {
   StudioUi& ui() { return *ui_; }
   StudioController& controller() { return ui_->controller(); }
   int width() const { return width_; }
+  // GL_RENDERER and GL_VERSION of the offscreen context, for logs.
+  std::string glDescription() const { return context_->description(); }
   int height() const { return height_; }
 
   // One frame of dt seconds: input so far -> panels -> drawn into the offscreen framebuffer.

@@ -19,7 +19,7 @@ inline PanelLayout panelLayout(float width, float height) {
   constexpr float kLeft = 340, kRight = 300, kTimeline = 230, kStatus = 26;
   PanelLayout l;
   const float middle = std::max(120.0f, height - kTimeline - kStatus);
-  const float prompt = std::min(300.0f, middle * 0.5f);
+  const float prompt = std::min(250.0f, middle * 0.45f);
   l.prompt = {0, 0, kLeft, prompt};
   l.species = {0, prompt, kLeft, middle - prompt};
   l.viewport = {kLeft, 0, std::max(100.0f, width - kLeft - kRight), middle};

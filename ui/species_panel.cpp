@@ -41,7 +41,10 @@ void StudioUi::speciesPanel() {
   beginPanel("Species", layout_.species);
   ImGui::InputTextWithHint("##filter", "search species or family", &species_filter_);
   const std::string filter = lower(species_filter_);
-  ImGui::BeginChild("list", {0, std::max(80.0f, ImGui::GetContentRegionAvail().y - 150)}, true);
+  // Room below the list for Invent: its name field, and the preview's controls once it is back.
+  const float invent_height = controller_.speciesPreview() ? 200.0f : 90.0f;
+  ImGui::BeginChild("list", {0, std::max(80.0f, ImGui::GetContentRegionAvail().y - invent_height)},
+                    true);
   for (BodyPlan plan : {BodyPlan::kBiped, BodyPlan::kQuadruped}) {
     const char* header = plan == BodyPlan::kBiped ? "Bipeds" : "Quadrupeds";
     if (!ImGui::CollapsingHeader(header, ImGuiTreeNodeFlags_DefaultOpen)) continue;

@@ -8,9 +8,11 @@
 namespace xmogen::ui {
 
 StudioUi::StudioUi(StudioController& controller) : controller_(controller) {
-  style_.ghosts_before = 2;
-  style_.ghosts_after = 2;
-  style_.ghost_step = 8;
+  // Onion skins start off (as in most DCC tools): the "ghosts" checkbox turns them on, one
+  // either side, 10 frames apart.
+  style_.ghosts_before = 0;
+  style_.ghosts_after = 0;
+  style_.ghost_step = 10;
   if (const MotionService* s = controller_.service())
     request_.frames = std::clamp(request_.frames, s->minFrames(), s->maxFrames());
 }
@@ -81,6 +83,7 @@ const render::ClipScene* StudioUi::sceneOfShown() {
     if (!scene_ || scene_motion_ != live.clip.get()) {
       live_clip_ = live.clip;  // keeps the clip alive while the scene shows it
       scene_ = std::make_unique<render::ClipScene>(*live.clip, live.plan);
+      ++scene_serial_;
       scene_motion_ = live.clip.get();
       scene_is_preview_ = false;
     }
@@ -94,6 +97,7 @@ const render::ClipScene* StudioUi::sceneOfShown() {
   if (take && take->motion) {
     if (!scene_ || scene_motion_ != take->motion.get() || scene_is_preview_) {
       scene_ = std::make_unique<render::ClipScene>(*take->motion, controller_.planOf(*take));
+      ++scene_serial_;
       scene_motion_ = take->motion.get();
       scene_is_preview_ = false;
     }
@@ -102,12 +106,18 @@ const render::ClipScene* StudioUi::sceneOfShown() {
   }
   shown_take_ = 0;
   if (preview) {
-    MotionClip clip(1);
-    clip.setFrame(0, preview->pose);
-    // Rebuilt every frame: the bone sliders change it live, and one frame is cheap.
-    scene_ = std::make_unique<render::ClipScene>(clip, preview->plan);
-    scene_motion_ = nullptr;
-    scene_is_preview_ = true;
+    // Rebuilt when the preview changes (a new name, a reroll, a bone slider).
+    if (!scene_ || !scene_is_preview_ || preview_bones_ != preview->bones ||
+        preview_plan_ != preview->plan) {
+      MotionClip clip(1);
+      clip.setFrame(0, preview->pose);
+      scene_ = std::make_unique<render::ClipScene>(clip, preview->plan);
+      ++scene_serial_;
+      scene_motion_ = nullptr;
+      scene_is_preview_ = true;
+      preview_bones_ = preview->bones;
+      preview_plan_ = preview->plan;
+    }
     return scene_.get();
   }
   scene_.reset();
@@ -124,34 +134,58 @@ void StudioUi::frameCameraOnShown() {
 void StudioUi::draw(render::SkeletonRenderer& renderer, int framebuffer_width,
                     int framebuffer_height, float framebuffer_scale) {
   const render::ClipScene* scene = sceneOfShown();
-  const int key = scene_is_preview_ ? -2 : shown_take_;
-  if (scene && (key != framed_take_ || !camera_framed_)) {
+  const int shown = scene_is_preview_ ? -2 : shown_take_;
+  if (scene && (shown != framed_take_ || !camera_framed_)) {
     frameCameraOnShown();
-    framed_take_ = key;
+    framed_take_ = shown;
     camera_framed_ = true;
   }
   // GL's viewport origin is bottom-left; ImGui's rectangles are top-left.
   const int x = static_cast<int>(viewport_.x * framebuffer_scale);
-  const int w = static_cast<int>(viewport_.w * framebuffer_scale);
-  const int h = static_cast<int>(viewport_.h * framebuffer_scale);
+  const int w = std::max(1, static_cast<int>(viewport_.w * framebuffer_scale));
+  const int h = std::max(1, static_cast<int>(viewport_.h * framebuffer_scale));
   const int y = framebuffer_height - static_cast<int>(viewport_.y * framebuffer_scale) - h;
   const render::GlApi& gl = renderer.gl();
+  GLint target = 0;  // the host's framebuffer (0 for a window)
+  gl.GetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
+
+  // The 3-D view is drawn into its own framebuffer only when what it shows changed (another
+  // frame, take, camera or style), and copied into place every frame: with software GL the
+  // scene is most of a frame's cost, and most frames (a paused playhead, typing, a generation
+  // between iterations) show the same picture.
+  ViewKey key;
+  key.scene = scene ? scene_serial_ : 0;
+  key.frame = scene && !scene_is_preview_ ? controller_.playback.frame() : 0;
+  key.camera = {camera_.yaw_deg,  camera_.pitch_deg, camera_.distance,
+                camera_.target.x, camera_.target.y,  camera_.target.z};
+  key.style = {style_.grid,     style_.shadows,       style_.trail,
+               style_.contacts, style_.ghosts_before, style_.ghosts_after};
+  key.width = w;
+  key.height = h;
+  if (!view_cache_ || view_cache_->width() != w || view_cache_->height() != h) {
+    view_cache_ = std::make_unique<render::RenderTarget>(gl, w, h, 4);
+    view_key_.reset();
+  }
+  if (!view_key_ || !(*view_key_ == key)) {
+    view_cache_->bind();
+    if (scene) {
+      const glm::vec3 lo = scene->boundsMin(), hi = scene->boundsMax();
+      const glm::vec2 centre(0.5f * (lo.x + hi.x), 0.5f * (lo.z + hi.z));
+      const float radius =
+          std::max({2.0f, 1.5f * glm::length(hi - lo), 3 * scene->boneRadius() / 0.02f});
+      renderer.draw(scene->at(key.frame, style_), camera_, 0, 0, w, h, centre, radius);
+    } else {
+      renderer.draw(render::SceneFrame{}, camera_, 0, 0, w, h, {0, 0}, 6);
+    }
+    view_cache_->resolve();
+    view_key_ = key;
+    ++view_redraws_;
+  }
+  gl.BindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(target));
   gl.Viewport(0, 0, framebuffer_width, framebuffer_height);
   gl.ClearColor(0.11f, 0.11f, 0.12f, 1);
   gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  gl.Enable(GL_SCISSOR_TEST);
-  gl.Scissor(x, y, w, h);
-  if (scene) {
-    const glm::vec3 lo = scene->boundsMin(), hi = scene->boundsMax();
-    const glm::vec2 centre(0.5f * (lo.x + hi.x), 0.5f * (lo.z + hi.z));
-    const float radius =
-        std::max({2.0f, 1.5f * glm::length(hi - lo), 3 * scene->boneRadius() / 0.02f});
-    const int frame = scene_is_preview_ ? 0 : controller_.playback.frame();
-    renderer.draw(scene->at(frame, style_), camera_, x, y, w, h, centre, radius);
-  } else {
-    renderer.draw(render::SceneFrame{}, camera_, x, y, w, h, {0, 0}, 6);
-  }
-  gl.Disable(GL_SCISSOR_TEST);
+  view_cache_->blitResolved(static_cast<GLuint>(target), x, y);
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 }
 

@@ -17,6 +17,7 @@
 
 #include "render/gl_api.h"
 #include "render/orbit_camera.h"
+#include "render/render_target.h"
 #include "render/skeleton_renderer.h"
 #include "render/skeleton_scene.h"
 #include "ui/panel_layout.h"
@@ -61,6 +62,8 @@ class StudioUi {
   const std::optional<std::filesystem::path>& recoveryOffer() const { return recovery_offer_; }
   void answerRecovery(bool recover);
   const char* exportFormat() const;
+  // How often the 3-D view was drawn (it is redrawn only when what it shows changes).
+  uint64_t viewRedraws() const { return view_redraws_; }
   std::string exportPath() const { return export_path_; }
 
  private:
@@ -102,6 +105,24 @@ class StudioUi {
   std::unique_ptr<render::ClipScene> scene_;
   const MotionClip* scene_motion_ = nullptr;
   std::shared_ptr<const MotionClip> live_clip_;  // the live preview being shown
+  BoneLengths preview_bones_{};
+  BodyPlan preview_plan_ = BodyPlan::kBiped;
+  uint64_t scene_serial_ = 1;  // bumped whenever scene_ is rebuilt
+  // The 3-D view's own framebuffer and what it last drew (StudioUi::draw redraws on change).
+  struct ViewKey {
+    uint64_t scene = 0;
+    int frame = 0;
+    std::array<float, 6> camera{};
+    std::array<int, 6> style{};
+    int width = 0, height = 0;
+    bool operator==(const ViewKey& o) const {
+      return scene == o.scene && frame == o.frame && camera == o.camera && style == o.style &&
+             width == o.width && height == o.height;
+    }
+  };
+  std::unique_ptr<render::RenderTarget> view_cache_;
+  std::optional<ViewKey> view_key_;
+  uint64_t view_redraws_ = 0;
   bool scene_is_preview_ = false;
   // Timeline drag state.
   enum class Drag { kNone, kScrub, kSelect, kPan } drag_ = Drag::kNone;

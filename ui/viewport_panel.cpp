@@ -14,9 +14,18 @@ void StudioUi::viewportPanel() {
   beginPanel("Viewport", layout_.viewport,
              ImGuiWindowFlags_NoBackground | ImGuiWindowFlags_NoScrollbar |
                  ImGuiWindowFlags_NoBringToFrontOnFocus);
+  // The viewport is light: its toolbar and caption sit on dark bands to stay readable.
+  ImDrawList* draw = ImGui::GetWindowDrawList();
+  const ImVec2 top = ImGui::GetCursorScreenPos();
+  draw->AddRectFilled({viewport_.x, top.y - 4},
+                      {viewport_.x + viewport_.w, top.y + ImGui::GetFrameHeight() + 4},
+                      IM_COL32(30, 31, 35, 200));
+  draw->AddRectFilled({viewport_.x, viewport_.y + viewport_.h - 32},
+                      {viewport_.x + viewport_.w, viewport_.y + viewport_.h},
+                      IM_COL32(30, 31, 35, 200));
   bool ghosts = style_.ghosts_before > 0;
   if (ImGui::Checkbox("ghosts", &ghosts))
-    style_.ghosts_before = style_.ghosts_after = ghosts ? 2 : 0;
+    style_.ghosts_before = style_.ghosts_after = ghosts ? 1 : 0;
   ImGui::SameLine();
   ImGui::Checkbox("grid", &style_.grid);
   ImGui::SameLine();
@@ -46,11 +55,11 @@ void StudioUi::viewportPanel() {
   const StudioController::LivePreview live = controller_.livePreview();
   if (live.clip) {
     ImGui::SetCursorPos({10, viewport_.h - 28});
-    ImGui::TextDisabled("live preview: iteration %d / %d", live.iteration, live.iterations);
+    ImGui::Text("live preview: iteration %d / %d", live.iteration, live.iterations);
   } else if (const Take* take = controller_.selectedTake()) {
     ImGui::SetCursorPos({10, viewport_.h - 28});
-    ImGui::TextDisabled("%s  |  frame %d / %d", take->name.c_str(), controller_.playback.frame(),
-                        take->frames());
+    ImGui::Text("%s  |  frame %d / %d", take->name.c_str(), controller_.playback.frame(),
+                take->frames());
   }
   ImGui::End();
 }

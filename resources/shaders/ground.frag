@@ -11,6 +11,7 @@ uniform float u_spacing;
 uniform int u_grid;
 uniform vec4 u_shadows[32];  // x, z, radius, strength
 uniform int u_shadow_count;
+uniform vec3 u_shadow_reach;  // x, z, radius: no blob darkens the floor outside this disc
 uniform vec2 u_fade_centre;
 uniform float u_fade_radius;
 
@@ -29,7 +30,9 @@ void main() {
     c = mix(c, u_line_colour, max(0.75 * line, axis));
   }
   float light = 1.0;
-  for (int i = 0; i < u_shadow_count; ++i) {
+  // Most of the floor is far from every blob: skip the loop there (software GL pays for it).
+  int count = length(p - u_shadow_reach.xy) < u_shadow_reach.z ? u_shadow_count : 0;
+  for (int i = 0; i < count; ++i) {
     vec2 d = (p - u_shadows[i].xy) / u_shadows[i].z;
     light *= 1.0 - u_shadows[i].w * exp(-dot(d, d));
   }

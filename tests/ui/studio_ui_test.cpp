@@ -85,7 +85,12 @@ TEST_CASE("arrows step the playhead, Shift+arrows and Home/End jump", "[studio][
   controller.open(dir / "project.json");
   HeadlessStudio studio(controller);
   studio.frames(2);
+  // The 3-D view is redrawn only when what it shows changes.
+  const uint64_t redraws = studio.ui().viewRedraws();
+  studio.frames(5);
+  CHECK(studio.ui().viewRedraws() == redraws);
   studio.press(keys::kRight);
+  CHECK(studio.ui().viewRedraws() == redraws + 1);
   studio.press(keys::kRight);
   CHECK(controller.playback.frame() == 2);
   studio.press(keys::kLeft);

@@ -1,0 +1,136 @@
+#include "app/studio/studio_app.h"
+
+#include <iostream>
+#include <memory>
+#include <optional>
+
+#include "app/studio/glfw_host.h"
+#include "app/studio/offscreen_host.h"
+#include "app/studio/studio_bench.h"
+#include "app/studio/studio_messages.h"
+#include "app/studio/studio_script.h"
+#include "core/project_autosave.h"
+
+namespace xmogen::studio {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+void printMessages(MessageCursor& cursor, const ui::StudioController& controller) {
+  for (const std::string& m : cursor.next(controller)) std::cout << "studio: " << m << "\n";
+  std::cout.flush();
+}
+
+std::unique_ptr<ui::MotionService> openModel(const StudioOptions& o) {
+  try {
+    return ui::MotionService::open(o.model, o.threads);
+  } catch (const std::exception& e) {
+    std::cerr << "xmogen-studio: warning: no model, generation is off (" << e.what()
+              << "); pass --model DIR\n";
+    return nullptr;
+  }
+}
+
+// Opens the project file when it exists; refuses to start over one that does not load (a save
+// would replace the user's file with an empty project).
+void openProject(ui::StudioController& controller, const fs::path& project, MessageCursor& cursor) {
+  if (!fs::exists(project)) {
+    std::cout << "studio: new project " << project.string() << " (written at the first save)\n";
+    return;
+  }
+  controller.open(project);
+  for (const std::string& m : cursor.next(controller)) {
+    if (isErrorMessage(m))
+      throw std::runtime_error(m +
+                               " (not starting over it: move it away or pass another --project)");
+    std::cout << "studio: " << m << "\n";
+  }
+}
+
+void offerRecovery(ui::StudioController& controller, bool recover, MessageCursor& cursor) {
+  std::string why;
+  const std::optional<fs::path> offer = controller.recoveryOffer(&why);
+  if (!why.empty()) std::cout << "studio: autosave not offered: " << why << "\n";
+  if (!offer) {
+    if (recover)
+      std::cout << "studio: --recover: no autosave newer than " << controller.projectPath().string()
+                << " to restore\n";
+    return;
+  }
+  if (recover) {
+    controller.recover(*offer);
+    for (const std::string& m : cursor.next(controller)) {
+      if (isErrorMessage(m)) throw std::runtime_error(m);
+      std::cout << "studio: " << m << "\n";
+    }
+    return;
+  }
+  std::cout << "studio: " << offer->string() << " holds unsaved work newer than "
+            << controller.projectPath().string()
+            << ": start with --recover to restore it (the next autosave of this session "
+               "replaces it)\n";
+}
+
+// Renders what is left of --frames (the whole of it counts the script's frames; at least one
+// after the script), or until the window closes when --frames was not given; the screenshot is
+// the last frame.
+void runFrames(StudioHost& host, const StudioOptions& o, bool until_closed,
+               const ui::StudioController& controller, MessageCursor& cursor) {
+  int remaining = o.frames > 0 ? std::max(1, o.frames - host.framesRendered()) : 1;
+  bool shot = false;
+  while (until_closed || remaining > 0) {
+    if (!until_closed && remaining == 1 && !o.screenshot.empty()) {
+      host.screenshotNextFrame(o.screenshot);
+      shot = true;
+      break;
+    }
+    if (!host.frame()) break;  // the window was closed
+    printMessages(cursor, controller);
+    --remaining;
+  }
+  if (!o.screenshot.empty() && !shot) host.screenshotNextFrame(o.screenshot);
+  printMessages(cursor, controller);
+  if (!o.screenshot.empty()) std::cout << "studio: wrote " << o.screenshot.string() << "\n";
+}
+
+// On the way out (normal or not): unsaved changes go to the autosave, so nothing is lost.
+struct AutosaveOnExit {
+  ui::StudioController& controller;
+  ~AutosaveOnExit() {
+    if (!controller.history().dirty()) return;
+    controller.autosaveNow();
+    std::cout << "studio: unsaved changes kept in "
+              << autosavePathFor(controller.projectPath()).string()
+              << " (start with --recover to restore them)\n";
+  }
+};
+
+}  // namespace
+
+int runStudio(const StudioOptions& o) {
+  if (o.bench) return runStudioBench(o);
+  std::optional<StudioScript> script;  // read first: a typo fails before the model loads
+  if (!o.script.empty()) script = StudioScript::load(o.script);
+
+  ui::StudioController controller(openModel(o), o.project);
+  MessageCursor cursor;
+  openProject(controller, o.project, cursor);
+  offerRecovery(controller, o.recover, cursor);
+
+  std::unique_ptr<StudioHost> host;
+  if (o.headless)
+    host = std::make_unique<OffscreenHost>(controller, o.width, o.height);
+  else
+    host = std::make_unique<GlfwHost>(controller, o.width, o.height);
+  AutosaveOnExit autosave{controller};
+  if (script) {
+    script->run(*host);  // prints the messages it causes
+    cursor.next(controller);
+  }
+  const bool until_closed = !o.headless && o.frames == 0;
+  runFrames(*host, o, until_closed, controller, cursor);
+  return 0;
+}
+
+}  // namespace xmogen::studio

@@ -1,0 +1,144 @@
+#include "app/studio/studio_bench.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "app/studio/frame_stats.h"
+#include "app/studio/offscreen_host.h"
+#include "app/studio/studio_messages.h"
+
+namespace xmogen::studio {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+constexpr int kWarmupFrames = 30;
+constexpr int kIdleFrames = 120;
+constexpr int kMinGenerationFrames = 120;
+constexpr double kBudgetMs = 20;
+
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+double timedFrame(OffscreenHost& host) {
+  const auto t0 = Clock::now();
+  host.frame();
+  return msSince(t0);
+}
+
+void printStats(const char* what, const FrameTimeStats& s) {
+  std::printf("  %-28s %5d frames   p50 %6.2f   p90 %6.2f   p99 %6.2f   max %6.2f ms\n", what,
+              s.frames, s.p50_ms, s.p90_ms, s.p99_ms, s.max_ms);
+}
+
+// The bench's project lives in a temp folder: its autosave must not land beside the user's.
+struct ScratchDir {
+  fs::path path = fs::temp_directory_path() /
+                  ("xmogen_studio_bench_" + std::to_string(static_cast<long>(::getpid())));
+  ScratchDir() { fs::create_directories(path); }
+  ~ScratchDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+
+// Generates `r` while rendering (timed when `all` is given: every frame until the take is on the
+// timeline and at least kMinGenerationFrames, those that started while the job ran in
+// `running`). False, with the reason on stderr, when the generation fails.
+bool generate(OffscreenHost& host, const ui::GenerateRequest& r, std::vector<double>* all,
+              std::vector<double>* running, double* generation_ms = nullptr) {
+  ui::StudioController& controller = host.ui().controller();
+  MessageCursor messages;
+  messages.next(controller);
+  const size_t takes_before = controller.project().takes.size();
+  const auto submitted = Clock::now();
+  controller.generate(r);
+  bool done = false;
+  while (!done || (all && static_cast<int>(all->size()) < kMinGenerationFrames)) {
+    const bool busy = controller.busy();
+    const double ms = timedFrame(host);
+    if (all) all->push_back(ms);
+    if (running && busy) running->push_back(ms);
+    if (!done && controller.project().takes.size() > takes_before) {
+      done = true;
+      if (generation_ms) *generation_ms = msSince(submitted);
+    }
+    if (!done && !busy && !controller.busy()) {
+      // The job ended before this frame and its result brought no take: it failed.
+      std::string why = "the generation made no take";
+      for (const std::string& m : messages.next(controller))
+        if (isErrorMessage(m)) why = m;
+      std::cerr << "xmogen-studio: --bench: " << why << "\n";
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+int runStudioBench(const StudioOptions& o) {
+  std::unique_ptr<ui::MotionService> service;
+  try {
+    service = ui::MotionService::open(o.model, o.threads);
+  } catch (const std::exception& e) {
+    std::cerr << "xmogen-studio: --bench needs a model: " << e.what() << "\n";
+    return 1;
+  }
+  const int final_iterations = service->iterations(ui::QualityPreset::kFinal);
+  ScratchDir scratch;
+  ui::StudioController controller(std::move(service), scratch.path / "bench.xmogen.json");
+  OffscreenHost host(controller, o.width, o.height);
+
+  std::printf("xmogen-studio bench: %dx%d headless (%s), model %s, %d LibTorch thread(s)\n",
+              o.width, o.height, host.glRenderer().c_str(), o.model.string().c_str(), o.threads);
+  ui::GenerateRequest& r = host.ui().request();
+  r.prompt = "a person walks forward then turns left";
+  r.species = "human_adult_man";
+  r.frames = 80;
+  r.quality = ui::QualityPreset::kFinal;
+  r.variants = 1;
+
+  // Warm-up: frames, and a first generation (LibTorch's first call, the figure's scene), so the
+  // idle frames below show a take as the ones during the measured generation do.
+  for (int i = 0; i < kWarmupFrames; ++i) host.frame();
+  r.seed = 1;
+  if (!generate(host, r, nullptr, nullptr)) return 1;
+  std::vector<double> idle;
+  for (int i = 0; i < kIdleFrames; ++i) idle.push_back(timedFrame(host));
+
+  r.seed = 2;
+  std::vector<double> all, running;
+  double generation_ms = 0;
+  if (!generate(host, r, &all, &running, &generation_ms)) return 1;
+
+  const FrameTimeStats idle_stats = frameTimeStats(idle);
+  const FrameTimeStats run_stats = frameTimeStats(running);
+  const FrameTimeStats all_stats = frameTimeStats(all);
+  std::printf("generation: \"%s\", %s, %d frames, final quality (%d iterations): %.2f s wall\n",
+              r.prompt.c_str(), r.species.c_str(), r.frames, final_iterations,
+              generation_ms / 1000);
+  std::printf("frame times (one studio frame, drawn to the end: glFinish):\n");
+  printStats("idle (a take shown)", idle_stats);
+  printStats("while the job ran", run_stats);
+  printStats("submit to done (>= 120)", all_stats);
+  // "During generation": the frames rendered while the job ran (all of them if it was quicker
+  // than a frame).
+  const FrameTimeStats& during = run_stats.frames > 0 ? run_stats : all_stats;
+  if (idle_stats.p99_ms > 0 && idle_stats.p50_ms > 0)
+    std::printf("generating / idle: p50 %.2fx, p99 %.2fx\n", during.p50_ms / idle_stats.p50_ms,
+                during.p99_ms / idle_stats.p99_ms);
+  std::printf("p99 during generation under %.0f ms: %s (%.2f ms)\n", kBudgetMs,
+              during.p99_ms < kBudgetMs ? "yes" : "no", during.p99_ms);
+  return 0;
+}
+
+}  // namespace xmogen::studio
