@@ -24,18 +24,18 @@ void JobRunner::submit(std::string label, Work work) {
 }
 
 std::vector<std::string> JobRunner::poll() {
-  std::vector<std::function<void()>> finished;
+  std::vector<std::pair<std::string, std::function<void()>>> finished;
   std::vector<std::string> errors;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     finished.swap(finished_);
     errors.swap(errors_);
   }
-  for (auto& apply : finished) {
+  for (auto& [label, apply] : finished) {
     try {
       if (apply) apply();
     } catch (const std::exception& e) {
-      errors.push_back(e.what());
+      errors.push_back(label + ": " + e.what());  // named like the job thread's errors
     }
   }
   return errors;
@@ -90,7 +90,7 @@ void JobRunner::loop() {
     }
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (apply) finished_.push_back(std::move(apply));
+      if (apply) finished_.emplace_back(job.first, std::move(apply));
       if (!error.empty()) errors_.push_back(error);
       running_ = false;
       current_ = nullptr;

@@ -48,7 +48,7 @@ class JobRunner {
   mutable std::mutex mutex_;
   mutable std::condition_variable wake_, idle_;
   std::deque<std::pair<std::string, Work>> queue_;
-  std::vector<std::function<void()>> finished_;
+  std::vector<std::pair<std::string, std::function<void()>>> finished_;  // label, UI part
   std::vector<std::string> errors_;
   std::string current_label_;
   JobContext* current_ = nullptr;

@@ -182,7 +182,8 @@ TEST_CASE("Invent shows an unknown name's near matches, a known one's T-pose", "
   controller.waitForJobs();
   studio.frame();
   CHECK_FALSE(controller.speciesPreview().has_value());
-  CHECK_THAT(controller.speciesPreviewError(), Catch::Contains("tigre"));
+  CHECK_THAT(controller.speciesPreviewError(),
+             Catch::Contains("tigre") && Catch::Contains("did you mean: tiger"));
   controller.previewSpecies("okapi", 0, 0);
   controller.waitForJobs();
   studio.frames(2);
