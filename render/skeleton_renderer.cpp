@@ -190,6 +190,10 @@ void SkeletonRenderer::drawFigure(const std::vector<Capsule>& bones,
 void SkeletonRenderer::draw(const SceneFrame& scene, const OrbitCamera& camera, int x, int y,
                             int width, int height, glm::vec2 floor_centre, float floor_radius) {
   gl_.Viewport(x, y, width, height);
+  // glClear ignores the viewport: scissor it to ours, with depth writes on so depth clears too.
+  gl_.Enable(GL_SCISSOR_TEST);
+  gl_.Scissor(x, y, width, height);
+  gl_.DepthMask(GL_TRUE);
   gl_.ClearColor(colours.background.r, colours.background.g, colours.background.b, 1);
   gl_.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   gl_.Enable(GL_DEPTH_TEST);
@@ -296,6 +300,7 @@ void SkeletonRenderer::draw(const SceneFrame& scene, const OrbitCamera& camera, 
   }
   gl_.BindVertexArray(0);
   gl_.UseProgram(0);
+  gl_.Disable(GL_SCISSOR_TEST);
   if (check_errors) throwOnGlErrors(gl_, "drawing a skeleton frame");
 }
 

@@ -118,7 +118,8 @@ SceneFrame ClipScene::at(int t, const SceneStyle& style) const {
   SceneFrame scene;
   scene.grid_spacing = style.grid ? grid_spacing_ : 0;  // 0: no grid
   addFigure(t, 1, &scene.bones, &scene.joints);
-  // Farthest ghosts first, so that blending in draw order puts nearer ones on top.
+  // Ghosts before the playhead, then after it, each side farthest first, so that blending in
+  // draw order puts the nearer of a side's ghosts on top.
   for (int k = style.ghosts_before; k >= 1; --k) {
     const int g = t - k * style.ghost_step;
     if (g >= 0) addFigure(g, 0.35f / k + 0.1f, &scene.ghost_bones, &scene.ghost_joints);

@@ -18,7 +18,9 @@ if [ -n "${DISPLAY:-}" ] || [ -n "${WAYLAND_DISPLAY:-}" ]; then
 fi
 mkdir -p out
 echo "studio: no display; running headless (scripts/studio-first-run.script)"
+# Its own project (out/studio.json), so a desktop session's autosave in the current folder
+# is never touched.
 "$studio" --headless --script scripts/studio-first-run.script --frames 30 \
-  --screenshot out/studio.png "$@"
+  --project out/studio.json --screenshot out/studio.png "$@"
 echo "studio: wrote out/studio.png (a screenshot) and out/studio.json (the project);" \
   "open the project in the app on a desktop: $studio --project out/studio.json"

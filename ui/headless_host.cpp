@@ -61,7 +61,11 @@ HeadlessStudio::HeadlessStudio(StudioController& controller, int width, int heig
 }
 
 HeadlessStudio::~HeadlessStudio() {
-  context_->makeCurrent();
+  try {
+    context_->makeCurrent();
+  } catch (const std::exception&) {
+    // The GL objects go with the context anyway; ImGui's context is still ours to free.
+  }
   ImGui::SetCurrentContext(imgui_);
   ui_.reset();
   renderer_.reset();

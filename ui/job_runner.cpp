@@ -36,6 +36,8 @@ std::vector<std::string> JobRunner::poll() {
       if (apply) apply();
     } catch (const std::exception& e) {
       errors.push_back(label + ": " + e.what());  // named like the job thread's errors
+    } catch (...) {
+      errors.push_back(label + ": failed (not a std::exception)");
     }
   }
   return errors;
@@ -87,6 +89,8 @@ void JobRunner::loop() {
       apply = job.second(context);
     } catch (const std::exception& e) {
       error = job.first + ": " + e.what();
+    } catch (...) {  // an escape from the worker thread would end the process
+      error = job.first + ": failed (not a std::exception)";
     }
     {
       std::lock_guard<std::mutex> lock(mutex_);

@@ -52,8 +52,11 @@ void StudioUi::promptPanel() {
     std::snprintf(label, sizeof label, "%s %.0f%%", controller_.jobLabel().c_str(),
                   100 * controller_.jobProgress());
     ImGui::ProgressBar(controller_.jobProgress(), {-80, 0}, label);
-    ImGui::SameLine();
-    if (ImGui::Button("Cancel")) controller_.cancelJob();
+    // Only a generation stops part-way (at its next iteration); the other jobs run to the end.
+    if (controller_.jobLabel() == "generate") {
+      ImGui::SameLine();
+      if (ImGui::Button("Cancel")) controller_.cancelJob();
+    }
   }
   if (!controller_.hasModel()) ImGui::TextColored({1, 0.5f, 0.3f, 1}, "no model loaded");
   ImGui::End();

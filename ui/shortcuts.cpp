@@ -12,9 +12,12 @@ namespace xmogen::ui {
 void StudioUi::shortcuts() {
   const ImGuiIO& io = ImGui::GetIO();
   if (io.WantTextInput) return;
+  // Nor behind a modal (the recovery prompt): Ctrl+S there would save over the work on offer.
+  if (ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId)) return;
   const auto pressed = [](int key) { return ImGui::IsKeyPressed(key, true); };
   PlaybackController& playback = controller_.playback;
-  if (pressed(keys::kSpace) && !io.KeyCtrl) playback.togglePlay();
+  // Space does not repeat: held down it would flip play on and off.
+  if (ImGui::IsKeyPressed(keys::kSpace, false) && !io.KeyCtrl) playback.togglePlay();
   if (pressed(keys::kLeft)) io.KeyShift ? playback.toStart() : playback.stepFrames(-1);
   if (pressed(keys::kRight)) io.KeyShift ? playback.toEnd() : playback.stepFrames(1);
   if (pressed(keys::kHome)) playback.toStart();

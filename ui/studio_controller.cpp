@@ -1,6 +1,7 @@
 #include "ui/studio_controller.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "core/clip_export.h"
@@ -119,19 +120,41 @@ bool StudioController::redo() {
 }
 
 void StudioController::addMotions(const std::string& label, std::vector<Take> takes,
-                                  const std::vector<BodyPlan>& plans) {
-  if (takes.empty()) return;
+                                  const std::vector<BodyPlan>& plans, uint64_t epoch) {
+  const std::string job = label.substr(0, label.find(' '));
+  if (!sameDocument(epoch))
+    return say(job + ": its result belongs to the project open when it started; not added");
   Project next = project();
-  // Each generation goes on a new track below the others, so takes never overlap.
+  // Each generation goes on a new track below the others, so takes never overlap; ids are never
+  // reused (an undo takes next_take_id back), so a source id always means the take it meant.
   int track = 0;
   for (const Take& t : next.takes) track = std::max(track, t.track + 1);
-  int first = 0;
+  next.next_take_id = std::max(next.next_take_id, highest_take_id_ + 1);
+  int first = 0, added = 0;
   for (size_t k = 0; k < takes.size(); ++k) {
-    takes[k].track = track + static_cast<int>(k);
-    const int id = next.add(std::move(takes[k]));
+    Take& take = takes[k];
+    bool finite = take.motion && take.motion->frames > 0;
+    for (size_t i = 0; finite && i < take.motion->xyz.size(); ++i)
+      finite = std::isfinite(take.motion->xyz[i]);
+    if (!finite) {
+      say(job + ": the model gave a motion with no frames or non-finite positions; not added");
+      continue;
+    }
+    // A source undone or deleted while the job ran is no longer there to point at (rule 3).
+    const size_t before = take.sources.size();
+    take.sources.erase(std::remove_if(take.sources.begin(), take.sources.end(),
+                                      [&](int id) { return !next.find(id); }),
+                       take.sources.end());
+    if (take.sources.size() != before)
+      say(job + ": a take it was made from is gone (undone); the new take keeps no link to it");
+    take.track = track + added;
+    const int id = next.add(std::move(take));
+    highest_take_id_ = std::max(highest_take_id_, id);
     plans_[id] = plans[k];
     if (!first) first = id;
+    ++added;
   }
+  if (!added) return;
   next.selected_take = first;
   commit(label, std::move(next));
   fitPlaybackToSelection();
@@ -144,7 +167,8 @@ void StudioController::generate(const GenerateRequest& request) {
   if (request.prompt.find_first_not_of(" \t\n") == std::string::npos)
     return say("generate: type a prompt first");
   const GenerateRequest r = request;
-  jobs_.submit("generate", [this, r](JobContext& job) -> std::function<void()> {
+  const uint64_t epoch = document_epoch_;
+  jobs_.submit("generate", [this, r, epoch](JobContext& job) -> std::function<void()> {
     job.total = service_->iterations(r.quality);
     const Species* table = builtinSpecies().find(r.species);
     // However the job ends (done, cancelled, an error), the live preview goes with it.
@@ -170,7 +194,7 @@ void StudioController::generate(const GenerateRequest& request) {
           live_.iterations = total;
         });
     const int steps = service_->iterations(r.quality);
-    return [this, r, motions = std::move(motions), steps] {
+    return [this, r, motions = std::move(motions), steps, epoch] {
       std::vector<Take> takes;
       std::vector<BodyPlan> plans;
       for (const ServiceMotion& m : motions) {
@@ -188,7 +212,7 @@ void StudioController::generate(const GenerateRequest& request) {
         plans.push_back(m.plan);
       }
       if (takes.empty()) return say("generate: cancelled");
-      addMotions("generate \"" + shortName(r.prompt) + "\"", std::move(takes), plans);
+      addMotions("generate \"" + shortName(r.prompt) + "\"", std::move(takes), plans, epoch);
       say("generated " + std::to_string(plans.size()) + " take(s) of " + r.species);
     };
   });
@@ -208,10 +232,11 @@ void StudioController::regenerateMask(const std::string& prompt, uint64_t seed,
   if (!source) return say("regenerate: the masked take is gone");
   const Take base = *source;
   const BodyPlan plan = planOf(base);
+  const uint64_t epoch = document_epoch_;
   jobs_.submit("regenerate", [=](JobContext&) -> std::function<void()> {
     ServiceMotion m = service_->regenerate(*base.motion, base.species,
                                            FrameSpan{mask.begin, mask.end}, prompt, seed, quality);
-    return [this, base, m = std::move(m), prompt, seed, plan, quality] {
+    return [this, base, m = std::move(m), prompt, seed, plan, quality, epoch] {
       Take t;
       t.name = base.name + " (edit)";
       t.origin = TakeOrigin::kEdited;
@@ -222,7 +247,7 @@ void StudioController::regenerateMask(const std::string& prompt, uint64_t seed,
       t.guidance = base.guidance;
       t.steps = service_->iterations(quality);
       t.motion = std::make_shared<const MotionClip>(m.clip);
-      addMotions("regenerate frames", {std::move(t)}, {plan});
+      addMotions("regenerate frames", {std::move(t)}, {plan}, epoch);
     };
   });
 }
@@ -234,10 +259,11 @@ void StudioController::transition(int take_a, int take_b, int bridge_frames,
   const Take* b = project().find(take_b);
   if (!a || !b || take_a == take_b) return say("transition: select two different takes");
   const Take ta = *a, tb = *b;
+  const uint64_t epoch = document_epoch_;
   jobs_.submit("transition", [=](JobContext&) -> std::function<void()> {
     ServiceMotion m = service_->transition(*ta.motion, ta.species, *tb.motion, tb.species,
                                            bridge_frames, prompt, seed, quality);
-    return [this, ta, tb, m = std::move(m), prompt, seed, quality] {
+    return [this, ta, tb, m = std::move(m), prompt, seed, quality, epoch] {
       Take t;
       t.name = ta.name + " -> " + tb.name;
       t.origin = TakeOrigin::kTransition;
@@ -248,7 +274,7 @@ void StudioController::transition(int take_a, int take_b, int bridge_frames,
       t.guidance = ta.guidance;
       t.steps = service_->iterations(quality);
       t.motion = std::make_shared<const MotionClip>(m.clip);
-      addMotions("transition", {std::move(t)}, {m.plan});
+      addMotions("transition", {std::move(t)}, {m.plan}, epoch);
     };
   });
 }
@@ -340,16 +366,23 @@ void StudioController::saveAs(const std::filesystem::path& path) {
 }
 
 void StudioController::open(const std::filesystem::path& path) {
+  if (jobs_.busy())
+    return say("open: a " + jobs_.currentLabel() + " job is running; wait for it or cancel it");
   Project loaded;
   try {
     loaded = loadProject(path);
   } catch (const std::exception& e) {
     return say(std::string("open: ") + e.what());  // the open project stays as it was
   }
+  // Unsaved work of the project being closed goes to its autosave first: nothing is lost.
+  if (history_.dirty()) autosaveNow();
   history_ = ProjectHistory(std::move(loaded));
   history_.markSaved();
   plans_.clear();
+  ++document_epoch_;
+  highest_take_id_ = 0;
   project_path_ = path;
+  recovery_answered_ = false;
   fitPlaybackToSelection();
   say("opened " + path.string());
 }
@@ -359,10 +392,12 @@ std::optional<std::filesystem::path> StudioController::recoveryOffer(std::string
 }
 
 void StudioController::recover(const std::filesystem::path& autosave) {
+  recovery_answered_ = true;
   try {
     // An edit on top of the file's state: dirty (not saved yet), and Undo goes back to the file.
     commit("recover autosave", loadProject(autosave));
     plans_.clear();
+    ++document_epoch_;
     fitPlaybackToSelection();
     say("recovered " + autosave.string() + " (save to keep it)");
   } catch (const std::exception& e) {
@@ -370,9 +405,27 @@ void StudioController::recover(const std::filesystem::path& autosave) {
   }
 }
 
+void StudioController::declineRecovery(const std::filesystem::path& autosave) {
+  recovery_answered_ = true;
+  std::filesystem::path kept = autosave;
+  kept += ".declined";
+  std::error_code ec;
+  std::filesystem::rename(autosave, kept, ec);
+  if (ec)
+    say("autosave not recovered, and could not be kept aside: " + ec.message());
+  else
+    say("autosave not recovered; kept as " + kept.string());
+}
+
 void StudioController::autosaveNow() {
   since_autosave_s_ = 0;
   if (!history_.dirty()) return;
+  // An autosave left by an earlier session that nobody answered for is never overwritten:
+  // the first autosave of this session keeps it aside first.
+  if (!recovery_answered_) {
+    recovery_answered_ = true;
+    if (const auto offer = recoveryFor(project_path_)) declineRecovery(*offer);
+  }
   try {
     writeAutosave(project_path_, project());
   } catch (const std::exception& e) {

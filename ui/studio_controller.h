@@ -81,11 +81,18 @@ class StudioController {
   const std::filesystem::path& projectPath() const { return project_path_; }
   void save();  // to projectPath(); discards the autosave
   void saveAs(const std::filesystem::path& path);
-  // Loads a project; a refused file (ProjectFileError) leaves the open project as it was.
+  // Loads a project; a refused file (ProjectFileError) leaves the open project as it was, and
+  // so does a running job (its result would land in the wrong project). Unsaved changes of
+  // the closed project are autosaved first.
   void open(const std::filesystem::path& path);
   // The autosave offered at start (core/project_autosave.h), if any.
   std::optional<std::filesystem::path> recoveryOffer(std::string* why = nullptr) const;
   void recover(const std::filesystem::path& autosave);
+  // Declines the offered autosave: it is kept aside as FILE.autosave.declined (the next
+  // autosave would replace it), so a wrong click loses nothing.
+  void declineRecovery(const std::filesystem::path& autosave);
+  // Whether the recovery offer was answered already (by --recover or the prompt).
+  bool recoveryAnswered() const { return recovery_answered_; }
   void autosaveNow();
   double autosaveInterval() const { return 60.0; }
 
@@ -100,14 +107,18 @@ class StudioController {
 
  private:
   void commit(std::string label, Project next);
+  // Adds finished takes as one undoable edit, unless the document changed since `epoch`.
   void addMotions(const std::string& label, std::vector<Take> takes,
-                  const std::vector<BodyPlan>& plans);
+                  const std::vector<BodyPlan>& plans, uint64_t epoch);
   void fitPlaybackToSelection();
   static QualityPreset presetOf(const Take& take, const MotionService* service);
 
+  // Whether a job's result still belongs to the document it was started on: open() and
+  // recover() start a new one, whose takes have other ids.
+  bool sameDocument(uint64_t epoch) const { return epoch == document_epoch_; }
+
   std::unique_ptr<MotionService> service_;
   ProjectHistory history_;
-  JobRunner jobs_;
   std::filesystem::path project_path_;
   std::map<int, BodyPlan> plans_;  // per take id, from generation (else inferred)
   std::optional<SkeletonPreview> species_preview_;
@@ -116,6 +127,11 @@ class StudioController {
   mutable std::mutex live_mutex_;
   LivePreview live_;
   std::vector<std::string> messages_;
+  uint64_t document_epoch_ = 0;
+  int highest_take_id_ = 0;  // ids are never reused in a session, even after an undo
+  bool recovery_answered_ = false;
+  // Last: destroyed first, so the job thread is joined before anything it touches goes.
+  JobRunner jobs_;
 };
 
 // A take's body plan when nothing recorded it (a loaded project): quadrupeds stand on their

@@ -37,8 +37,10 @@ void StudioUi::recoveryPrompt() {
   if (!recovery_checked_) {
     recovery_checked_ = true;
     std::string why;
-    recovery_offer_ = controller_.recoveryOffer(&why);
-    if (!why.empty()) controller_.say(why);  // a damaged autosave: said, kept, not offered
+    // Answered already (--recover at start): not asked again.
+    if (!controller_.recoveryAnswered()) recovery_offer_ = controller_.recoveryOffer(&why);
+    if (!why.empty() && why.find("cannot be used") != std::string::npos)
+      controller_.say("autosave not offered (" + why + ")");  // damaged: said, kept, not used
     if (recovery_offer_) ImGui::OpenPopup("Recover unsaved work?");
   }
   if (ImGui::BeginPopupModal("Recover unsaved work?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
@@ -53,9 +55,13 @@ void StudioUi::recoveryPrompt() {
 }
 
 void StudioUi::answerRecovery(bool recover) {
-  // Declining keeps the autosave file (it is only replaced by the next autosave), so nothing
-  // is lost by a wrong click.
-  if (recover && recovery_offer_) controller_.recover(*recovery_offer_);
+  // Declining keeps the autosave aside (FILE.autosave.declined), so a wrong click loses nothing.
+  if (recovery_offer_) {
+    if (recover)
+      controller_.recover(*recovery_offer_);
+    else
+      controller_.declineRecovery(*recovery_offer_);
+  }
   recovery_offer_.reset();
 }
 
@@ -96,7 +102,15 @@ const render::ClipScene* StudioUi::sceneOfShown() {
   // The Invent preview shows while no take is selected, or right after it arrived.
   if (take && take->motion) {
     if (!scene_ || scene_motion_ != take->motion.get() || scene_is_preview_) {
-      scene_ = std::make_unique<render::ClipScene>(*take->motion, controller_.planOf(*take));
+      try {
+        scene_ = std::make_unique<render::ClipScene>(*take->motion, controller_.planOf(*take));
+      } catch (const std::exception& e) {  // a damaged take: said, not drawn
+        if (scene_motion_ != take->motion.get()) controller_.say(std::string("view: ") + e.what());
+        scene_.reset();
+        scene_motion_ = take->motion.get();
+        shown_take_ = take->id;
+        return nullptr;
+      }
       ++scene_serial_;
       scene_motion_ = take->motion.get();
       scene_is_preview_ = false;

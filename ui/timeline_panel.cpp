@@ -58,9 +58,12 @@ void StudioUi::timelinePanel() {
     ImGui::SetNextItemWidth(220);
     ImGui::InputTextWithHint("##regen", "new prompt for the masked frames", &regen_prompt_);
     ImGui::SameLine();
-    if (ImGui::Button("Regenerate"))
-      controller_.regenerateMask(regen_prompt_.empty() && take ? take->prompt : regen_prompt_,
+    if (ImGui::Button("Regenerate")) {
+      // An empty field regenerates with the masked take's own prompt.
+      const Take* masked = controller_.project().find(mask->take);
+      controller_.regenerateMask(regen_prompt_.empty() && masked ? masked->prompt : regen_prompt_,
                                  request_.seed, request_.quality);
+    }
     ImGui::SameLine();
     if (ImGui::Button("Clear mask")) controller_.clearMask();
   }

@@ -48,7 +48,8 @@ void openProject(ui::StudioController& controller, const fs::path& project, Mess
   }
 }
 
-void offerRecovery(ui::StudioController& controller, bool recover, MessageCursor& cursor) {
+void offerRecovery(ui::StudioController& controller, bool recover, bool headless,
+                   MessageCursor& cursor) {
   std::string why;
   const std::optional<fs::path> offer = controller.recoveryOffer(&why);
   if (!why.empty()) std::cout << "studio: autosave not offered: " << why << "\n";
@@ -67,9 +68,10 @@ void offerRecovery(ui::StudioController& controller, bool recover, MessageCursor
     return;
   }
   std::cout << "studio: " << offer->string() << " holds unsaved work newer than "
-            << controller.projectPath().string()
-            << ": start with --recover to restore it (the next autosave of this session "
-               "replaces it)\n";
+            << controller.projectPath().string() << ": start with --recover to restore it"
+            << (headless ? "" : ", or answer the window's prompt")
+            << " (this session's first autosave keeps it aside as " << offer->string()
+            << ".declined)\n";
 }
 
 // Renders what is left of --frames (the whole of it counts the script's frames; at least one
@@ -116,7 +118,7 @@ int runStudio(const StudioOptions& o) {
   ui::StudioController controller(openModel(o), o.project);
   MessageCursor cursor;
   openProject(controller, o.project, cursor);
-  offerRecovery(controller, o.recover, cursor);
+  offerRecovery(controller, o.recover, o.headless || o.bench, cursor);
 
   std::unique_ptr<StudioHost> host;
   if (o.headless)

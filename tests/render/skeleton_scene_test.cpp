@@ -50,15 +50,24 @@ TEST_CASE("ghosts sit either side of the playhead and fade with distance", "[ren
   // At the start of the clip there is nothing before.
   CHECK(scene.at(2, style).ghost_bones.size() == 3 * 24);
   for (const Sphere& s : f.ghost_joints) CHECK(s.colour.a < 1);
-  // The farthest ghost is drawn first and is the faintest.
+  // Fainter with distance from the playhead: the first drawn (farthest before) is fainter
+  // than the last drawn (nearest after).
   CHECK(f.ghost_joints.front().colour.a < f.ghost_joints.back().colour.a);
+  // Per side, farthest first: before ghosts 2, 1 then after ghosts 3, 2, 1.
+  const size_t per = f.ghost_joints.size() / 5;
+  const float a_before2 = f.ghost_joints[0].colour.a, a_before1 = f.ghost_joints[per].colour.a;
+  const float a_after3 = f.ghost_joints[2 * per].colour.a,
+              a_after1 = f.ghost_joints[4 * per].colour.a;
+  CHECK(a_before2 < a_before1);
+  CHECK(a_after3 < a_after1);
   style.ghosts_before = 9;
   CHECK_THROWS_AS(scene.at(0, style), std::invalid_argument);
 }
 
 TEST_CASE("planted feet get contact discs, shadows fade with height, the trail follows the root",
           "[render][scene]") {
-  MotionClip clip = test::restClip("human_adult_man", 20, 1.0);
+  // Still, so that its feet are planted but for the jump (a glide would unplant them anyway).
+  MotionClip clip = test::restClip("human_adult_man", 20);
   // Frame 10: the whole figure jumps 1 m up.
   for (int j = 0; j < kNumJoints; ++j) clip.setJoint(10, j, clip.joint(10, j) + Vec3{0, 1.0, 0});
   const ClipScene still(test::restClip("human_adult_man", 20), BodyPlan::kBiped);
@@ -75,7 +84,11 @@ TEST_CASE("planted feet get contact discs, shadows fade with height, the trail f
   CHECK(strongest_up < 0.5f * strongest_down);
   REQUIRE(up.trail.size() == 20);
   for (const glm::vec3& p : up.trail) CHECK(p.y == 0);
-  CHECK(up.trail.back().z - up.trail.front().z == Approx(1.0).margin(1e-4));
+  CHECK(jumping.at(5).contacts.size() == footJoints(BodyPlan::kBiped).size());
+  const ClipScene gliding(test::restClip("human_adult_man", 20, 1.0), BodyPlan::kBiped);
+  const SceneFrame glide = gliding.at(10);
+  REQUIRE(glide.trail.size() == 20);
+  CHECK(glide.trail.back().z - glide.trail.front().z == Approx(1.0).margin(1e-4));
   SceneStyle bare;
   bare.shadows = bare.contacts = bare.trail = false;
   const SceneFrame none = still.at(5, bare);

@@ -169,6 +169,8 @@ TEST_CASE("a studio killed in the middle of autosaving leaves the last good auto
     c.autosaveNow();  // the last good autosave
   }
   const Project good = loadProject(autosavePathFor(project));
+  int ready[2];
+  REQUIRE(pipe(ready) == 0);
   const pid_t child = fork();
   if (child == 0) {
     StudioController c(nullptr, project);
@@ -176,9 +178,13 @@ TEST_CASE("a studio killed in the middle of autosaving leaves the last good auto
     for (int k = 0;; ++k) {  // keep autosaving different states until killed
       c.setStatus(1 + k % 6, k % 2 ? TakeStatus::kRejected : TakeStatus::kAccepted);
       c.autosaveNow();
+      if (k == 0 && write(ready[1], "x", 1) != 1) _exit(1);  // one whole autosave is down
     }
   }
-  usleep(150000);
+  // Killed after its first autosave, in the middle of one of the next ones.
+  char byte = 0;
+  REQUIRE(read(ready[0], &byte, 1) == 1);
+  usleep(30000);
   kill(child, SIGKILL);
   int status = 0;
   waitpid(child, &status, 0);

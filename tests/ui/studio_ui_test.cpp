@@ -162,13 +162,66 @@ TEST_CASE("after a crash the studio offers the autosave, and Recover restores it
   HeadlessStudio studio(controller);
   studio.frames(2);
   REQUIRE(studio.ui().recoveryOffer().has_value());
-  // While the prompt is open, no shortcut reaches the document behind it.
+  // While the prompt is open, no shortcut reaches the document behind it: Ctrl+S would save
+  // over (and discard) the autosave on offer, Space would play.
+  studio.press(keys::kS, /*ctrl=*/true);
+  studio.press(keys::kSpace);
+  CHECK(std::filesystem::exists(autosavePathFor(project)));
+  CHECK_FALSE(controller.playback.playing());
   CHECK(controller.project().takes[0].status == TakeStatus::kNew);
   studio.ui().answerRecovery(true);
   studio.frames(2);
   CHECK_FALSE(studio.ui().recoveryOffer().has_value());
   CHECK(controller.project().takes[0].status == TakeStatus::kRejected);
   CHECK(controller.history().dirty());
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("declining the recovery keeps the autosave aside, never overwritten", "[studio][ui]") {
+  const auto dir = test::freshTempPath("studio_ui_decline");
+  const auto project = test::writeProjectOf(dir, 1);
+  {
+    StudioController crashed(nullptr, project);
+    crashed.open(project);
+    crashed.setStatus(1, TakeStatus::kRejected);
+    crashed.autosaveNow();
+  }
+  StudioController controller(nullptr, project);
+  controller.open(project);
+  HeadlessStudio studio(controller);
+  studio.frames(2);
+  REQUIRE(studio.ui().recoveryOffer().has_value());
+  studio.ui().answerRecovery(false);
+  auto declined = autosavePathFor(project);
+  declined += ".declined";
+  REQUIRE(std::filesystem::exists(declined));
+  CHECK(loadProject(declined).takes[0].status == TakeStatus::kRejected);
+  // New work autosaves beside it without touching it.
+  controller.setStatus(1, TakeStatus::kAccepted);
+  controller.autosaveNow();
+  CHECK(loadProject(declined).takes[0].status == TakeStatus::kRejected);
+  CHECK(loadProject(autosavePathFor(project)).takes[0].status == TakeStatus::kAccepted);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("an unanswered autosave of an earlier session is kept aside by the first autosave",
+          "[studio][controller]") {
+  const auto dir = test::freshTempPath("studio_ui_unanswered");
+  const auto project = test::writeProjectOf(dir, 1);
+  {
+    StudioController crashed(nullptr, project);
+    crashed.open(project);
+    crashed.setStatus(1, TakeStatus::kRejected);
+    crashed.autosaveNow();
+  }
+  StudioController headless(nullptr, project);  // a script run: nobody answers
+  headless.open(project);
+  headless.setStatus(1, TakeStatus::kAccepted);
+  headless.autosaveNow();
+  auto declined = autosavePathFor(project);
+  declined += ".declined";
+  REQUIRE(std::filesystem::exists(declined));
+  CHECK(loadProject(declined).takes[0].status == TakeStatus::kRejected);
   std::filesystem::remove_all(dir);
 }
 
