@@ -55,7 +55,8 @@ HeadlessStudio::HeadlessStudio(StudioController& controller, int width, int heig
     ImGui::DestroyContext(imgui_);
     throw std::runtime_error("ImGui's OpenGL3 backend did not start in the EGL context");
   }
-  target_ = std::make_unique<render::RenderTarget>(context_->gl(), width, height, 4);
+  // Single-sample, like the window: the 3-D view brings its own MSAA (StudioUi::draw).
+  target_ = std::make_unique<render::RenderTarget>(context_->gl(), width, height, 0);
   renderer_ = std::make_unique<render::SkeletonRenderer>(context_->gl());
   ui_ = std::make_unique<StudioUi>(controller);
 }

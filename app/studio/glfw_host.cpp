@@ -38,13 +38,11 @@ GlfwHost::GlfwHost(ui::StudioController& controller, int width, int height)
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
     glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
     glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-    glfwWindowHint(GLFW_SAMPLES, 4);
+    // A single-sample window: ImGui anti-aliases its own shapes, and the 3-D view has its own
+    // 4x MSAA framebuffer blitted in (blitting into a multisampled window needs matching
+    // formats; and multisampling the whole UI costs several times its fill under software GL).
+    glfwWindowHint(GLFW_SAMPLES, 0);
     window_ = glfwCreateWindow(width, height, "xmogen studio", nullptr, nullptr);
-    if (!window_) {
-      // Some X servers (Xvfb's GLX among them) may offer no multisampled configuration.
-      glfwWindowHint(GLFW_SAMPLES, 0);
-      window_ = glfwCreateWindow(width, height, "xmogen studio", nullptr, nullptr);
-    }
     if (!window_)
       throw std::runtime_error("could not open an OpenGL 3.3 core window" +
                                (g_last_glfw_error.empty() ? "" : ": " + g_last_glfw_error));
