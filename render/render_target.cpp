@@ -71,11 +71,12 @@ void RenderTarget::resolve() const {
                       GL_NEAREST);
 }
 
-void RenderTarget::blitResolved(GLuint fbo, int x, int y) const {
+void RenderTarget::blitResolved(GLuint fbo, int x, int y, int w, int h) const {
   gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo_);
   gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo);
-  gl_.BlitFramebuffer(0, 0, width_, height_, x, y, x + width_, y + height_, GL_COLOR_BUFFER_BIT,
-                      GL_NEAREST);
+  const bool same = w == width_ && h == height_;
+  gl_.BlitFramebuffer(0, 0, width_, height_, x, y, x + w, y + h, GL_COLOR_BUFFER_BIT,
+                      same ? GL_NEAREST : GL_LINEAR);
   gl_.BindFramebuffer(GL_FRAMEBUFFER, fbo);
 }
 

@@ -26,7 +26,9 @@ class RenderTarget {
   void resolve() const;
   // Copies the resolved image into framebuffer `fbo` with its bottom-left corner at (x, y)
   // (resolve() first); leaves `fbo` bound.
-  void blitResolved(GLuint fbo, int x, int y) const;
+  void blitResolved(GLuint fbo, int x, int y) const { blitResolved(fbo, x, y, width_, height_); }
+  // The same, scaled to w x h pixels (bilinear).
+  void blitResolved(GLuint fbo, int x, int y, int w, int h) const;
   // Resolves the samples and reads the image back, top row first.
   RgbImage read() const;
 

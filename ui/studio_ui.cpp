@@ -174,10 +174,14 @@ void StudioUi::draw(render::SkeletonRenderer& renderer, int framebuffer_width,
                 camera_.target.x, camera_.target.y,  camera_.target.z};
   key.style = {style_.grid,     style_.shadows,       style_.trail,
                style_.contacts, style_.ghosts_before, style_.ghosts_after};
-  key.width = w;
-  key.height = h;
-  if (!view_cache_ || view_cache_->width() != w || view_cache_->height() != h) {
-    view_cache_ = std::make_unique<render::RenderTarget>(gl, w, h, 4);
+  // While a generation runs, its live preview (a new picture per sampler iteration, with the job
+  // taking a core) is drawn at half resolution and scaled up: a quarter of the fill, so the
+  // frames that redraw it stay short. The finished take is drawn at full resolution.
+  const int scale = controller_.livePreview().clip ? 2 : 1;
+  key.width = std::max(1, w / scale);
+  key.height = std::max(1, h / scale);
+  if (!view_cache_ || view_cache_->width() != key.width || view_cache_->height() != key.height) {
+    view_cache_ = std::make_unique<render::RenderTarget>(gl, key.width, key.height, 4);
     view_key_.reset();
   }
   if (!view_key_ || !(*view_key_ == key)) {
@@ -187,9 +191,10 @@ void StudioUi::draw(render::SkeletonRenderer& renderer, int framebuffer_width,
       const glm::vec2 centre(0.5f * (lo.x + hi.x), 0.5f * (lo.z + hi.z));
       const float radius =
           std::max({2.0f, 1.5f * glm::length(hi - lo), 3 * scene->boneRadius() / 0.02f});
-      renderer.draw(scene->at(key.frame, style_), camera_, 0, 0, w, h, centre, radius);
+      renderer.draw(scene->at(key.frame, style_), camera_, 0, 0, key.width, key.height, centre,
+                    radius);
     } else {
-      renderer.draw(render::SceneFrame{}, camera_, 0, 0, w, h, {0, 0}, 6);
+      renderer.draw(render::SceneFrame{}, camera_, 0, 0, key.width, key.height, {0, 0}, 6);
     }
     view_cache_->resolve();
     view_key_ = key;
@@ -199,7 +204,7 @@ void StudioUi::draw(render::SkeletonRenderer& renderer, int framebuffer_width,
   gl.Viewport(0, 0, framebuffer_width, framebuffer_height);
   gl.ClearColor(0.11f, 0.11f, 0.12f, 1);
   gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  view_cache_->blitResolved(static_cast<GLuint>(target), x, y);
+  view_cache_->blitResolved(static_cast<GLuint>(target), x, y, w, h);
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 }
 
