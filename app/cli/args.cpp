@@ -26,7 +26,8 @@ Args::Args(const std::vector<std::string>& argv, const std::set<std::string>& va
           value = argv[++i];
         }
         values_[name].push_back(value);
-      } else if (flag_options.count(name) && !inline_value) {
+      } else if (flag_options.count(name)) {
+        if (inline_value) throw UsageError("option --" + name + " takes no value");
         flags_.insert(name);
       } else {
         throw UsageError("unknown option --" + name);

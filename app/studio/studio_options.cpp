@@ -1,8 +1,6 @@
 #include "app/studio/studio_options.h"
 
 #include <algorithm>
-#include <cerrno>
-#include <cstdlib>
 #include <set>
 #include <thread>
 
@@ -12,24 +10,15 @@ namespace xmogen::studio {
 
 namespace {
 
-long parseInt(const std::string& option, const std::string& s, long min_value, long max_value) {
-  char* end = nullptr;
-  errno = 0;
-  const long v = std::strtol(s.c_str(), &end, 10);
-  if (s.empty() || *end != '\0' || errno != 0)
-    throw UsageError("--" + option + " expects an integer, got '" + s + "'");
-  if (v < min_value || v > max_value)
-    throw UsageError("--" + option + " must be between " + std::to_string(min_value) + " and " +
-                     std::to_string(max_value) + ", got " + s);
-  return v;
-}
-
 void parseSize(const std::string& s, int* width, int* height) {
   const size_t x = s.find_first_of("xX");
   if (x == std::string::npos)
     throw UsageError("--size expects WxH (e.g. 1280x800), got '" + s + "'");
-  *width = static_cast<int>(parseInt("size", s.substr(0, x), 64, 8192));
-  *height = static_cast<int>(parseInt("size", s.substr(x + 1), 64, 8192));
+  // Each side checked as the integer option it is.
+  const cli::Args w({"--size", s.substr(0, x)}, {"size"}, {});
+  const cli::Args h({"--size", s.substr(x + 1)}, {"size"}, {});
+  *width = static_cast<int>(w.getInt("size", 0, 64, 8192));
+  *height = static_cast<int>(h.getInt("size", 0, 64, 8192));
 }
 
 }  // namespace
@@ -46,47 +35,28 @@ StudioOptions parseStudioOptions(const std::vector<std::string>& args) {
   o.model = defaultModelDir();
   o.project = defaultProjectPath();
   o.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) - 1);
-  for (size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a == "--help" || a == "-h") {
-      o.help = true;
-      continue;
-    }
-    if (a.rfind("--", 0) != 0 || a.size() == 2)
-      throw UsageError("unexpected argument '" + a + "' (options start with --)");
-    std::string name = a.substr(2), value;
-    const size_t eq = name.find('=');
-    const bool inline_value = eq != std::string::npos;
-    if (inline_value) {
-      value = name.substr(eq + 1);
-      name = name.substr(0, eq);
-    }
-    if (kFlags.count(name)) {
-      if (inline_value) throw UsageError("option --" + name + " takes no value");
-      if (name == "headless") o.headless = true;
-      if (name == "bench") o.bench = true;
-      if (name == "recover") o.recover = true;
-      continue;
-    }
-    if (!kValues.count(name)) throw UsageError("unknown option --" + name);
-    if (!inline_value) {
-      if (i + 1 >= args.size()) throw UsageError("option --" + name + " needs a value");
-      value = args[++i];
-    }
-    if (value.empty()) throw UsageError("option --" + name + " needs a value");
-    if (name == "model") o.model = value;
-    if (name == "project") o.project = value;
-    if (name == "threads") o.threads = static_cast<int>(parseInt(name, value, 1, 256));
-    if (name == "frames") o.frames = static_cast<int>(parseInt(name, value, 1, 100000000));
-    if (name == "script") o.script = value;
-    if (name == "screenshot") {
-      o.screenshot = value;
-      std::string ext = o.screenshot.extension().string();
-      std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-      if (ext != ".png") throw UsageError("--screenshot writes a .png, got '" + value + "'");
-    }
-    if (name == "size") parseSize(value, &o.width, &o.height);
+  const cli::Args a(args, kValues, kFlags);
+  if (!a.positionals().empty())
+    throw UsageError("unexpected argument '" + a.positionals()[0] + "' (options start with --)");
+  for (const std::string& name : kValues)
+    if (a.has(name) && a.get(name).empty()) throw UsageError("option --" + name + " needs a value");
+  o.help = a.help();
+  o.headless = a.has("headless");
+  o.bench = a.has("bench");
+  o.recover = a.has("recover");
+  if (a.has("model")) o.model = a.get("model");
+  if (a.has("project")) o.project = a.get("project");
+  o.threads = static_cast<int>(a.getInt("threads", o.threads, 1, 256));
+  o.frames = static_cast<int>(a.getInt("frames", o.frames, 1, 100000000));
+  if (a.has("script")) o.script = a.get("script");
+  if (a.has("screenshot")) {
+    o.screenshot = a.get("screenshot");
+    std::string ext = o.screenshot.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+    if (ext != ".png")
+      throw UsageError("--screenshot writes a .png, got '" + o.screenshot.string() + "'");
   }
+  if (a.has("size")) parseSize(a.get("size"), &o.width, &o.height);
   if (o.bench && !o.script.empty()) throw UsageError("--bench runs its own work: drop --script");
   return o;
 }

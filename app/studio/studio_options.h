@@ -8,12 +8,13 @@
 #include <string>
 #include <vector>
 
+#include "app/cli/args.h"
+
 namespace xmogen::studio {
 
-// Anything the user typed wrong; main prints it with a hint and exits 2.
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+// Anything the user typed wrong; main prints it with a hint and exits 2 (the CLI's, whose
+// parser the studio shares).
+using UsageError = cli::UsageError;
 
 struct StudioOptions {
   std::filesystem::path model;    // model bundle folder (default: the shipped one)

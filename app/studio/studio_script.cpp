@@ -100,7 +100,7 @@ bool toLong(const std::string& s, long* v) {
   return !s.empty() && *end == '\0' && errno == 0;
 }
 
-bool toDouble(const std::string& s, double* v) {
+bool parseDouble(const std::string& s, double* v) {
   char* end = nullptr;
   errno = 0;
   *v = std::strtod(s.c_str(), &end);
@@ -196,7 +196,7 @@ class Runner {
     } else if (n == "variants") {
       r.variants = static_cast<int>(integer(c, 0, 1, 64));
     } else if (n == "guidance") {
-      toDouble(c.args[0], &r.guidance);  // checked at load
+      parseDouble(c.args[0], &r.guidance);  // checked at load
     } else if (n == "generate") {
       ctl().generate(r);
     } else if (n == "wait") {
@@ -245,7 +245,7 @@ class Runner {
     } else if (n == "export") {
       const Take& t = selected(c);
       double fps = 30;
-      if (c.args.size() > 1) toDouble(c.args[1], &fps);  // checked at load
+      if (c.args.size() > 1) parseDouble(c.args[1], &fps);  // checked at load
       const fs::path path = c.args[0];
       std::error_code ec;
       if (path.has_parent_path()) fs::create_directories(path.parent_path(), ec);
@@ -382,9 +382,10 @@ StudioScript StudioScript::parse(const std::string& text, const std::string& sou
     double d = 0;
     if (c.name == "quality" && c.args[0] != "draft" && c.args[0] != "final")
       fail("quality: expected draft or final, got '" + c.args[0] + "'");
-    if (c.name == "guidance" && !toDouble(c.args[0], &d))
+    if (c.name == "guidance" && !parseDouble(c.args[0], &d))
       fail("guidance: expected a number, got '" + c.args[0] + "'");
-    if (c.name == "export" && c.args.size() > 1 && !(toDouble(c.args[1], &d) && d > 0 && d <= 1000))
+    if (c.name == "export" && c.args.size() > 1 &&
+        !(parseDouble(c.args[1], &d) && d > 0 && d <= 1000))
       fail("export: FPS must be a number in (0, 1000], got '" + c.args[1] + "'");
     if (c.name == "key") {
       int key = 0;
