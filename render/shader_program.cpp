@@ -10,6 +10,17 @@ namespace xmogen::render {
 
 namespace {
 
+// The driver's log of a shader or program (getiv/getlog: glGetShaderiv + glGetShaderInfoLog, or
+// the program pair).
+template <typename GetIv, typename GetLog>
+std::string infoLog(GLuint object, GetIv getiv, GetLog getlog) {
+  GLint length = 0;
+  getiv(object, GL_INFO_LOG_LENGTH, &length);
+  std::vector<char> log(static_cast<size_t>(std::max(length, 1)), '\0');
+  getlog(object, length, nullptr, log.data());
+  return log.data();
+}
+
 GLuint compile(const GlApi& gl, GLenum type, const std::string& name) {
   const std::string& source = shaderSource(name);
   const GLuint shader = gl.CreateShader(type);
@@ -19,12 +30,9 @@ GLuint compile(const GlApi& gl, GLenum type, const std::string& name) {
   GLint ok = 0;
   gl.GetShaderiv(shader, GL_COMPILE_STATUS, &ok);
   if (!ok) {
-    GLint length = 0;
-    gl.GetShaderiv(shader, GL_INFO_LOG_LENGTH, &length);
-    std::vector<char> log(static_cast<size_t>(std::max(length, 1)), '\0');
-    gl.GetShaderInfoLog(shader, length, nullptr, log.data());
+    const std::string log = infoLog(shader, gl.GetShaderiv, gl.GetShaderInfoLog);
     gl.DeleteShader(shader);
-    throw std::runtime_error("resources/shaders/" + name + " does not compile: " + log.data());
+    throw std::runtime_error("resources/shaders/" + name + " does not compile: " + log);
   }
   return shader;
 }
@@ -51,12 +59,9 @@ ShaderProgram::ShaderProgram(const GlApi& gl, const std::string& vertex,
   GLint ok = 0;
   gl.GetProgramiv(program_, GL_LINK_STATUS, &ok);
   if (!ok) {
-    GLint length = 0;
-    gl.GetProgramiv(program_, GL_INFO_LOG_LENGTH, &length);
-    std::vector<char> log(static_cast<size_t>(std::max(length, 1)), '\0');
-    gl.GetProgramInfoLog(program_, length, nullptr, log.data());
+    const std::string log = infoLog(program_, gl.GetProgramiv, gl.GetProgramInfoLog);
     gl.DeleteProgram(program_);
-    throw std::runtime_error(vertex + " + " + fragment + " do not link: " + log.data());
+    throw std::runtime_error(vertex + " + " + fragment + " do not link: " + log);
   }
 }
 

@@ -57,4 +57,12 @@ inline std::filesystem::path writeProjectOf(const std::filesystem::path& dir, in
   return path;
 }
 
+// What a studio that crashed leaves: take 1 set to `status`, autosaved, the project unsaved.
+inline void crashWithAutosave(const std::filesystem::path& project, TakeStatus status) {
+  ui::StudioController crashed(nullptr, project);
+  crashed.open(project);
+  crashed.setStatus(1, status);
+  crashed.autosaveNow();
+}
+
 }  // namespace xmogen::test

@@ -151,12 +151,7 @@ TEST_CASE("Ctrl+Z restores the previous take and Ctrl+Shift+Z brings the next ba
 TEST_CASE("after a crash the studio offers the autosave, and Recover restores it", "[studio][ui]") {
   const auto dir = test::freshTempPath("studio_ui_recover");
   const auto project = test::writeProjectOf(dir, 1);
-  {
-    StudioController crashed(nullptr, project);
-    crashed.open(project);
-    crashed.setStatus(1, TakeStatus::kRejected);
-    crashed.autosaveNow();
-  }
+  test::crashWithAutosave(project, TakeStatus::kRejected);
   StudioController controller(nullptr, project);
   controller.open(project);
   HeadlessStudio studio(controller);
@@ -180,12 +175,7 @@ TEST_CASE("after a crash the studio offers the autosave, and Recover restores it
 TEST_CASE("declining the recovery keeps the autosave aside, never overwritten", "[studio][ui]") {
   const auto dir = test::freshTempPath("studio_ui_decline");
   const auto project = test::writeProjectOf(dir, 1);
-  {
-    StudioController crashed(nullptr, project);
-    crashed.open(project);
-    crashed.setStatus(1, TakeStatus::kRejected);
-    crashed.autosaveNow();
-  }
+  test::crashWithAutosave(project, TakeStatus::kRejected);
   StudioController controller(nullptr, project);
   controller.open(project);
   HeadlessStudio studio(controller);
@@ -208,12 +198,7 @@ TEST_CASE("an unanswered autosave of an earlier session is kept aside by the fir
           "[studio][controller]") {
   const auto dir = test::freshTempPath("studio_ui_unanswered");
   const auto project = test::writeProjectOf(dir, 1);
-  {
-    StudioController crashed(nullptr, project);
-    crashed.open(project);
-    crashed.setStatus(1, TakeStatus::kRejected);
-    crashed.autosaveNow();
-  }
+  test::crashWithAutosave(project, TakeStatus::kRejected);
   StudioController headless(nullptr, project);  // a script run: nobody answers
   headless.open(project);
   headless.setStatus(1, TakeStatus::kAccepted);
