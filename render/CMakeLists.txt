@@ -3,7 +3,7 @@
 # (render/gl_api.h); only EGL and OSMesa themselves are linked.
 add_library(xmogen_render STATIC
   gl_api.cpp offscreen_context.cpp render_target.cpp shader_program.cpp orbit_camera.cpp
-  skeleton_scene.cpp skeleton_renderer.cpp clip_preview.cpp
+  skeleton_scene.cpp skeleton_renderer.cpp clip_preview.cpp progressive_view.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/shader_sources.cpp)
 target_include_directories(xmogen_render PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(xmogen_render PUBLIC xmogen_core glm::glm

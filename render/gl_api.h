@@ -22,6 +22,7 @@ namespace xmogen::render {
   X(PFNGLDEPTHMASKPROC, DepthMask)                                           \
   X(PFNGLDEPTHFUNCPROC, DepthFunc)                                           \
   X(PFNGLCULLFACEPROC, CullFace)                                             \
+  X(PFNGLFRONTFACEPROC, FrontFace)                                           \
   X(PFNGLVIEWPORTPROC, Viewport)                                             \
   X(PFNGLSCISSORPROC, Scissor)                                               \
   X(PFNGLCLEARCOLORPROC, ClearColor)                                         \

@@ -64,11 +64,12 @@ void RenderTarget::bind() const {
   gl_.Viewport(0, 0, width_, height_);
 }
 
-void RenderTarget::resolve() const {
+void RenderTarget::resolve() const { resolve(0, 0, width_, height_); }
+
+void RenderTarget::resolve(int x, int y, int w, int h) const {
   gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo_);
   gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_);
-  gl_.BlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT,
-                      GL_NEAREST);
+  gl_.BlitFramebuffer(x, y, x + w, y + h, x, y, x + w, y + h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
 }
 
 void RenderTarget::blitResolved(GLuint fbo, int x, int y, int w, int h) const {

@@ -24,6 +24,8 @@ class RenderTarget {
   void bind() const;
   // Resolves the samples into the single-sample copy.
   void resolve() const;
+  // Resolves only the pixels of (x, y, w, h), GL's bottom-left origin.
+  void resolve(int x, int y, int w, int h) const;
   // Copies the resolved image into framebuffer `fbo` with its bottom-left corner at (x, y)
   // (resolve() first); leaves `fbo` bound.
   void blitResolved(GLuint fbo, int x, int y) const { blitResolved(fbo, x, y, width_, height_); }

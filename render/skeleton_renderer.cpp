@@ -12,7 +12,8 @@ constexpr int kInstanceFloats = 20;  // model matrix (16) + colour (4)
 constexpr int kMaxShadows = 32;      // ground.frag's array
 constexpr float kPi = 3.14159265358979f;
 
-// Unit cylinder: radius 1 around +Y, y in [0, 1], sides only (the joints' spheres cap it).
+// Unit cylinder: radius 1 around +Y, y in [0, 1], sides only (the joints' spheres cap it, so
+// its inside never shows and its back faces are culled), counter-clockwise from outside.
 void cylinder(int segments, std::vector<float>* v, std::vector<unsigned>* idx) {
   for (int i = 0; i <= segments; ++i) {
     const float a = 2 * kPi * i / segments, c = std::cos(a), s = std::sin(a);
@@ -24,7 +25,8 @@ void cylinder(int segments, std::vector<float>* v, std::vector<unsigned>* idx) {
   }
 }
 
-// Unit sphere (UV), radius 1.
+// Unit sphere (UV), radius 1; triangles wound counter-clockwise seen from outside (back faces
+// are culled).
 void sphere(int rings, int segments, std::vector<float>* v, std::vector<unsigned>* idx) {
   for (int r = 0; r <= rings; ++r) {
     const float phi = kPi * r / rings;
@@ -39,7 +41,7 @@ void sphere(int rings, int segments, std::vector<float>* v, std::vector<unsigned
   for (unsigned r = 0; r < static_cast<unsigned>(rings); ++r)
     for (unsigned s = 0; s < static_cast<unsigned>(segments); ++s) {
       const unsigned a = r * row + s, b = a + row;
-      idx->insert(idx->end(), {a, b, a + 1, a + 1, b, b + 1});
+      idx->insert(idx->end(), {a, a + 1, b, a + 1, b + 1, b});
     }
 }
 
@@ -93,6 +95,16 @@ SkeletonRenderer::SkeletonRenderer(const GlApi& gl) : gl_(gl) {
   idx.clear();
   disc(32, &v, &idx);
   disc_ = makeMesh(v, idx);
+  // Ghosts are faint and many (each is a whole figure): a third of the triangles is enough for
+  // them, and every one costs vertex work in each band of a progressive redraw.
+  v.clear();
+  idx.clear();
+  cylinder(10, &v, &idx);
+  ghost_cylinder_ = makeMesh(v, idx);
+  v.clear();
+  idx.clear();
+  sphere(7, 12, &v, &idx);
+  ghost_sphere_ = makeMesh(v, idx);
 
   for (GLuint* vao : {&ground_vao_, &trail_vao_}) {
     GLuint* buffer = vao == &ground_vao_ ? &ground_buffer_ : &trail_buffer_;
@@ -107,7 +119,7 @@ SkeletonRenderer::SkeletonRenderer(const GlApi& gl) : gl_(gl) {
 }
 
 SkeletonRenderer::~SkeletonRenderer() {
-  for (Mesh* m : {&cylinder_, &sphere_, &disc_}) {
+  for (Mesh* m : {&cylinder_, &sphere_, &disc_, &ghost_cylinder_, &ghost_sphere_}) {
     gl_.DeleteVertexArrays(1, &m->vao);
     const GLuint buffers[] = {m->vertices, m->indices};
     gl_.DeleteBuffers(2, buffers);
@@ -169,7 +181,7 @@ void SkeletonRenderer::drawInstances(const Mesh& mesh, const std::vector<glm::ma
 }
 
 void SkeletonRenderer::drawFigure(const std::vector<Capsule>& bones,
-                                  const std::vector<Sphere>& joints) {
+                                  const std::vector<Sphere>& joints, bool ghost) {
   std::vector<glm::mat4> models;
   std::vector<glm::vec4> cols;
   for (const Capsule& c : bones) {
@@ -177,22 +189,32 @@ void SkeletonRenderer::drawFigure(const std::vector<Capsule>& bones,
     models.push_back(cylinderModel(c.a, c.b, c.radius));
     cols.push_back(c.colour);
   }
-  drawInstances(cylinder_, models, cols);
+  drawInstances(ghost ? ghost_cylinder_ : cylinder_, models, cols);
   models.clear();
   cols.clear();
   for (const Sphere& s : joints) {
     models.push_back(scaleAt(s.centre, glm::vec3(s.radius)));
     cols.push_back(s.colour);
   }
-  drawInstances(sphere_, models, cols);
+  drawInstances(ghost ? ghost_sphere_ : sphere_, models, cols);
 }
 
 void SkeletonRenderer::draw(const SceneFrame& scene, const OrbitCamera& camera, int x, int y,
                             int width, int height, glm::vec2 floor_centre, float floor_radius) {
+  draw(scene, camera, x, y, width, height, floor_centre, floor_radius, {x, y, width, height});
+}
+
+void SkeletonRenderer::draw(const SceneFrame& scene, const OrbitCamera& camera, int x, int y,
+                            int width, int height, glm::vec2 floor_centre, float floor_radius,
+                            const PixelRect& clip) {
   gl_.Viewport(x, y, width, height);
-  // glClear ignores the viewport: scissor it to ours, with depth writes on so depth clears too.
+  // glClear ignores the viewport: scissor it to ours (and to the clip), with depth writes on so
+  // depth clears too. The scissor stays on for the drawing: outside it, nothing is touched.
+  const int x0 = std::max(x, clip.x), y0 = std::max(y, clip.y);
+  const int x1 = std::min(x + width, clip.x + clip.width);
+  const int y1 = std::min(y + height, clip.y + clip.height);
   gl_.Enable(GL_SCISSOR_TEST);
-  gl_.Scissor(x, y, width, height);
+  gl_.Scissor(x0, y0, std::max(0, x1 - x0), std::max(0, y1 - y0));
   gl_.DepthMask(GL_TRUE);
   gl_.ClearColor(colours.background.r, colours.background.g, colours.background.b, 1);
   gl_.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
@@ -286,18 +308,24 @@ void SkeletonRenderer::draw(const SceneFrame& scene, const OrbitCamera& camera, 
   }
 
   // The figure, opaque; then its ghosts over it, depth-tested against it but not writing depth
-  // (so ghosts never hide one another's far side).
+  // (so ghosts never hide one another's far side). Back faces are culled: hidden on the opaque
+  // figure anyway, and a ghost's far side would otherwise be blended in under its near side
+  // (and, with software GL, every ghost cost twice its pixels).
+  gl_.Enable(GL_CULL_FACE);
+  gl_.CullFace(GL_BACK);
+  gl_.FrontFace(GL_CCW);
   gl_.Uniform1i(mesh_program_->uniform("u_unlit"), 0);
   gl_.Disable(GL_BLEND);
   gl_.DepthMask(GL_TRUE);
-  drawFigure(scene.bones, scene.joints);
+  drawFigure(scene.bones, scene.joints, false);
   if (!scene.ghost_bones.empty() || !scene.ghost_joints.empty()) {
     gl_.Enable(GL_BLEND);
     gl_.DepthMask(GL_FALSE);
-    drawFigure(scene.ghost_bones, scene.ghost_joints);
+    drawFigure(scene.ghost_bones, scene.ghost_joints, true);
     gl_.DepthMask(GL_TRUE);
     gl_.Disable(GL_BLEND);
   }
+  gl_.Disable(GL_CULL_FACE);
   gl_.BindVertexArray(0);
   gl_.UseProgram(0);
   gl_.Disable(GL_SCISSOR_TEST);

@@ -12,6 +12,11 @@
 
 namespace xmogen::render {
 
+// A rectangle of pixels, GL's bottom-left origin.
+struct PixelRect {
+  int x = 0, y = 0, width = 0, height = 0;
+};
+
 struct ViewColours {
   glm::vec3 background{0.965f, 0.957f, 0.937f};
   glm::vec3 floor{0.925f, 0.918f, 0.898f};
@@ -34,6 +39,10 @@ class SkeletonRenderer {
   // while drawing throws std::runtime_error naming it.
   void draw(const SceneFrame& scene, const OrbitCamera& camera, int x, int y, int width, int height,
             glm::vec2 floor_centre, float floor_radius);
+  // The same picture, but only the pixels inside `clip` are cleared and drawn (the rest of the
+  // framebuffer is left as it is): a view drawn a band at a time over several frames.
+  void draw(const SceneFrame& scene, const OrbitCamera& camera, int x, int y, int width, int height,
+            glm::vec2 floor_centre, float floor_radius, const PixelRect& clip);
 
   const GlApi& gl() const { return gl_; }
 
@@ -48,11 +57,11 @@ class SkeletonRenderer {
   Mesh makeMesh(const std::vector<float>& vertices, const std::vector<unsigned>& indices);
   void drawInstances(const Mesh& mesh, const std::vector<glm::mat4>& models,
                      const std::vector<glm::vec4>& colours);
-  void drawFigure(const std::vector<Capsule>& bones, const std::vector<Sphere>& joints);
+  void drawFigure(const std::vector<Capsule>& bones, const std::vector<Sphere>& joints, bool ghost);
 
   const GlApi& gl_;
   std::unique_ptr<ShaderProgram> mesh_program_, ground_program_, flat_program_;
-  Mesh cylinder_, sphere_, disc_;
+  Mesh cylinder_, sphere_, disc_, ghost_cylinder_, ghost_sphere_;
   GLuint instance_buffer_ = 0;
   GLuint ground_vao_ = 0, ground_buffer_ = 0, trail_vao_ = 0, trail_buffer_ = 0;
 };

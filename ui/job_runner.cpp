@@ -1,5 +1,8 @@
 #include "ui/job_runner.h"
 
+#include <sys/resource.h>
+#include <unistd.h>
+
 namespace xmogen::ui {
 
 JobRunner::JobRunner() : thread_([this] { loop(); }) {}
@@ -70,6 +73,11 @@ void JobRunner::waitIdle() const {
 }
 
 void JobRunner::loop() {
+  // Jobs run below the UI's priority: on a machine with few cores (and with software GL, whose
+  // drawing threads share them), the frame being drawn gets the CPU first and the job the rest,
+  // so a generation slows the studio's frames as little as it can. (Linux: nice is per thread,
+  // and threads LibTorch starts from here inherit it.)
+  ::setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), kJobNice);
   for (;;) {
     std::pair<std::string, Work> job;
     JobContext context;

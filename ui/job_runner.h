@@ -23,6 +23,9 @@ class JobRunner {
  public:
   using Work = std::function<std::function<void()>(JobContext&)>;  // returns the UI-thread part
 
+  // The worker thread's nice value (higher = lower priority than the UI thread's 0).
+  static constexpr int kJobNice = 10;
+
   JobRunner();
   ~JobRunner();  // cancels what runs, drops what waits, joins
   JobRunner(const JobRunner&) = delete;

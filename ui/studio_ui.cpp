@@ -7,6 +7,15 @@
 
 namespace xmogen::ui {
 
+namespace {
+
+// GL time a frame may spend on the 3-D view while its redraw is spread over frames (see draw()):
+// with ~9 ms for the rest of a frame on llvmpipe with a generation taking one of two cores, the
+// frame stays under the 20 ms target (`xmogen-studio --bench`).
+constexpr double kBandBudgetMs = 3;
+
+}  // namespace
+
 StudioUi::StudioUi(StudioController& controller) : controller_(controller) {
   // Onion skins start off (as in most DCC tools): the "ghosts" checkbox turns them on, one
   // either side, 10 frames apart.
@@ -77,9 +86,18 @@ void StudioUi::layout() {
 void StudioUi::beginPanel(const char* name, const PanelRect& rect, int extra_flags) {
   ImGui::SetNextWindowPos({rect.x, rect.y});
   ImGui::SetNextWindowSize({rect.w, rect.h});
+  // The panels tile the window and never overlap: their background is the framebuffer's clear
+  // colour (draw()), not a blended rectangle each. With software GL that fill was most of a
+  // frame's ImGui cost.
   ImGui::Begin(name, nullptr,
                ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
-                   ImGuiWindowFlags_NoSavedSettings | extra_flags);
+                   ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoBackground | extra_flags);
+}
+
+std::array<float, 3> StudioUi::panelBackground() {
+  // The style's window background as it looked blended over black.
+  const ImVec4 c = ImGui::GetStyle().Colors[ImGuiCol_WindowBg];
+  return {c.x * c.w, c.y * c.w, c.z * c.w};
 }
 
 const render::ClipScene* StudioUi::sceneOfShown() {
@@ -175,36 +193,56 @@ void StudioUi::draw(render::SkeletonRenderer& renderer, int framebuffer_width,
   key.style = {style_.grid,     style_.shadows,       style_.trail,
                style_.contacts, style_.ghosts_before, style_.ghosts_after};
   // While a generation runs, its live preview (a new picture per sampler iteration, with the job
-  // taking a core) is drawn at half resolution and scaled up: a quarter of the fill, so the
-  // frames that redraw it stay short. The finished take is drawn at full resolution.
+  // taking a core) is drawn at half resolution and scaled up: a quarter of the fill. The
+  // finished take is drawn at full resolution.
   const int scale = controller_.livePreview().clip ? 2 : 1;
   key.width = std::max(1, w / scale);
   key.height = std::max(1, h / scale);
-  if (!view_cache_ || view_cache_->width() != key.width || view_cache_->height() != key.height) {
-    view_cache_ = std::make_unique<render::RenderTarget>(gl, key.width, key.height, 4);
-    view_key_.reset();
-  }
+  if (!view_) view_ = std::make_unique<render::ProgressiveView>(gl);
+  // Spread over frames (kBandBudgetMs of GL time a frame) while a job runs, and when what is
+  // shown is another scene or size (a take that landed, a take picked, the live preview's last
+  // picture scaled, the view before a resize): the old picture stands in for a few frames. Drawn
+  // whole when the same scene moves (orbit, scrub, playback, a style toggle) and for the Invent
+  // T-pose (it must appear at once, and follow its sliders): those answer in the same frame.
+  const render::RenderTarget* shown_target = view_->shown();
+  const bool new_picture =
+      view_key_ && (view_key_->scene != key.scene || view_key_->width != key.width ||
+                    view_key_->height != key.height);
+  const bool progressive =
+      shown_target && (controller_.busy() || (new_picture && !scene_is_preview_));
   if (!view_key_ || !(*view_key_ == key)) {
-    view_cache_->bind();
-    if (scene) {
-      const glm::vec3 lo = scene->boundsMin(), hi = scene->boundsMax();
-      const glm::vec2 centre(0.5f * (lo.x + hi.x), 0.5f * (lo.z + hi.z));
-      const float radius =
-          std::max({2.0f, 1.5f * glm::length(hi - lo), 3 * scene->boneRadius() / 0.02f});
-      renderer.draw(scene->at(key.frame, style_), camera_, 0, 0, key.width, key.height, centre,
-                    radius);
-    } else {
-      renderer.draw(render::SceneFrame{}, camera_, 0, 0, key.width, key.height, {0, 0}, 6);
+    // A picture being spread is finished first (a newer key waits for it): when pictures come
+    // faster than they are drawn, the view still moves on.
+    const bool pending_other = pending_key_ && !(*pending_key_ == key);
+    if (!pending_key_ || (pending_other && !progressive)) {
+      render::ViewPicture picture;
+      if (scene) {
+        const glm::vec3 lo = scene->boundsMin(), hi = scene->boundsMax();
+        picture.scene = scene->at(key.frame, style_);
+        picture.floor_centre = {0.5f * (lo.x + hi.x), 0.5f * (lo.z + hi.z)};
+        picture.floor_radius =
+            std::max({2.0f, 1.5f * glm::length(hi - lo), 3 * scene->boneRadius() / 0.02f});
+      }
+      picture.camera = camera_;
+      picture.width = key.width;
+      picture.height = key.height;
+      view_->start(std::move(picture));
+      pending_key_ = key;
     }
-    view_cache_->resolve();
-    view_key_ = key;
+  }
+  const bool completed =
+      progressive ? view_->advanceWithin(renderer, kBandBudgetMs) : view_->advance(renderer, 0);
+  if (pending_key_ && completed) {
+    view_key_ = pending_key_;
+    pending_key_.reset();
     ++view_redraws_;
   }
   gl.BindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(target));
   gl.Viewport(0, 0, framebuffer_width, framebuffer_height);
-  gl.ClearColor(0.11f, 0.11f, 0.12f, 1);
+  const std::array<float, 3> background = panelBackground();
+  gl.ClearColor(background[0], background[1], background[2], 1);
   gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  view_cache_->blitResolved(static_cast<GLuint>(target), x, y, w, h);
+  view_->shown()->blitResolved(static_cast<GLuint>(target), x, y, w, h);
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 }
 

@@ -17,6 +17,7 @@
 
 #include "render/gl_api.h"
 #include "render/orbit_camera.h"
+#include "render/progressive_view.h"
 #include "render/render_target.h"
 #include "render/skeleton_renderer.h"
 #include "render/skeleton_scene.h"
@@ -72,6 +73,8 @@ class StudioUi {
   void promptPanel();
   void speciesPanel();
   void viewportPanel();
+  // The colour behind every panel (they draw no background of their own).
+  static std::array<float, 3> panelBackground();
   void timelinePanel();
   void historyPanel();
   void exportPanel();
@@ -120,8 +123,9 @@ class StudioUi {
              width == o.width && height == o.height;
     }
   };
-  std::unique_ptr<render::RenderTarget> view_cache_;
-  std::optional<ViewKey> view_key_;
+  std::unique_ptr<render::ProgressiveView> view_;
+  std::optional<ViewKey> view_key_;     // what view_->shown() shows
+  std::optional<ViewKey> pending_key_;  // what view_ is drawing
   uint64_t view_redraws_ = 0;
   bool scene_is_preview_ = false;
   // Timeline drag state.

@@ -7,10 +7,12 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <thread>
 
 #include "app/studio/frame_stats.h"
 #include "app/studio/offscreen_host.h"
 #include "app/studio/studio_messages.h"
+#include "core/median.h"
 
 namespace xmogen::studio {
 
@@ -21,14 +23,33 @@ using Clock = std::chrono::steady_clock;
 
 constexpr int kWarmupFrames = 30;
 constexpr int kIdleFrames = 120;
-constexpr int kMinGenerationFrames = 120;
+constexpr int kMinGenerationFrames = 120;  // timed frames from each submit on
+constexpr int kMeasuredGenerations = 5;
 constexpr double kBudgetMs = 20;
 
 double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
+// Frames start at 60 Hz, as the window's do (vsync): a frame that ends early waits for the next
+// tick, one that ends late starts the next at once. Back-to-back frames would take CPU from the
+// job that a real window leaves to it.
+class FramePacer {
+ public:
+  void waitForTick() {
+    const auto now = Clock::now();
+    if (now < next_) std::this_thread::sleep_until(next_);
+    next_ = std::max(now, next_) + kPeriod;
+  }
+
+ private:
+  static constexpr std::chrono::microseconds kPeriod{16667};
+  Clock::time_point next_ = Clock::now();
+};
+
 double timedFrame(OffscreenHost& host) {
+  static FramePacer pacer;
+  pacer.waitForTick();
   const auto t0 = Clock::now();
   host.frame();
   return msSince(t0);
@@ -62,9 +83,11 @@ bool generate(OffscreenHost& host, const ui::GenerateRequest& r, std::vector<dou
   const auto submitted = Clock::now();
   controller.generate(r);
   bool done = false;
-  while (!done || (all && static_cast<int>(all->size()) < kMinGenerationFrames)) {
+  int frames = 0;
+  while (!done || (all && frames < kMinGenerationFrames)) {
     const bool busy = controller.busy();
     const double ms = timedFrame(host);
+    ++frames;
     if (all) all->push_back(ms);
     if (running && busy) running->push_back(ms);
     if (!done && controller.project().takes.size() > takes_before) {
@@ -115,21 +138,31 @@ int runStudioBench(const StudioOptions& o) {
   std::vector<double> idle;
   for (int i = 0; i < kIdleFrames; ++i) idle.push_back(timedFrame(host));
 
-  r.seed = 2;
-  std::vector<double> all, running;
-  double generation_ms = 0;
-  if (!generate(host, r, &all, &running, &generation_ms)) return 1;
+  // The measured generations: a person and a tiger in turn (more bones, ghosts and shadows).
+  std::vector<double> all, running, generation_ms;
+  for (int g = 0; g < kMeasuredGenerations; ++g) {
+    const bool tiger = g % 2 == 1;
+    r.prompt =
+        tiger ? "a tiger walks forward then turns left" : "a person walks forward then turns left";
+    r.species = tiger ? "tiger" : "human_adult_man";
+    r.seed = 2 + g;
+    double ms = 0;
+    if (!generate(host, r, &all, &running, &ms)) return 1;
+    generation_ms.push_back(ms);
+  }
 
   const FrameTimeStats idle_stats = frameTimeStats(idle);
   const FrameTimeStats run_stats = frameTimeStats(running);
   const FrameTimeStats all_stats = frameTimeStats(all);
-  std::printf("generation: \"%s\", %s, %d frames, final quality (%d iterations): %.2f s wall\n",
-              r.prompt.c_str(), r.species.c_str(), r.frames, final_iterations,
-              generation_ms / 1000);
-  std::printf("frame times (one studio frame, drawn to the end: glFinish):\n");
+  std::printf(
+      "%d generations (person and tiger in turn, walks forward then turns left), %d frames, final "
+      "quality (%d iterations): median %.2f s wall\n",
+      kMeasuredGenerations, r.frames, final_iterations, median(generation_ms) / 1000);
+  std::printf(
+      "frame times (one studio frame, drawn to the end: glFinish; frames start at 60 Hz):\n");
   printStats("idle (a take shown)", idle_stats);
-  printStats("while the job ran", run_stats);
-  printStats("submit to done (>= 120)", all_stats);
+  printStats("while a job ran", run_stats);
+  printStats("submit to done (>= 120 each)", all_stats);
   // "During generation": the frames rendered while the job ran (all of them if it was quicker
   // than a frame).
   const FrameTimeStats& during = run_stats.frames > 0 ? run_stats : all_stats;

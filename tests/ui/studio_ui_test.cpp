@@ -104,6 +104,69 @@ TEST_CASE("arrows step the playhead, Shift+arrows and Home/End jump", "[studio][
   std::filesystem::remove_all(dir);
 }
 
+TEST_CASE("another take's picture is spread over frames and ends as the picture drawn whole",
+          "[studio][ui]") {
+  const auto dir = test::freshTempPath("studio_ui_progressive");
+  // Take 1 a tiger, take 2 a person: two pictures that differ everywhere the figure is.
+  Project project;
+  project.add(test::restTake("tiger", 40));
+  Take person = test::restTake("person", 40, 1);
+  {
+    const Species& s = builtinSpecies().at("human_adult_man");
+    const auto pose = restPose(s.plan, s.bones);
+    auto clip = std::make_shared<MotionClip>(40);
+    for (int t = 0; t < 40; ++t)
+      for (int j = 0; j < kNumJoints; ++j) clip->setJoint(t, j, pose[j]);
+    person.species = s.id;
+    person.motion = clip;
+  }
+  project.add(person);
+  project.selected_take = 1;
+  std::filesystem::create_directories(dir);
+  saveProject(dir / "project.json", project);
+  StudioController controller(nullptr, dir / "project.json");
+  controller.open(dir / "project.json");
+  HeadlessStudio studio(controller);
+  studio.frames(3);
+  const uint64_t redraws = studio.ui().viewRedraws();
+  controller.selectTake(2);
+  int frames = 0;
+  while (studio.ui().viewRedraws() == redraws && frames < 300) {
+    studio.frame();
+    ++frames;
+  }
+  INFO("frames until take 2 was drawn: " << frames);
+  REQUIRE(studio.ui().viewRedraws() == redraws + 1);
+  studio.frames(3);
+  CHECK(studio.ui().viewRedraws() == redraws + 1);  // complete: nothing more to draw
+  const RgbImage spread = studio.screenshot();
+  controller.selectTake(1);
+  studio.frames(300);
+  const RgbImage tiger = studio.screenshot();
+
+  // A studio that opens with take 2 selected draws it whole in its first frame.
+  StudioController direct_controller(nullptr, dir / "project.json");
+  direct_controller.open(dir / "project.json");
+  direct_controller.selectTake(2);
+  HeadlessStudio direct(direct_controller);
+  direct.frames(3);
+  const RgbImage whole = direct.screenshot();
+  const UiRect v = studio.ui().viewportRect();
+  const auto viewDifference = [&](const RgbImage& a, const RgbImage& b) {
+    double total = 0;
+    long n = 0;
+    for (int y = static_cast<int>(v.y) + 40; y < v.y + v.h - 40; ++y)
+      for (int x = static_cast<int>(v.x); x < v.x + v.w; ++x, ++n) {
+        const Rgb p = a.at(x, y), q = b.at(x, y);
+        total += std::abs(p.r - q.r) + std::abs(p.g - q.g) + std::abs(p.b - q.b);
+      }
+    return total / (3.0 * n);
+  };
+  CHECK(viewDifference(spread, whole) < 0.5);
+  CHECK(viewDifference(tiger, whole) > 2);  // the comparison can tell the two takes apart
+  std::filesystem::remove_all(dir);
+}
+
 TEST_CASE("dragging on the timeline sets the mask; a click on the ruler scrubs", "[studio][ui]") {
   const auto dir = test::freshTempPath("studio_ui_mask");
   StudioController controller(nullptr, test::writeProjectOf(dir, 1, 80));

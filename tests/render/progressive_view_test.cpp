@@ -1,0 +1,96 @@
+// render/progressive_view.h: a picture drawn a band at a time over several calls is the picture
+// drawn whole, the last complete picture stays shown until the new one is done, and a new start
+// drops an unfinished picture.
+#include "render/progressive_view.h"
+
+#include <catch2/catch.hpp>
+
+#include "render_fixtures.h"
+
+namespace xmogen::render {
+namespace {
+
+ViewPicture tigerPicture(int width, int height, float yaw_deg) {
+  const ClipScene scene(test::restClip("tiger", 30, 1.0), BodyPlan::kQuadruped);
+  ViewPicture p;
+  SceneStyle style;
+  style.ghosts_before = style.ghosts_after = 1;
+  p.scene = scene.at(15, style);
+  p.camera.frame(scene.boundsMin(), scene.boundsMax(), static_cast<float>(width) / height);
+  p.camera.yaw_deg = yaw_deg;
+  p.floor_centre = {0, 0.5f};
+  p.floor_radius = 4;
+  p.width = width;
+  p.height = height;
+  return p;
+}
+
+double meanDifference(const RgbImage& a, const RgbImage& b) {
+  REQUIRE(a.width == b.width);
+  REQUIRE(a.height == b.height);
+  double total = 0;
+  for (size_t i = 0; i < a.rgb.size(); ++i) total += std::abs(int(a.rgb[i]) - int(b.rgb[i]));
+  return total / a.rgb.size();
+}
+
+TEST_CASE("a picture drawn in bands is the picture drawn whole", "[render][progressive]") {
+  OffscreenContext& context = test::sharedContext();
+  SkeletonRenderer renderer(context.gl());
+  renderer.check_errors = true;
+  const int w = 203, h = 151;  // odd sizes: the last band is a partial one
+
+  ProgressiveView whole(context.gl());
+  CHECK(whole.shown() == nullptr);
+  whole.start(tigerPicture(w, h, 30));
+  CHECK(whole.advance(renderer, 0));  // all of it at once
+  REQUIRE(whole.shown() != nullptr);
+  const RgbImage reference = whole.shown()->read();
+
+  ProgressiveView banded(context.gl());
+  banded.start(tigerPicture(w, h, 30));
+  // 20 rows a call: 8 calls, complete on the last.
+  int calls = 0;
+  while (!banded.advance(renderer, 20L * w)) {
+    ++calls;
+    CHECK(banded.shown() == nullptr);
+    CHECK(banded.rowsDrawn() == 20 * calls);
+    REQUIRE(calls < 20);
+  }
+  CHECK(calls + 1 == (h + 19) / 20);
+  CHECK_FALSE(banded.drawing());
+  const RgbImage bands = banded.shown()->read();
+  // Bands are scissored draws of the same picture: the same pixels.
+  CHECK(meanDifference(bands, reference) < 0.05);
+}
+
+TEST_CASE("the last complete picture stays shown until the next is done", "[render][progressive]") {
+  OffscreenContext& context = test::sharedContext();
+  SkeletonRenderer renderer(context.gl());
+  renderer.check_errors = true;
+  const int w = 160, h = 120;
+  ProgressiveView view(context.gl());
+  view.start(tigerPicture(w, h, 30));
+  REQUIRE(view.advance(renderer, 0));
+  const RgbImage first = view.shown()->read();
+
+  // Another camera: drawn half-way, the first picture is still what shows.
+  view.start(tigerPicture(w, h, 120));
+  CHECK_FALSE(view.advance(renderer, 60L * w));
+  CHECK(view.drawing());
+  CHECK(meanDifference(view.shown()->read(), first) == 0);
+
+  // A new start drops the unfinished one: what completes is the third picture, whole.
+  view.start(tigerPicture(w, h, 210));
+  CHECK(view.rowsDrawn() == 0);
+  while (!view.advance(renderer, 50L * w)) {
+  }
+  ProgressiveView reference(context.gl());
+  reference.start(tigerPicture(w, h, 210));
+  REQUIRE(reference.advance(renderer, 0));
+  const RgbImage third = view.shown()->read();
+  CHECK(meanDifference(third, reference.shown()->read()) < 0.05);
+  CHECK(meanDifference(third, first) > 1);  // the camera moved: another picture
+}
+
+}  // namespace
+}  // namespace xmogen::render
