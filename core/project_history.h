@@ -35,6 +35,11 @@ class ProjectHistory {
   // saved state makes the project clean again).
   bool dirty() const { return states_[index_].serial != saved_serial_; }
   void markSaved() { saved_serial_ = states_[index_].serial; }
+  // The current state's revision: unique among this history's states (0: the initial one).
+  uint64_t revision() const { return states_[index_].serial; }
+  // Marks the state of `revision` as the saved one: a save of a snapshot taken earlier, so the
+  // edits made since stay dirty. A revision no longer kept leaves every state dirty.
+  void markSaved(uint64_t revision) { saved_serial_ = revision; }
 
   size_t undoDepth() const { return index_; }
 

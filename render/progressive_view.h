@@ -33,6 +33,11 @@ class ProgressiveView {
 
   // Starts drawing `picture`, dropping one not finished.
   void start(ViewPicture picture);
+  // Drops the picture being drawn (the shown one stays).
+  void cancel() {
+    pending_.reset();
+    next_row_ = 0;
+  }
   // True while a started picture is not complete.
   bool drawing() const { return static_cast<bool>(pending_); }
   // Draws more of the picture being drawn: rows covering at least `max_pixels` pixels (at least

@@ -347,22 +347,51 @@ StudioController::LivePreview StudioController::livePreview() const {
 void StudioController::waitForJobs() {
   jobs_.waitIdle();
   tick(0);
+  flushWrites();  // the autosaves of the takes just added
 }
 
 void StudioController::save() { saveAs(project_path_); }
 
 void StudioController::saveAs(const std::filesystem::path& path) {
-  try {
-    saveProject(path, project());
-  } catch (const std::exception& e) {
-    return say(std::string("save: ") + e.what());
-  }
-  if (path != project_path_) discardAutosave(project_path_);
-  project_path_ = path;
-  discardAutosave(project_path_);
-  history_.markSaved();
+  // The writer removes the autosave beside `path` and, saving elsewhere, the one beside the
+  // current path, once the file is written (rule 2 of ui/project_writer.h).
+  std::vector<std::filesystem::path> discard;
+  if (path != project_path_) discard.push_back(project_path_);
+  writer_.save(path, project(), stamp(), std::move(discard));
   since_autosave_s_ = 0;
-  say("saved " + path.string());
+}
+
+void StudioController::flushWrites() {
+  // Applying a save elsewhere can queue more (see applyWrites): until nothing is left.
+  do {
+    writer_.waitIdle();
+    applyWrites();
+  } while (writer_.busy());
+}
+
+void StudioController::applyWrites() {
+  for (ProjectWriter::Result& r : writer_.poll()) {
+    const bool autosave = r.kind == ProjectWriter::Kind::kAutosave;
+    if (!r.error.empty()) {
+      say((autosave ? "autosave: " : "save: ") + r.error);  // a failed save leaves it dirty
+      continue;
+    }
+    if (autosave) continue;
+    // A save of a project closed since (open()) changes nothing of the open one.
+    if (r.stamp.document == history_epoch_) {
+      history_.markSaved(r.stamp.revision);
+      if (r.project != project_path_) {
+        const std::filesystem::path old = project_path_;
+        project_path_ = r.project;
+        // An autosave of the old path asked for while the save was on its way may have landed
+        // after the save removed it: remove it again, behind it, and autosave edits made
+        // meanwhile where the project now lives.
+        writer_.discardAutosave(old);
+        if (history_.dirty()) autosaveNow();
+      }
+    }
+    say("saved " + r.project.string());
+  }
 }
 
 void StudioController::open(const std::filesystem::path& path) {
@@ -380,6 +409,7 @@ void StudioController::open(const std::filesystem::path& path) {
   history_.markSaved();
   plans_.clear();
   ++document_epoch_;
+  ++history_epoch_;  // results of writes still on their way belong to the closed project
   highest_take_id_ = 0;
   project_path_ = path;
   recovery_answered_ = false;
@@ -407,6 +437,7 @@ void StudioController::recover(const std::filesystem::path& autosave) {
 
 void StudioController::declineRecovery(const std::filesystem::path& autosave) {
   recovery_answered_ = true;
+  writer_.waitIdle();  // no autosave of this session half-way to the file being moved (rare)
   std::filesystem::path kept = autosave;
   kept += ".declined";
   std::error_code ec;
@@ -422,19 +453,18 @@ void StudioController::autosaveNow() {
   if (!history_.dirty()) return;
   // An autosave left by an earlier session that nobody answered for is never overwritten:
   // the first autosave of this session keeps it aside first.
+  // (Once per opened project; it waits for writes on their way, if any, not to race them.)
   if (!recovery_answered_) {
     recovery_answered_ = true;
+    writer_.waitIdle();
     if (const auto offer = recoveryFor(project_path_)) declineRecovery(*offer);
   }
-  try {
-    writeAutosave(project_path_, project());
-  } catch (const std::exception& e) {
-    say(std::string("autosave: ") + e.what());
-  }
+  writer_.autosave(project_path_, project(), stamp());
 }
 
 void StudioController::tick(double dt_s) {
   playback.update(dt_s);
+  applyWrites();
   for (std::string& e : jobs_.poll()) say(std::move(e));
   since_autosave_s_ += dt_s;
   if (since_autosave_s_ >= autosaveInterval()) autosaveNow();

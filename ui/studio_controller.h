@@ -1,8 +1,9 @@
 // The studio's document and everything that changes it, with no ImGui in it: the panels call
 // these, the tests and `xmogen-studio --script` call them directly. Owns the project and its
 // undo history, the playback and timeline state, the background jobs (generation, previews,
-// export) and the autosave. Single-threaded by contract: call it from the UI thread only; jobs
-// come back through tick().
+// export) and the saves and autosaves (written by ui/project_writer's thread from a snapshot).
+// Single-threaded by contract: call it from the UI thread only; jobs and writes come back
+// through tick().
 #pragma once
 
 #include <filesystem>
@@ -18,6 +19,7 @@
 #include "core/timeline_view.h"
 #include "ui/job_runner.h"
 #include "ui/motion_service.h"
+#include "ui/project_writer.h"
 
 namespace xmogen::ui {
 
@@ -75,12 +77,21 @@ class StudioController {
   std::string jobLabel() const { return jobs_.currentLabel(); }
   float jobProgress() const { return jobs_.progress(); }
   void cancelJob() { jobs_.cancelCurrent(); }
-  void waitForJobs();  // blocks until the queue is empty, then applies the results (scripts)
+  // Blocks until the job queue is empty, then applies the results, then flushWrites() (scripts).
+  void waitForJobs();
 
   // ---- files
+  // Saves and autosaves are written in the background, in the order asked for, from a snapshot
+  // of the project as it is when asked; their outcome ("saved FILE", "save: why") is said when
+  // tick() or flushWrites() sees it, and only then does a save mark the project clean (the state
+  // it wrote: edits made meanwhile stay dirty) and saveAs() change projectPath().
   const std::filesystem::path& projectPath() const { return project_path_; }
   void save();  // to projectPath(); discards the autosave
   void saveAs(const std::filesystem::path& path);
+  // Blocks until every save and autosave asked for is written, then applies their outcomes
+  // (tests, scripts, quitting). The destructor writes what is queued too, without applying.
+  void flushWrites();
+  bool writing() const { return writer_.busy(); }
   // Loads a project; a refused file (ProjectFileError) leaves the open project as it was, and
   // so does a running job (its result would land in the wrong project). Unsaved changes of
   // the closed project are autosaved first.
@@ -111,6 +122,9 @@ class StudioController {
   void addMotions(const std::string& label, std::vector<Take> takes,
                   const std::vector<BodyPlan>& plans, uint64_t epoch);
   void fitPlaybackToSelection();
+  // UI thread: applies the outcomes of the finished saves and autosaves.
+  void applyWrites();
+  ProjectWriter::Stamp stamp() const { return {history_epoch_, history_.revision()}; }
   static QualityPreset presetOf(const Take& take, const MotionService* service);
 
   // Whether a job's result still belongs to the document it was started on: open() and
@@ -128,8 +142,14 @@ class StudioController {
   LivePreview live_;
   std::vector<std::string> messages_;
   uint64_t document_epoch_ = 0;
+  // Which ProjectHistory: open() starts a new one, whose revisions start again at 0, so a save
+  // of the closed project that comes back late marks nothing and moves no path.
+  uint64_t history_epoch_ = 0;
   int highest_take_id_ = 0;  // ids are never reused in a session, even after an undo
   bool recovery_answered_ = false;
+  // Writes only its own copies; destroyed after the jobs (which never reach it from their
+  // thread), finishing the queued writes first.
+  ProjectWriter writer_;
   // Last: destroyed first, so the job thread is joined before anything it touches goes.
   JobRunner jobs_;
 };

@@ -210,7 +210,11 @@ void StudioUi::draw(render::SkeletonRenderer& renderer, int framebuffer_width,
                     view_key_->height != key.height);
   const bool progressive =
       shown_target && (controller_.busy() || (new_picture && !scene_is_preview_));
-  if (!view_key_ || !(*view_key_ == key)) {
+  if (view_key_ && *view_key_ == key) {
+    // Back to what is shown (a toggle undone) before the newer picture was done: drop it.
+    if (pending_key_) view_->cancel();
+    pending_key_.reset();
+  } else {
     // A picture being spread is finished first (a newer key waits for it): when pictures come
     // faster than they are drawn, the view still moves on.
     const bool pending_other = pending_key_ && !(*pending_key_ == key);

@@ -96,12 +96,18 @@ void runFrames(StudioHost& host, const StudioOptions& o, bool until_closed,
   if (!o.screenshot.empty()) std::cout << "studio: wrote " << o.screenshot.string() << "\n";
 }
 
-// On the way out (normal or not): unsaved changes go to the autosave, so nothing is lost.
+// On the way out (normal or not): unsaved changes go to the autosave, so nothing is lost. A save
+// still on its way (Ctrl+S, then quit) is written first, and its project is clean once it is.
 struct AutosaveOnExit {
   ui::StudioController& controller;
+  MessageCursor& cursor;
   ~AutosaveOnExit() {
+    controller.flushWrites();
+    printMessages(cursor, controller);  // "saved FILE", or why not
     if (!controller.history().dirty()) return;
     controller.autosaveNow();
+    controller.flushWrites();
+    printMessages(cursor, controller);
     std::cout << "studio: unsaved changes kept in "
               << autosavePathFor(controller.projectPath()).string()
               << " (start with --recover to restore them)\n";
@@ -125,7 +131,7 @@ int runStudio(const StudioOptions& o) {
     host = std::make_unique<OffscreenHost>(controller, o.width, o.height);
   else
     host = std::make_unique<GlfwHost>(controller, o.width, o.height);
-  AutosaveOnExit autosave{controller};
+  AutosaveOnExit autosave{controller, cursor};
   if (script) {
     script->run(*host);  // prints the messages it causes
     cursor.next(controller);

@@ -255,6 +255,7 @@ class Runner {
         ctl().save();
       else
         ctl().saveAs(c.args[0]);
+      ctl().flushWrites();  // the next command sees the file (and "saved" or why not is said)
     } else if (n == "open") {
       ctl().open(c.args[0]);
     } else if (n == "invent") {

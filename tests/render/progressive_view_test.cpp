@@ -79,7 +79,15 @@ TEST_CASE("the last complete picture stays shown until the next is done", "[rend
   CHECK(view.drawing());
   CHECK(meanDifference(view.shown()->read(), first) == 0);
 
-  // A new start drops the unfinished one: what completes is the third picture, whole.
+  // Cancelled, nothing is being drawn and the first picture still shows.
+  view.cancel();
+  CHECK_FALSE(view.drawing());
+  CHECK_FALSE(view.advance(renderer, 0));
+  CHECK(meanDifference(view.shown()->read(), first) == 0);
+
+  // A new start drops an unfinished one: what completes is the third picture, whole.
+  view.start(tigerPicture(w, h, 120));
+  CHECK_FALSE(view.advance(renderer, 60L * w));
   view.start(tigerPicture(w, h, 210));
   CHECK(view.rowsDrawn() == 0);
   while (!view.advance(renderer, 50L * w)) {

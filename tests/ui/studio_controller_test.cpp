@@ -137,11 +137,14 @@ TEST_CASE("autosave: every minute when dirty, offered after a crash, removed by 
     StudioController c(nullptr, project);
     c.open(project);
     c.tick(61);
+    c.flushWrites();
     CHECK_FALSE(fs::exists(autosavePathFor(project)));  // clean: nothing to autosave
     c.setStatus(1, TakeStatus::kAccepted);
     c.tick(30);
+    c.flushWrites();
     CHECK_FALSE(fs::exists(autosavePathFor(project)));
     c.tick(31);
+    c.flushWrites();
     REQUIRE(fs::exists(autosavePathFor(project)));
   }  // "crash": the controller goes without saving
   StudioController again(nullptr, project);
@@ -152,6 +155,8 @@ TEST_CASE("autosave: every minute when dirty, offered after a crash, removed by 
   CHECK(again.project().takes[0].status == TakeStatus::kAccepted);
   CHECK(again.history().dirty());
   again.save();
+  again.flushWrites();
+  CHECK_FALSE(again.history().dirty());
   CHECK_FALSE(fs::exists(autosavePathFor(project)));
   CHECK(loadProject(project).takes[0].status == TakeStatus::kAccepted);
   fs::remove_all(dir);
@@ -178,7 +183,9 @@ TEST_CASE("a studio killed in the middle of autosaving leaves the last good auto
     for (int k = 0;; ++k) {  // keep autosaving different states until killed
       c.setStatus(1 + k % 6, k % 2 ? TakeStatus::kRejected : TakeStatus::kAccepted);
       c.autosaveNow();
-      if (k == 0 && write(ready[1], "x", 1) != 1) _exit(1);  // one whole autosave is down
+      if (k > 0) continue;
+      c.flushWrites();
+      if (write(ready[1], "x", 1) != 1) _exit(1);  // one whole autosave is down
     }
   }
   // Killed after its first autosave, in the middle of one of the next ones.

@@ -206,6 +206,7 @@ TEST_CASE("Ctrl+Z restores the previous take and Ctrl+Shift+Z brings the next ba
   CHECK(controller.project().selected_take == 2);
   // Ctrl+S saves: the project on disk now has take 2 selected and the window is clean.
   studio.press(keys::kS, true);
+  controller.flushWrites();
   CHECK_FALSE(controller.history().dirty());
   CHECK(loadProject(dir / "project.json").selected_take == 2);
   std::filesystem::remove_all(dir);
@@ -224,6 +225,7 @@ TEST_CASE("after a crash the studio offers the autosave, and Recover restores it
   // over (and discard) the autosave on offer, Space would play.
   studio.press(keys::kS, /*ctrl=*/true);
   studio.press(keys::kSpace);
+  controller.flushWrites();  // a save that got through would have removed it by now
   CHECK(std::filesystem::exists(autosavePathFor(project)));
   CHECK_FALSE(controller.playback.playing());
   CHECK(controller.project().takes[0].status == TakeStatus::kNew);
@@ -252,6 +254,7 @@ TEST_CASE("declining the recovery keeps the autosave aside, never overwritten", 
   // New work autosaves beside it without touching it.
   controller.setStatus(1, TakeStatus::kAccepted);
   controller.autosaveNow();
+  controller.flushWrites();
   CHECK(loadProject(declined).takes[0].status == TakeStatus::kRejected);
   CHECK(loadProject(autosavePathFor(project)).takes[0].status == TakeStatus::kAccepted);
   std::filesystem::remove_all(dir);
@@ -266,6 +269,7 @@ TEST_CASE("an unanswered autosave of an earlier session is kept aside by the fir
   headless.open(project);
   headless.setStatus(1, TakeStatus::kAccepted);
   headless.autosaveNow();
+  headless.flushWrites();
   auto declined = autosavePathFor(project);
   declined += ".declined";
   REQUIRE(std::filesystem::exists(declined));
