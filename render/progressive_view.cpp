@@ -40,10 +40,13 @@ long ProgressiveView::pixelsWithin(double budget_ms) const {
 }
 
 bool ProgressiveView::advanceWithin(SkeletonRenderer& renderer, double budget_ms) {
-  return advance(renderer, pixelsWithin(budget_ms));
+  if (!pending_) return false;
+  const long fewest =
+      static_cast<long>(pending_->width) * ((pending_->height + kMaxBands - 1) / kMaxBands);
+  return advance(renderer, std::max(fewest, pixelsWithin(budget_ms)), /*measure=*/true);
 }
 
-bool ProgressiveView::advance(SkeletonRenderer& renderer, long max_pixels) {
+bool ProgressiveView::advance(SkeletonRenderer& renderer, long max_pixels, bool measure) {
   if (!pending_) return false;
   const ViewPicture& p = *pending_;
   const int rows =
@@ -56,9 +59,11 @@ bool ProgressiveView::advance(SkeletonRenderer& renderer, long max_pixels) {
   renderer.draw(p.scene, p.camera, 0, 0, p.width, p.height, p.floor_centre, p.floor_radius,
                 {0, y0, p.width, y1 - y0});
   drawing_target_->resolve(0, y0, p.width, y1 - y0);
-  gl_.Finish();
-  learn(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count(),
-        static_cast<long>(p.width) * (y1 - y0));
+  if (measure) {
+    gl_.Finish();
+    learn(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count(),
+          static_cast<long>(p.width) * (y1 - y0));
+  }
 
   next_row_ = y1;
   if (next_row_ < p.height) return false;

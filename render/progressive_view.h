@@ -43,8 +43,11 @@ class ProgressiveView {
   // Draws more of the picture being drawn: rows covering at least `max_pixels` pixels (at least
   // one row), or all of it when max_pixels <= 0. When it is complete it becomes the shown one
   // and this returns true. Changes the framebuffer bindings: bind yours again after it.
-  bool advance(SkeletonRenderer& renderer, long max_pixels);
-  // The same, with as many rows as the learnt cost says fit in `budget_ms` of GL time.
+  // Only a measured band waits for the GL to finish it (to learn its cost).
+  bool advance(SkeletonRenderer& renderer, long max_pixels, bool measure = false);
+  // The same, with as many rows as the learnt cost says fit in `budget_ms` (measured), but never
+  // fewer than a kMaxBands-th of the picture: a picture is complete within kMaxBands calls even
+  // when a band's fixed cost (every vertex goes through every band) exceeds the budget.
   bool advanceWithin(SkeletonRenderer& renderer, double budget_ms);
   // Pixels that fit in budget_ms by the times measured so far (kFirstBandPixels before the
   // first measurement).
@@ -59,6 +62,7 @@ class ProgressiveView {
 
   // A band's size before anything was measured: small enough for software GL's frame budget.
   static constexpr long kFirstBandPixels = 20000;
+  static constexpr int kMaxBands = 8;
 
  private:
   void learn(double ms, long pixels);

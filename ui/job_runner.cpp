@@ -1,9 +1,20 @@
 #include "ui/job_runner.h"
 
+#ifdef __linux__
 #include <sys/resource.h>
 #include <unistd.h>
+#endif
 
 namespace xmogen::ui {
+
+bool lowerThisThreadsPriority(int nice) {
+#ifdef __linux__
+  return ::setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), nice) == 0;
+#else
+  (void)nice;
+  return false;
+#endif
+}
 
 JobRunner::JobRunner() : thread_([this] { loop(); }) {}
 
@@ -77,7 +88,7 @@ void JobRunner::loop() {
   // drawing threads share them), the frame being drawn gets the CPU first and the job the rest,
   // so a generation slows the studio's frames as little as it can. (Linux: nice is per thread,
   // and threads LibTorch starts from here inherit it.)
-  ::setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), kJobNice);
+  lowerThisThreadsPriority(kJobNice);
   for (;;) {
     std::pair<std::string, Work> job;
     JobContext context;

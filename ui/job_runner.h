@@ -19,6 +19,11 @@ struct JobContext {
   std::atomic<int> done{0}, total{0};  // progress, e.g. sampler iterations
 };
 
+// Gives the calling thread the nice value `nice` (Linux: nice is per thread, and threads it
+// starts inherit it). False where it could not (or elsewhere than Linux): the thread runs on at
+// its priority, which costs frame time, not correctness.
+bool lowerThisThreadsPriority(int nice);
+
 class JobRunner {
  public:
   using Work = std::function<std::function<void()>(JobContext&)>;  // returns the UI-thread part

@@ -1,8 +1,5 @@
 #include "ui/project_writer.h"
 
-#include <sys/resource.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <exception>
 
@@ -107,7 +104,7 @@ bool ProjectWriter::run(const Task& task, Result* result) {
 void ProjectWriter::loop() {
   // Below the UI's priority, like the jobs (ui/job_runner.h): the frame being drawn gets the CPU
   // first; a save that takes a little longer costs nothing.
-  ::setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), JobRunner::kJobNice);
+  lowerThisThreadsPriority(JobRunner::kJobNice);
   for (;;) {
     Task task;
     {

@@ -41,7 +41,9 @@ BodyPlan inferPlan(const MotionClip& clip) {
 
 StudioController::StudioController(std::unique_ptr<MotionService> service,
                                    std::filesystem::path project_path)
-    : service_(std::move(service)), project_path_(std::move(project_path)) {}
+    : service_(std::move(service)),
+      project_path_(std::move(project_path)),
+      save_path_(project_path_) {}
 
 StudioController::~StudioController() = default;
 
@@ -350,15 +352,16 @@ void StudioController::waitForJobs() {
   flushWrites();  // the autosaves of the takes just added
 }
 
-void StudioController::save() { saveAs(project_path_); }
+// Ctrl+S right after a Save As goes where the Save As went, even before its result is back.
+void StudioController::save() { saveAs(save_path_); }
 
 void StudioController::saveAs(const std::filesystem::path& path) {
   // The writer removes the autosave beside `path` and, saving elsewhere, the one beside the
   // current path, once the file is written (rule 2 of ui/project_writer.h).
   std::vector<std::filesystem::path> discard;
   if (path != project_path_) discard.push_back(project_path_);
+  save_path_ = path;
   writer_.save(path, project(), stamp(), std::move(discard));
-  since_autosave_s_ = 0;
 }
 
 void StudioController::flushWrites() {
@@ -372,22 +375,27 @@ void StudioController::flushWrites() {
 void StudioController::applyWrites() {
   for (ProjectWriter::Result& r : writer_.poll()) {
     const bool autosave = r.kind == ProjectWriter::Kind::kAutosave;
+    const bool current = r.stamp.document == history_epoch_;
     if (!r.error.empty()) {
       say((autosave ? "autosave: " : "save: ") + r.error);  // a failed save leaves it dirty
+      // A failed Save As: Ctrl+S saves where the project lives again.
+      if (!autosave && current && r.project == save_path_) save_path_ = project_path_;
       continue;
     }
     if (autosave) continue;
-    // A save of a project closed since (open()) changes nothing of the open one.
-    if (r.stamp.document == history_epoch_) {
+    // A save of a project closed since (open()) changes nothing of the open one; nor does an
+    // earlier save to a path a later Save As has left.
+    if (current && (r.project == save_path_ || r.project == project_path_)) {
       history_.markSaved(r.stamp.revision);
-      if (r.project != project_path_) {
+      since_autosave_s_ = 0;
+      if (r.project == save_path_ && r.project != project_path_) {
         const std::filesystem::path old = project_path_;
         project_path_ = r.project;
-        // An autosave of the old path asked for while the save was on its way may have landed
-        // after the save removed it: remove it again, behind it, and autosave edits made
-        // meanwhile where the project now lives.
-        writer_.discardAutosave(old);
+        // Edits made while the save was on its way are autosaved where the project now lives,
+        // and only then is the old path's autosave (which may hold them) removed again: an
+        // autosave of it asked for meanwhile may have landed after the save removed it.
         if (history_.dirty()) autosaveNow();
+        writer_.discardAutosave(old);
       }
     }
     say("saved " + r.project.string());
@@ -397,6 +405,8 @@ void StudioController::applyWrites() {
 void StudioController::open(const std::filesystem::path& path) {
   if (jobs_.busy())
     return say("open: a " + jobs_.currentLabel() + " job is running; wait for it or cancel it");
+  // A save still on its way may be of the very file being opened: read it once written.
+  flushWrites();
   Project loaded;
   try {
     loaded = loadProject(path);
@@ -411,7 +421,7 @@ void StudioController::open(const std::filesystem::path& path) {
   ++document_epoch_;
   ++history_epoch_;  // results of writes still on their way belong to the closed project
   highest_take_id_ = 0;
-  project_path_ = path;
+  project_path_ = save_path_ = path;
   recovery_answered_ = false;
   fitPlaybackToSelection();
   say("opened " + path.string());

@@ -134,7 +134,8 @@ class StudioController {
   std::unique_ptr<MotionService> service_;
   ProjectHistory history_;
   std::filesystem::path project_path_;
-  std::map<int, BodyPlan> plans_;  // per take id, from generation (else inferred)
+  std::filesystem::path save_path_;  // where Ctrl+S saves: the last Save As asked for
+  std::map<int, BodyPlan> plans_;    // per take id, from generation (else inferred)
   std::optional<SkeletonPreview> species_preview_;
   std::string species_preview_error_;
   double since_autosave_s_ = 0;

@@ -71,11 +71,19 @@ struct ScratchDir {
   }
 };
 
-// Generates `r` while rendering (timed when `all` is given: every frame until the take is on the
-// timeline and at least kMinGenerationFrames, those that started while the job ran in
-// `running`). False, with the reason on stderr, when the generation fails.
-bool generate(OffscreenHost& host, const ui::GenerateRequest& r, std::vector<double>* all,
-              std::vector<double>* running, double* generation_ms = nullptr) {
+// What one timed generation gives: frame times, and how long the landed take's picture took.
+struct GenerationFrames {
+  std::vector<double> all;      // every frame from the submit on (at least kMinGenerationFrames)
+  std::vector<double> running;  // those that began while the job ran or its result was pending
+  double generation_ms = 0;     // submit to the take on the timeline
+  int frames_to_picture = -1;   // frames from the take landing to its picture complete
+};
+
+// Generates `r` while rendering, timing each frame when `timed` is given. A frame counts as
+// "running" when it began with the job queued or running, or before the take landed: the frame
+// that applies the result (adds the take, autosaves, starts its picture) is one of them. False,
+// with the reason on stderr, when the generation fails.
+bool generate(OffscreenHost& host, const ui::GenerateRequest& r, GenerationFrames* timed) {
   ui::StudioController& controller = host.ui().controller();
   MessageCursor messages;
   messages.next(controller);
@@ -83,16 +91,24 @@ bool generate(OffscreenHost& host, const ui::GenerateRequest& r, std::vector<dou
   const auto submitted = Clock::now();
   controller.generate(r);
   bool done = false;
-  int frames = 0;
-  while (!done || (all && frames < kMinGenerationFrames)) {
+  int frames = 0, landed_at = 0;
+  uint64_t redraws_at_landing = 0;
+  while (!done || (timed && (frames < kMinGenerationFrames || timed->frames_to_picture < 0))) {
     const bool busy = controller.busy();
     const double ms = timedFrame(host);
     ++frames;
-    if (all) all->push_back(ms);
-    if (running && busy) running->push_back(ms);
+    if (timed) {
+      timed->all.push_back(ms);
+      if (busy || !done) timed->running.push_back(ms);
+    }
+    if (done && timed && timed->frames_to_picture < 0 &&
+        host.ui().viewRedraws() > redraws_at_landing)
+      timed->frames_to_picture = frames - landed_at;
     if (!done && controller.project().takes.size() > takes_before) {
       done = true;
-      if (generation_ms) *generation_ms = msSince(submitted);
+      landed_at = frames;
+      redraws_at_landing = host.ui().viewRedraws();
+      if (timed) timed->generation_ms = msSince(submitted);
     }
     if (!done && !busy && !controller.busy()) {
       // The job ended before this frame and its result brought no take: it failed.
@@ -134,35 +150,43 @@ int runStudioBench(const StudioOptions& o) {
   // idle frames below show a take as the ones during the measured generation do.
   for (int i = 0; i < kWarmupFrames; ++i) host.frame();
   r.seed = 1;
-  if (!generate(host, r, nullptr, nullptr)) return 1;
+  if (!generate(host, r, nullptr)) return 1;
   std::vector<double> idle;
   for (int i = 0; i < kIdleFrames; ++i) idle.push_back(timedFrame(host));
 
   // The measured generations: a person and a tiger in turn (more bones, ghosts and shadows).
-  std::vector<double> all, running, generation_ms;
+  std::vector<double> all, running, person_ms, tiger_ms, picture_frames;
   for (int g = 0; g < kMeasuredGenerations; ++g) {
     const bool tiger = g % 2 == 1;
     r.prompt =
         tiger ? "a tiger walks forward then turns left" : "a person walks forward then turns left";
     r.species = tiger ? "tiger" : "human_adult_man";
     r.seed = 2 + g;
-    double ms = 0;
-    if (!generate(host, r, &all, &running, &ms)) return 1;
-    generation_ms.push_back(ms);
+    GenerationFrames timed;
+    if (!generate(host, r, &timed)) return 1;
+    all.insert(all.end(), timed.all.begin(), timed.all.end());
+    running.insert(running.end(), timed.running.begin(), timed.running.end());
+    (tiger ? tiger_ms : person_ms).push_back(timed.generation_ms);
+    picture_frames.push_back(timed.frames_to_picture);
   }
-
   const FrameTimeStats idle_stats = frameTimeStats(idle);
   const FrameTimeStats run_stats = frameTimeStats(running);
   const FrameTimeStats all_stats = frameTimeStats(all);
   std::printf(
       "%d generations (person and tiger in turn, walks forward then turns left), %d frames, final "
-      "quality (%d iterations): median %.2f s wall\n",
-      kMeasuredGenerations, r.frames, final_iterations, median(generation_ms) / 1000);
+      "quality (%d iterations): median %.2f s wall for the person, %.2f s for the tiger (submit "
+      "to take on the timeline)\n",
+      kMeasuredGenerations, r.frames, final_iterations, median(person_ms) / 1000,
+      median(tiger_ms) / 1000);
   std::printf(
       "frame times (one studio frame, drawn to the end: glFinish; frames start at 60 Hz):\n");
   printStats("idle (a take shown)", idle_stats);
-  printStats("while a job ran", run_stats);
-  printStats("submit to done (>= 120 each)", all_stats);
+  printStats("while a job ran / landed", run_stats);
+  printStats("from each submit (>= 120)", all_stats);
+  // The price of spreading a new picture over frames: how long the old one stands in.
+  std::printf("frames from a take landing to its picture drawn: median %.0f, max %.0f\n",
+              median(picture_frames),
+              *std::max_element(picture_frames.begin(), picture_frames.end()));
   // "During generation": the frames rendered while the job ran (all of them if it was quicker
   // than a frame).
   const FrameTimeStats& during = run_stats.frames > 0 ? run_stats : all_stats;

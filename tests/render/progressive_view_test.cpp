@@ -100,5 +100,37 @@ TEST_CASE("the last complete picture stays shown until the next is done", "[rend
   CHECK(meanDifference(third, first) > 1);  // the camera moved: another picture
 }
 
+TEST_CASE("the band size follows the measured cost, and a picture takes at most kMaxBands",
+          "[render][progressive]") {
+  OffscreenContext& context = test::sharedContext();
+  SkeletonRenderer renderer(context.gl());
+  const int w = 200, h = 150;
+  ProgressiveView view(context.gl());
+  CHECK(view.msPerMegapixel() == 0);
+  CHECK(view.pixelsWithin(3) == ProgressiveView::kFirstBandPixels);
+  // A whole draw is not measured (it would wait for the GL for nothing).
+  view.start(tigerPicture(w, h, 30));
+  REQUIRE(view.advance(renderer, 0));
+  CHECK(view.msPerMegapixel() == 0);
+
+  // A budget no band can meet: once measured, the bands are a kMaxBands-th of the picture, no
+  // smaller (the first band, before any measurement, is kFirstBandPixels).
+  view.start(tigerPicture(w, h, 45));
+  while (!view.advanceWithin(renderer, 1e-6)) {
+  }
+  view.start(tigerPicture(w, h, 60));
+  int calls = 1;
+  while (!view.advanceWithin(renderer, 1e-6)) {
+    ++calls;
+    REQUIRE(calls <= 2 * ProgressiveView::kMaxBands);
+  }
+  CHECK(calls == ProgressiveView::kMaxBands);
+  // Measured now: the pixels that fit grow with the budget, in proportion.
+  REQUIRE(view.msPerMegapixel() > 0);
+  const long one = view.pixelsWithin(1), four = view.pixelsWithin(4);
+  CHECK(four == Approx(4.0 * one).epsilon(0.01));
+  CHECK(one == Approx(1e6 / view.msPerMegapixel()).epsilon(0.01));
+}
+
 }  // namespace
 }  // namespace xmogen::render

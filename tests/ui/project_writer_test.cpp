@@ -3,6 +3,7 @@
 #include "ui/project_writer.h"
 
 #include <chrono>
+#include <fstream>
 #include <future>
 #include <mutex>
 #include <thread>
@@ -243,6 +244,37 @@ TEST_CASE("save as: the path moves when the save is back, and so does the autosa
   // The edit's autosave lives beside the project's new file.
   REQUIRE(fs::exists(autosavePathFor(other)));
   CHECK(loadProject(autosavePathFor(other)).takes[1].status == TakeStatus::kRejected);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("Ctrl+S right after a Save As saves where the Save As went; a failed one goes back",
+          "[studio][ui]") {
+  const auto dir = test::freshTempPath("studio_save_as_then_save");
+  const fs::path project = test::writeProjectOf(dir, 2);
+  const fs::path other = dir / "other.json";
+  StudioController c(nullptr, project);
+  c.open(project);
+  c.setStatus(1, TakeStatus::kAccepted);
+  c.saveAs(other);
+  c.setStatus(2, TakeStatus::kRejected);
+  c.save();  // before the Save As's result is back
+  c.flushWrites();
+  CHECK(c.projectPath() == other);
+  CHECK_FALSE(c.history().dirty());
+  CHECK(loadProject(other).takes[1].status == TakeStatus::kRejected);
+  CHECK(loadProject(project).takes[0].status == TakeStatus::kNew);  // left as it was
+
+  // A Save As that fails leaves Ctrl+S saving where the project lives.
+  const fs::path blocker = dir / "a_file";
+  { std::ofstream(blocker) << "x"; }
+  c.setStatus(1, TakeStatus::kRejected);
+  c.saveAs(blocker / "cannot.json");
+  c.flushWrites();
+  CHECK(c.projectPath() == other);
+  c.save();
+  c.flushWrites();
+  CHECK_FALSE(c.history().dirty());
+  CHECK(loadProject(other).takes[0].status == TakeStatus::kRejected);
   fs::remove_all(dir);
 }
 

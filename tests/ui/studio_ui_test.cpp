@@ -128,15 +128,23 @@ TEST_CASE("another take's picture is spread over frames and ends as the picture 
   controller.open(dir / "project.json");
   HeadlessStudio studio(controller);
   studio.frames(3);
+  const RgbImage tiger_before = studio.screenshot();
   const uint64_t redraws = studio.ui().viewRedraws();
   controller.selectTake(2);
-  int frames = 0;
+  studio.frame();
+  // One frame later the new picture is not done (a band is at most an eighth of it before
+  // anything was measured): the tiger's picture stands in, whole.
+  CHECK(studio.ui().viewRedraws() == redraws);
+  const RgbImage stand_in = studio.screenshot();
+  int frames = 1;
   while (studio.ui().viewRedraws() == redraws && frames < 300) {
     studio.frame();
     ++frames;
   }
   INFO("frames until take 2 was drawn: " << frames);
   REQUIRE(studio.ui().viewRedraws() == redraws + 1);
+  CHECK(frames >= 2);
+  CHECK(frames <= render::ProgressiveView::kMaxBands);
   studio.frames(3);
   CHECK(studio.ui().viewRedraws() == redraws + 1);  // complete: nothing more to draw
   const RgbImage spread = studio.screenshot();
@@ -163,6 +171,7 @@ TEST_CASE("another take's picture is spread over frames and ends as the picture 
     return total / (3.0 * n);
   };
   CHECK(viewDifference(spread, whole) < 0.5);
+  CHECK(viewDifference(stand_in, tiger_before) < 0.5);  // the old picture, untouched
   CHECK(viewDifference(tiger, whole) > 2);  // the comparison can tell the two takes apart
   std::filesystem::remove_all(dir);
 }
