@@ -3,7 +3,7 @@
 file(GLOB XMOGEN_MODELS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(xmogen_models STATIC ${XMOGEN_MODELS_SOURCES})
 target_include_directories(xmogen_models PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(xmogen_models PUBLIC xmogen_core ${TORCH_LIBRARIES})
+target_link_libraries(xmogen_models PUBLIC xmogen_core ${TORCH_LIBRARIES} ${CMAKE_DL_LIBS})
 target_compile_options(xmogen_models PUBLIC ${XMOGEN_TORCH_CXX_FLAGS})
 # LibTorch headers dominate compile time; one precompiled header serves every models file and
 # the models tests (REUSE_FROM in tests/CMakeLists.txt).

@@ -13,6 +13,7 @@
 #include "core/motion_features.h"
 #include "core/safetensors.h"
 #include "models/bundle.h"
+#include "models/compute_threads.h"
 #include "models/evaluator.h"
 #include "models/trainer.h"
 #include "models/vocabulary.h"
@@ -200,7 +201,7 @@ void trainEvaluator(const EvaluatorTrainOptions& o,
   const fs::path run_dir = evaluatorRunDir(o.out);
   if (o.resume) checkResume(run_dir, steps);
 
-  torch::set_num_threads(o.threads > 0 ? o.threads : defaultTrainThreads());
+  setComputeThreads(o.threads > 0 ? o.threads : defaultTrainThreads());
   const auto set = std::make_shared<const EvaluatorTrainSet>(loadTrainSet(dataset, config));
   // The evaluator's own seed stream, apart from every generator stage's.
   const uint64_t seed = o.seed ^ 0xE7A1'0A7E'5EED'0001ull;

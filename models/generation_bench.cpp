@@ -8,6 +8,7 @@
 
 #include "core/median.h"
 #include "core/species_table.h"
+#include "models/compute_threads.h"
 #include "models/generation_flops.h"
 #include "models/generator.h"
 #include "models/matmul_peak.h"
@@ -29,7 +30,7 @@ GenerationBenchResult benchGenerate(const GenerationBenchOptions& o) {
   if (o.batch < 1 || o.frames < 4 || o.text_words < 1 || o.repeats < 1 || o.warmup < 0)
     throw std::invalid_argument(
         "bench generate: batch >= 1, frames >= 4, text words >= 1, repeats >= 1 expected");
-  if (o.threads > 0) torch::set_num_threads(o.threads);
+  if (o.threads > 0) setComputeThreads(o.threads);
   ModelConfig config = builtinModelConfig(o.config);
   if (o.iterations > 0) config.sample.iterations = o.iterations;
   if (o.ode_steps > 0) config.sample.ode_steps = o.ode_steps;

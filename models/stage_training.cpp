@@ -24,6 +24,7 @@
 #include "core/species_table.h"
 #include "core/zoo_dataset.h"
 #include "models/bundle.h"
+#include "models/compute_threads.h"
 #include "models/config_variants.h"
 #include "models/model_config.h"
 #include "models/train_stage_jobs.h"
@@ -241,7 +242,7 @@ void checkResumable(const StageRunOptions& o) {
 
 StageRunResult trainStage(const StageRunOptions& o) {
   const CheckedRequest r = check(o);
-  torch::set_num_threads(o.threads > 0 ? o.threads : defaultTrainThreads());
+  setComputeThreads(o.threads > 0 ? o.threads : defaultTrainThreads());
   StageInputs in;
   in.dataset = &r.dataset;
   in.config = &r.config;
@@ -321,7 +322,7 @@ StageBenchResult benchStage(const StageBenchOptions& o) {
   const Dataset dataset = Dataset::open(data);
   StageBenchResult result;
   result.threads = o.threads > 0 ? o.threads : defaultTrainThreads();
-  torch::set_num_threads(result.threads);
+  setComputeThreads(result.threads);
   const int steps = o.warmup_steps + o.window_steps * o.windows;
   StageInputs in;
   in.dataset = &dataset;

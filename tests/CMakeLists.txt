@@ -61,11 +61,12 @@ if(XMOGEN_HAVE_RENDER)
   target_compile_definitions(xmogen_render_tests PRIVATE
     XMOGEN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/render/data")
   catch_discover_tests(xmogen_render_tests
-    PROPERTIES ENVIRONMENT "XMOGEN_RESOURCE_DIR=${XMOGEN_RESOURCE_DIR}")
+    PROPERTIES ENVIRONMENT "XMOGEN_RESOURCE_DIR=${XMOGEN_RESOURCE_DIR}" TIMEOUT 300)
 endif()
 
 # Tests of the studio: the controller and the panels driven headless (EGL offscreen), with the
-# shipped model.
+# shipped model. GL tests get a timeout (the slowest takes ~10 s): a crash inside the GL driver
+# once left Catch's signal handler waiting on malloc's lock, a hang instead of a failure.
 if(XMOGEN_HAVE_STUDIO)
   file(GLOB XMOGEN_UI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ui/*.cpp)
   add_executable(xmogen_ui_tests ${XMOGEN_UI_TEST_SOURCES} $<TARGET_OBJECTS:xmogen_test_main>)
@@ -74,7 +75,7 @@ if(XMOGEN_HAVE_STUDIO)
   target_compile_definitions(xmogen_ui_tests PRIVATE XMOGEN_SHARED_DIR="${XMOGEN_SHARED_DIR}"
     XMOGEN_XMOGEN_EXE="$<TARGET_FILE:xmogen>")
   catch_discover_tests(xmogen_ui_tests
-    PROPERTIES ENVIRONMENT "XMOGEN_RESOURCE_DIR=${XMOGEN_RESOURCE_DIR}")
+    PROPERTIES ENVIRONMENT "XMOGEN_RESOURCE_DIR=${XMOGEN_RESOURCE_DIR}" TIMEOUT 300)
 endif()
 
 # Tests of xmogen-studio itself: options, scripts, the executable headless and under Xvfb.

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "core/species_table.h"
+#include "models/compute_threads.h"
 #include "models/xmogen_model.h"
 
 namespace xmogen::ui {
@@ -104,7 +105,7 @@ class ModelService final : public MotionService {
 
 std::unique_ptr<MotionService> MotionService::open(const std::filesystem::path& bundle,
                                                    int threads) {
-  torch::set_num_threads(std::max(1, threads));
+  setComputeThreads(std::max(1, threads));
   return std::make_unique<ModelService>(XMoGenModel::open(bundle));
 }
 

@@ -10,6 +10,7 @@
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
 #include "app/cli/generation_args.h"
+#include "models/compute_threads.h"
 
 #if XMOGEN_HAVE_TORCH
 #include "core/atomic_file.h"
@@ -130,8 +131,7 @@ int run(const std::vector<std::string>& argv) {
       else
         codecs.push_back({v.label, nullptr, trainHint(v.variant, model_dir, variants)});
     }
-    if (args.has("threads"))
-      torch::set_num_threads(static_cast<int>(args.getInt("threads", 0, 1, 256)));
+    if (args.has("threads")) setComputeThreads(static_cast<int>(args.getInt("threads", 0, 1, 256)));
     table = evaluateCompressors(data, evaluator, codecs, o, progress);
   } else {
     const OpenedModel opened = openModel(args);

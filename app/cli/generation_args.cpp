@@ -8,6 +8,8 @@
 
 #if XMOGEN_HAVE_TORCH
 #include <torch/torch.h>
+
+#include "models/compute_threads.h"
 #endif
 
 namespace xmogen::cli {
@@ -68,8 +70,7 @@ void throwNoModels() {
 
 #if XMOGEN_HAVE_TORCH
 OpenedModel openModel(const Args& args) {
-  if (args.has("threads"))
-    torch::set_num_threads(static_cast<int>(args.getInt("threads", 0, 1, 256)));
+  if (args.has("threads")) setComputeThreads(static_cast<int>(args.getInt("threads", 0, 1, 256)));
   const std::filesystem::path dir = args.has("model") ? std::filesystem::path(args.get("model"))
                                                       : resourceDir() / "models" / "default";
   OpenedModel opened;

@@ -14,4 +14,4 @@ target_compile_definitions(xmogen_studio_tests PRIVATE
   XMOGEN_TEST_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../tools")
 add_dependencies(xmogen_studio_tests xmogen-studio)
 catch_discover_tests(xmogen_studio_tests
-  PROPERTIES ENVIRONMENT "XMOGEN_RESOURCE_DIR=${XMOGEN_RESOURCE_DIR}")
+  PROPERTIES ENVIRONMENT "XMOGEN_RESOURCE_DIR=${XMOGEN_RESOURCE_DIR}" TIMEOUT 300)
