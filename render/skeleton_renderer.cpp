@@ -83,28 +83,19 @@ SkeletonRenderer::SkeletonRenderer(const GlApi& gl) : gl_(gl) {
   ground_program_ = std::make_unique<ShaderProgram>(gl, "ground.vert", "ground.frag");
   flat_program_ = std::make_unique<ShaderProgram>(gl, "flat.vert", "flat.frag");
   gl.GenBuffers(1, &instance_buffer_);
-  std::vector<float> v;
-  std::vector<unsigned> idx;
-  cylinder(20, &v, &idx);
-  cylinder_ = makeMesh(v, idx);
-  v.clear();
-  idx.clear();
-  sphere(12, 20, &v, &idx);
-  sphere_ = makeMesh(v, idx);
-  v.clear();
-  idx.clear();
-  disc(32, &v, &idx);
-  disc_ = makeMesh(v, idx);
+  const auto mesh = [&](const auto& fill) {
+    std::vector<float> v;
+    std::vector<unsigned> idx;
+    fill(&v, &idx);
+    return makeMesh(v, idx);
+  };
+  cylinder_ = mesh([](auto* v, auto* idx) { cylinder(20, v, idx); });
+  sphere_ = mesh([](auto* v, auto* idx) { sphere(12, 20, v, idx); });
+  disc_ = mesh([](auto* v, auto* idx) { disc(32, v, idx); });
   // Ghosts are faint and many (each is a whole figure): a third of the triangles is enough for
   // them, and every one costs vertex work in each band of a progressive redraw.
-  v.clear();
-  idx.clear();
-  cylinder(10, &v, &idx);
-  ghost_cylinder_ = makeMesh(v, idx);
-  v.clear();
-  idx.clear();
-  sphere(7, 12, &v, &idx);
-  ghost_sphere_ = makeMesh(v, idx);
+  ghost_cylinder_ = mesh([](auto* v, auto* idx) { cylinder(10, v, idx); });
+  ghost_sphere_ = mesh([](auto* v, auto* idx) { sphere(7, 12, v, idx); });
 
   for (GLuint* vao : {&ground_vao_, &trail_vao_}) {
     GLuint* buffer = vao == &ground_vao_ ? &ground_buffer_ : &trail_buffer_;

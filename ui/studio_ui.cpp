@@ -204,12 +204,11 @@ void StudioUi::draw(render::SkeletonRenderer& renderer, int framebuffer_width,
   // picture scaled, the view before a resize): the old picture stands in for a few frames. Drawn
   // whole when the same scene moves (orbit, scrub, playback, a style toggle) and for the Invent
   // T-pose (it must appear at once, and follow its sliders): those answer in the same frame.
-  const render::RenderTarget* shown_target = view_->shown();
+  // (view_key_ is set exactly when view_ has a picture to show.)
   const bool new_picture =
       view_key_ && (view_key_->scene != key.scene || view_key_->width != key.width ||
                     view_key_->height != key.height);
-  const bool progressive =
-      shown_target && (controller_.busy() || (new_picture && !scene_is_preview_));
+  const bool progressive = view_key_ && (controller_.busy() || (new_picture && !scene_is_preview_));
   if (view_key_ && *view_key_ == key) {
     // Back to what is shown (a toggle undone) before the newer picture was done: drop it.
     if (pending_key_) view_->cancel();
