@@ -16,6 +16,12 @@ namespace {
 
 constexpr int kTokenSize = 16;  // the context's own surface; drawing goes to FBOs
 
+// Mesa's OSMesa and its EGL share one GL dispatch per thread. Binding or destroying an OSMesa
+// context takes it over, while EGL still counts its own context as current on the thread and
+// treats making it current again as nothing to do, so its GL calls would reach no context. Set
+// when OSMesa touched this thread's dispatch; the next EGL makeCurrent then binds afresh.
+thread_local bool osmesa_took_dispatch = false;
+
 class EglDeviceContext final : public OffscreenContext {
  public:
   // Returns nullptr and sets *why when EGL offers no device that gives a 3.3 core context.
@@ -48,7 +54,11 @@ class EglDeviceContext final : public OffscreenContext {
 
   ~EglDeviceContext() override {
     if (display_ == EGL_NO_DISPLAY) return;
-    eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    // Release only our own binding: eglMakeCurrent(NO_CONTEXT) unbinds whatever context this
+    // thread holds, whichever display it came from. A context still current on another thread
+    // is only marked for deletion by eglDestroyContext and goes when that thread lets it go.
+    if (eglGetCurrentContext() == context_)
+      eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     if (surface_ != EGL_NO_SURFACE) eglDestroySurface(display_, surface_);
     if (context_ != EGL_NO_CONTEXT) eglDestroyContext(display_, context_);
     // Not eglTerminate: the display is shared per device, and another context (or ImGui's
@@ -57,6 +67,9 @@ class EglDeviceContext final : public OffscreenContext {
 
   GlBackend backend() const override { return GlBackend::kEglDevice; }
   void makeCurrent() override {
+    if (osmesa_took_dispatch && eglGetCurrentContext() == context_)
+      eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    osmesa_took_dispatch = false;
     if (!eglMakeCurrent(display_, surface_, surface_, context_))
       throw std::runtime_error("eglMakeCurrent failed (EGL error " + hex(eglGetError()) + ")");
   }
@@ -157,10 +170,13 @@ class OsMesaContextImpl final : public OffscreenContext {
   }
 
   ~OsMesaContextImpl() override {
-    if (context_) OSMesaDestroyContext(context_);
+    if (!context_) return;
+    OSMesaDestroyContext(context_);
+    osmesa_took_dispatch = true;
   }
   GlBackend backend() const override { return GlBackend::kOsMesa; }
   void makeCurrent() override {
+    osmesa_took_dispatch = true;
     if (!OSMesaMakeCurrent(context_, buffer_.data(), GL_UNSIGNED_BYTE, kTokenSize, kTokenSize))
       throw std::runtime_error("OSMesaMakeCurrent failed");
   }
@@ -219,6 +235,15 @@ std::unique_ptr<OffscreenContext> OffscreenContext::create(GlBackend backend) {
   }
   throw std::runtime_error("no offscreen OpenGL 3.3 context (" + tried +
                            "); install libegl1 and libgl1-mesa-dri, or libosmesa6");
+}
+
+OffscreenContext& OffscreenContext::ofThisThread() {
+  // Destroyed when the thread ends, on that thread: C++ thread_local destructors run before
+  // EGL's own per-thread cleanup (glibc: __call_tls_dtors, then the pthread key destructors).
+  thread_local std::unique_ptr<OffscreenContext> context;
+  if (!context) context = create();
+  context->makeCurrent();
+  return *context;
 }
 
 std::string OffscreenContext::description() const {

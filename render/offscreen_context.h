@@ -23,6 +23,14 @@ class OffscreenContext {
   // Creates the context and makes it current on this thread. kAuto: XMOGEN_GL_BACKEND if set,
   // else EGL then OSMesa. Throws std::runtime_error saying what each backend it tried answered.
   static std::unique_ptr<OffscreenContext> create(GlBackend backend = GlBackend::kAuto);
+  // The calling thread's own context, made on its first call and kept until the thread ends;
+  // made current on every call. For worker threads that render now and then (the studio's
+  // export job): one context for the thread's life instead of a context made and destroyed per
+  // job while another thread draws (creating and tearing down contexts on a display that another
+  // thread renders through is where drivers are least exercised).
+  static OffscreenContext& ofThisThread();
+  // Releases the context from this thread only if it is current here (never another context of
+  // this thread), then destroys it.
   virtual ~OffscreenContext() = default;
 
   virtual GlBackend backend() const = 0;

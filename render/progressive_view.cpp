@@ -18,9 +18,27 @@ constexpr double kNewWeight = 0.3;
 void ProgressiveView::start(ViewPicture picture) {
   picture.width = std::max(1, picture.width);
   picture.height = std::max(1, picture.height);
-  if (!drawing_target_ || drawing_target_->width() != picture.width ||
-      drawing_target_->height() != picture.height)
-    drawing_target_ = std::make_unique<RenderTarget>(gl_, picture.width, picture.height, samples_);
+  const auto fits = [&](const std::unique_ptr<RenderTarget>& t) {
+    return t && t->width() == picture.width && t->height() == picture.height;
+  };
+  if (!fits(drawing_target_)) {
+    // The studio's view goes back and forth between two sizes (a generation's live preview at
+    // half resolution, the take that lands at full): a target of the other size is kept aside
+    // rather than made again, since making one (a multisampled colour and depth buffer of some
+    // 20 MB with software GL) costs a frame's budget by itself.
+    const auto spare = std::find_if(spares_.begin(), spares_.end(), fits);
+    std::unique_ptr<RenderTarget> target;
+    if (spare != spares_.end()) {
+      target = std::move(*spare);
+      spares_.erase(spare);
+    } else {
+      target = std::make_unique<RenderTarget>(gl_, picture.width, picture.height, samples_);
+      ++targets_made_;
+    }
+    if (drawing_target_) spares_.insert(spares_.begin(), std::move(drawing_target_));
+    if (spares_.size() > kMaxSpares) spares_.resize(kMaxSpares);  // the oldest go
+    drawing_target_ = std::move(target);
+  }
   pending_ = std::make_unique<ViewPicture>(std::move(picture));
   next_row_ = 0;
 }

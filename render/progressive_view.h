@@ -8,6 +8,7 @@
 #pragma once
 
 #include <memory>
+#include <vector>
 
 #include "render/orbit_camera.h"
 #include "render/render_target.h"
@@ -47,7 +48,7 @@ class ProgressiveView {
   bool advance(SkeletonRenderer& renderer, long max_pixels, bool measure = false);
   // The same, with as many rows as the learnt cost says fit in `budget_ms` (measured), but never
   // fewer than a kMaxBands-th of the picture: a picture is complete within kMaxBands calls even
-  // when a band's fixed cost (every vertex goes through every band) exceeds the budget.
+  // when a band's fixed cost (the floor, and the bones that reach into it) exceeds the budget.
   bool advanceWithin(SkeletonRenderer& renderer, double budget_ms);
   // Pixels that fit in budget_ms by the times measured so far (kFirstBandPixels before the
   // first measurement).
@@ -59,10 +60,14 @@ class ProgressiveView {
   const RenderTarget* shown() const { return shown_.get(); }
   // Rows of the pending picture drawn so far (tests).
   int rowsDrawn() const { return next_row_; }
+  // Framebuffers made so far: one per picture size, targets of other sizes are kept aside
+  // (kMaxSpares of them) for when the view goes back to that size (tests).
+  int targetsMade() const { return targets_made_; }
 
   // A band's size before anything was measured: small enough for software GL's frame budget.
   static constexpr long kFirstBandPixels = 20000;
   static constexpr int kMaxBands = 8;
+  static constexpr size_t kMaxSpares = 2;
 
  private:
   void learn(double ms, long pixels);
@@ -70,6 +75,8 @@ class ProgressiveView {
   const GlApi& gl_;
   int samples_;
   std::unique_ptr<RenderTarget> shown_, drawing_target_;
+  std::vector<std::unique_ptr<RenderTarget>> spares_;  // newest first
+  int targets_made_ = 0;
   std::unique_ptr<ViewPicture> pending_;
   int next_row_ = 0;  // rows from the bottom (GL's origin) already drawn
   double ms_per_megapixel_ = 0;

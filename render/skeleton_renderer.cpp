@@ -56,6 +56,40 @@ void disc(int segments, std::vector<float>* v, std::vector<unsigned>* idx) {
     idx->insert(idx->end(), {0, i + 1, i});
 }
 
+}  // namespace
+
+// Which instances can touch the pixels being drawn. A band of a progressive picture
+// (render/progressive_view.h) is an eighth of the view or so, and a software rasteriser shades
+// every instance's vertices and bins its triangles for every band: instances whose screen
+// footprint lies outside the band are left out instead. The test is conservative: a ball's
+// bounding box, projected; any corner at or behind the eye keeps the ball.
+struct SkeletonRenderer::ClipTest {
+  glm::mat4 view_projection;
+  glm::vec4 viewport;  // x, y, width, height in pixels
+  glm::vec4 clip;      // x0, y0, x1, y1 in pixels
+  bool everything = true;
+
+  bool meets(const glm::vec3& centre, float radius) const {
+    if (everything) return true;
+    glm::vec2 lo(1e30f), hi(-1e30f);
+    for (int k = 0; k < 8; ++k) {
+      const glm::vec3 corner =
+          centre + radius * glm::vec3(k & 1 ? 1 : -1, k & 2 ? 1 : -1, k & 4 ? 1 : -1);
+      const glm::vec4 c = view_projection * glm::vec4(corner, 1);
+      if (c.w <= 1e-4f) return true;
+      const glm::vec2 ndc = glm::vec2(c) / c.w;
+      const glm::vec2 px = glm::vec2(viewport.x, viewport.y) +
+                           (ndc * 0.5f + 0.5f) * glm::vec2(viewport.z, viewport.w);
+      lo = glm::min(lo, px);
+      hi = glm::max(hi, px);
+    }
+    // One pixel of slack for rasterisation's rounding and anti-aliasing.
+    return hi.x >= clip.x - 1 && lo.x <= clip.z + 1 && hi.y >= clip.y - 1 && lo.y <= clip.w + 1;
+  }
+};
+
+namespace {
+
 // Model matrix taking the unit cylinder onto the segment a -> b of the given radius.
 glm::mat4 cylinderModel(const glm::vec3& a, const glm::vec3& b, float radius) {
   const glm::vec3 axis = b - a;
@@ -156,6 +190,7 @@ SkeletonRenderer::Mesh SkeletonRenderer::makeMesh(const std::vector<float>& vert
 void SkeletonRenderer::drawInstances(const Mesh& mesh, const std::vector<glm::mat4>& models,
                                      const std::vector<glm::vec4>& colours) {
   if (models.empty()) return;
+  instances_drawn_ += static_cast<int>(models.size());
   std::vector<float> data;
   data.reserve(models.size() * kInstanceFloats);
   for (size_t i = 0; i < models.size(); ++i) {
@@ -172,11 +207,13 @@ void SkeletonRenderer::drawInstances(const Mesh& mesh, const std::vector<glm::ma
 }
 
 void SkeletonRenderer::drawFigure(const std::vector<Capsule>& bones,
-                                  const std::vector<Sphere>& joints, bool ghost) {
+                                  const std::vector<Sphere>& joints, bool ghost,
+                                  const ClipTest& visible) {
   std::vector<glm::mat4> models;
   std::vector<glm::vec4> cols;
   for (const Capsule& c : bones) {
-    if (glm::length(c.b - c.a) < 1e-6f) continue;
+    const float length = glm::length(c.b - c.a);
+    if (length < 1e-6f || !visible.meets(0.5f * (c.a + c.b), 0.5f * length + c.radius)) continue;
     models.push_back(cylinderModel(c.a, c.b, c.radius));
     cols.push_back(c.colour);
   }
@@ -184,6 +221,7 @@ void SkeletonRenderer::drawFigure(const std::vector<Capsule>& bones,
   models.clear();
   cols.clear();
   for (const Sphere& s : joints) {
+    if (!visible.meets(s.centre, s.radius)) continue;
     models.push_back(scaleAt(s.centre, glm::vec3(s.radius)));
     cols.push_back(s.colour);
   }
@@ -198,6 +236,7 @@ void SkeletonRenderer::draw(const SceneFrame& scene, const OrbitCamera& camera, 
 void SkeletonRenderer::draw(const SceneFrame& scene, const OrbitCamera& camera, int x, int y,
                             int width, int height, glm::vec2 floor_centre, float floor_radius,
                             const PixelRect& clip) {
+  instances_drawn_ = 0;
   gl_.Viewport(x, y, width, height);
   // glClear ignores the viewport: scissor it to ours (and to the clip), with depth writes on so
   // depth clears too. The scissor stays on for the drawing: outside it, nothing is touched.
@@ -308,11 +347,16 @@ void SkeletonRenderer::draw(const SceneFrame& scene, const OrbitCamera& camera, 
   gl_.Uniform1i(mesh_program_->uniform("u_unlit"), 0);
   gl_.Disable(GL_BLEND);
   gl_.DepthMask(GL_TRUE);
-  drawFigure(scene.bones, scene.joints, false);
+  ClipTest visible;
+  visible.everything = !cull_to_clip || x0 <= x && y0 <= y && x1 >= x + width && y1 >= y + height;
+  visible.view_projection = view_projection;
+  visible.viewport = glm::vec4(x, y, width, height);
+  visible.clip = glm::vec4(x0, y0, x1, y1);
+  drawFigure(scene.bones, scene.joints, false, visible);
   if (!scene.ghost_bones.empty() || !scene.ghost_joints.empty()) {
     gl_.Enable(GL_BLEND);
     gl_.DepthMask(GL_FALSE);
-    drawFigure(scene.ghost_bones, scene.ghost_joints, true);
+    drawFigure(scene.ghost_bones, scene.ghost_joints, true, visible);
     gl_.DepthMask(GL_TRUE);
     gl_.Disable(GL_BLEND);
   }

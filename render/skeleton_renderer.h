@@ -45,9 +45,15 @@ class SkeletonRenderer {
             glm::vec2 floor_centre, float floor_radius, const PixelRect& clip);
 
   const GlApi& gl() const { return gl_; }
+  // Bone, joint and contact-disc instances the last draw sent to GL (a band leaves out those
+  // that cannot touch it).
+  int instancesDrawn() const { return instances_drawn_; }
 
   ViewColours colours;
   bool check_errors = false;
+  // A clipped draw leaves out the bones and joints that cannot touch the clip rectangle. Off,
+  // every instance goes through every band (the tests compare the two).
+  bool cull_to_clip = true;
 
  private:
   struct Mesh {
@@ -57,13 +63,16 @@ class SkeletonRenderer {
   Mesh makeMesh(const std::vector<float>& vertices, const std::vector<unsigned>& indices);
   void drawInstances(const Mesh& mesh, const std::vector<glm::mat4>& models,
                      const std::vector<glm::vec4>& colours);
-  void drawFigure(const std::vector<Capsule>& bones, const std::vector<Sphere>& joints, bool ghost);
+  struct ClipTest;  // skeleton_renderer.cpp: which instances can touch the clip rectangle
+  void drawFigure(const std::vector<Capsule>& bones, const std::vector<Sphere>& joints, bool ghost,
+                  const ClipTest& visible);
 
   const GlApi& gl_;
   std::unique_ptr<ShaderProgram> mesh_program_, ground_program_, flat_program_;
   Mesh cylinder_, sphere_, disc_, ghost_cylinder_, ghost_sphere_;
   GLuint instance_buffer_ = 0;
   GLuint ground_vao_ = 0, ground_buffer_ = 0, trail_vao_ = 0, trail_buffer_ = 0;
+  int instances_drawn_ = 0;
 };
 
 }  // namespace xmogen::render

@@ -321,9 +321,11 @@ void StudioController::exportTake(int take_id, const std::filesystem::path& path
   jobs_.submit("export", [=](JobContext&) -> std::function<void()> {
     std::string ext = path.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-    // GL previews need a context of the job thread's own.
-    std::unique_ptr<render::OffscreenContext> context;
-    if (ext == ".gif" || ext == ".png") context = render::OffscreenContext::create();
+    // GL previews need a context of the job thread's own: one kept for the thread's life
+    // (render/offscreen_context.h, ofThisThread), not one made and destroyed per export while
+    // the UI thread draws.
+    render::OffscreenContext* context = nullptr;
+    if (ext == ".gif" || ext == ".png") context = &render::OffscreenContext::ofThisThread();
     if (ext == ".png") {
       render::ClipPreview preview(*context, clip, plan, kFps);
       writePng(path, preview.renderFrame(playhead));

@@ -24,7 +24,7 @@ using Clock = std::chrono::steady_clock;
 constexpr int kWarmupFrames = 30;
 constexpr int kIdleFrames = 120;
 constexpr int kMinGenerationFrames = 120;  // timed frames from each submit on
-constexpr int kMeasuredGenerations = 5;
+constexpr int kMeasuredGenerations = 20;
 constexpr double kBudgetMs = 20;
 
 double msSince(Clock::time_point t0) {
@@ -73,10 +73,12 @@ struct ScratchDir {
 
 // What one timed generation gives: frame times, and how long the landed take's picture took.
 struct GenerationFrames {
-  std::vector<double> all;      // every frame from the submit on (at least kMinGenerationFrames)
-  std::vector<double> running;  // those that began while the job ran or its result was pending
-  double generation_ms = 0;     // submit to the take on the timeline
-  int frames_to_picture = -1;   // frames from the take landing to its picture complete
+  std::vector<double> all;         // every frame from the submit on (at least kMinGenerationFrames)
+  std::vector<double> running;     // those that began while the job ran or its result was pending
+  std::vector<int> running_index;  // each running frame's number from the submit (1 = first)
+  int landing_frame = 0;           // the number of the frame that applied the result
+  double generation_ms = 0;        // submit to the take on the timeline
+  int frames_to_picture = -1;      // frames from the take landing to its picture complete
 };
 
 // Generates `r` while rendering, timing each frame when `timed` is given. A frame counts as
@@ -99,7 +101,10 @@ bool generate(OffscreenHost& host, const ui::GenerateRequest& r, GenerationFrame
     ++frames;
     if (timed) {
       timed->all.push_back(ms);
-      if (busy || !done) timed->running.push_back(ms);
+      if (busy || !done) {
+        timed->running.push_back(ms);
+        timed->running_index.push_back(frames);
+      }
     }
     if (done && timed && timed->frames_to_picture < 0 &&
         host.ui().viewRedraws() > redraws_at_landing)
@@ -108,7 +113,10 @@ bool generate(OffscreenHost& host, const ui::GenerateRequest& r, GenerationFrame
       done = true;
       landed_at = frames;
       redraws_at_landing = host.ui().viewRedraws();
-      if (timed) timed->generation_ms = msSince(submitted);
+      if (timed) {
+        timed->generation_ms = msSince(submitted);
+        timed->landing_frame = frames;
+      }
     }
     if (!done && !busy && !controller.busy()) {
       // The job ended before this frame and its result brought no take: it failed.
@@ -156,6 +164,13 @@ int runStudioBench(const StudioOptions& o) {
 
   // The measured generations: a person and a tiger in turn (more bones, ghosts and shadows).
   std::vector<double> all, running, person_ms, tiger_ms, picture_frames;
+  // Where the tail comes from: every running frame with the generation it belongs to, its number
+  // from the submit and how many frames the job took until it landed.
+  struct RunningFrame {
+    double ms;
+    int generation, index, landing;
+  };
+  std::vector<RunningFrame> running_frames;
   for (int g = 0; g < kMeasuredGenerations; ++g) {
     const bool tiger = g % 2 == 1;
     r.prompt =
@@ -166,6 +181,9 @@ int runStudioBench(const StudioOptions& o) {
     if (!generate(host, r, &timed)) return 1;
     all.insert(all.end(), timed.all.begin(), timed.all.end());
     running.insert(running.end(), timed.running.begin(), timed.running.end());
+    for (size_t i = 0; i < timed.running.size(); ++i)
+      running_frames.push_back(
+          {timed.running[i], g + 1, timed.running_index[i], timed.landing_frame});
     (tiger ? tiger_ms : person_ms).push_back(timed.generation_ms);
     picture_frames.push_back(timed.frames_to_picture);
   }
@@ -183,6 +201,15 @@ int runStudioBench(const StudioOptions& o) {
   printStats("idle (a take shown)", idle_stats);
   printStats("while a job ran / landed", run_stats);
   printStats("from each submit (>= 120)", all_stats);
+  std::sort(running_frames.begin(), running_frames.end(),
+            [](const RunningFrame& a, const RunningFrame& b) { return a.ms > b.ms; });
+  std::printf("  slowest while a job ran:");
+  for (size_t i = 0; i < std::min<size_t>(3, running_frames.size()); ++i) {
+    const RunningFrame& f = running_frames[i];
+    std::printf("%s %.1f ms (generation %d, frame %d of %d%s)", i ? ";" : "", f.ms, f.generation,
+                f.index, f.landing, f.index == f.landing ? ", the landing frame" : "");
+  }
+  std::printf("\n");
   // The price of spreading a new picture over frames: how long the old one stands in.
   std::printf("frames from a take landing to its picture drawn: median %.0f, max %.0f\n",
               median(picture_frames),

@@ -1,8 +1,11 @@
 // render/offscreen_context.h: both headless backends give an OpenGL 3.3 core context whose
-// framebuffers read back what was drawn; a GL error is reported by name.
+// framebuffers read back what was drawn; destroying a context leaves the one current on this
+// thread bound; a thread's own context lasts the thread's life; a GL error is reported by name.
 #include "render/offscreen_context.h"
 
 #include <catch2/catch.hpp>
+
+#include <thread>
 
 #include "render/render_target.h"
 #include "render_fixtures.h"
@@ -45,6 +48,54 @@ TEST_CASE("the OSMesa backend gives a 3.3 core context that reads back", "[rende
   CHECK(context->backend() == GlBackend::kOsMesa);
   INFO(context->description());
   checkClearReadsBack(*context);
+}
+
+TEST_CASE("destroying a context leaves the context current on this thread bound",
+          "[render][context]") {
+  for (GlBackend backend : {GlBackend::kEglDevice, GlBackend::kOsMesa}) {
+    INFO(glBackendName(backend));
+    auto kept = OffscreenContext::create(backend);
+    auto other = OffscreenContext::create(backend);  // current now
+    kept->makeCurrent();
+    other.reset();  // must not unbind `kept` on the way out
+    checkClearReadsBack(*kept);
+  }
+}
+
+TEST_CASE("an EGL context made current again after an OSMesa one draws", "[render][context]") {
+  auto egl = OffscreenContext::create(GlBackend::kEglDevice);
+  OffscreenContext::create(GlBackend::kOsMesa).reset();  // took this thread's GL dispatch
+  egl->makeCurrent();  // EGL still counts it as current: it must bind it afresh
+  checkClearReadsBack(*egl);
+}
+
+TEST_CASE("a thread's own context is made once, kept, and leaves other threads' alone",
+          "[render][context]") {
+  OffscreenContext& main_context = test::sharedContext();
+  const OffscreenContext *first = nullptr, *second = nullptr;
+  Rgb cleared{};
+  std::string error;
+  std::thread worker([&] {
+    try {
+      first = &OffscreenContext::ofThisThread();
+      second = &OffscreenContext::ofThisThread();
+      const GlApi& gl = second->gl();
+      RenderTarget target(gl, 8, 8);
+      target.bind();
+      gl.ClearColor(0, 1, 0, 1);
+      gl.Clear(GL_COLOR_BUFFER_BIT);
+      cleared = target.read().at(3, 3);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  });
+  worker.join();  // its context is destroyed on the way out, on the worker
+  REQUIRE(error.empty());
+  CHECK(first == second);
+  CHECK(first != &main_context);
+  CHECK(test::channelDistance(cleared, Rgb{0, 255, 0}) == 0);
+  // This thread's context is still current and draws, without being made current again.
+  checkClearReadsBack(main_context);
 }
 
 TEST_CASE("XMOGEN_GL_BACKEND picks the backend and a wrong value is refused", "[render][context]") {

@@ -63,6 +63,45 @@ TEST_CASE("a picture drawn in bands is the picture drawn whole", "[render][progr
   CHECK(meanDifference(bands, reference) < 0.05);
 }
 
+TEST_CASE("a band leaves out the instances that cannot touch it and draws the same pixels",
+          "[render][progressive]") {
+  OffscreenContext& context = test::sharedContext();
+  SkeletonRenderer renderer(context.gl());
+  renderer.check_errors = true;
+  const int w = 203, h = 151;
+  const ViewPicture p = tigerPicture(w, h, 30);
+  // Thin bands, so that most of them meet only part of the figure, or none of it.
+  const auto banded = [&](bool cull, int* fewest, int* most) {
+    renderer.cull_to_clip = cull;
+    RenderTarget target(context.gl(), w, h, 4);
+    target.bind();
+    *fewest = 1 << 30;
+    *most = 0;
+    for (int y = 0; y < h; y += 7) {
+      renderer.draw(p.scene, p.camera, 0, 0, w, h, p.floor_centre, p.floor_radius,
+                    {0, y, w, std::min(7, h - y)});
+      *fewest = std::min(*fewest, renderer.instancesDrawn());
+      *most = std::max(*most, renderer.instancesDrawn());
+    }
+    return target.read();
+  };
+  int all = 0, all_max = 0, fewest = 0, most = 0;
+  const RgbImage every = banded(false, &all, &all_max);
+  REQUIRE(all == all_max);  // not culling, every band draws every instance
+  REQUIRE(all > 10);
+  const RgbImage culled = banded(true, &fewest, &most);
+  CHECK(fewest < all / 4);  // the bands above and below the figure draw next to nothing
+  CHECK(most < all);        // and no band needs all three figures' bones and joints
+  // Left out only what could not touch its band: the same pixels, sample for sample.
+  CHECK(meanDifference(culled, every) == 0);
+
+  // A whole draw culls nothing.
+  RenderTarget whole(context.gl(), w, h, 4);
+  whole.bind();
+  renderer.draw(p.scene, p.camera, 0, 0, w, h, p.floor_centre, p.floor_radius, {0, 0, w, h});
+  CHECK(renderer.instancesDrawn() == all);
+}
+
 TEST_CASE("the last complete picture stays shown until the next is done", "[render][progressive]") {
   OffscreenContext& context = test::sharedContext();
   SkeletonRenderer renderer(context.gl());
@@ -98,6 +137,32 @@ TEST_CASE("the last complete picture stays shown until the next is done", "[rend
   const RgbImage third = view.shown()->read();
   CHECK(meanDifference(third, reference.shown()->read()) < 0.05);
   CHECK(meanDifference(third, first) > 1);  // the camera moved: another picture
+}
+
+TEST_CASE("a view going back and forth between two sizes makes each framebuffer once",
+          "[render][progressive]") {
+  OffscreenContext& context = test::sharedContext();
+  SkeletonRenderer renderer(context.gl());
+  ProgressiveView view(context.gl());
+  // The studio's rhythm: live previews at half resolution, then the take at full, and again.
+  for (int round = 0; round < 3; ++round)
+    for (const int scale : {2, 2, 1}) {
+      view.start(tigerPicture(160 / scale, 120 / scale, 30.0f * round));
+      while (!view.advance(renderer, 40L * 160)) {
+      }
+      REQUIRE(view.shown()->width() == 160 / scale);
+      REQUIRE(view.shown()->height() == 120 / scale);
+    }
+  CHECK(view.targetsMade() <= 3);  // a shown and a drawing target, and one of the other size
+  // A third size is made once too, and the two earlier ones are still kept aside.
+  view.start(tigerPicture(100, 75, 0));
+  REQUIRE(view.advance(renderer, 0));
+  const int made = view.targetsMade();
+  for (const int scale : {1, 2}) {
+    view.start(tigerPicture(160 / scale, 120 / scale, 0));
+    REQUIRE(view.advance(renderer, 0));
+  }
+  CHECK(view.targetsMade() == made);
 }
 
 TEST_CASE("the band size follows the measured cost, and a picture takes at most kMaxBands",
