@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: deps configure build test demo studio model clean
+.PHONY: deps configure build test demo studio model ablations clean
 
 deps:
 	./scripts/install-deps.sh
@@ -28,6 +28,11 @@ studio: build
 # Trains the shipped models from scratch (about 2.5 h on 2 cores): scripts/train_default_model.sh.
 model: build
 	./scripts/train_default_model.sh $(BUILD)
+
+# The ablation table (issue 6): each part switched off, trained from the shipped bundle, then
+# evaluated; GEN_STEPS=1500 for a matched shorter budget (scripts/train_ablations.sh).
+ablations: build
+	./scripts/train_ablations.sh $(BUILD)
 
 clean:
 	rm -rf $(BUILD)
