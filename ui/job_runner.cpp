@@ -1,6 +1,7 @@
 #include "ui/job_runner.h"
 
 #ifdef __linux__
+#include <sched.h>
 #include <sys/resource.h>
 #include <unistd.h>
 #endif
@@ -9,7 +10,11 @@ namespace xmogen::ui {
 
 bool lowerThisThreadsPriority(int nice) {
 #ifdef __linux__
-  return ::setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), nice) == 0;
+  const bool niced = ::setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), nice) == 0;
+  sched_param none{};
+  none.sched_priority = 0;
+  const bool idle = ::sched_setscheduler(0, SCHED_IDLE, &none) == 0;
+  return niced && idle;
 #else
   (void)nice;
   return false;
@@ -84,10 +89,10 @@ void JobRunner::waitIdle() const {
 }
 
 void JobRunner::loop() {
-  // Jobs run below the UI's priority: on a machine with few cores (and with software GL, whose
-  // drawing threads share them), the frame being drawn gets the CPU first and the job the rest,
-  // so a generation slows the studio's frames as little as it can. (Linux: nice is per thread,
-  // and threads LibTorch starts from here inherit it.)
+  // Jobs run as background work (SCHED_IDLE, nice kJobNice): on a machine with few cores (and
+  // with software GL, whose drawing threads share them), the frame being drawn gets the CPU
+  // first and the job the rest, so a generation slows the studio's frames as little as it can.
+  // (Linux: both are per thread, and threads LibTorch starts from here inherit them.)
   lowerThisThreadsPriority(kJobNice);
   for (;;) {
     std::pair<std::string, Work> job;

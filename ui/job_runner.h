@@ -19,9 +19,14 @@ struct JobContext {
   std::atomic<int> done{0}, total{0};  // progress, e.g. sampler iterations
 };
 
-// Gives the calling thread the nice value `nice` (Linux: nice is per thread, and threads it
-// starts inherit it). False where it could not (or elsewhere than Linux): the thread runs on at
-// its priority, which costs frame time, not correctness.
+// Makes the calling thread background work (Linux; threads it starts inherit both):
+//  - SCHED_IDLE, so it runs only on a core nothing else wants, and any normal thread that wakes
+//    (the UI thread, llvmpipe's drawing threads) takes the core at once instead of waiting out
+//    its time slice: `xmogen-studio --bench`'s p99 frame time while a generation runs went from
+//    19.8-20.6 ms at nice 10 alone to 17.4-19.7 (docs/PERFORMANCE.md);
+//  - the nice value `nice`, which is what is left where SCHED_IDLE is refused.
+// False where either could not be set (or elsewhere than Linux): the thread runs on at its
+// priority, which costs frame time, not correctness.
 bool lowerThisThreadsPriority(int nice);
 
 class JobRunner {
