@@ -98,20 +98,44 @@ void runFrames(StudioHost& host, const StudioOptions& o, bool until_closed,
 
 // On the way out (normal or not): unsaved changes go to the autosave, so nothing is lost. A save
 // still on its way (Ctrl+S, then quit) is written first, and its project is clean once it is.
-struct AutosaveOnExit {
-  ui::StudioController& controller;
-  MessageCursor& cursor;
+// keep() says whether that worked (false: there were unsaved changes and their autosave failed;
+// the failure is printed); the destructor does it on an exit that skipped keep().
+class AutosaveOnExit {
+ public:
+  AutosaveOnExit(ui::StudioController& controller, MessageCursor& cursor)
+      : controller_(controller), cursor_(cursor) {}
   ~AutosaveOnExit() {
-    controller.flushWrites();
-    printMessages(cursor, controller);  // "saved FILE", or why not
-    if (!controller.history().dirty()) return;
-    controller.autosaveNow();
-    controller.flushWrites();
-    printMessages(cursor, controller);
-    std::cout << "studio: unsaved changes kept in "
-              << autosavePathFor(controller.projectPath()).string()
-              << " (start with --recover to restore them)\n";
+    if (!done_) keep();
   }
+
+  bool keep() {
+    done_ = true;
+    controller_.flushWrites();
+    printMessages(cursor_, controller_);  // "saved FILE", or why not
+    if (!controller_.history().dirty()) return true;
+    controller_.autosaveNow();
+    controller_.flushWrites();
+    bool failed = false;
+    for (const std::string& m : cursor_.next(controller_)) {
+      std::cout << "studio: " << m << "\n";
+      failed = failed || m.rfind("autosave: ", 0) == 0;
+    }
+    const std::string autosave = autosavePathFor(controller_.projectPath()).string();
+    if (failed) {
+      std::cout.flush();
+      std::cerr << "xmogen-studio: unsaved changes were NOT kept: the autosave to " << autosave
+                << " failed (above)\n";
+      return false;
+    }
+    std::cout << "studio: unsaved changes kept in " << autosave
+              << " (start with --recover to restore them)\n";
+    return true;
+  }
+
+ private:
+  ui::StudioController& controller_;
+  MessageCursor& cursor_;
+  bool done_ = false;
 };
 
 }  // namespace
@@ -131,14 +155,19 @@ int runStudio(const StudioOptions& o) {
     host = std::make_unique<OffscreenHost>(controller, o.width, o.height);
   else
     host = std::make_unique<GlfwHost>(controller, o.width, o.height);
-  AutosaveOnExit autosave{controller, cursor};
+  AutosaveOnExit autosave(controller, cursor);
   if (script) {
-    script->run(*host);  // prints the messages it causes
+    try {
+      script->run(*host);  // prints the messages it causes
+    } catch (...) {
+      cursor.next(controller);  // printed already: the exit's autosave must not print them again
+      throw;
+    }
     cursor.next(controller);
   }
   const bool until_closed = !o.headless && o.frames == 0;
   runFrames(*host, o, until_closed, controller, cursor);
-  return 0;
+  return autosave.keep() ? 0 : 1;
 }
 
 }  // namespace xmogen::studio

@@ -258,6 +258,32 @@ TEST_CASE("studio: unsaved work is autosaved on quitting and restored with --rec
   fs::remove_all(dir);
 }
 
+TEST_CASE("studio: unsaved work whose autosave fails is said to be lost, exit 1", "[studio]") {
+  const fs::path model = shippedModel();
+  if (model.empty()) return;
+  const fs::path dir = scratch("lost");
+  // The project's folder is a file: nothing can be written beside the project. The script's
+  // `wait` fails on the generation's autosave already; quitting tries once more and must say
+  // that the changes are lost, not that they were kept.
+  writeText(dir / "blocker", "not a folder\n");
+  const fs::path project = dir / "blocker" / "p.xmogen.json";
+  writeText(dir / "gen.script", "prompt a person waves\nframes 40\ngenerate\nwait\n");
+  const auto r =
+      test::runCommand(studioExe() + " --project " + project.string() + " --threads 1 --model " +
+                       model.string() + " --headless --script " + (dir / "gen.script").string());
+  INFO(r.output);
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Catch::Contains("autosave: ") && Catch::Contains("NOT kept") &&
+                           Catch::Contains(autosavePathFor(project).string()));
+  CHECK_THAT(r.output, !Catch::Contains("unsaved changes kept in"));
+  // Each message once: those the script printed are not printed again on the way out.
+  const std::string generated = "generated 1 take(s)";
+  const size_t first = r.output.find(generated);
+  REQUIRE(first != std::string::npos);
+  CHECK(r.output.find(generated, first + 1) == std::string::npos);
+  fs::remove_all(dir);
+}
+
 TEST_CASE("studio: the GLFW window under Xvfb draws the viewport", "[studio][xvfb]") {
   if (test::runCommand("command -v xvfb-run").exit_code != 0) {
     WARN("SKIPPED: xvfb-run is not installed (apt-get install xvfb)");
