@@ -11,8 +11,7 @@ namespace xmogen::ui {
 bool lowerThisThreadsPriority(int nice) {
 #ifdef __linux__
   const bool niced = ::setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), nice) == 0;
-  sched_param none{};
-  none.sched_priority = 0;
+  const sched_param none{};  // SCHED_IDLE takes priority 0
   const bool idle = ::sched_setscheduler(0, SCHED_IDLE, &none) == 0;
   return niced && idle;
 #else

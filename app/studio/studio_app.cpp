@@ -1,5 +1,6 @@
 #include "app/studio/studio_app.h"
 
+#include <algorithm>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -17,9 +18,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-void printMessages(MessageCursor& cursor, const ui::StudioController& controller) {
-  for (const std::string& m : cursor.next(controller)) std::cout << "studio: " << m << "\n";
+// Prints the messages new since the cursor's last look, and returns them.
+std::vector<std::string> printMessages(MessageCursor& cursor,
+                                       const ui::StudioController& controller) {
+  std::vector<std::string> messages = cursor.next(controller);
+  for (const std::string& m : messages) std::cout << "studio: " << m << "\n";
   std::cout.flush();
+  return messages;
 }
 
 std::unique_ptr<ui::MotionService> openModel(const StudioOptions& o) {
@@ -115,14 +120,12 @@ class AutosaveOnExit {
     if (!controller_.history().dirty()) return true;
     controller_.autosaveNow();
     controller_.flushWrites();
-    bool failed = false;
-    for (const std::string& m : cursor_.next(controller_)) {
-      std::cout << "studio: " << m << "\n";
-      failed = failed || m.rfind("autosave: ", 0) == 0;
-    }
+    const std::vector<std::string> messages = printMessages(cursor_, controller_);
+    const bool failed = std::any_of(messages.begin(), messages.end(), [](const std::string& m) {
+      return m.rfind("autosave: ", 0) == 0;
+    });
     const std::string autosave = autosavePathFor(controller_.projectPath()).string();
     if (failed) {
-      std::cout.flush();
       std::cerr << "xmogen-studio: unsaved changes were NOT kept: the autosave to " << autosave
                 << " failed (above)\n";
       return false;
