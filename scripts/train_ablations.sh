@@ -4,8 +4,11 @@
 # models/variant_training.h), then `xmogen eval --table ablations` on the zoo's test and
 # test_unseen splits.
 #
-#   lane 1: [full] -> no_cgae -> no_mcm           (generator only)
-#   lane 2: no_morph (ae -> mcm -> gen) -> no_words
+#   lane 1: [full] -> no_cgae -> no_mcm -> no_words   (generator only)
+#   lane 2: no_morph (ae -> mcm -> gen)
+#
+# no_morph's autoencoder trains the config's 8,000 steps whatever GEN_STEPS is, so its lane gets
+# one generator and the other lane the rest: the two lanes then end close together.
 #
 # Two lanes of one LibTorch thread each, as in scripts/train_default_model.sh. At the config's
 # generator budget (5,000 steps) a lane takes about 3.5 h on this 2-core machine, more than a
@@ -83,11 +86,11 @@ lane1() {
     [ -d "$work/full" ] || cp -r "$shipped" "$work/full"
     train full gen "${steps[@]}"
   fi
-  variant no_cgae gen "${steps[@]}" && variant no_mcm gen "${steps[@]}"
+  variant no_cgae gen "${steps[@]}" && variant no_mcm gen "${steps[@]}" &&
+    variant no_words gen "${steps[@]}"
 }
 lane2() {
-  variant no_morph ae && variant no_morph mcm && variant no_morph gen "${steps[@]}" &&
-    variant no_words gen "${steps[@]}"
+  variant no_morph ae && variant no_morph mcm && variant no_morph gen "${steps[@]}"
 }
 lane1 &
 pid1=$!
