@@ -20,6 +20,7 @@
 #include "models/bundle_parts.h"
 #include "models/evaluation.h"
 #include "models/evaluator.h"
+#include "models/sampler.h"
 #endif
 
 namespace xmogen::cli {
@@ -28,7 +29,7 @@ namespace {
 
 const char kUsage[] =
     "usage: xmogen eval --data DIR [--model BUNDLE] [--evaluator EVAL_BUNDLE]\n"
-    "                   [--table generation|compressors|ablations] [--split test|test_unseen]\n"
+    "                   [--table generation|compressors|ablations] [--split test|test_unseen|val]\n"
     "                   [--repeats N] [--max-texts N] [--multimodality] [--variants DIR]\n"
     "                   [--json OUT] [--seed S] [--batch B] [generation options]\n"
     "\n"
@@ -50,7 +51,9 @@ const char kUsage[] =
     "                      no_morph, no_mcm and the MARDM-like baseline, as Table 4\n"
     "  --variants DIR      where variant bundles are, one folder per variant name (default\n"
     "                      BUNDLE.variants); a missing one is listed with the command to train it\n"
-    "  --split NAME        test (default) or test_unseen (species held out of training)\n"
+    "  --split NAME        test (default), test_unseen (species held out of training) or val\n"
+    "                      (the validation clips: choose generation options there, then\n"
+    "                      report them on test)\n"
     "  --repeats N         repeats (default 10)\n"
     "  --max-texts N       evaluate a fixed subset of N test clips (default: all)\n"
     "  --multimodality     also MultiModality: 30 generations of each of 96 texts, 10 pairs\n"
@@ -77,6 +80,13 @@ std::string trainHint(const std::string& variant, const std::filesystem::path& m
          " --out " + (dir / variant).string() + " --data DIR";
 }
 
+// A setting as the user would type it: 3, 2.5, 0.75 (not 3.000000).
+std::string formatSetting(double value) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", value);
+  return buf;
+}
+
 std::shared_ptr<MotionCodec> codecOf(const std::filesystem::path& dir) {
   const Bundle bundle = Bundle::open(dir);
   const ModelConfig config = bundleConfig(bundle);
@@ -95,8 +105,8 @@ int run(const std::vector<std::string>& argv) {
     throw UsageError("--table: expected generation, compressors or ablations, got '" + table_name +
                      "'");
   const std::string split = args.get("split", "test");
-  if (split != "test" && split != "test_unseen")
-    throw UsageError("--split: expected test or test_unseen, got '" + split + "'");
+  if (split != "test" && split != "test_unseen" && split != "val")
+    throw UsageError("--split: expected test, test_unseen or val, got '" + split + "'");
   EvalRunOptions o;
   o.items.split = split;
   o.repeats = static_cast<int>(args.getInt("repeats", 10, 1, 1000));
@@ -148,6 +158,14 @@ int run(const std::vector<std::string>& argv) {
       }
     }
     table = evaluateGeneration(data, evaluator, models, o, progress);
+    // The settings every row was generated with, so a sweep's tables say which point they are.
+    const SamplerOptions& sampler = o.settings.sampler;
+    table.info["iterations"] = std::to_string(sampler.iterations);
+    table.info["ode_steps"] = std::to_string(sampler.ode_steps);
+    table.info["solver"] = odeSolverName(sampler.solver);
+    table.info["guidance"] = formatSetting(sampler.guidance);
+    table.info["temperature"] = formatSetting(sampler.temperature);
+    table.info["foot_cleanup"] = o.settings.foot_cleanup ? "on" : "off";
   }
   std::fprintf(stderr, "\r\033[K");
   table.info["model"] = model_dir.string();

@@ -114,6 +114,20 @@ TEST_CASE("eval cli: the generation table has a Real row and every metric over t
   INFO(unseen.output);
   CHECK(unseen.exit_code == 0);
   CHECK(unseen.output.find("split test_unseen") != std::string::npos);
+  // Generation options are chosen on the validation clips; the JSON says which were used.
+  const fs::path val_json = e.root / "val.json";
+  const auto val =
+      runCommand(e.base("--split val --guidance 2.5 --temperature 0.8 --repeats 1 "
+                        "--max-texts 6 --json " +
+                        val_json.string()));
+  INFO(val.output);
+  REQUIRE(val.exit_code == 0);
+  const nlohmann::json vj = readJson(val_json);
+  CHECK(vj["split"] == "val");
+  CHECK(vj["info"]["guidance"] == "2.5");
+  CHECK(vj["info"]["temperature"] == "0.8");
+  CHECK(vj["info"]["foot_cleanup"] == "on");
+  CHECK(j["info"]["guidance"] == "2");  // the tiny config's own, above
 }
 
 TEST_CASE("eval cli: ablation and compressor tables list untrained variants with their command",
@@ -180,7 +194,7 @@ TEST_CASE("eval cli: bad options are refused before any work, nothing written", 
         std::string::npos);
   const auto bad_split = runCommand(e.base("--split train"));
   CHECK(bad_split.exit_code != 0);
-  CHECK(bad_split.output.find("test or test_unseen") != std::string::npos);
+  CHECK(bad_split.output.find("test, test_unseen or val") != std::string::npos);
   const auto bad_json = runCommand(e.base("--json out.txt"));
   CHECK(bad_json.exit_code != 0);
   const auto no_evaluator =
