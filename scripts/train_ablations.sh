@@ -10,12 +10,16 @@
 # no_morph's autoencoder trains the config's 8,000 steps whatever GEN_STEPS is, so its lane gets
 # one generator and the other lane the rest: the two lanes then end close together.
 #
-# Two lanes of one LibTorch thread each, as in scripts/train_default_model.sh. At the config's
-# generator budget (5,000 steps) a lane takes about 3.5 h on this 2-core machine, more than a
-# work session; GEN_STEPS=N trains every row's generator N steps instead, the full model's too
-# (its other parts are the shipped ones), so the rows still differ only in the part switched off:
-# GEN_STEPS=1500 takes about 2 h. The autoencoder of no_morph always trains the config's steps,
-# like the shipped one it is compared with.
+# Two lanes of one LibTorch thread each, as in scripts/train_default_model.sh. Measured on the
+# 2-core CI machine with both lanes busy: a generator step takes ~2.5 s (0.37-0.42 steps/s), an
+# autoencoder step ~0.4 s, so at the config's generator budget (5,000 steps) lane 1's four
+# generators take about 14 h. GEN_STEPS=N trains every row's generator N steps instead, the
+# full model's too (its other parts are the shipped ones), so the rows still differ only in the
+# part switched off:
+# GEN_STEPS=1000 took 2 h 10 min for full, no_cgae, no_mcm and no_morph (no_words skipped by
+# touching work/ablations/no_words.done.gen: its row exists at the full budget), the table's
+# evaluation about 20 min more. The autoencoder of no_morph always trains the config's
+# steps (53 min), like the shipped one it is compared with.
 #
 # A rerun continues where it stopped: a finished stage is skipped (a marker beside its bundle),
 # an interrupted one resumes from its last checkpoint. Every bundle's manifest records the exact
