@@ -15,11 +15,10 @@
 # autoencoder step ~0.4 s, so at the config's generator budget (5,000 steps) lane 1's four
 # generators take about 14 h. GEN_STEPS=N trains every row's generator N steps instead, the
 # full model's too (its other parts are the shipped ones), so the rows still differ only in the
-# part switched off:
-# GEN_STEPS=1000 took 2 h 10 min for full, no_cgae, no_mcm and no_morph (no_words skipped by
-# touching work/ablations/no_words.done.gen: its row exists at the full budget), the table's
-# evaluation about 20 min more. The autoencoder of no_morph always trains the config's
-# steps (53 min), like the shipped one it is compared with.
+# part switched off: GEN_STEPS=1000 trains in about 2 h 10 min with no_words (42 min) left out,
+# and the table's evaluation takes about 20 min more. To leave a row out, touch its marker
+# (work/ablations/NAME.done.gen). The autoencoder of no_morph always trains the config's steps
+# (53 min), like the shipped one it is compared with.
 #
 # A rerun continues where it stopped: a finished stage is skipped (a marker beside its bundle),
 # an interrupted one resumes from its last checkpoint. Every bundle's manifest records the exact
