@@ -179,6 +179,7 @@ ModelConfig parseModelConfig(const std::string& text, const std::string& where) 
     s.positive("iterations", &c.sample.iterations).positive("ode_steps", &c.sample.ode_steps);
     s.nonNegative("guidance", &c.sample.guidance)
         .oneOf("solver", &c.sample.solver, {"euler", "heun"});
+    s.nonNegative("temperature", &c.sample.temperature);
   }
   return c;
 }
@@ -261,7 +262,8 @@ std::string modelConfigJson(const ModelConfig& c) {
                 {{"iterations", c.sample.iterations},
                  {"ode_steps", c.sample.ode_steps},
                  {"guidance", c.sample.guidance},
-                 {"solver", c.sample.solver}}}};
+                 {"solver", c.sample.solver},
+                 {"temperature", c.sample.temperature}}}};
   return j.dump(1);
 }
 

@@ -100,6 +100,7 @@ struct SampleConfig {
   int ode_steps = 8;            // N
   double guidance = 3.0;        // omega
   std::string solver = "heun";  // "euler" or "heun"
+  double temperature = 1.0;     // scale of the flow head's starting noise (chosen on val)
 };
 
 struct ModelConfig {

@@ -97,6 +97,7 @@ SamplerOptions SamplerOptions::fromConfig(const SampleConfig& config) {
   options.ode_steps = config.ode_steps;
   options.solver = parseOdeSolver(config.solver);
   options.guidance = config.guidance;
+  options.temperature = config.temperature;
   options.validate();
   return options;
 }

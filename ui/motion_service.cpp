@@ -18,8 +18,9 @@ class ModelService final : public MotionService {
   int minFrames() const override { return model_->minFrames(); }
   int maxFrames() const override { return model_->maxFrames(); }
   int iterations(QualityPreset quality) const override {
-    return settings(quality, 3.0).sampler.iterations;
+    return settings(quality, defaultGuidance()).sampler.iterations;
   }
+  double defaultGuidance() const override { return model_->defaultSettings().sampler.guidance; }
 
   std::vector<ServiceMotion> generate(const GenerateRequest& request, const ProgressFn& progress,
                                       const std::atomic<bool>* cancel,
@@ -50,8 +51,9 @@ class ModelService final : public MotionService {
                            QualityPreset quality) override {
     // The model's ranges are inclusive (core/clip_edit.h); the studio's end is exclusive.
     const FrameRange frames{mask.begin, mask.end - 1};
-    return toService(model_->edit(clip, species, frames, prompt, seed, settings(quality, 3.0)),
-                     seed);
+    return toService(
+        model_->edit(clip, species, frames, prompt, seed, settings(quality, defaultGuidance())),
+        seed);
   }
 
   ServiceMotion transition(const MotionClip& a, const std::string& species_a, const MotionClip& b,
@@ -59,7 +61,7 @@ class ModelService final : public MotionService {
                            const std::string& prompt, uint64_t seed,
                            QualityPreset quality) override {
     return toService(model_->transition(a, species_a, b, species_b, bridge_frames, prompt, seed,
-                                        settings(quality, 3.0)),
+                                        settings(quality, defaultGuidance())),
                      seed);
   }
 

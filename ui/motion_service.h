@@ -25,7 +25,7 @@ struct GenerateRequest {
   std::string species = "human_adult_man";
   int frames = 80;  // 0: the model's length estimator
   uint64_t seed = 1;
-  double guidance = 3.0;
+  double guidance = 3.0;  // the studio starts it at the bundle's own (defaultGuidance)
   QualityPreset quality = QualityPreset::kDraft;
   int variants = 1;  // seeds seed, seed+1, ...
 };
@@ -61,6 +61,9 @@ class MotionService {
   virtual int minFrames() const = 0;
   virtual int maxFrames() const = 0;
   virtual int iterations(QualityPreset quality) const = 0;
+  // The guidance weight the bundle's config ships with (chosen on the validation clips): the
+  // Prompt panel's starting value, and what regenerate and transition use.
+  virtual double defaultGuidance() const = 0;
 
   virtual std::vector<ServiceMotion> generate(const GenerateRequest& request,
                                               const ProgressFn& progress,

@@ -246,7 +246,7 @@ void StudioController::regenerateMask(const std::string& prompt, uint64_t seed,
       t.prompt = prompt;
       t.species = base.species;
       t.seed = seed;
-      t.guidance = base.guidance;
+      t.guidance = service_->defaultGuidance();  // what regenerate samples with
       t.steps = service_->iterations(quality);
       t.motion = std::make_shared<const MotionClip>(m.clip);
       addMotions("regenerate frames", {std::move(t)}, {plan}, epoch);
@@ -273,7 +273,7 @@ void StudioController::transition(int take_a, int take_b, int bridge_frames,
       t.prompt = prompt;
       t.species = ta.species;
       t.seed = seed;
-      t.guidance = ta.guidance;
+      t.guidance = service_->defaultGuidance();  // what transition samples with
       t.steps = service_->iterations(quality);
       t.motion = std::make_shared<const MotionClip>(m.clip);
       addMotions("transition", {std::move(t)}, {m.plan}, epoch);

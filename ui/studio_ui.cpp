@@ -22,8 +22,10 @@ StudioUi::StudioUi(StudioController& controller) : controller_(controller) {
   style_.ghosts_before = 0;
   style_.ghosts_after = 0;
   style_.ghost_step = 10;
-  if (const MotionService* s = controller_.service())
+  if (const MotionService* s = controller_.service()) {
     request_.frames = std::clamp(request_.frames, s->minFrames(), s->maxFrames());
+    request_.guidance = s->defaultGuidance();
+  }
 }
 
 StudioUi::~StudioUi() = default;

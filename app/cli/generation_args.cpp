@@ -33,7 +33,7 @@ const char kGenerationOptionsHelp[] =
     "  --steps N            flow-head ODE steps per token (default: the bundle's config)\n"
     "  --solver euler|heun  ODE solver (default: the bundle's config)\n"
     "  --guidance W         classifier-free guidance weight (default: the bundle's config)\n"
-    "  --temperature T      scale of the initial noise (default 1)\n"
+    "  --temperature T      scale of the initial noise (default: the bundle's config)\n"
     "  --no-cleanup         keep the raw generated feet (no foot-contact cleanup)\n"
     "  --threads N          LibTorch threads (default: all cores)\n"
     "  --fps N              export frame rate (default 30 for .glb/.bvh, 20 for .npy/.gif)\n";

@@ -59,6 +59,8 @@ TEST_CASE("model configs: bad files name the field and what was expected", "[con
              Catch::Contains("expected one of group_balanced, uniform"));
   CHECK_THAT(loadError("{\"name\": \"x\", \"sample\": {\"solver\": \"rk4\"}}"),
              Catch::Contains("expected one of euler, heun"));
+  CHECK_THAT(loadError("{\"name\": \"x\", \"sample\": {\"temperature\": -0.5}}"),
+             Catch::Contains("sample.temperature: expected a finite number >= 0"));
   CHECK_THAT(loadError("{\"name\": \"x\", \"train\": {\"ema_decay\": 1.5}}"),
              Catch::Contains("train.ema_decay"));
   CHECK_THAT(loadError("{\"name\": \"x\", \"train\": {\"window_frames\": 30}}"),

@@ -440,6 +440,9 @@ TEST_CASE("sampler: bad options and requests are refused, naming the field", "[s
   CHECK_THROWS_WITH(parseOdeSolver("rk4"), Catch::Contains("rk4"));
   CHECK(SamplerOptions::fromConfig(c.sample).solver == OdeSolver::kEuler);
   CHECK(SamplerOptions::fromConfig(builtinModelConfig("default").sample).iterations == 10);
+  ModelConfig cooled = c;  // the config's noise scale reaches the sampler
+  cooled.sample.temperature = 0.55;
+  CHECK(SamplerOptions::fromConfig(cooled.sample).temperature == 0.55);
 
   const Sampler s(gen, options(1));
   const TextFeatures text = randomText(2, 4, 24, 9);

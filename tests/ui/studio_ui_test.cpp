@@ -26,6 +26,9 @@ TEST_CASE("typing a prompt and pressing Ctrl+Enter creates a take", "[studio][ui
   StudioController controller(test::openShippedModel(), dir / "p.json");
   HeadlessStudio studio(controller, 1280, 800);
   studio.ui().request().frames = 40;
+  // The Prompt panel starts at the bundle's guidance, not a constant of the studio's.
+  const double bundle_guidance = controller.service()->defaultGuidance();
+  CHECK(studio.ui().request().guidance == bundle_guidance);
   studio.frames(2);
   studio.click(kPromptX, kPromptY);
   studio.type("a person walks forward");
@@ -47,6 +50,7 @@ TEST_CASE("typing a prompt and pressing Ctrl+Enter creates a take", "[studio][ui
   CHECK(take.prompt == "a person walks forward");
   CHECK(take.origin == TakeOrigin::kGenerated);
   CHECK(take.frames() == 40);
+  CHECK(take.guidance == bundle_guidance);
   CHECK(controller.project().selected_take == take.id);
   CHECK(studio.ui().shownTake() == take.id);
   // Every generation is autosaved.
