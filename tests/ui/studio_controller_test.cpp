@@ -34,8 +34,12 @@ TEST_CASE("generation, regeneration of a mask and a transition each add a take",
           "[studio][controller]") {
   const auto dir = test::freshTempPath("studio_controller_jobs");
   fs::create_directories(dir);
-  StudioController c(test::openShippedModel(), dir / "p.json");
-  c.generate(quickRequest("a tiger walks forward", "tiger", 2));
+  // The bundle's guidance (2.5) differs from the one asked for (4): a take records what sampled
+  // it, the request's for a generation, the bundle's for an edit and a transition.
+  StudioController c(test::openShippedModelWithGuidance(dir / "model", 2.5), dir / "p.json");
+  GenerateRequest request = quickRequest("a tiger walks forward", "tiger", 2);
+  request.guidance = 4.0;
+  c.generate(request);
   // The live preview shows the iterations as they fill in, then goes when the takes arrive.
   int last_iteration = 0;
   while (c.busy()) {
@@ -55,6 +59,7 @@ TEST_CASE("generation, regeneration of a mask and a transition each add a take",
   CHECK(c.project().takes[0].seed + 1 == c.project().takes[1].seed);
   CHECK(c.project().takes[0].track != c.project().takes[1].track);
   CHECK(c.planOf(c.project().takes[0]) == BodyPlan::kQuadruped);
+  CHECK(c.project().takes[0].guidance == 4.0);
 
   // Regenerate frames 12..27 of take 1: a new edited take, the other frames kept bit for bit.
   c.selectTake(1);
@@ -66,6 +71,7 @@ TEST_CASE("generation, regeneration of a mask and a transition each add a take",
   const Take& source = c.project().takes[0];
   CHECK(edited.origin == TakeOrigin::kEdited);
   CHECK(edited.sources == std::vector<int>{1});
+  CHECK(edited.guidance == 2.5);
   REQUIRE(edited.frames() == source.frames());
   for (int t : {0, 5, 11, 28, 39})
     for (int j = 0; j < kNumJoints; ++j)
@@ -80,6 +86,7 @@ TEST_CASE("generation, regeneration of a mask and a transition each add a take",
   c.waitForJobs();
   REQUIRE(c.project().takes.size() == 4);
   CHECK(c.project().takes[3].origin == TakeOrigin::kTransition);
+  CHECK(c.project().takes[3].guidance == 2.5);
   CHECK(c.project().takes[3].frames() > 60);
 
   // Undo removes the transition, redo brings it back.

@@ -8,7 +8,9 @@
 #include <thread>
 
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
+#include "core/atomic_file.h"
 #include "core/project_file.h"
 #include "core/species_table.h"
 #include "test_paths.h"
@@ -24,6 +26,21 @@ inline std::filesystem::path shippedModel() {
 
 inline std::unique_ptr<ui::MotionService> openShippedModel() {
   return ui::MotionService::open(shippedModel(), 1);
+}
+
+// The shipped model with another sampler guidance in its config: `dir` gets links to the
+// shipped weights and a manifest whose config.sample.guidance is `guidance`. For the tests that
+// check the studio follows the bundle's settings rather than a constant of its own.
+inline std::unique_ptr<ui::MotionService> openShippedModelWithGuidance(
+    const std::filesystem::path& dir, double guidance) {
+  std::filesystem::create_directories(dir);
+  for (const auto& e : std::filesystem::directory_iterator(shippedModel()))
+    if (e.path().filename() != "manifest.json")
+      std::filesystem::create_symlink(e.path(), dir / e.path().filename());
+  nlohmann::json manifest = nlohmann::json::parse(readFile(shippedModel() / "manifest.json"));
+  manifest["config"]["sample"]["guidance"] = guidance;
+  writeFileAtomically(dir / "manifest.json", manifest.dump(1));
+  return ui::MotionService::open(dir, 1);
 }
 
 // A take of the tiger's rest pose gliding forward, `frames` long.

@@ -23,11 +23,14 @@ constexpr float kPromptX = 170, kPromptY = 50;
 TEST_CASE("typing a prompt and pressing Ctrl+Enter creates a take", "[studio][ui]") {
   const auto dir = test::freshTempPath("studio_ui_generate");
   std::filesystem::create_directories(dir);
-  StudioController controller(test::openShippedModel(), dir / "p.json");
+  // A bundle whose guidance is not the studio's former constant 3: the Prompt panel starts at
+  // the bundle's value, and the take records it.
+  const double bundle_guidance = 2.5;
+  StudioController controller(test::openShippedModelWithGuidance(dir / "model", bundle_guidance),
+                              dir / "p.json");
+  REQUIRE(controller.service()->defaultGuidance() == bundle_guidance);
   HeadlessStudio studio(controller, 1280, 800);
   studio.ui().request().frames = 40;
-  // The Prompt panel starts at the bundle's guidance, not a constant of the studio's.
-  const double bundle_guidance = controller.service()->defaultGuidance();
   CHECK(studio.ui().request().guidance == bundle_guidance);
   studio.frames(2);
   studio.click(kPromptX, kPromptY);
