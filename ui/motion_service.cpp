@@ -18,7 +18,7 @@ class ModelService final : public MotionService {
   int minFrames() const override { return model_->minFrames(); }
   int maxFrames() const override { return model_->maxFrames(); }
   int iterations(QualityPreset quality) const override {
-    return settings(quality, defaultGuidance()).sampler.iterations;
+    return settings(quality).sampler.iterations;
   }
   double defaultGuidance() const override { return model_->defaultSettings().sampler.guidance; }
 
@@ -34,8 +34,10 @@ class ModelService final : public MotionService {
       r.seed = request.seed + static_cast<uint64_t>(k);
       requests.push_back(r);
     }
+    GenerationSettings s = settings(request.quality);
+    s.sampler.guidance = request.guidance;  // the Prompt panel's; edits keep the bundle's
     const std::vector<GeneratedMotion> motions = model_->generate(
-        requests, settings(request.quality, request.guidance),
+        requests, s,
         [&](int i, int n) {
           if (progress) progress(i, n);
         },
@@ -51,9 +53,7 @@ class ModelService final : public MotionService {
                            QualityPreset quality) override {
     // The model's ranges are inclusive (core/clip_edit.h); the studio's end is exclusive.
     const FrameRange frames{mask.begin, mask.end - 1};
-    return toService(
-        model_->edit(clip, species, frames, prompt, seed, settings(quality, defaultGuidance())),
-        seed);
+    return toService(model_->edit(clip, species, frames, prompt, seed, settings(quality)), seed);
   }
 
   ServiceMotion transition(const MotionClip& a, const std::string& species_a, const MotionClip& b,
@@ -61,7 +61,7 @@ class ModelService final : public MotionService {
                            const std::string& prompt, uint64_t seed,
                            QualityPreset quality) override {
     return toService(model_->transition(a, species_a, b, species_b, bridge_frames, prompt, seed,
-                                        settings(quality, defaultGuidance())),
+                                        settings(quality)),
                      seed);
   }
 
@@ -77,11 +77,10 @@ class ModelService final : public MotionService {
   }
 
  private:
-  // Final: the bundle's own sampler settings. Draft: half the iterations and ODE steps (at
-  // least 4 and 2), about 4x faster, for trying prompts.
-  GenerationSettings settings(QualityPreset quality, double guidance) const {
+  // Final: the bundle's own sampler settings (its guidance included). Draft: half the
+  // iterations and ODE steps (at least 4 and 2), about 4x faster, for trying prompts.
+  GenerationSettings settings(QualityPreset quality) const {
     GenerationSettings s = model_->defaultSettings();
-    s.sampler.guidance = guidance;
     if (quality == QualityPreset::kDraft) {
       s.sampler.iterations = std::max(4, s.sampler.iterations / 2);
       s.sampler.ode_steps = std::max(2, s.sampler.ode_steps / 2);
