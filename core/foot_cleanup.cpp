@@ -12,6 +12,8 @@ namespace xmogen {
 
 namespace {
 
+constexpr double kGravityMps2 = 9.81;
+
 // One leg: the two-bone chain root -> mid -> end and the contact joint held on the ground: the
 // chain's end (a fore paw) or the joint below it that moves rigidly with it (the human toe below
 // the ankle, the hind paw below the hock). A human foot is held by its toe: through heel-off the
@@ -158,16 +160,32 @@ std::vector<Vec3> contactCorrections(const MotionClip& clip, int joint,
   return c;
 }
 
+// How high a swing clears the floor mid-step (m) in the gait that the body's speed implies, as
+// the zoo's gaits lift (core/zoo_quadruped_gait.cpp, core/zoo_biped_locomotion.cpp): a trot 12%
+// of the hip height, a gallop 18%, a human run 20%. Walks (Froude number below the walk -> trot
+// or walk -> run transition, gait_facts.md §1) return 0 and keep the cleanup's own swing_lift.
+double runningSwingLift(BodyPlan plan, double speed_mps, double hip_height_m) {
+  const double h = std::max(hip_height_m, 1e-3);
+  const double froude = speed_mps * speed_mps / (kGravityMps2 * h);
+  if (plan == BodyPlan::kBiped) return froude < 0.5 ? 0.0 : 0.2 * h;
+  if (froude < 0.35) return 0.0;
+  return (froude < 2.5 ? 0.12 : 0.18) * h;
+}
+
 // The lowest the contact joint may be at every frame: its floor, and between two contacts an arc
 // that clears the floor. A generated swing is blurred toward the ground (the model averages over
 // the phase of a few-frame swing), so a foot can glide between two footfalls at walking speed a
 // centimetre above the floor: that is a dragging foot, however well the footfalls are planted.
 // The arc rises and falls steeply (sqrt of a sine), as the zoo's swings and real ones do, to
-// `lift` x pelvis height for a step of at least `full_step` x pelvis height, less for a shorter
-// shuffle. It is only a floor: a foot the model lifts higher keeps its own path.
-std::vector<double> lowestHeights(const MotionClip& clip, int joint,
+// `swing_lift` x pelvis height, or the gait's own clearance at a trot, gallop or run
+// (runningSwingLift, from the body's mean speed over the swing), for a step of at least
+// `full_step` x pelvis height, less for a shorter shuffle. It is only a floor: a foot the model
+// lifts higher keeps its own path.
+std::vector<double> lowestHeights(const MotionClip& clip, BodyPlan plan, int joint,
                                   const std::vector<Segment>& segments, double floor_y,
-                                  double scale, const FootCleanupOptions& o) {
+                                  double scale, double hip_height,
+                                  const std::vector<double>& ground_speed,
+                                  const FootCleanupOptions& o) {
   std::vector<double> low(clip.frames, floor_y);
   // The swings: between two contacts, and from the first frame / to the last one when the foot
   // stands on the floor there but not long enough to count as a contact (a clip cut mid-stride).
@@ -188,12 +206,52 @@ std::vector<double> lowestHeights(const MotionClip& clip, int joint,
     swings.push_back({segments.back().last, end, segments.back().lock, clip.joint(end, joint)});
   for (const Swing& w : swings) {
     const double step = horizontalDistance(w.start, w.end);
-    const double lift = o.swing_lift * scale * std::min(1.0, step / (o.full_step * scale));
+    // Faster gaits swing higher (the gait's clearance for the body's speed over the swing).
+    double v = 0;
+    for (int t = w.from; t <= w.to; ++t) v += ground_speed[t];
+    v /= w.to - w.from + 1;
+    const double full = std::max(o.swing_lift * scale, runningSwingLift(plan, v, hip_height));
+    const double lift = full * std::min(1.0, step / (o.full_step * scale));
     const int span = w.to - w.from;
     for (int t = w.from + 1; t < w.to; ++t)
       low[t] = floor_y + lift * std::sqrt(std::sin(kPi * double(t - w.from) / span));
   }
   return low;
+}
+
+// A contact over which the generated foot travels farther than the lock may move it (twice
+// `max_shift`) cannot be held whole: at a fast gallop the model's stance foot moves at half the
+// body's speed or more. It is cut down to the frames around its slowest one where the foot stays
+// within `max_shift` of its place there (at least 2, one still frame pair), locked at that place;
+// the frames cut off join the swings on either side and are lifted with them. Real stances at
+// such speeds last 2-3 frames at 20 fps.
+void trimUnholdable(const MotionClip& clip, int joint, double max_shift,
+                    std::vector<Segment>& segments) {
+  const std::vector<double> speed = horizontalSpeeds(clip, joint, 1);
+  for (Segment& s : segments) {
+    if (horizontalDistance(clip.joint(s.first, joint), clip.joint(s.last, joint)) <=
+        2.0 * max_shift)
+      continue;
+    int slowest = s.first;
+    for (int t = s.first; t <= s.last; ++t)
+      if (speed[t] < speed[slowest]) slowest = t;
+    const Vec3 place = clip.joint(slowest, joint);
+    auto holds = [&](int t) {
+      return horizontalDistance(clip.joint(t, joint), place) <= max_shift;
+    };
+    int a = slowest, b = slowest;
+    while (a > s.first && holds(a - 1)) --a;
+    while (b < s.last && holds(b + 1)) ++b;
+    if (a == b) {
+      if (b < s.last)
+        ++b;
+      else
+        --a;
+    }
+    s.first = a;
+    s.last = b;
+    s.lock = Vec3{place.x, 0, place.z};
+  }
 }
 
 }  // namespace
@@ -211,17 +269,22 @@ MotionClip cleanFootContacts(const MotionClip& clip, BodyPlan plan, const FootCl
   const auto rest = restPose(plan, meanBoneLengths(clip));
   const double scale = std::max(rest[kPelvis].y, 1e-3);
   const std::vector<double> body_speed = horizontalSpeeds(clip, kPelvis, 2);
-  for (const Leg& leg : legsOf(plan)) {
+  // Smoother, for the gait a swing belongs to.
+  const std::vector<double> ground_speed = horizontalSpeeds(clip, kPelvis, 3);
+  const std::vector<Leg> legs = legsOf(plan);
+  const double hip_height = rest[legs.front().root].y;
+  for (const Leg& leg : legs) {
     const double floor_y = rest[leg.contact].y;
-    const std::vector<Segment> segments =
-        contactSegments(clip, leg.contact, floor_y, scale, body_speed, o);
-    rep.contacts += static_cast<int>(segments.size());
     const double leg_length =
         (rest[leg.mid] - rest[leg.root]).norm() + (rest[leg.end] - rest[leg.mid]).norm();
+    std::vector<Segment> segments =
+        contactSegments(clip, leg.contact, floor_y, scale, body_speed, o);
+    trimUnholdable(clip, leg.contact, o.max_shift * leg_length, segments);
+    rep.contacts += static_cast<int>(segments.size());
     const std::vector<Vec3> moves =
         contactCorrections(clip, leg.contact, segments, o.blend_frames, o.max_shift * leg_length);
-    const std::vector<double> lowest =
-        lowestHeights(clip, leg.contact, segments, floor_y, scale, o);
+    const std::vector<double> lowest = lowestHeights(clip, plan, leg.contact, segments, floor_y,
+                                                     scale, hip_height, ground_speed, o);
     for (int t = 0; t < clip.frames; ++t) {
       const Vec3 root = clip.joint(t, leg.root), mid = clip.joint(t, leg.mid),
                  end = clip.joint(t, leg.end), contact = clip.joint(t, leg.contact);

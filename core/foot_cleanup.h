@@ -9,7 +9,12 @@
 // or takes swings for stances. A foot is planted while it is near the floor and slower than both
 // an absolute floor speed and a share of the body's own speed; thresholds scale with the pelvis
 // height, like the skating metric's (core/motion_metrics.h), so a cat and an elephant are judged
-// alike. Between two footfalls the foot clears the floor (see lowestHeights in the .cpp).
+// alike. Between two footfalls the foot clears the floor (see lowestHeights in the .cpp), higher
+// in a trot or gallop, as the zoo's gaits lift.
+//
+// At a gallop a generated stance foot moves at half the body's speed or more, so a contact can
+// span more ground than any lock can hold. Such a contact is cut down to the frames around its
+// slowest one that the leg can hold, and the rest of it swings (trimUnholdable in the .cpp).
 #pragma once
 
 #include "core/motion_clip.h"
@@ -24,7 +29,7 @@ struct FootCleanupOptions {
   double still_speed = 0.35;       // slower than this is planted (x pelvis height per second)...
   double body_speed_share = 0.8;   // ...or slower than this share of the body's own speed;
   double swing_speed_share = 1.6;  // a swing starts above this share of it (and twice still_speed)
-  int min_contact_frames = 3;      // shorter touches are left alone
+  int min_contact_frames = 2;      // shorter touches are left alone (a gallop stands 2 frames)
   int max_gap_frames = 2;          // a contact broken for at most this many frames...
   double same_place = 0.05;        // ...with the foot back within this (x pelvis height) is one
   int blend_frames = 3;            // frames over which the first / last lock fades in / out

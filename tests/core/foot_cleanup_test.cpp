@@ -73,6 +73,50 @@ MotionClip draggingWalk(const Species& s) {
   return c;
 }
 
+MotionClip zooGait(const Species& s, ActionKind kind, double speed_mps) {
+  ActionSpec gait;
+  gait.kind = kind;
+  gait.duration_s = 4;
+  gait.speed_mps = speed_mps;
+  Rng rng(5);
+  return synthesizeMotion(s, {gait}, rng);
+}
+
+// A zoo gait whose foot contact joints are each averaged over +-`radius` frames (two-bone IK puts
+// them there, so bones keep their lengths): what a generated fast gait looks like. The model
+// blurs over the phase of a stance of 2-4 frames, so the stance foot slides on at a good share
+// of the body's speed and the swing is flattened toward the floor.
+MotionClip blurredFeet(const Species& s, const MotionClip& clip, int radius) {
+  MotionClip c = clip;
+  struct Chain {
+    int root, mid, end, contact;
+  };
+  std::vector<Chain> chains{{kLeftHip, kLeftKnee, kLeftAnkle, kLeftFoot},
+                            {kRightHip, kRightKnee, kRightAnkle, kRightFoot}};
+  if (s.plan == BodyPlan::kQuadruped) {
+    chains.push_back({kLeftShoulder, kLeftElbow, kLeftWrist, kLeftWrist});
+    chains.push_back({kRightShoulder, kRightElbow, kRightWrist, kRightWrist});
+  }
+  for (const Chain& k : chains)
+    for (int t = 0; t < clip.frames; ++t) {
+      Vec3 mean{};
+      int n = 0;
+      for (int u = std::max(0, t - radius); u <= std::min(clip.frames - 1, t + radius); ++u, ++n)
+        mean = mean + clip.joint(u, k.contact);
+      const Vec3 move = mean * (1.0 / n) - clip.joint(t, k.contact);
+      const Vec3 root = c.joint(t, k.root), mid = c.joint(t, k.mid), end = c.joint(t, k.end);
+      const Vec3 axis = (end - root).normalized();
+      const Vec3 pole = (mid - root) - axis * dot(mid - root, axis);
+      const TwoBoneResult r =
+          solveTwoBone(root, (mid - root).norm(), (end - mid).norm(), end + move, pole);
+      const Vec3 shift = r.end - end;
+      c.setJoint(t, k.mid, r.mid);
+      c.setJoint(t, k.end, r.end);
+      if (k.contact != k.end) c.setJoint(t, k.contact, c.joint(t, k.contact) + shift);
+    }
+  return c;
+}
+
 // The evaluation's skating of a zoo walk, of `spoiled` (that walk made worse) and of the cleanup
 // of `spoiled`.
 struct Cleaned {
@@ -155,6 +199,33 @@ TEST_CASE("foot cleanup lifts dragging swings off the floor", "[cleanup]") {
     // metric's resolution for a foot that lands (one frame pair at the end of a swing).
     CHECK(c.after.mean_contact_speed_mps < 1.5 * c.zoo.mean_contact_speed_mps + 0.1);
     CHECK(maxRootShift(c.clip, dragging) == 0);
+    CHECK(measureMotionQuality(c.clip, footJoints(s.plan)).max_bone_std_m < 1e-4);
+  }
+}
+
+TEST_CASE("foot cleanup holds the short stances of a blurred fast gait", "[cleanup]") {
+  // At a gallop the blurred stance foot moves at over half the body's speed: a contact the lock
+  // cannot hold whole is cut to what the leg can hold, and the rest swings at the gait's height.
+  struct Case {
+    const char* id;
+    ActionKind kind;
+  };
+  for (const Case& k :
+       {Case{"horse", ActionKind::kGallop}, Case{"dog_labrador", ActionKind::kTrot},
+        Case{"tiger", ActionKind::kTrot}, Case{"human_adult_man", ActionKind::kRun}}) {
+    const Species& s = builtinSpecies().at(k.id);
+    const double speed =
+        k.kind == ActionKind::kGallop ? 0.5 * s.gait.top_speed_mps : s.gait.trot_speed_mps;
+    const MotionClip fast = zooGait(s, k.kind, speed);
+    const MotionClip blurred = blurredFeet(s, fast, 2);
+    const Cleaned c = cleanAndMeasure(s, fast, blurred);
+    INFO(k.id << " at " << speed << " m/s: contacts " << c.report.contacts << ", skating "
+              << c.zoo.mean_contact_speed_mps << " (zoo) / " << c.before.mean_contact_speed_mps
+              << " (blurred) -> " << c.after.mean_contact_speed_mps << " m/s, unreachable "
+              << c.report.unreachable_frames);
+    CHECK(c.before.mean_contact_speed_mps > 0.15);
+    CHECK(c.after.mean_contact_speed_mps < 0.25 * c.before.mean_contact_speed_mps);
+    CHECK(maxRootShift(c.clip, blurred) == 0);
     CHECK(measureMotionQuality(c.clip, footJoints(s.plan)).max_bone_std_m < 1e-4);
   }
 }
