@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "core/ik.h"
@@ -13,6 +14,8 @@ namespace xmogen {
 namespace {
 
 constexpr double kGravityMps2 = 9.81;
+// groundClip puts this quantile of the frames' lowest foot heights on the floor (see the header).
+constexpr double kGroundQuantile = 0.3;
 
 // One leg: the two-bone chain root -> mid -> end and the contact joint held on the ground: the
 // chain's end (a fore paw) or the joint below it that moves rigidly with it (the human toe below
@@ -256,14 +259,35 @@ void trimUnholdable(const MotionClip& clip, int joint, double max_shift,
 
 }  // namespace
 
-MotionClip cleanFootContacts(const MotionClip& clip, BodyPlan plan, const FootCleanupOptions& o,
-                             FootCleanupReport* report) {
-  MotionClip out = clip;
-  FootCleanupReport rep;
-  if (clip.frames < 2) {
-    if (report) *report = rep;
-    return out;
+MotionClip groundClip(const MotionClip& clip, BodyPlan plan, double* shift_m) {
+  if (shift_m) *shift_m = 0;
+  if (clip.frames < 1) return clip;
+  const auto rest = restPose(plan, meanBoneLengths(clip));
+  std::vector<double> lowest(clip.frames);
+  for (int t = 0; t < clip.frames; ++t) {
+    lowest[t] = std::numeric_limits<double>::infinity();
+    for (int j : footJoints(plan)) lowest[t] = std::min(lowest[t], clip.joint(t, j).y - rest[j].y);
   }
+  const int k = static_cast<int>(kGroundQuantile * (clip.frames - 1));
+  std::nth_element(lowest.begin(), lowest.begin() + k, lowest.end());
+  const double shift = -lowest[k];
+  MotionClip out = clip;
+  if (shift == 0 || !std::isfinite(shift)) return out;
+  for (int t = 0; t < clip.frames; ++t)
+    for (int j = 0; j < kNumJoints; ++j) out.setJoint(t, j, clip.joint(t, j) + Vec3{0, shift, 0});
+  if (shift_m) *shift_m = shift;
+  return out;
+}
+
+MotionClip cleanFootContacts(const MotionClip& input, BodyPlan plan, const FootCleanupOptions& o,
+                             FootCleanupReport* report) {
+  FootCleanupReport rep;
+  if (input.frames < 2) {
+    if (report) *report = rep;
+    return input;
+  }
+  const MotionClip clip = o.ground ? groundClip(input, plan, &rep.ground_shift_m) : input;
+  MotionClip out = clip;
   // The clip's own body sets the scale and each contact joint's floor (its standing height: 0 for
   // a paw or toe, the ankle's height for a human ankle).
   const auto rest = restPose(plan, meanBoneLengths(clip));

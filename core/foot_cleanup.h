@@ -1,7 +1,8 @@
 // Foot planting for generated motion (DESIGN §4 Inference; on by default in the CLI): find where
 // each foot stands, hold it still on the floor there with two-bone IK on its leg, and carry the
-// correction smoothly through the swing to the next footfall, so nothing pops. The root and
-// everything above the legs stay untouched; bone lengths are kept exactly.
+// correction smoothly through the swing to the next footfall, so nothing pops. Apart from the
+// grounding below (one vertical shift of the whole clip), the root and everything above the legs
+// stay untouched; bone lengths are kept exactly.
 //
 // Why the detector is relative: a generated stance foot is never still. Its decoded position
 // jitters by a centimetre or two per frame (0.3-1.5 m/s at 20 fps) while a swinging foot moves
@@ -15,6 +16,10 @@
 // At a gallop a generated stance foot moves at half the body's speed or more, so a contact can
 // span more ground than any lock can hold. Such a contact is cut down to the frames around its
 // slowest one that the leg can hold, and the rest of it swings (trimUnholdable in the .cpp).
+//
+// First the clip is put on the floor (groundClip): a generated body often stands a centimetre or
+// two too low or high as a whole. Lifting only its feet would bend its knees into a crouch, which
+// the evaluator reads as another pose; moving the whole body keeps every pose as generated.
 #pragma once
 
 #include "core/motion_clip.h"
@@ -23,6 +28,9 @@
 namespace xmogen {
 
 struct FootCleanupOptions {
+  // Shift the clip vertically onto the floor first (groundClip). Off for a clip that is pasted
+  // into frames it must join without a step (edit, transition).
+  bool ground = true;
   // Lengths and speeds are for a body whose pelvis stands 1 m high; they scale with the clip's
   // own pelvis height (restPose of its mean bones).
   double contact_height = 0.05;    // above the joint's standing height, x pelvis height
@@ -41,9 +49,17 @@ struct FootCleanupOptions {
 struct FootCleanupReport {
   int contacts = 0;             // planted segments locked
   double max_foot_shift_m = 0;  // largest distance a foot joint was moved
-  double max_root_shift_m = 0;  // always 0: the root is never moved
+  double max_root_shift_m = 0;  // always 0: the root is never moved but for the grounding:
+  double ground_shift_m = 0;    // the whole clip moved up by this (down if < 0) onto the floor
   int unreachable_frames = 0;   // frames where a leg could not reach its target (kept short)
 };
+
+// The clip moved vertically, as a whole, so that its lowest foot joint (against that joint's
+// standing height in restPose of its mean bones) is at or below the floor in 30% of its frames.
+// Some foot is down in more frames than that in nearly every motion, a gallop with its suspension
+// or a few jumps included, so that frame's lowest foot is a standing one; the airborne frames and
+// a dip through the floor in a few frames do not move the clip. `shift_m` gets the move (up > 0).
+MotionClip groundClip(const MotionClip& clip, BodyPlan plan, double* shift_m = nullptr);
 
 MotionClip cleanFootContacts(const MotionClip& clip, BodyPlan plan,
                              const FootCleanupOptions& options = {},

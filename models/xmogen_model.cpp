@@ -35,6 +35,14 @@ struct XMoGenModel::State {
 
 namespace {
 
+// The foot cleanup for frames pasted between frames the user already has (an edit's mask, a
+// transition's bridge): not grounded, since one vertical shift of the whole clip would open a
+// step at the paste's edges.
+FootCleanupOptions inPlaceCleanup(FootCleanupOptions options) {
+  options.ground = false;
+  return options;
+}
+
 // Which `xmogen train` stage writes each part the model needs.
 const std::vector<std::pair<std::string, std::string>> kParts{
     {"textenc", "textenc"}, {"cgae", "cgae"}, {"ae", "ae"}, {"gen", "gen"}, {"length", "gen"}};
@@ -258,7 +266,8 @@ GeneratedMotion XMoGenModel::edit(const MotionClip& clip, const std::string& spe
   MotionClip generated = clip;
   for (int t = 0; t < decoded.frames; ++t) generated.setFrame(t + 1, decoded.frame(t));
   if (settings.foot_cleanup)
-    generated = cleanFootContacts(generated, out.plan, settings.cleanup, &out.cleanup);
+    generated =
+        cleanFootContacts(generated, out.plan, inPlaceCleanup(settings.cleanup), &out.cleanup);
   out.clip = pasteIntoMask(clip, generated, m);
   return out;
 }
@@ -322,7 +331,8 @@ GeneratedMotion XMoGenModel::transition(const MotionClip& a, const std::string& 
   for (int t = fa + fk + 1; t < generated.frames; ++t) lengths[static_cast<size_t>(t)] = bones_b;
   generated = withBoneLengths(generated, lengths);
   if (settings.foot_cleanup)
-    generated = cleanFootContacts(generated, out.plan, settings.cleanup, &out.cleanup);
+    generated =
+        cleanFootContacts(generated, out.plan, inPlaceCleanup(settings.cleanup), &out.cleanup);
 
   // B continues where the model put it: its frame 1 on the generated frame after the bridge.
   const MotionClip b_part = alignedTo(clipFrames(b, {1, fb}), 0, generated, fa + fk + 1);

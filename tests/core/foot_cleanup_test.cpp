@@ -125,9 +125,10 @@ struct Cleaned {
   FootSkating zoo, before, after;
 };
 
-Cleaned cleanAndMeasure(const Species& s, const MotionClip& walk, const MotionClip& spoiled) {
+Cleaned cleanAndMeasure(const Species& s, const MotionClip& walk, const MotionClip& spoiled,
+                        const FootCleanupOptions& options = {}) {
   Cleaned c;
-  c.clip = cleanFootContacts(spoiled, s.plan, {}, &c.report);
+  c.clip = cleanFootContacts(spoiled, s.plan, options, &c.report);
   c.zoo = footSkating(walk, s.plan);
   c.before = footSkating(spoiled, s.plan);
   c.after = footSkating(c.clip, s.plan);
@@ -156,13 +157,15 @@ TEST_CASE("foot cleanup lowers skating without moving the root or changing bones
             << before.skating_share << " -> " << after.skating_share);
     CHECK(rep.contacts >= 4);
     CHECK(after.mean_contact_slide_m < 0.5 * before.mean_contact_slide_m);
-    CHECK(maxRootShift(clean, skating) == 0);
+    // The root moves only by the grounding's one vertical shift.
+    const MotionClip grounded = groundClip(skating, s.plan);
+    CHECK(maxRootShift(clean, grounded) == 0);
     CHECK(after.max_bone_std_m < 1e-4);
     CHECK(after.max_penetration_m < 0.01);
     // Only legs move.
     for (int t = 0; t < clean.frames; ++t)
       for (int j : {kHead, kLeftCollar, kSpine3, kTail3})
-        CHECK((clean.joint(t, j) - skating.joint(t, j)).norm() == 0);
+        CHECK((clean.joint(t, j) - grounded.joint(t, j)).norm() == 0);
   }
 }
 
@@ -179,7 +182,7 @@ TEST_CASE("foot cleanup plants jittering feet: the evaluation's skating falls", 
             << c.after.skating_share << ", max foot shift " << c.report.max_foot_shift_m);
     CHECK(c.before.mean_contact_speed_mps > 0.1);
     CHECK(c.after.mean_contact_speed_mps < 0.35 * c.before.mean_contact_speed_mps);
-    CHECK(maxRootShift(c.clip, noisy) == 0);
+    CHECK(maxRootShift(c.clip, groundClip(noisy, s.plan)) == 0);
     CHECK(measureMotionQuality(c.clip, footJoints(s.plan)).max_bone_std_m < 1e-4);
     // Feet are put on the floor, never under it.
     CHECK(floorPenetration(c.clip) <= floorPenetration(noisy) + 1e-9);
@@ -198,7 +201,7 @@ TEST_CASE("foot cleanup lifts dragging swings off the floor", "[cleanup]") {
     // Within the 1.5 x of the zoo's own walk the evaluation asks of generated motion, plus the
     // metric's resolution for a foot that lands (one frame pair at the end of a swing).
     CHECK(c.after.mean_contact_speed_mps < 1.5 * c.zoo.mean_contact_speed_mps + 0.1);
-    CHECK(maxRootShift(c.clip, dragging) == 0);
+    CHECK(maxRootShift(c.clip, groundClip(dragging, s.plan)) == 0);
     CHECK(measureMotionQuality(c.clip, footJoints(s.plan)).max_bone_std_m < 1e-4);
   }
 }
@@ -218,7 +221,13 @@ TEST_CASE("foot cleanup holds the short stances of a blurred fast gait", "[clean
         k.kind == ActionKind::kGallop ? 0.5 * s.gait.top_speed_mps : s.gait.trot_speed_mps;
     const MotionClip fast = zooGait(s, k.kind, speed);
     const MotionClip blurred = blurredFeet(s, fast, 2);
-    const Cleaned c = cleanAndMeasure(s, fast, blurred);
+    // Grounding off: this blur lifts every one of a gallop's 2-frame stances off the floor, so
+    // the grounding would lower the whole body by what is the blur's error, not the body's (with
+    // it, the horse reads 1.10 m/s). Generated gallops are not blurred this far: on the zoo's val
+    // captions the grounding lowers their skating (docs/RESULTS.md, "Foot skating" 7).
+    FootCleanupOptions trim_only;
+    trim_only.ground = false;
+    const Cleaned c = cleanAndMeasure(s, fast, blurred, trim_only);
     INFO(k.id << " at " << speed << " m/s: contacts " << c.report.contacts << ", skating "
               << c.zoo.mean_contact_speed_mps << " (zoo) / " << c.before.mean_contact_speed_mps
               << " (blurred) -> " << c.after.mean_contact_speed_mps << " m/s, unreachable "
@@ -253,6 +262,37 @@ TEST_CASE("foot cleanup leaves clean motion almost unchanged", "[cleanup]") {
     CHECK(sideways < 0.03);
     CHECK(lowered < 0.005);
     CHECK(raised < 0.08 * restPose(s.plan, s.bones)[kPelvis].y);
+  }
+}
+
+TEST_CASE("grounding moves a sunk or floating clip onto the floor without bending a leg",
+          "[cleanup]") {
+  for (const char* id : {"human_adult_woman", "horse"}) {
+    const Species& s = builtinSpecies().at(id);
+    const MotionClip walk = zooWalk(s);
+    double zoo_shift = 0;
+    groundClip(walk, s.plan, &zoo_shift);
+    for (double offset : {-0.04, 0.03}) {
+      MotionClip moved = walk;
+      for (int t = 0; t < walk.frames; ++t)
+        for (int j = 0; j < kNumJoints; ++j)
+          moved.setJoint(t, j, walk.joint(t, j) + Vec3{0, offset, 0});
+      FootCleanupReport rep;
+      const MotionClip out = cleanFootContacts(moved, s.plan, {}, &rep);
+      INFO(id << " moved by " << offset << " m: grounding " << rep.ground_shift_m
+              << " m (the zoo's own clip " << zoo_shift << ")");
+      // Back where the zoo put it, to the zoo's own grounding (float32 joints: 1e-6 m).
+      CHECK(std::abs(rep.ground_shift_m + offset - zoo_shift) < 1e-6);
+      // The pose above the legs is the moved clip's, only shifted: the legs were not bent to
+      // reach the floor.
+      for (int t = 0; t < walk.frames; ++t)
+        CHECK(std::abs(out.joint(t, kPelvis).y - walk.joint(t, kPelvis).y - zoo_shift) < 1e-6);
+      CHECK(floorPenetration(out) < 0.005);
+      // Off (edit, transition), the root stays where it was.
+      FootCleanupOptions in_place;
+      in_place.ground = false;
+      CHECK(maxRootShift(cleanFootContacts(moved, s.plan, in_place), moved) == 0);
+    }
   }
 }
 

@@ -239,6 +239,8 @@ TEST_CASE("model: edit regenerates the mask only; frames outside it are bit-iden
   const GeneratedMotion edited =
       model.edit(source, species, mask, "it jumps in place", 5, model.defaultSettings());
   REQUIRE(edited.clip.frames == source.frames);
+  // The regenerated frames are not grounded: a vertical shift would open a step at the edges.
+  CHECK(edited.cleanup.ground_shift_m == 0);
   const size_t per_frame = kNumJoints * 3;
   for (int t = 0; t < source.frames; ++t) {
     const bool inside = t >= mask.first && t <= mask.last;
