@@ -45,31 +45,43 @@ MotionClip jitteringWalk(const Species& s, double jitter) {
   return c;
 }
 
-// A quadruped zoo walk whose paws are pulled down onto the floor in every frame (two-bone IK, so
-// bones keep their lengths): the swings now drag along the ground, as a blurred generated swing
-// does.
+// A leg as the tests spoil it: the two-bone chain and the joint that touches the floor (the paw
+// below the hock, or the chain's end).
+struct Chain {
+  int root, mid, end, contact;
+};
+
+std::vector<Chain> chainsOf(BodyPlan plan) {
+  std::vector<Chain> chains{{kLeftHip, kLeftKnee, kLeftAnkle, kLeftFoot},
+                            {kRightHip, kRightKnee, kRightAnkle, kRightFoot}};
+  if (plan == BodyPlan::kQuadruped) {
+    chains.push_back({kLeftShoulder, kLeftElbow, kLeftWrist, kLeftWrist});
+    chains.push_back({kRightShoulder, kRightElbow, kRightWrist, kRightWrist});
+  }
+  return chains;
+}
+
+// Moves the chain's contact joint by `move` at frame t with two-bone IK, so bones keep their
+// lengths.
+void moveContact(MotionClip& c, int t, const Chain& k, const Vec3& move) {
+  const Vec3 root = c.joint(t, k.root), mid = c.joint(t, k.mid), end = c.joint(t, k.end);
+  const Vec3 axis = (end - root).normalized();
+  const Vec3 pole = (mid - root) - axis * dot(mid - root, axis);
+  const TwoBoneResult r =
+      solveTwoBone(root, (mid - root).norm(), (end - mid).norm(), end + move, pole);
+  const Vec3 shift = r.end - end;
+  c.setJoint(t, k.mid, r.mid);
+  c.setJoint(t, k.end, r.end);
+  if (k.contact != k.end) c.setJoint(t, k.contact, c.joint(t, k.contact) + shift);
+}
+
+// A quadruped zoo walk whose paws are pulled down onto the floor in every frame: the swings now
+// drag along the ground, as a blurred generated swing does.
 MotionClip draggingWalk(const Species& s) {
   MotionClip c = zooWalk(s);
-  struct Chain {
-    int root, mid, end, paw;
-  };
-  const Chain chains[] = {{kLeftHip, kLeftKnee, kLeftAnkle, kLeftFoot},
-                          {kRightHip, kRightKnee, kRightAnkle, kRightFoot},
-                          {kLeftShoulder, kLeftElbow, kLeftWrist, kLeftWrist},
-                          {kRightShoulder, kRightElbow, kRightWrist, kRightWrist}};
   for (int t = 0; t < c.frames; ++t)
-    for (const Chain& k : chains) {
-      const Vec3 root = c.joint(t, k.root), mid = c.joint(t, k.mid), end = c.joint(t, k.end);
-      const Vec3 down{0, -c.joint(t, k.paw).y, 0};
-      const Vec3 axis = (end - root).normalized();
-      const Vec3 pole = (mid - root) - axis * dot(mid - root, axis);
-      const TwoBoneResult r =
-          solveTwoBone(root, (mid - root).norm(), (end - mid).norm(), end + down, pole);
-      const Vec3 shift = r.end - end;
-      c.setJoint(t, k.mid, r.mid);
-      c.setJoint(t, k.end, r.end);
-      if (k.paw != k.end) c.setJoint(t, k.paw, c.joint(t, k.paw) + shift);
-    }
+    for (const Chain& k : chainsOf(BodyPlan::kQuadruped))
+      moveContact(c, t, k, Vec3{0, -c.joint(t, k.contact).y, 0});
   return c;
 }
 
@@ -82,37 +94,18 @@ MotionClip zooGait(const Species& s, ActionKind kind, double speed_mps) {
   return synthesizeMotion(s, {gait}, rng);
 }
 
-// A zoo gait whose foot contact joints are each averaged over +-`radius` frames (two-bone IK puts
-// them there, so bones keep their lengths): what a generated fast gait looks like. The model
-// blurs over the phase of a stance of 2-4 frames, so the stance foot slides on at a good share
-// of the body's speed and the swing is flattened toward the floor.
+// A zoo gait whose foot contact joints are each averaged over +-`radius` frames: what a generated
+// fast gait looks like. The model blurs over the phase of a stance of 2-4 frames, so the stance
+// foot slides on at a good share of the body's speed and the swing is flattened toward the floor.
 MotionClip blurredFeet(const Species& s, const MotionClip& clip, int radius) {
   MotionClip c = clip;
-  struct Chain {
-    int root, mid, end, contact;
-  };
-  std::vector<Chain> chains{{kLeftHip, kLeftKnee, kLeftAnkle, kLeftFoot},
-                            {kRightHip, kRightKnee, kRightAnkle, kRightFoot}};
-  if (s.plan == BodyPlan::kQuadruped) {
-    chains.push_back({kLeftShoulder, kLeftElbow, kLeftWrist, kLeftWrist});
-    chains.push_back({kRightShoulder, kRightElbow, kRightWrist, kRightWrist});
-  }
-  for (const Chain& k : chains)
+  for (const Chain& k : chainsOf(s.plan))
     for (int t = 0; t < clip.frames; ++t) {
       Vec3 mean{};
       int n = 0;
       for (int u = std::max(0, t - radius); u <= std::min(clip.frames - 1, t + radius); ++u, ++n)
         mean = mean + clip.joint(u, k.contact);
-      const Vec3 move = mean * (1.0 / n) - clip.joint(t, k.contact);
-      const Vec3 root = c.joint(t, k.root), mid = c.joint(t, k.mid), end = c.joint(t, k.end);
-      const Vec3 axis = (end - root).normalized();
-      const Vec3 pole = (mid - root) - axis * dot(mid - root, axis);
-      const TwoBoneResult r =
-          solveTwoBone(root, (mid - root).norm(), (end - mid).norm(), end + move, pole);
-      const Vec3 shift = r.end - end;
-      c.setJoint(t, k.mid, r.mid);
-      c.setJoint(t, k.end, r.end);
-      if (k.contact != k.end) c.setJoint(t, k.contact, c.joint(t, k.contact) + shift);
+      moveContact(c, t, k, mean * (1.0 / n) - clip.joint(t, k.contact));
     }
   return c;
 }
