@@ -1,7 +1,6 @@
 #include "ui/job_runner.h"
 
 #ifdef __linux__
-#include <sched.h>
 #include <sys/resource.h>
 #include <unistd.h>
 #endif
@@ -10,10 +9,8 @@ namespace xmogen::ui {
 
 bool lowerThisThreadsPriority(int nice) {
 #ifdef __linux__
-  const bool niced = ::setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), nice) == 0;
-  const sched_param none{};  // SCHED_IDLE takes priority 0
-  const bool idle = ::sched_setscheduler(0, SCHED_IDLE, &none) == 0;
-  return niced && idle;
+  // Per thread on Linux: PRIO_PROCESS with a thread id sets that thread's nice value only.
+  return ::setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), nice) == 0;
 #else
   (void)nice;
   return false;
@@ -88,10 +85,10 @@ void JobRunner::waitIdle() const {
 }
 
 void JobRunner::loop() {
-  // Jobs run as background work (SCHED_IDLE, nice kJobNice): on a machine with few cores (and
-  // with software GL, whose drawing threads share them), the frame being drawn gets the CPU
-  // first and the job the rest, so a generation slows the studio's frames as little as it can.
-  // (Linux: both are per thread, and threads LibTorch starts from here inherit them.)
+  // Jobs run as background work (nice kJobNice): on a machine with few cores (and with software
+  // GL, whose drawing threads share them), the frame being drawn gets the CPU first and the job
+  // the rest, so a generation slows the studio's frames as little as it can. (Linux: per thread,
+  // and threads LibTorch starts from here inherit it.)
   lowerThisThreadsPriority(kJobNice);
   for (;;) {
     std::pair<std::string, Work> job;

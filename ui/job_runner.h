@@ -19,14 +19,15 @@ struct JobContext {
   std::atomic<int> done{0}, total{0};  // progress, e.g. sampler iterations
 };
 
-// Makes the calling thread background work (Linux; threads it starts inherit both):
-//  - SCHED_IDLE, so it runs only on a core nothing else wants, and any normal thread that wakes
-//    (the UI thread, llvmpipe's drawing threads) takes the core at once instead of waiting out
-//    its time slice: `xmogen-studio --bench`'s p99 frame time while a generation runs went from
-//    19.8-20.6 ms at nice 10 alone to 17.4-19.7 (docs/PERFORMANCE.md);
-//  - the nice value `nice`, which is what is left where SCHED_IDLE is refused.
-// False where either could not be set (or elsewhere than Linux): the thread runs on at its
-// priority, which costs frame time, not correctness.
+// Makes the calling thread background work: nice value `nice` (Linux; threads it starts, such as
+// LibTorch's and llvmpipe's, inherit it), so the UI thread gets a contended core first.
+// Deliberately not SCHED_IDLE, which the ninth session added: a SCHED_IDLE thread runs only
+// on a core nothing else wants, so while any other program keeps the cores busy a generation,
+// an export or a save waits for it to end (docs/PERFORMANCE.md: an export test got 0.9 s of CPU in
+// 150 s beside two busy loops), and an unprivileged thread cannot leave SCHED_IDLE again. A nice
+// thread still gets its share (nice 10 against nice 0: about a tenth of a core).
+// False where the nice value could not be set (or elsewhere than Linux): the thread runs on at
+// its priority, which costs frame time, not correctness.
 bool lowerThisThreadsPriority(int nice);
 
 class JobRunner {
