@@ -134,7 +134,8 @@ void DistributedContext::barrier() {}
 
 DistributedContext::~DistributedContext() = default;
 
-std::unique_ptr<DistributedContext> DistributedContext::fromEnvironment() {
+std::unique_ptr<DistributedContext> DistributedContext::fromEnvironment(
+    std::chrono::milliseconds timeout) {
   const char* ws = std::getenv("WORLD_SIZE");
   if (!ws || !*ws) return nullptr;
   const int world = envInt("WORLD_SIZE", 1, 65536);
@@ -143,7 +144,7 @@ std::unique_ptr<DistributedContext> DistributedContext::fromEnvironment() {
   const char* addr = std::getenv("MASTER_ADDR");
   if (!addr || !*addr) throw std::runtime_error("distributed: MASTER_ADDR is not set");
   const int port = envInt("MASTER_PORT", 1, 65535);
-  return std::make_unique<DistributedContext>(rank, world, addr, port);
+  return std::make_unique<DistributedContext>(rank, world, addr, port, timeout);
 }
 
 }  // namespace xmogen

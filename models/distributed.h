@@ -28,7 +28,9 @@ class DistributedContext {
 
   // Null when WORLD_SIZE is unset or 1. Throws naming the variable when one is missing or out of
   // range, and when this build has no c10d Gloo support.
-  static std::unique_ptr<DistributedContext> fromEnvironment();
+  // `timeout` is the rendezvous's and every collective's (torch.distributed's default is 30 min).
+  static std::unique_ptr<DistributedContext> fromEnvironment(
+      std::chrono::milliseconds timeout = std::chrono::seconds(60));
   // Whether this build links c10d's Gloo process group.
   static bool available();
 

@@ -26,6 +26,7 @@
 #include "models/bundle.h"
 #include "models/compute_threads.h"
 #include "models/config_variants.h"
+#include "models/distributed.h"
 #include "models/model_config.h"
 #include "models/train_stage_jobs.h"
 #include "models/trainer.h"
@@ -123,6 +124,16 @@ CheckedRequest check(const StageRunOptions& o) {
   if (!knownStage(o.stage))
     throw std::invalid_argument("unknown stage '" + o.stage + "' (expected one of " + stageList() +
                                 ")");
+  if (!stageTrainsDataParallel(o.stage)) {
+    // Read before any rendezvous, so the refusal comes at once on every rank.
+    const char* world = std::getenv("WORLD_SIZE");
+    if (world && *world && std::string(world) != "1")
+      throw std::invalid_argument(
+          "stage " + o.stage + " trains in one process only (WORLD_SIZE is " + world + "): " +
+          (o.stage == "textenc" ? "its InfoNCE takes its negatives from the whole batch"
+                                : "it takes seconds") +
+          "; data parallel is for ae, mcm and gen");
+  }
   if (o.steps < 0)
     throw std::invalid_argument("steps: expected a positive count, got " + std::to_string(o.steps));
   if (o.bundle.empty()) throw std::invalid_argument("no output bundle given");
@@ -170,6 +181,15 @@ class BundleLock {
 // the lock rather than reused from the start of the run, so stages that need none of each other's
 // parts (textenc, cgae and ae; mcm beside the evaluator) can train at once into one bundle: a part
 // another process wrote meanwhile is kept, not overwritten with the copy this run started from.
+// The process group of this process's data-parallel run, made once (null with one process).
+// Never destroyed: a Gloo group torn down by the exit handlers could wait on a rank that has
+// already gone; the process's exit closes its sockets.
+DistributedContext* processGroup() {
+  static DistributedContext* group =
+      DistributedContext::fromEnvironment(std::chrono::minutes(30)).release();
+  return group;
+}
+
 void writeBundle(const StageRunOptions& o, const CheckedRequest& r, const StageJob& job) {
   BundleLock lock(o.bundle);
   const std::optional<Bundle> current = existingBundle(o.bundle, r.config);
@@ -201,6 +221,7 @@ void writeBundle(const StageRunOptions& o, const CheckedRequest& r, const StageJ
                      {"seed", o.seed},
                      {"steps", r.steps},
                      {"threads", torch::get_num_threads()},  // --resume is exact at the same count
+                     {"ranks", dataParallelRank().world},    // and the same number of ranks
                      {"data", fs::absolute(o.data).lexically_normal().string()},
                      {"git_commit", commit.empty() ? json(nullptr) : json(commit)}};
   w.setExtra("stages", stages);
@@ -209,6 +230,20 @@ void writeBundle(const StageRunOptions& o, const CheckedRequest& r, const StageJ
 }
 
 }  // namespace
+
+DataParallelRank dataParallelRank() {
+  const DistributedContext* group = processGroup();
+  if (!group) return {};
+  return {group->rank(), group->worldSize()};
+}
+
+void dataParallelBarrier() {
+  if (DistributedContext* group = processGroup()) group->barrier();
+}
+
+bool stageTrainsDataParallel(const std::string& stage) {
+  return stage == "ae" || stage == "mcm" || stage == "gen";
+}
 
 std::vector<std::string> stagePrerequisites(const std::string& stage) {
   if (stage == "mcm") return {"ae"};
@@ -243,12 +278,26 @@ void checkResumable(const StageRunOptions& o) {
 StageRunResult trainStage(const StageRunOptions& o) {
   const CheckedRequest r = check(o);
   setComputeThreads(o.threads > 0 ? o.threads : defaultTrainThreads());
+  DistributedContext* group = processGroup();
+  const DataParallelRank place = dataParallelRank();
+  // Each rank trains on its share of the step's batch; the bundle gets the config as given.
+  ModelConfig rank_config = r.config;
+  if (place.world > 1) {
+    const int batch = r.config.train.batch;
+    if (batch % place.world != 0)
+      throw std::invalid_argument("config " + r.config.name + ": train.batch " +
+                                  std::to_string(batch) + " does not split evenly over " +
+                                  std::to_string(place.world) + " ranks (WORLD_SIZE)");
+    rank_config.train.batch = batch / place.world;
+  }
   StageInputs in;
   in.dataset = &r.dataset;
-  in.config = &r.config;
+  in.config = &rank_config;
   in.seed = o.seed;
   in.steps = r.steps;
   in.bundle = r.bundle ? &*r.bundle : nullptr;
+  in.rank = place.rank;
+  in.world = place.world;
   StageJob job = makeStageJob(o.stage, in);
 
   StageRunResult result;
@@ -260,6 +309,7 @@ StageRunResult trainStage(const StageRunOptions& o) {
   lo.lr.min_fraction = 0.1;  // the last steps still learn (ae_training.h's schedule)
   lo.ema_decay = o.stage == "gen" ? r.config.train.ema_decay : 0.0;
   if (job.tune) job.tune(lo);
+  lo.distributed = group;
   TrainLoop loop(lo);
   for (const auto& [name, module] : job.modules) loop.addModule(name, module);
   for (const auto& [name, generator] : job.generators) loop.addGenerator(name, generator);
@@ -270,7 +320,7 @@ StageRunResult trainStage(const StageRunOptions& o) {
       result.start_step = p.step - 1;
     }
     result.final_losses = p.running_losses;
-    if (!o.progress) return;
+    if (!o.progress || place.rank != 0) return;  // one progress bar, rank 0's
     StageProgress sp;
     sp.stage = o.stage;
     sp.step = p.step;
@@ -285,7 +335,10 @@ StageRunResult trainStage(const StageRunOptions& o) {
   result.start_step = loop.startStep();
   for (const auto& [name, module] : job.modules)
     if (const Ema* ema = loop.ema(name)) ema->copyTo(*module);
-  writeBundle(o, r, job);
+  // The ranks hold the same weights (trainer.h); rank 0 writes them, and the others wait for it,
+  // so that a next stage on any rank finds this one's part in the bundle.
+  if (place.rank == 0) writeBundle(o, r, job);
+  dataParallelBarrier();
   return result;
 }
 

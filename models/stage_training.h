@@ -25,6 +25,14 @@
 // variant) (models/config_variants.h), a config named "BASE+VARIANT"; the stages a variant leaves
 // alone can be copied from a trained bundle (models/variant_training.h).
 //
+// Data parallel (DESIGN §8): started as several processes with torchrun's variables (RANK,
+// WORLD_SIZE, MASTER_ADDR, MASTER_PORT), the ae, mcm and gen stages split each step's batch
+// evenly over the ranks, each drawing its share from its own stream (rank 0's is the one-process
+// stream), and average the gradients (trainer.h, models/distributed.h); only rank 0 writes the
+// bundle and the log, every rank its own checkpoint. textenc (InfoNCE, whose negatives are the
+// whole batch) and cgae (seconds of work) are refused with WORLD_SIZE above 1. On this 2-core
+// machine two one-thread ranks do more than one two-thread process (README, "Training").
+//
 // Refusals (std::runtime_error / std::invalid_argument, nothing written): unknown stage or
 // config or variant, missing or unreadable dataset, steps < 1, a bundle of another config, a
 // missing upstream part ("run `xmogen train ae` first"), --resume without a checkpoint.
@@ -74,6 +82,19 @@ struct StageRunOptions {
   std::string command_line;  // recorded in the manifest
   std::function<void(const StageProgress&)> progress;
 };
+
+// This process's place among data-parallel ranks: {0, 1} when WORLD_SIZE is unset. The first
+// call with WORLD_SIZE above 1 joins the rendezvous (blocks until every rank has; throws naming
+// the variable that is missing or wrong, or that this build has no c10d Gloo); later calls and
+// every stage of `train all` use the same process group.
+struct DataParallelRank {
+  int rank = 0, world = 1;
+};
+DataParallelRank dataParallelRank();
+// Waits for every rank (nothing with one process).
+void dataParallelBarrier();
+// The stages that may train with WORLD_SIZE above 1: ae, mcm, gen.
+bool stageTrainsDataParallel(const std::string& stage);
 
 struct StageRunResult {
   std::string stage;

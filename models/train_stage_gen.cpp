@@ -61,7 +61,9 @@ StageJob genStageJob(const StageInputs& in) {
   state->tower = std::make_unique<TransformerTextTower>(
       Tokenizer(std::move(vocabulary), config.text.max_words), encoder);
 
-  torch::manual_seed(in.seed);
+  // Rank 0 initialises as one process does (every rank starts from its weights, trainer.h); the
+  // others differ from here on, in dropout.
+  torch::manual_seed(rankStream(in.seed, in.rank));
   XMoGenGenerator generator(config, state->tower->width());
   // The AE is frozen: every train clip's latents are computed once, for the statistics and for
   // every batch (a pure function of the bundle and the data, so --resume rebuilds the same).
@@ -76,7 +78,7 @@ StageJob genStageJob(const StageInputs& in) {
   ctx.data = state->data.get();
   ctx.plans = speciesPlans(*state->data, in.dataset->species());
   ctx.config = config;
-  ctx.rng = makeGenerator(stageSeed(in.seed, "gen"));
+  ctx.rng = makeGenerator(rankStream(stageSeed(in.seed, "gen"), in.rank));
 
   // Captions are encoded once by the frozen tower: s does not change while training.
   state->range = lengthRangeOf(*in.dataset, "train");
@@ -84,7 +86,7 @@ StageJob genStageJob(const StageInputs& in) {
   LengthEstimatorOptions length_options;
   length_options.seed = in.seed;
   LengthEstimator length(state->tower->width(), state->range, length_options);
-  at::Generator length_rng = makeGenerator(stageSeed(in.seed, "length"));
+  at::Generator length_rng = makeGenerator(rankStream(stageSeed(in.seed, "length"), in.rank));
   state->length_step =
       std::make_unique<LengthEstimatorStep>(length, state->lengths, config.train.batch, length_rng);
 

@@ -50,7 +50,7 @@ std::shared_ptr<CropSource> cropSource(const StageInputs& in, const std::string&
     throw std::runtime_error("dataset " + in.dataset->dir().string() + ": no train clip has the " +
                              std::to_string(window) +
                              " feature rows of config.train.window_frames");
-  const uint64_t seed = stageSeed(in.seed, stage);
+  const uint64_t seed = rankStream(stageSeed(in.seed, stage), in.rank);
   const int batch = in.config->train.batch;
   const MotionData* data = &source->data;
   source->prefetcher = std::make_unique<BatchPrefetcher<Batch>>(
@@ -137,7 +137,7 @@ StageJob cgaeJob(const StageInputs& in) {
 
 StageJob aeJob(const StageInputs& in) {
   auto source = cropSource(in, "ae");
-  torch::manual_seed(in.seed);
+  torch::manual_seed(rankStream(in.seed, in.rank));  // dropout differs by rank
   MotionAe ae(in.config->ae, in.dataset->readStats());
   StageJob job;
   job.modules = {{"ae", ae.ptr()}};
@@ -171,7 +171,7 @@ MotionAe frozenAe(const StageInputs& in, const std::string& stage) {
 StageJob mcmJob(const StageInputs& in) {
   auto source = cropSource(in, "mcm");
   MotionAe ae = frozenAe(in, "mcm");
-  torch::manual_seed(in.seed);
+  torch::manual_seed(rankStream(in.seed, in.rank));  // dropout differs by rank
   Mcm mcm = makeMcm(in.config->mcm, ae, source->data);
   StageJob job;
   job.modules = {{"mcm", mcm.ptr()}};
@@ -199,6 +199,10 @@ uint64_t stageSeed(uint64_t seed, const std::string& stage) {
   uint64_t h = 1469598103934665603ull;  // FNV-1a of the stage name, mixed with the seed
   for (char c : stage) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
   return h ^ (seed * 0x9E3779B97F4A7C15ull);
+}
+
+uint64_t rankStream(uint64_t stream, int rank) {
+  return rank == 0 ? stream : stageSeed(stream, "rank " + std::to_string(rank));
 }
 
 StageJob makeStageJob(const std::string& stage, const StageInputs& inputs) {

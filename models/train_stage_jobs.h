@@ -29,6 +29,9 @@ struct StageInputs {
   const Bundle* bundle = nullptr;
   // Benchmarks: randomly initialised upstream parts instead of the bundle's.
   bool random_upstream = false;
+  // Data parallel (stage_training.h): this process's rank of `world`; config->train.batch is
+  // then this rank's share of the step's batch.
+  int rank = 0, world = 1;
 };
 
 struct StageJob {
@@ -52,5 +55,8 @@ StageJob genStageJob(const StageInputs& inputs);
 
 // A per-step seed stream: independent of every other step and stage.
 uint64_t stageSeed(uint64_t seed, const std::string& stage);
+// Rank `rank`'s own copy of a data stream's seed: rank 0 keeps `stream` (so one process and rank
+// 0 draw alike), the others get independent streams, so the ranks' shares are different samples.
+uint64_t rankStream(uint64_t stream, int rank);
 
 }  // namespace xmogen

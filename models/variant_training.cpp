@@ -200,7 +200,9 @@ std::vector<std::string> startVariantRun(const StageRunOptions& o,
                                need + "' part, which this variant retrains: run `xmogen train " +
                                need + " --variant " + o.variant + "` (or `all`) first");
     }
-  copyVariantParts(o, plan);
+  // Data parallel (stage_training.h): every rank plans alike; rank 0 copies, the others wait.
+  if (dataParallelRank().rank == 0) copyVariantParts(o, plan);
+  dataParallelBarrier();
   if (summary)
     *summary = "variant " + plan.config_name + " from " + o.from.string() + " (changes " +
                joined(plan.changed) + "): copied " + joined(plan.copied) + "; trains " +

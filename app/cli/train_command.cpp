@@ -33,6 +33,9 @@ constexpr char kUsage[] =
     "`evaluator` trains the text-motion matching model that `xmogen eval` scores with (its own\n"
     "architecture, vocabulary, normalisation and seed; configs evaluator-NAME.json) into\n"
     "EVAL_BUNDLE, with its checkpoints and log in EVAL_BUNDLE.runs/evaluator/.\n"
+    "Data parallel: ae, mcm and gen also train as several processes started with torchrun's\n"
+    "variables RANK, WORLD_SIZE, MASTER_ADDR and MASTER_PORT (c10d Gloo); each rank trains on\n"
+    "its share of every batch and rank 0 writes the bundle (README, \"Training\").\n"
     "\n"
     "  --data DIR      dataset folder (xmogen data synth / import)\n"
     "  --out BUNDLE    bundle folder; an existing one must have the same config\n"
@@ -148,7 +151,7 @@ int run(const std::vector<std::string>& argv) {
     // are copied into --out, and only the others train (`all`: exactly those).
     std::string summary;
     stages = startVariantRun(o, stage == "all" ? std::vector<std::string>{} : stages, &summary);
-    std::printf("%s\n", summary.c_str());
+    if (dataParallelRank().rank == 0) std::printf("%s\n", summary.c_str());
     std::fflush(stdout);
     if (stages.empty()) return 0;
   }
@@ -175,6 +178,8 @@ int run(const std::vector<std::string>& argv) {
     o.progress = [&](const StageProgress& p) { bars.update(p); };
     const StageRunResult r = trainStage(o);
     bars.finish();
+    // Data parallel: rank 0 reports for all (it wrote the bundle and the log).
+    if (dataParallelRank().rank != 0) continue;
     std::string losses;
     char buf[64];
     for (const auto& [name, value] : r.final_losses) {

@@ -2,7 +2,9 @@
 // hidden Catch2 test case, so tests can SIGKILL a real training process or start several ranks.
 #pragma once
 
+#include <netinet/in.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -32,6 +34,22 @@ inline pid_t spawnSelf(const std::string& test_name,
     ::_exit(127);
   }
   return pid;
+}
+
+// A free TCP port for a rendezvous on loopback (bound then released; a race with another process
+// is possible but harmless for a test).
+inline int freeLoopbackPort() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  addr.sin_port = 0;
+  ::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
+  socklen_t len = sizeof addr;
+  ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
+  const int port = ntohs(addr.sin_port);
+  ::close(fd);
+  return port;
 }
 
 // Waits for the child; returns its exit code, or 128 + signal when a signal ended it.

@@ -1,9 +1,6 @@
 // Data-parallel training with c10d Gloo: two ranks as two processes on loopback.
 #include "models/distributed.h"
 
-#include <netinet/in.h>
-#include <sys/socket.h>
-
 #include <cstdlib>
 #include <filesystem>
 
@@ -20,22 +17,6 @@ namespace {
 
 constexpr int kDdpSteps = 8;
 constexpr int kBatchPerRank = 8;
-
-// A free TCP port for the rendezvous (bound then released; a race with another process is
-// possible but harmless for a test on loopback).
-int freePort() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  addr.sin_port = 0;
-  ::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
-  socklen_t len = sizeof addr;
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
-  const int port = ntohs(addr.sin_port);
-  ::close(fd);
-  return port;
-}
 
 // Step s uses rows [s*B*W, (s+1)*B*W) of a fixed data set; rank r takes its B rows of them.
 // With equal shares, the mean of the ranks' mean losses is the combined batch's mean loss, so the
@@ -92,7 +73,7 @@ TEST_CASE("trainer: data-parallel c10d Gloo, 2 ranks equal one process on the co
   const fs::path out = fs::temp_directory_path() / "xmogen_ddp_test";
   fs::remove_all(out);
   fs::create_directories(out);
-  const std::string port = std::to_string(freePort());
+  const std::string port = std::to_string(test::freeLoopbackPort());
   std::vector<pid_t> ranks;
   for (int r = 0; r < 2; ++r)
     ranks.push_back(

@@ -1,0 +1,138 @@
+// Data-parallel stage training (models/stage_training.h): two ranks of trainStage, as two
+// processes on loopback, train one AE into one bundle with bit-identical weights on both ranks
+// and a falling loss; the stages that cannot split their batch are refused before any rendezvous.
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "models/bundle.h"
+#include "models/distributed.h"
+#include "models/stage_training.h"
+#include "models/tensor_file.h"
+#include "tests/models/ae_test_zoo.h"
+#include "tests/models/child_process.h"
+#include "tests/test_paths.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace xmogen {
+namespace {
+
+constexpr int kAeSteps = 120;
+
+StageRunOptions tinyStage(const std::string& stage, const fs::path& out, int steps) {
+  StageRunOptions o;
+  o.stage = stage;
+  o.data = test::aeTestZoo().dir();
+  o.config = "tiny";
+  o.bundle = out;
+  o.steps = steps;
+  o.threads = 1;
+  o.seed = 3;
+  o.command_line = "test data-parallel " + stage;
+  return o;
+}
+
+// The entries of a checkpoint under model/ (the trained weights).
+TensorMap checkpointWeights(const fs::path& path) {
+  TensorMap out;
+  for (const auto& [name, t] : loadTensors(path))
+    if (name.rfind("model/", 0) == 0) out[name] = t;
+  return out;
+}
+
+std::vector<double> loggedLosses(const fs::path& log) {
+  std::vector<double> out;
+  std::ifstream in(log);
+  std::string line;
+  while (std::getline(in, line))
+    if (!line.empty()) out.push_back(json::parse(line).at("loss").get<double>());
+  return out;
+}
+
+// Restores WORLD_SIZE as it was when the test began.
+struct WorldSizeOverride {
+  explicit WorldSizeOverride(const char* value) {
+    if (const char* v = std::getenv("WORLD_SIZE")) before = v;
+    ::setenv("WORLD_SIZE", value, 1);
+  }
+  ~WorldSizeOverride() {
+    if (before)
+      ::setenv("WORLD_SIZE", before->c_str(), 1);
+    else
+      ::unsetenv("WORLD_SIZE");
+  }
+  std::optional<std::string> before;
+};
+
+}  // namespace
+
+TEST_CASE("train pipeline: data-parallel stage rank child", "[.ddp_stage_child]") {
+  const char* out = std::getenv("XMOGEN_DDP_STAGE_OUT");
+  if (!out) return;
+  trainStage(tinyStage("ae", out, kAeSteps));
+}
+
+TEST_CASE("train pipeline: two data-parallel ranks train the AE into one bundle",
+          "[stage_training][distributed]") {
+  if (!DistributedContext::available()) {
+    WARN("SKIPPED: built without the gloo headers (libgloo-dev); c10d Gloo unavailable");
+    return;
+  }
+  const fs::path out = test::freshBundlePath("stage_ddp_ae");
+  const std::string port = std::to_string(test::freeLoopbackPort());
+  std::vector<pid_t> ranks;
+  for (int r = 0; r < 2; ++r)
+    ranks.push_back(test::spawnSelf("train pipeline: data-parallel stage rank child",
+                                    {{"RANK", std::to_string(r)},
+                                     {"WORLD_SIZE", "2"},
+                                     {"MASTER_ADDR", "127.0.0.1"},
+                                     {"MASTER_PORT", port},
+                                     {"XMOGEN_DDP_STAGE_OUT", out.string()}}));
+  for (pid_t p : ranks) CHECK(test::waitChild(p) == 0);
+
+  const Bundle bundle = Bundle::open(out);
+  REQUIRE(bundle.hasPart("ae"));
+  CHECK(bundle.manifest().at("stages").at("ae").at("ranks") == 2);
+  const fs::path run = stageRunDir(out, "ae");
+  // Each rank checkpoints its own state; the weights must be the same to the bit, or the ranks
+  // have drifted apart (an all-reduce missed, a rank's own optimizer step).
+  const TensorMap r0 = checkpointWeights(run / "checkpoint.safetensors");
+  const TensorMap r1 = checkpointWeights(run / "checkpoint.rank1.safetensors");
+  REQUIRE(!r0.empty());
+  REQUIRE(r0.size() == r1.size());
+  double diff = 0;
+  for (const auto& [name, t] : r0)
+    diff = std::max(diff, (t - r1.at(name)).abs().max().item<double>());
+  CHECK(diff == 0);
+  // Only rank 0 logs; the loss falls as in one process (stage_training_test: half in 150 steps).
+  const std::vector<double> losses = loggedLosses(run / "log.jsonl");
+  REQUIRE(losses.size() >= 2);
+  WARN("data-parallel ae loss " << losses.front() << " -> " << losses.back());
+  CHECK(losses.back() < 0.6 * losses.front());
+  test::removeBundle(out);
+}
+
+TEST_CASE("train pipeline: textenc and cgae refuse WORLD_SIZE above 1 and write nothing",
+          "[stage_training][distributed]") {
+  const fs::path out = test::freshBundlePath("stage_ddp_refused");
+  const WorldSizeOverride world("2");
+  for (const std::string stage : {"textenc", "cgae"}) {
+    INFO(stage);
+    CHECK_THROWS_WITH(trainStage(tinyStage(stage, out, 5)),
+                      Catch::Contains("stage " + stage + " trains in one process only") &&
+                          Catch::Contains("WORLD_SIZE is 2"));
+  }
+  CHECK_FALSE(fs::exists(out));
+  CHECK_FALSE(fs::exists(out.string() + ".runs"));
+}
+
+}  // namespace xmogen
