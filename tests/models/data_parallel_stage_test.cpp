@@ -16,8 +16,8 @@
 #include "models/distributed.h"
 #include "models/stage_training.h"
 #include "models/tensor_file.h"
-#include "tests/models/ae_test_zoo.h"
 #include "tests/models/child_process.h"
+#include "tests/models/tiny_stage_run.h"
 #include "tests/test_paths.h"
 
 namespace fs = std::filesystem;
@@ -27,19 +27,6 @@ namespace xmogen {
 namespace {
 
 constexpr int kAeSteps = 120;
-
-StageRunOptions tinyStage(const std::string& stage, const fs::path& out, int steps) {
-  StageRunOptions o;
-  o.stage = stage;
-  o.data = test::aeTestZoo().dir();
-  o.config = "tiny";
-  o.bundle = out;
-  o.steps = steps;
-  o.threads = 1;
-  o.seed = 3;
-  o.command_line = "test data-parallel " + stage;
-  return o;
-}
 
 // The entries of a checkpoint under model/ (the trained weights).
 TensorMap checkpointWeights(const fs::path& path) {
@@ -78,7 +65,7 @@ struct WorldSizeOverride {
 TEST_CASE("train pipeline: data-parallel stage rank child", "[.ddp_stage_child]") {
   const char* out = std::getenv("XMOGEN_DDP_STAGE_OUT");
   if (!out) return;
-  trainStage(tinyStage("ae", out, kAeSteps));
+  trainStage(test::tinyStageRun("ae", out, kAeSteps));
 }
 
 TEST_CASE("train pipeline: two data-parallel ranks train the AE into one bundle",
@@ -127,7 +114,7 @@ TEST_CASE("train pipeline: textenc and cgae refuse WORLD_SIZE above 1 and write 
   const WorldSizeOverride world("2");
   for (const std::string stage : {"textenc", "cgae"}) {
     INFO(stage);
-    CHECK_THROWS_WITH(trainStage(tinyStage(stage, out, 5)),
+    CHECK_THROWS_WITH(trainStage(test::tinyStageRun(stage, out, 5)),
                       Catch::Contains("stage " + stage + " trains in one process only") &&
                           Catch::Contains("WORLD_SIZE is 2"));
   }

@@ -28,6 +28,7 @@
 #include "tests/models/ae_test_zoo.h"
 #include "tests/models/checkpoint_kill.h"
 #include "tests/models/child_process.h"
+#include "tests/models/tiny_stage_run.h"
 #include "tests/run_command.h"
 #include "tests/test_paths.h"
 
@@ -72,20 +73,6 @@ double maxDifference(const TensorMap& a, const TensorMap& b) {
     diff = std::max(
         diff, (t.to(torch::kFloat64) - b.at(name).to(torch::kFloat64)).abs().max().item<double>());
   return diff;
-}
-
-// A stage run in this process, for the loss checks.
-StageRunOptions tinyRun(const std::string& stage, const fs::path& out, int steps) {
-  StageRunOptions o;
-  o.stage = stage;
-  o.data = test::aeTestZoo().dir();
-  o.config = "tiny";
-  o.bundle = out;
-  o.steps = steps;
-  o.threads = 1;
-  o.seed = 3;
-  o.command_line = "test " + stage;
-  return o;
 }
 
 // First and last logged losses (each line is a mean over log_every steps).
@@ -168,11 +155,11 @@ TEST_CASE("train pipeline: mcm without an ae part is refused and writes nothing"
 
 TEST_CASE("train pipeline: the text encoder's and the CGAE's losses fall", "[stage_training]") {
   const fs::path out = freshDir("losses");
-  const StageRunResult text = trainStage(tinyRun("textenc", out, 150));
+  const StageRunResult text = trainStage(test::tinyStageRun("textenc", out, 150));
   const auto [text_first, text_last] = firstAndLastLoss(text.run_dir / "log.jsonl");
   WARN("textenc loss " << text_first << " -> " << text_last);
   CHECK(text_last < 0.5 * text_first);
-  const StageRunResult cgae = trainStage(tinyRun("cgae", out, 60));
+  const StageRunResult cgae = trainStage(test::tinyStageRun("cgae", out, 60));
   const auto [cgae_first, cgae_last] = firstAndLastLoss(cgae.run_dir / "log.jsonl");
   WARN("cgae loss " << cgae_first << " -> " << cgae_last);
   CHECK(cgae_last < 0.5 * cgae_first);
@@ -185,7 +172,7 @@ TEST_CASE("train pipeline: the text encoder's and the CGAE's losses fall", "[sta
 
 TEST_CASE("train pipeline: the AE's loss falls by half", "[stage_training]") {
   const fs::path out = freshDir("ae_loss");
-  const StageRunResult r = trainStage(tinyRun("ae", out, 150));
+  const StageRunResult r = trainStage(test::tinyStageRun("ae", out, 150));
   const auto [first, last] = firstAndLastLoss(r.run_dir / "log.jsonl");
   WARN("ae loss " << first << " -> " << last);
   CHECK(last < 0.5 * first);
@@ -227,7 +214,8 @@ TEST_CASE("train pipeline: a SIGKILLed `xmogen train gen` resumes to the same we
   // The gen stage resumes more state than the AE's: the EMA, the batch generator, the length
   // estimator and its generator, on top of a cache of latents rebuilt from the frozen AE.
   const fs::path base = freshDir("gen_resume_base");
-  for (const char* stage : {"textenc", "ae", "mcm"}) trainStage(tinyRun(stage, base, 20));
+  for (const char* stage : {"textenc", "ae", "mcm"})
+    trainStage(test::tinyStageRun(stage, base, 20));
   const fs::path ref = freshDir("gen_resume_ref"), out = freshDir("gen_resume_killed");
   fs::copy(base, ref);
   fs::copy(base, out);
@@ -258,10 +246,10 @@ TEST_CASE("train pipeline: a SIGKILLed `xmogen train gen` resumes to the same we
 
 TEST_CASE("train pipeline: the generator's flow loss falls by half", "[stage_training][gen]") {
   const fs::path out = freshDir("gen_loss");
-  trainStage(tinyRun("textenc", out, 20));
-  trainStage(tinyRun("ae", out, 60));
-  trainStage(tinyRun("mcm", out, 20));
-  const StageRunResult gen = trainStage(tinyRun("gen", out, 150));
+  trainStage(test::tinyStageRun("textenc", out, 20));
+  trainStage(test::tinyStageRun("ae", out, 60));
+  trainStage(test::tinyStageRun("mcm", out, 20));
+  const StageRunResult gen = trainStage(test::tinyStageRun("gen", out, 150));
   const auto lines = readLog(gen.run_dir / "log.jsonl");
   REQUIRE(lines.size() == 15);
   const double first = lines.front().at("flow").get<double>();

@@ -19,6 +19,7 @@
 #include "models/variant_training.h"
 #include "models/xmogen_model.h"
 #include "tests/models/ae_test_zoo.h"
+#include "tests/models/tiny_stage_run.h"
 #include "tests/run_command.h"
 #include "tests/test_paths.h"
 
@@ -60,15 +61,7 @@ using Stages = std::vector<std::string>;
 fs::path trainBase(const std::string& name, int steps) {
   const fs::path base = freshDir(name);
   for (const std::string& stage : trainStages()) {
-    StageRunOptions o;
-    o.stage = stage;
-    o.data = test::aeTestZoo().dir();
-    o.config = "tiny";
-    o.bundle = base;
-    o.steps = steps;
-    o.threads = 1;
-    o.seed = 3;
-    trainStage(o);
+    trainStage(test::tinyStageRun(stage, base, steps));
   }
   return base;
 }
