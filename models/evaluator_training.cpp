@@ -15,6 +15,7 @@
 #include "models/bundle.h"
 #include "models/compute_threads.h"
 #include "models/evaluator.h"
+#include "models/stage_training.h"
 #include "models/trainer.h"
 #include "models/vocabulary.h"
 
@@ -189,6 +190,8 @@ void trainEvaluator(const EvaluatorTrainOptions& o,
                     const std::function<void(int step, int total, double loss)>& progress) {
   if (o.out.empty()) throw std::invalid_argument("evaluator: no output bundle given (--out)");
   if (o.data.empty()) throw std::invalid_argument("evaluator: no dataset given (--data)");
+  // Two ranks would each train it and write the same bundle.
+  requireOneProcess("evaluator", "its InfoNCE takes its negatives from the whole batch");
   if (o.steps < 0)
     throw std::invalid_argument("evaluator: steps: expected a positive count, got " +
                                 std::to_string(o.steps));

@@ -124,16 +124,10 @@ CheckedRequest check(const StageRunOptions& o) {
   if (!knownStage(o.stage))
     throw std::invalid_argument("unknown stage '" + o.stage + "' (expected one of " + stageList() +
                                 ")");
-  if (!stageTrainsDataParallel(o.stage)) {
-    // Read before any rendezvous, so the refusal comes at once on every rank.
-    const char* world = std::getenv("WORLD_SIZE");
-    if (world && *world && std::string(world) != "1")
-      throw std::invalid_argument(
-          "stage " + o.stage + " trains in one process only (WORLD_SIZE is " + world + "): " +
-          (o.stage == "textenc" ? "its InfoNCE takes its negatives from the whole batch"
-                                : "it takes seconds") +
-          "; data parallel is for ae, mcm and gen");
-  }
+  if (!stageTrainsDataParallel(o.stage))
+    requireOneProcess("stage " + o.stage,
+                      o.stage == "textenc" ? "its InfoNCE takes its negatives from the whole batch"
+                                           : "it takes seconds");
   if (o.steps < 0)
     throw std::invalid_argument("steps: expected a positive count, got " + std::to_string(o.steps));
   if (o.bundle.empty()) throw std::invalid_argument("no output bundle given");
@@ -239,6 +233,14 @@ DataParallelRank dataParallelRank() {
 
 void dataParallelBarrier() {
   if (DistributedContext* group = processGroup()) group->barrier();
+}
+
+void requireOneProcess(const std::string& what, const std::string& why) {
+  // Read before any rendezvous, so the refusal comes at once on every rank.
+  const char* world = std::getenv("WORLD_SIZE");
+  if (world && *world && std::string(world) != "1")
+    throw std::invalid_argument(what + " trains in one process only (WORLD_SIZE is " + world +
+                                "): " + why + "; data parallel is for ae, mcm and gen");
 }
 
 bool stageTrainsDataParallel(const std::string& stage) {

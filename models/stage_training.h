@@ -95,6 +95,9 @@ DataParallelRank dataParallelRank();
 void dataParallelBarrier();
 // The stages that may train with WORLD_SIZE above 1: ae, mcm, gen.
 bool stageTrainsDataParallel(const std::string& stage);
+// Throws std::invalid_argument "WHAT trains in one process only (WORLD_SIZE is N): WHY; ..." when
+// WORLD_SIZE is above 1 (the refusal of textenc, cgae and the evaluator).
+void requireOneProcess(const std::string& what, const std::string& why);
 
 struct StageRunResult {
   std::string stage;

@@ -14,6 +14,7 @@
 
 #include "models/bundle.h"
 #include "models/distributed.h"
+#include "models/evaluator_training.h"
 #include "models/stage_training.h"
 #include "models/tensor_file.h"
 #include "tests/models/child_process.h"
@@ -108,8 +109,9 @@ TEST_CASE("train pipeline: two data-parallel ranks train the AE into one bundle"
   test::removeBundle(out);
 }
 
-TEST_CASE("train pipeline: textenc and cgae refuse WORLD_SIZE above 1 and write nothing",
-          "[stage_training][distributed]") {
+TEST_CASE(
+    "train pipeline: textenc, cgae and the evaluator refuse WORLD_SIZE above 1, writing nothing",
+    "[stage_training][distributed]") {
   const fs::path out = test::freshBundlePath("stage_ddp_refused");
   const WorldSizeOverride world("2");
   for (const std::string stage : {"textenc", "cgae"}) {
@@ -118,6 +120,13 @@ TEST_CASE("train pipeline: textenc and cgae refuse WORLD_SIZE above 1 and write 
                       Catch::Contains("stage " + stage + " trains in one process only") &&
                           Catch::Contains("WORLD_SIZE is 2"));
   }
+  EvaluatorTrainOptions e;
+  e.data = test::aeTestZoo().dir();
+  e.out = out;
+  e.config = "tiny";
+  e.steps = 5;
+  e.threads = 1;
+  CHECK_THROWS_WITH(trainEvaluator(e), Catch::Contains("evaluator trains in one process only"));
   CHECK_FALSE(fs::exists(out));
   CHECK_FALSE(fs::exists(out.string() + ".runs"));
 }
