@@ -31,7 +31,7 @@
 // stream), and average the gradients (trainer.h, models/distributed.h); only rank 0 writes the
 // bundle and the log, every rank its own checkpoint. textenc (InfoNCE, whose negatives are the
 // whole batch) and cgae (seconds of work) are refused with WORLD_SIZE above 1. On this 2-core
-// machine two one-thread ranks do more than one two-thread process (README, "Training").
+// machine two one-thread ranks ran 2.1-2.3x the steps/s of one one-thread process (README).
 //
 // Refusals (std::runtime_error / std::invalid_argument, nothing written): unknown stage or
 // config or variant, missing or unreadable dataset, steps < 1, a bundle of another config, a
