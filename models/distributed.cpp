@@ -112,6 +112,16 @@ void DistributedContext::barrier() {
   if (world_size_ > 1) impl_->group->barrier()->wait();
 }
 
+bool DistributedContext::allAgree(int64_t value) {
+  if (world_size_ == 1) return true;
+  std::vector<torch::Tensor> buffer{torch::tensor({value, -value}, torch::kInt64)};
+  c10d::AllreduceOptions opts;
+  opts.reduceOp = c10d::ReduceOp::MAX;
+  impl_->group->allreduce(buffer, opts)->wait();
+  // [max, -min]: all equal exactly when max == min.
+  return buffer[0][0].item<int64_t>() == -buffer[0][1].item<int64_t>();
+}
+
 #else  // no c10d Gloo in this build
 
 struct DistributedContext::Impl {};
@@ -129,6 +139,7 @@ DistributedContext::DistributedContext(int rank, int world_size, const std::stri
 void DistributedContext::allReduceGradients(const std::vector<torch::Tensor>&) {}
 void DistributedContext::broadcastParameters(const std::vector<torch::Tensor>&) {}
 void DistributedContext::barrier() {}
+bool DistributedContext::allAgree(int64_t) { return true; }
 
 #endif
 

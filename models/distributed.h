@@ -10,6 +10,7 @@
 #pragma once
 
 #include <chrono>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -43,6 +44,9 @@ class DistributedContext {
   // Copies rank 0's values into every rank's parameters (used before the first step).
   void broadcastParameters(const std::vector<torch::Tensor>& parameters);
   void barrier();
+  // Whether every rank passed the same `value` (one all-reduce of its maximum and minimum); every
+  // rank gets the same answer, so all of them can refuse together.
+  bool allAgree(int64_t value);
 
  private:
   struct Impl;

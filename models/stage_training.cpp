@@ -124,14 +124,11 @@ CheckedRequest check(const StageRunOptions& o) {
   if (!knownStage(o.stage))
     throw std::invalid_argument("unknown stage '" + o.stage + "' (expected one of " + stageList() +
                                 ")");
-  if (!stageTrainsDataParallel(o.stage))
-    requireOneProcess("stage " + o.stage,
-                      o.stage == "textenc" ? "its InfoNCE takes its negatives from the whole batch"
-                                           : "it takes seconds");
   if (o.steps < 0)
     throw std::invalid_argument("steps: expected a positive count, got " + std::to_string(o.steps));
   if (o.bundle.empty()) throw std::invalid_argument("no output bundle given");
   ModelConfig config = requestConfig(o);
+  checkDataParallelStage(o.stage, config.ae.bottleneck);
   if (o.data.empty()) throw std::invalid_argument("no dataset given");
   if (!fs::is_directory(o.data))
     throw std::runtime_error("dataset " + o.data.string() + ": no such folder");
@@ -240,11 +237,22 @@ void requireOneProcess(const std::string& what, const std::string& why) {
   const char* world = std::getenv("WORLD_SIZE");
   if (world && *world && std::string(world) != "1")
     throw std::invalid_argument(what + " trains in one process only (WORLD_SIZE is " + world +
-                                "): " + why + "; data parallel is for ae, mcm and gen");
+                                "): " + why +
+                                "; data parallel is for ae (continuous or fsq), mcm and gen");
 }
 
 bool stageTrainsDataParallel(const std::string& stage) {
   return stage == "ae" || stage == "mcm" || stage == "gen";
+}
+
+void checkDataParallelStage(const std::string& stage, const std::string& ae_bottleneck) {
+  if (stage == "textenc")
+    requireOneProcess("stage textenc", "its InfoNCE takes its negatives from the whole batch");
+  else if (stage == "cgae")
+    requireOneProcess("stage cgae", "it takes seconds");
+  else if (stage == "ae" && (ae_bottleneck == "vq" || ae_bottleneck == "rvq"))
+    requireOneProcess("stage ae with ae.bottleneck " + ae_bottleneck,
+                      "its codebook is a buffer that each rank would update from its own share");
 }
 
 std::vector<std::string> stagePrerequisites(const std::string& stage) {

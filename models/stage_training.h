@@ -30,7 +30,8 @@
 // evenly over the ranks, each drawing its share from its own stream (rank 0's is the one-process
 // stream), and average the gradients (trainer.h, models/distributed.h); only rank 0 writes the
 // bundle and the log, every rank its own checkpoint. textenc (InfoNCE, whose negatives are the
-// whole batch) and cgae (seconds of work) are refused with WORLD_SIZE above 1. On this 2-core
+// whole batch), cgae (seconds of work) and a vq / rvq AE (its codebook is a buffer) are refused
+// with WORLD_SIZE above 1; resumed ranks must all be at one step. On this 2-core
 // machine two one-thread ranks ran 2.1-2.3x the steps/s of one one-thread process (README).
 //
 // Refusals (std::runtime_error / std::invalid_argument, nothing written): unknown stage or
@@ -93,11 +94,16 @@ struct DataParallelRank {
 DataParallelRank dataParallelRank();
 // Waits for every rank (nothing with one process).
 void dataParallelBarrier();
-// The stages that may train with WORLD_SIZE above 1: ae, mcm, gen.
+// The stages that may train with WORLD_SIZE above 1: ae (not with a vq or rvq bottleneck), mcm,
+// gen.
 bool stageTrainsDataParallel(const std::string& stage);
 // Throws std::invalid_argument "WHAT trains in one process only (WORLD_SIZE is N): WHY; ..." when
-// WORLD_SIZE is above 1 (the refusal of textenc, cgae and the evaluator).
+// WORLD_SIZE is above 1 (the refusal of textenc, cgae and the evaluator). Reads only the
+// environment, so a refusal comes before any rendezvous and before anything is written.
 void requireOneProcess(const std::string& what, const std::string& why);
+// The refusal for one stage: textenc, cgae, and ae with a vq or rvq bottleneck (its codebook is a
+// buffer that the gradient all-reduce does not keep equal across ranks).
+void checkDataParallelStage(const std::string& stage, const std::string& ae_bottleneck);
 
 struct StageRunResult {
   std::string stage;

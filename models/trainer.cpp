@@ -222,6 +222,14 @@ void TrainLoop::run(const StepFunction& step_fn) {
   start_step_ = 0;
   if (options_.resume) {
     start_step_ = loadCheckpoint(&elapsed_before);
+    // Every rank must go on from the same step: a rank whose checkpoint is older (killed between
+    // the ranks' saves) or left by another run would take another number of steps, and the
+    // ranks' all-reduces would stop meeting.
+    if (dist && !dist->allAgree(start_step_))
+      throw std::runtime_error(checkpointPath().string() + ": this rank's checkpoint is at step " +
+                               std::to_string(start_step_) +
+                               ", another rank's is not: the ranks' checkpoints are not of one "
+                               "run (start again without --resume)");
     if (rank0) trimLog(start_step_);
   } else {
     // Every rank starts from rank 0's weights, whatever each process's seed made of them.

@@ -200,7 +200,10 @@ std::vector<std::string> startVariantRun(const StageRunOptions& o,
                                need + "' part, which this variant retrains: run `xmogen train " +
                                need + " --variant " + o.variant + "` (or `all`) first");
     }
-  // Data parallel (stage_training.h): every rank plans alike; rank 0 copies, the others wait.
+  // Data parallel (stage_training.h): a stage that cannot split is refused before the copy, and
+  // every rank plans alike; rank 0 copies, the others wait.
+  const std::string bottleneck = variantOf(o).ae.bottleneck;
+  for (const std::string& stage : stages) checkDataParallelStage(stage, bottleneck);
   if (dataParallelRank().rank == 0) copyVariantParts(o, plan);
   dataParallelBarrier();
   if (summary)

@@ -60,6 +60,24 @@ inline int waitChild(pid_t pid) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
+// waitChild, but a child still running after `timeout` is killed (SIGKILL) and -2 returned, so
+// a test of processes that must meet (data-parallel ranks) fails instead of hanging.
+inline int waitChildFor(pid_t pid, std::chrono::milliseconds timeout) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  int status = 0;
+  for (;;) {
+    const pid_t r = ::waitpid(pid, &status, WNOHANG);
+    if (r == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    if (r < 0 && errno != EINTR) return -1;
+    if (std::chrono::steady_clock::now() >= until) {
+      ::kill(pid, SIGKILL);
+      waitChild(pid);
+      return -2;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
 // True once `done()` holds, false after `timeout` (polled every 5 ms).
 template <typename Pred>
 bool waitFor(Pred done, std::chrono::milliseconds timeout) {

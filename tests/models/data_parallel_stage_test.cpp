@@ -1,11 +1,13 @@
 // Data-parallel stage training (models/stage_training.h): two ranks of trainStage, as two
 // processes on loopback, train one AE into one bundle with bit-identical weights on both ranks
-// and a falling loss; the stages that cannot split their batch are refused before any rendezvous.
+// and a falling loss, and refuse to resume from checkpoints of different steps; the stages that
+// cannot split their batch are refused before any rendezvous; each rank draws its own stream.
 #include <catch2/catch.hpp>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,6 +19,7 @@
 #include "models/evaluator_training.h"
 #include "models/stage_training.h"
 #include "models/tensor_file.h"
+#include "models/train_stage_jobs.h"
 #include "tests/models/child_process.h"
 #include "tests/models/tiny_stage_run.h"
 #include "tests/test_paths.h"
@@ -63,11 +66,38 @@ struct WorldSizeOverride {
 
 }  // namespace
 
+// One rank: trains the AE into XMOGEN_DDP_STAGE_OUT; with XMOGEN_DDP_STAGE_RESUME, resumes it to
+// kAeSteps + 10. Exits non-zero (Catch2's failed test) when trainStage throws.
 TEST_CASE("train pipeline: data-parallel stage rank child", "[.ddp_stage_child]") {
   const char* out = std::getenv("XMOGEN_DDP_STAGE_OUT");
   if (!out) return;
-  trainStage(test::tinyStageRun("ae", out, kAeSteps));
+  const bool resume = std::getenv("XMOGEN_DDP_STAGE_RESUME") != nullptr;
+  StageRunOptions o = test::tinyStageRun("ae", out, resume ? kAeSteps + 10 : kAeSteps);
+  o.resume = resume;
+  trainStage(o);
 }
+
+namespace {
+
+// Starts the two ranks and returns their exit codes (-2: killed after two minutes).
+std::vector<int> runTwoRanks(const fs::path& out, bool resume) {
+  const std::string port = std::to_string(test::freeLoopbackPort());
+  std::vector<pid_t> ranks;
+  for (int r = 0; r < 2; ++r) {
+    std::map<std::string, std::string> env{{"RANK", std::to_string(r)},
+                                           {"WORLD_SIZE", "2"},
+                                           {"MASTER_ADDR", "127.0.0.1"},
+                                           {"MASTER_PORT", port},
+                                           {"XMOGEN_DDP_STAGE_OUT", out.string()}};
+    if (resume) env["XMOGEN_DDP_STAGE_RESUME"] = "1";
+    ranks.push_back(test::spawnSelf("train pipeline: data-parallel stage rank child", env));
+  }
+  std::vector<int> codes;
+  for (pid_t p : ranks) codes.push_back(test::waitChildFor(p, std::chrono::minutes(2)));
+  return codes;
+}
+
+}  // namespace
 
 TEST_CASE("train pipeline: two data-parallel ranks train the AE into one bundle",
           "[stage_training][distributed]") {
@@ -76,16 +106,7 @@ TEST_CASE("train pipeline: two data-parallel ranks train the AE into one bundle"
     return;
   }
   const fs::path out = test::freshBundlePath("stage_ddp_ae");
-  const std::string port = std::to_string(test::freeLoopbackPort());
-  std::vector<pid_t> ranks;
-  for (int r = 0; r < 2; ++r)
-    ranks.push_back(test::spawnSelf("train pipeline: data-parallel stage rank child",
-                                    {{"RANK", std::to_string(r)},
-                                     {"WORLD_SIZE", "2"},
-                                     {"MASTER_ADDR", "127.0.0.1"},
-                                     {"MASTER_PORT", port},
-                                     {"XMOGEN_DDP_STAGE_OUT", out.string()}}));
-  for (pid_t p : ranks) CHECK(test::waitChild(p) == 0);
+  CHECK(runTwoRanks(out, false) == std::vector<int>{0, 0});
 
   const Bundle bundle = Bundle::open(out);
   REQUIRE(bundle.hasPart("ae"));
@@ -106,7 +127,27 @@ TEST_CASE("train pipeline: two data-parallel ranks train the AE into one bundle"
   REQUIRE(losses.size() >= 2);
   WARN("data-parallel ae loss " << losses.front() << " -> " << losses.back());
   CHECK(losses.back() < 0.6 * losses.front());
+
+  // A rank 1 checkpoint of another step (here a one-process run's at step 50, as a rank killed
+  // between the two saves would leave): both ranks refuse to resume, neither hangs.
+  const fs::path other = test::freshBundlePath("stage_ddp_other");
+  trainStage(test::tinyStageRun("ae", other, 50));
+  fs::copy_file(stageRunDir(other, "ae") / "checkpoint.safetensors",
+                run / "checkpoint.rank1.safetensors", fs::copy_options::overwrite_existing);
+  const std::vector<int> resumed = runTwoRanks(out, true);
+  CHECK(resumed[0] > 0);  // exited with an error, not killed by the two-minute guard (-2)
+  CHECK(resumed[1] > 0);
+  test::removeBundle(other);
   test::removeBundle(out);
+}
+
+TEST_CASE(
+    "train pipeline: each data-parallel rank draws its own stream, rank 0 the one-process one",
+    "[stage_training][distributed]") {
+  const uint64_t stream = stageSeed(3, "ae");
+  CHECK(rankStream(stream, 0) == stream);
+  CHECK(rankStream(stream, 1) != stream);
+  CHECK(rankStream(stream, 2) != rankStream(stream, 1));
 }
 
 TEST_CASE(
@@ -127,6 +168,10 @@ TEST_CASE(
   e.steps = 5;
   e.threads = 1;
   CHECK_THROWS_WITH(trainEvaluator(e), Catch::Contains("evaluator trains in one process only"));
+  StageRunOptions vq = test::tinyStageRun("ae", out, 5);
+  vq.variant = "ae_vq";
+  CHECK_THROWS_WITH(trainStage(vq), Catch::Contains("stage ae with ae.bottleneck vq trains in one "
+                                                    "process only"));
   CHECK_FALSE(fs::exists(out));
   CHECK_FALSE(fs::exists(out.string() + ".runs"));
 }
