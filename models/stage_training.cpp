@@ -241,10 +241,6 @@ void requireOneProcess(const std::string& what, const std::string& why) {
                                 "; data parallel is for ae (continuous or fsq), mcm and gen");
 }
 
-bool stageTrainsDataParallel(const std::string& stage) {
-  return stage == "ae" || stage == "mcm" || stage == "gen";
-}
-
 void checkDataParallelStage(const std::string& stage, const std::string& ae_bottleneck) {
   if (stage == "textenc")
     requireOneProcess("stage textenc", "its InfoNCE takes its negatives from the whole batch");
@@ -307,7 +303,6 @@ StageRunResult trainStage(const StageRunOptions& o) {
   in.steps = r.steps;
   in.bundle = r.bundle ? &*r.bundle : nullptr;
   in.rank = place.rank;
-  in.world = place.world;
   StageJob job = makeStageJob(o.stage, in);
 
   StageRunResult result;

@@ -94,9 +94,6 @@ struct DataParallelRank {
 DataParallelRank dataParallelRank();
 // Waits for every rank (nothing with one process).
 void dataParallelBarrier();
-// The stages that may train with WORLD_SIZE above 1: ae (not with a vq or rvq bottleneck), mcm,
-// gen.
-bool stageTrainsDataParallel(const std::string& stage);
 // Throws std::invalid_argument "WHAT trains in one process only (WORLD_SIZE is N): WHY; ..." when
 // WORLD_SIZE is above 1 (the refusal of textenc, cgae and the evaluator). Reads only the
 // environment, so a refusal comes before any rendezvous and before anything is written.

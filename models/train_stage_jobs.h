@@ -29,9 +29,9 @@ struct StageInputs {
   const Bundle* bundle = nullptr;
   // Benchmarks: randomly initialised upstream parts instead of the bundle's.
   bool random_upstream = false;
-  // Data parallel (stage_training.h): this process's rank of `world`; config->train.batch is
-  // then this rank's share of the step's batch.
-  int rank = 0, world = 1;
+  // Data parallel (stage_training.h): this process's rank; config->train.batch is then this
+  // rank's share of the step's batch.
+  int rank = 0;
 };
 
 struct StageJob {
