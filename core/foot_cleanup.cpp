@@ -5,6 +5,7 @@
 #include <limits>
 #include <vector>
 
+#include "core/gravity.h"
 #include "core/ik.h"
 #include "core/motion_metrics.h"
 #include "core/zoo_common.h"
@@ -13,7 +14,6 @@ namespace xmogen {
 
 namespace {
 
-constexpr double kGravityMps2 = 9.81;
 // groundClip puts this quantile of the frames' lowest foot heights on the floor (see the header).
 constexpr double kGroundQuantile = 0.3;
 

@@ -9,6 +9,7 @@
 #include "core/atomic_file.h"
 #include "core/csv_reader.h"
 #include "core/dataset_import.h"
+#include "core/gravity.h"
 
 namespace xmogen {
 
@@ -166,7 +167,7 @@ Species measuredSpecies(const std::string& name, const BoneLengths& bones) {
   s.shoulder_height_m = rest[kLeftShoulder].y;
   // Froude numbers v^2 / (g h): walk ~0.25, trot ~1, fast gallop ~3 for most quadrupeds
   // (Alexander & Jayes 1983); only a first guess for the zoo, the clips carry the real motion.
-  const double gh = 9.81 * std::max(s.hip_height_m, 0.05);
+  const double gh = kGravityMps2 * std::max(s.hip_height_m, 0.05);
   s.gait.walk_speed_mps = std::sqrt(0.25 * gh);
   s.gait.trot_speed_mps = std::sqrt(1.0 * gh);
   s.gait.top_speed_mps = std::sqrt(3.0 * gh);

@@ -20,6 +20,7 @@
 #include <limits>
 #include <vector>
 
+#include "core/gravity.h"
 #include "core/rng.h"
 #include "core/skeleton.h"
 #include "core/species.h"
@@ -29,7 +30,6 @@
 
 namespace xmogen::biped {
 
-constexpr double kGravity_mps2 = 9.81;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kDt_s = 1.0 / 20.0;  // one frame at the system's 20 fps
 constexpr int kLeft = 0, kRight = 1;  // foot / arm index; left is +x in the body frame

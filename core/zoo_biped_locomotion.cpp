@@ -11,7 +11,7 @@ namespace xmogen::biped {
 namespace {
 
 // Alexander (1976): stride / leg length = 2.3 Fr^0.3, with Fr = v^2 / (g h).
-double froude(const Dims& d, double v) { return v * v / (kGravity_mps2 * d.hip_height_m); }
+double froude(const Dims& d, double v) { return v * v / (kGravityMps2 * d.hip_height_m); }
 double alexanderStride(const Dims& d, double v) {
   return 2.3 * d.hip_height_m * std::pow(std::max(froude(d, v), 0.005), 0.3);
 }
@@ -174,7 +174,7 @@ Controls locomotionControls(const Dims& d, const ActionSlot& a, const BipedGait&
   // Lateral sway over the loaded foot; leaning into turns (tan = v * omega / g).
   const double sway = (g.running ? 0.008 : 0.02) * d.size;
   double x = sway * (load[kLeft] - load[kRight]) * k;
-  const double turn_lean = std::clamp(std::atan(v * root.yaw_rate / kGravity_mps2), -0.35, 0.35);
+  const double turn_lean = std::clamp(std::atan(v * root.yaw_rate / kGravityMps2), -0.35, 0.35);
   x += 0.35 * std::sin(turn_lean) * d.stand_pelvis_y_m;
   c.pelvis_offset = {x, y, 0};
   // Pelvic drop on the swing side, countered by the trunk.

@@ -57,7 +57,7 @@ void planMoveTimes(const Dims& d, ActionSlot* a) {
       double crouch = 0.45 * rs, recover = 0.4 * rs;
       double apex = (0.2 + 0.1 * a->var[1]) * d.size;
       if (a->spec.speed_mps > 0) apex *= 0.85;
-      double flight = 2.0 * std::sqrt(2.0 * apex / kGravity_mps2);
+      double flight = 2.0 * std::sqrt(2.0 * apex / kGravityMps2);
       // Squeeze the crouch and recovery, then the flight, to fit `repeats` jumps in the slot.
       const double per = avail / n;
       if (crouch + flight + recover > per) {
@@ -65,7 +65,7 @@ void planMoveTimes(const Dims& d, ActionSlot* a) {
         crouch *= f;
         recover *= f;
         flight = std::clamp(per - crouch - recover, 0.2, flight);
-        apex = kGravity_mps2 * flight * flight / 8.0;
+        apex = kGravityMps2 * flight * flight / 8.0;
       }
       const double cycle = crouch + flight + recover;
       const double start = a->t_start + std::max(0.0, avail - n * cycle) * 0.3;
@@ -87,7 +87,7 @@ void planMoveTimes(const Dims& d, ActionSlot* a) {
         a->events.insert(a->events.end(),
                          {o, o + flight, o + 0.5 * period, o + 0.5 * period + flight});
       }
-      a->apex_m = kGravity_mps2 * flight * flight / 8.0;
+      a->apex_m = kGravityMps2 * flight * flight / 8.0;
       a->width_m = 0.55 * d.leg_m;
       break;
     }

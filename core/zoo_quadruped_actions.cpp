@@ -100,7 +100,7 @@ JumpTiming jumpTiming(const QuadBody& body, const ActionInstance& a, double d) {
   const int n = std::max(1, a.spec.repeats);
   j.cycle_s = d / n;
   j.height_m = std::max(0.1, (a.spec.speed_mps > 0 ? 0.3 : 0.35) * body.hip_height_m);
-  j.flight_s = std::min(2.0 * std::sqrt(2.0 * j.height_m / kGravity), 0.6 * j.cycle_s);
+  j.flight_s = std::min(2.0 * std::sqrt(2.0 * j.height_m / kGravityMps2), 0.6 * j.cycle_s);
   const double ground = j.cycle_s - j.flight_s;
   j.takeoff_s = 0.55 * ground;
   j.land_s = j.takeoff_s + j.flight_s;
@@ -148,7 +148,7 @@ void pounceAction(const QuadBody& body, const ActionInstance& a, double t, doubl
                   double* speed) {
   const double crouch_end = 0.4 * d;
   const double height = std::max(0.1, 0.3 * body.hip_height_m);
-  const double flight = std::min(2.0 * std::sqrt(2.0 * height / kGravity), 0.35 * d);
+  const double flight = std::min(2.0 * std::sqrt(2.0 * height / kGravityMps2), 0.35 * d);
   const double land = crouch_end + flight;
   const double ramp = std::min(0.08, 0.25 * flight);
   const double dist = a.spec.speed_mps > 0 ? a.spec.speed_mps * d : 1.5 * body.trunk_m;

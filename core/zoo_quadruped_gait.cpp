@@ -87,7 +87,7 @@ Gait gaitFor(const Species& species, const QuadBody& body, ActionKind kind, doub
              bool left_lead) {
   const double h = body.hip_height_m;
   const double v = std::abs(speed_mps);
-  const double fr = v * v / (kGravity * h);
+  const double fr = v * v / (kGravityMps2 * h);
   Gait g;
   g.kind = kindFor(species, body, kind, fr);
   auto set = [&g](double lh, double rh, double lf, double rf) { g.offset = {lh, rh, lf, rf}; };
@@ -239,7 +239,7 @@ double maxFeasibleSpeed(const Species& species, const QuadBody& body, ActionKind
   }
   double v = lo;
   if (kind == ActionKind::kWalk || kind == ActionKind::kWalkBackward)
-    v = std::min(v, std::sqrt(0.8 * kGravity * body.hip_height_m));
+    v = std::min(v, std::sqrt(0.8 * kGravityMps2 * body.hip_height_m));
   return v;
 }
 

@@ -16,6 +16,7 @@
 #include <array>
 #include <vector>
 
+#include "core/gravity.h"
 #include "core/motion_clip.h"
 #include "core/rng.h"
 #include "core/species.h"
@@ -24,7 +25,6 @@
 
 namespace xmogen::quad {
 
-constexpr double kGravity = 9.81;   // m/s^2
 constexpr double kDt = 1.0 / 20.0;  // s per frame (kFps)
 
 // Feet in planner order. Joint indices: hind feet 10/11, fore feet (wrists) 20/21.

@@ -197,7 +197,7 @@ std::vector<ActionSpec> planQuadrupedActions(const Species& s, Rng& rng) {
         a.duration_s = rng.uniform(2.0, fast ? 4.0 : 6.0);
         // Yaw rate limited by a turning radius of ~1.5 body lengths and by lean at speed.
         const double max_rate = std::min(
-            {a.speed_mps / (1.5 * body_len), 0.4 * kGravity / std::max(a.speed_mps, 0.1), 1.6});
+            {a.speed_mps / (1.5 * body_len), 0.4 * kGravityMps2 / std::max(a.speed_mps, 0.1), 1.6});
         const double u = rng.uniform();
         if (kind == ActionKind::kWalkBackward) {
           if (u < 0.3) a.turn_deg = signedTurn(rng, 20, 60);
@@ -230,7 +230,7 @@ std::vector<ActionSpec> planQuadrupedActions(const Species& s, Rng& rng) {
         a.repeats = 1 + rng.below(3);
         a.speed_mps = rng.chance(0.35) ? 0.0 : rng.uniform(0.3, 0.8) * s.gait.trot_speed_mps;
         const double height = std::max(0.1, (a.speed_mps > 0 ? 0.3 : 0.35) * h);
-        const double flight = 2.0 * std::sqrt(2.0 * height / kGravity);
+        const double flight = 2.0 * std::sqrt(2.0 * height / kGravityMps2);
         const double cycle = flight + rng.uniform(0.7, 1.0);
         a.duration_s = a.repeats * cycle;
         break;

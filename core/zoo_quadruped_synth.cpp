@@ -200,7 +200,7 @@ MotionClip synthesizeQuadruped(const Species& species, const std::vector<ActionS
   // less than the physics says (gait_facts §11), and a rolled girdle lifts the outer leg.
   for (int f = 0; f < frames; ++f) {
     const double omega = (f > 0 ? dyaw[f] : (frames > 1 ? dyaw[1] : 0.0)) / kDt;
-    tl.params[f][kRoll] += std::clamp(std::atan(tl.speed[f] * omega / kGravity), -0.12, 0.12);
+    tl.params[f][kRoll] += std::clamp(std::atan(tl.speed[f] * omega / kGravityMps2), -0.12, 0.12);
   }
 
   // ---- stepping windows: which gait clock drives the feet at each time ----
