@@ -5,6 +5,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "core/foot_cleanup.h"
 #include "core/motion_features.h"
 #include "core/motion_metrics.h"
 #include "models/eval_metrics.h"
@@ -252,8 +253,15 @@ EvalTable evaluateCompressors(const Dataset& data, const Evaluator& evaluator,
       MotionCodec& codec = *codecs[c].codec;
       std::vector<MotionClip> clips;
       for (const EvalItem& it : items) {
-        // Decoded features -> positions, without enforcing the skeleton (see the header).
         const torch::Tensor latents = codec.encodeClip(it.real);
+        if (codecs[c].as_generated) {
+          MotionClip clip = codec.decodeTokens(latents, it.reference, rootStartOf(it.real, 0));
+          if (o.settings.foot_cleanup)
+            clip = cleanFootContacts(clip, it.plan, o.settings.cleanup, nullptr);
+          clips.push_back(std::move(clip));
+          continue;
+        }
+        // Decoded features -> positions, without enforcing the skeleton (see the header).
         torch::Tensor rows_out;
         {
           c10::InferenceMode guard;

@@ -9,6 +9,8 @@
 //    motion AE (none / VQ / FSQ / RVQ bottleneck): Top-1, FID, MM-Dist and MME of the decoded
 //    positions BEFORE bone lengths are enforced (the AE's own rigidity is what MME measures
 //    there; generation enforces the species' bones, so its MME measures the skeleton chosen).
+//    A codec marked as_generated is decoded the way generation decodes instead, so its row is
+//    directly comparable with evaluateGeneration's.
 //
 // FID is measured against a reference pass over the same clips with its own caption choice and
 // crops (repeat index kReferenceRepeat), the same for every row; so the Real row's FID is the
@@ -55,6 +57,11 @@ struct NamedCodec {
   std::string name;
   std::shared_ptr<MotionCodec> codec;
   std::string note;
+  // Decode as generation does (XMoGenModel::generate): the species' reference skeleton enforced,
+  // then the foot cleanup of EvalRunOptions::settings. Such a row is the floor the decoder sets
+  // for a generation row of the same model: a generator whose latents were exactly the ground
+  // truth's would score it.
+  bool as_generated = false;
 };
 
 // (what, done, total): "repeat 2/10: generating" and the like, for a progress line.

@@ -46,7 +46,9 @@ const char kUsage[] =
     "                      resources/models/evaluator)\n"
     "  --table NAME        generation (default): Real and the model;\n"
     "                      compressors: reconstructions through the model's AE and the VQ, FSQ,\n"
-    "                      RVQ variants (Top-1, FID, MM-Dist, MME), as the paper's Table 3;\n"
+    "                      RVQ variants (Top-1, FID, MM-Dist, MME), as the paper's Table 3,\n"
+    "                      and the model's AE decoded as generation decodes (the species'\n"
+    "                      skeleton, foot cleanup): the floor its decoder sets for generation;\n"
     "                      ablations: the model against its variants no_words, no_cgae,\n"
     "                      no_morph, no_mcm and the MARDM-like baseline, as Table 4\n"
     "  --variants DIR      where variant bundles are, one folder per variant name (default\n"
@@ -133,7 +135,14 @@ int run(const std::vector<std::string>& argv) {
 
   EvalTable table;
   if (table_name == "compressors") {
-    std::vector<NamedCodec> codecs{{"AE (model)", codecOf(model_dir), ""}};
+    const std::shared_ptr<MotionCodec> model_codec = codecOf(model_dir);
+    // The model's AE twice: as Table 3 reads it, and decoded as generation decodes (the
+    // species' skeleton, then the foot cleanup; --no-cleanup leaves it out), which is the floor
+    // its decoder sets for the generation table's row.
+    o.settings.foot_cleanup = !args.has("no-cleanup");
+    std::vector<NamedCodec> codecs{
+        {"AE (model)", model_codec, ""},
+        {"AE (model), decoded as generated", model_codec, "", /*as_generated=*/true}};
     for (const VariantRow& v : kCompressors) {
       const auto dir = variants / v.variant;
       if (std::filesystem::exists(dir / "manifest.json"))

@@ -179,10 +179,18 @@ TEST_CASE("eval cli: trained variants get their rows in the ablation and compres
   INFO(c.output);
   REQUIRE(c.exit_code == 0);
   const nlohmann::json k = readJson(cj);
-  REQUIRE(k["rows"].size() == 5);  // Real, AE, VQ, FSQ, RVQ
-  CHECK(k["rows"][2]["name"] == "VQ");
-  CHECK(k["rows"][2]["metrics"]["mme"]["mean"].get<double>() > 0);
-  CHECK(k["rows"][3].contains("note"));  // FSQ not trained
+  REQUIRE(k["rows"].size() == 6);  // Real, AE, AE decoded as generated, VQ, FSQ, RVQ
+  CHECK(k["rows"][3]["name"] == "VQ");
+  CHECK(k["rows"][3]["metrics"]["mme"]["mean"].get<double>() > 0);
+  CHECK(k["rows"][4].contains("note"));  // FSQ not trained
+  // Decoded as generation decodes, the AE's positions carry the species' skeleton exactly, so
+  // the row's bone error is the reference's own (none), where the raw decode's is the AE's.
+  const auto& raw = k["rows"][1];
+  const auto& as_generated = k["rows"][2];
+  CHECK(as_generated["name"] == "AE (model), decoded as generated");
+  CHECK(raw["metrics"]["mme"]["mean"].get<double>() > 1e-3);
+  CHECK(as_generated["metrics"]["mme"]["mean"].get<double>() < 1e-4);
+  CHECK(as_generated["metrics"]["fid"]["mean"].get<double>() > 0);
 }
 
 TEST_CASE("eval cli: bad options are refused before any work, nothing written", "[cli][eval]") {
