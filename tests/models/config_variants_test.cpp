@@ -30,8 +30,8 @@ std::string overrideError(const json& overrides) {
 TEST_CASE("config variants: every shipped variant changes exactly the fields it lists",
           "[config][variants]") {
   const std::vector<std::string> names = configVariantNames();
-  for (const char* expected :
-       {"no_words", "no_cgae", "no_morph", "no_mcm", "mardm_like", "ae_vq", "ae_fsq", "ae_rvq"})
+  for (const char* expected : {"no_words", "no_cgae", "no_morph", "no_mcm", "mardm_like", "ae_vq",
+                               "ae_fsq", "ae_rvq", "ae16k"})
     CHECK(std::count(names.begin(), names.end(), expected) == 1);
   const ModelConfig tiny = builtinModelConfig("tiny");
   // Against default, the config the variants are trained from (mardm_like switches off its foot
