@@ -7,7 +7,7 @@
 #   lane 1: [full] -> no_cgae -> no_mcm -> no_words   (generator only)
 #   lane 2: no_morph (ae -> mcm -> gen)
 #
-# no_morph's autoencoder trains the config's 8,000 steps whatever GEN_STEPS is, so its lane gets
+# no_morph's autoencoder trains the config's 16,000 steps whatever GEN_STEPS is, so its lane gets
 # one generator and the other lane the rest: the two lanes then end close together.
 #
 # Two lanes of one LibTorch thread each, as in scripts/train_default_model.sh. Measured on the
@@ -15,10 +15,12 @@
 # autoencoder step ~0.4 s, so at the config's generator budget (5,000 steps) lane 1's four
 # generators take about 14 h. GEN_STEPS=N trains every row's generator N steps instead, the
 # full model's too (its other parts are the shipped ones), so the rows still differ only in the
-# part switched off: GEN_STEPS=1000 trains in about 2 h 10 min with no_words (42 min) left out,
-# and the table's evaluation takes about 20 min more. To leave a row out, touch its marker
+# part switched off: GEN_STEPS=1000 trains lane 1 in about 2 h 10 min with no_words (42 min) left out;
+# lane 2 then takes longest (about 2 h 30 min: the AE below, then mcm and one generator), and
+# the table's evaluation takes about 20 min more. To leave a row out, touch its marker
 # (work/ablations/NAME.done.gen). The autoencoder of no_morph always trains the config's steps
-# (53 min), like the shipped one it is compared with.
+# (16,000: about 1 h 45 min at ~0.4 s per step, twice the 53 min that 8,000 took), like the
+# shipped one it is compared with.
 #
 # A rerun continues where it stopped: a finished stage is skipped (a marker beside its bundle),
 # an interrupted one resumes from its last checkpoint. Every bundle's manifest records the exact

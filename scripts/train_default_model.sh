@@ -8,7 +8,9 @@
 # one-thread jobs do more than one two-thread job (bench train gen: 61 samples/s at 1 thread,
 # 38 at 2) and the stages below need none of each other's parts until gen:
 #   lane 1: textenc -> cgae -> evaluator        lane 2: ae -> mcm
-#   then:   gen (needs textenc, ae, mcm)
+#   then:   gen (needs textenc, ae, mcm) as two data-parallel ranks of one thread each, which
+#           run 2.1x the steps per second of one process (docs/PERFORMANCE.md) and are how the
+#           shipped generator was trained (its manifest's stages.gen.ranks)
 # Stages write into one bundle; each re-reads it under a lock when it writes (stage_training.cpp).
 #
 # Rerunning continues where it stopped: a finished stage (its part in the bundle) is skipped,
@@ -17,13 +19,16 @@
 #
 # usage: scripts/train_default_model.sh [BUILD]   (environment: XMOGEN_MODEL_WORK=work folder,
 #        default work/model; XMOGEN=binary, default BUILD/app/xmogen; XMOGEN_NO_INSTALL=1 to stop
-#        before copying into resources/models)
+#        before copying into resources/models; XMOGEN_MODEL_CONFIG and XMOGEN_MODEL_CLIPS, default
+#        `default` and 20000, so that a test can run the whole recipe with `tiny` on a small zoo)
 set -euo pipefail
 build=${1:-build}
 cd "$(dirname "$0")/.."
 repo=$PWD
 xmogen=$(realpath "${XMOGEN:-$build/app/xmogen}")
 work=${XMOGEN_MODEL_WORK:-work/model}
+config=${XMOGEN_MODEL_CONFIG:-default}
+clips=${XMOGEN_MODEL_CLIPS:-20000}
 mkdir -p "$work/logs"
 work=$(realpath "$work")
 zoo=$work/zoo20k
@@ -41,7 +46,7 @@ say() { echo "model: [$(($(date +%s) - start)) s] $*"; }
 
 if [ ! -f "$zoo/species.json" ]; then
   say "synthesising the zoo into $zoo"
-  "$xmogen" data synth --out "$zoo" --clips 20000 --seed 7 >"$logs/synth.log" 2>&1
+  "$xmogen" data synth --out "$zoo" --clips "$clips" --seed 7 >"$logs/synth.log" 2>&1
 fi
 
 # train STAGE SEED: one stage into the bundle, skipped when its part is there, resumed when its
@@ -54,12 +59,40 @@ train() {
   fi
   [ -f "$bundle.runs/$stage/checkpoint.safetensors" ] && resume=(--resume)
   say "$stage: training (log $logs/$stage.log)"
-  "$xmogen" train "$stage" --data "$zoo" --out "$bundle" --config default --seed "$seed" \
+  "$xmogen" train "$stage" --data "$zoo" --out "$bundle" --config "$config" --seed "$seed" \
     --threads 1 "${resume[@]}" >"$logs/$stage.log" 2>&1 || {
     say "$stage: FAILED (tail of $logs/$stage.log:)"
     tail -5 "$logs/$stage.log" >&2
     return 1
   }
+  say "$stage: done"
+}
+
+# train_ranks STAGE SEED: as train, but as two data-parallel ranks (README, "Training"); rank 0
+# writes the bundle and the log, each rank its own checkpoint, so --resume works the same way.
+# XMOGEN_MODEL_PORT picks the loopback port the ranks meet on (default 29500).
+train_ranks() {
+  local stage=$1 seed=$2 resume=() pids=() r failed=0
+  if [ -f "$bundle/$stage.safetensors" ]; then
+    say "$stage: already trained, skipped"
+    return
+  fi
+  [ -f "$bundle.runs/$stage/checkpoint.safetensors" ] && resume=(--resume)
+  say "$stage: training as two ranks (logs $logs/$stage.log, $logs/$stage.rank1.log)"
+  for r in 0 1; do
+    local log=$logs/$stage.log
+    [ $r -eq 1 ] && log=$logs/$stage.rank1.log
+    RANK=$r WORLD_SIZE=2 MASTER_ADDR=127.0.0.1 MASTER_PORT=${XMOGEN_MODEL_PORT:-29500} \
+      "$xmogen" train "$stage" --data "$zoo" --out "$bundle" --config "$config" --seed "$seed" \
+      --threads 1 "${resume[@]}" >"$log" 2>&1 &
+    pids+=($!)
+  done
+  for r in 0 1; do wait "${pids[$r]}" || failed=1; done
+  if [ $failed -ne 0 ]; then
+    say "$stage: FAILED (tail of $logs/$stage.log and $logs/$stage.rank1.log:)"
+    tail -5 "$logs/$stage.log" "$logs/$stage.rank1.log" >&2
+    return 1
+  fi
   say "$stage: done"
 }
 
@@ -71,7 +104,7 @@ train_evaluator() {
   fi
   [ -f "$evaluator.runs/evaluator/checkpoint.safetensors" ] && resume=(--resume)
   say "evaluator: training (log $logs/evaluator.log)"
-  "$xmogen" train evaluator --data "$zoo" --out "$evaluator" --config default --seed 11 \
+  "$xmogen" train evaluator --data "$zoo" --out "$evaluator" --config "$config" --seed 11 \
     --threads 1 "${resume[@]}" >"$logs/evaluator.log" 2>&1 || {
     say "evaluator: FAILED (tail of $logs/evaluator.log:)"
     tail -5 "$logs/evaluator.log" >&2
@@ -91,7 +124,7 @@ wait $pid2 || status=1
 if [ $status -eq 0 ]; then
   # gen needs textenc: wait for lane 1 to get past it (the evaluator may still be training).
   while [ ! -f "$bundle/textenc.safetensors" ] && kill -0 $pid1 2>/dev/null; do sleep 10; done
-  if [ -f "$bundle/textenc.safetensors" ]; then train gen 7 || status=1; else status=1; fi
+  if [ -f "$bundle/textenc.safetensors" ]; then train_ranks gen 7 || status=1; else status=1; fi
 fi
 wait $pid1 || status=1
 if [ $status -ne 0 ]; then
@@ -101,6 +134,10 @@ fi
 say "trained: $bundle and $evaluator"
 
 [ "${XMOGEN_NO_INSTALL:-0}" = 1 ] && exit 0
+if [ "$config" != default ]; then
+  say "not installed: resources/models holds the \`default\` config's bundles, these are \`$config\`"
+  exit 0
+fi
 # Install: copy next to the target, then swap, so resources/models never holds half a bundle.
 install_bundle() {
   local from=$1 to=$2
