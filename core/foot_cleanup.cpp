@@ -17,6 +17,10 @@ namespace {
 // groundClip puts this quantile of the frames' lowest foot heights on the floor (see the header).
 constexpr double kGroundQuantile = 0.3;
 
+// A swinging foot is kept this many times the contact band (contact_height) above its floor, so
+// that rounding and the leg's IK do not leave it on the band's edge.
+constexpr double kOffFloorMargin = 1.1;
+
 // One leg: the two-bone chain root -> mid -> end and the contact joint held on the ground: the
 // chain's end (a fore paw) or the joint below it that moves rigidly with it (the human toe below
 // the ankle, the hind paw below the hock). A human foot is held by its toe: through heel-off the
@@ -207,6 +211,11 @@ std::vector<double> lowestHeights(const MotionClip& clip, BodyPlan plan, int joi
   if (!segments.empty() && segments.back().last < end - 1 &&
       nearFloor(clip, joint, end, floor_y, scale, o))
     swings.push_back({segments.back().last, end, segments.back().lock, clip.joint(end, joint)});
+  // Quadrupeds only: a walking person's toe skims the floor by 1-2 cm at mid-swing (the minimum
+  // toe clearance of gait studies), inside the band, and the zoo's bipeds do the same (their
+  // Real rows skate 0.015-0.05 m/s for it), so a biped swing keeps the arc alone.
+  const double off_floor =
+      plan == BodyPlan::kQuadruped ? kOffFloorMargin * o.contact_height * scale : 0.0;
   for (const Swing& w : swings) {
     const double step = horizontalDistance(w.start, w.end);
     // Faster gaits swing higher (the gait's clearance for the body's speed over the swing).
@@ -216,25 +225,43 @@ std::vector<double> lowestHeights(const MotionClip& clip, BodyPlan plan, int joi
     const double full = std::max(o.swing_lift * scale, runningSwingLift(plan, v, hip_height));
     const double lift = full * std::min(1.0, step / (o.full_step * scale));
     const int span = w.to - w.from;
+    // Off the floor from the first frame after lift-off to the last before touch-down: above the
+    // band in which a foot counts as standing (contact_height, the skating metric's band too;
+    // off_floor above).
+    // The arc alone starts low (its first frame of a walk's 6-frame swing is at 0.7 x its
+    // height, less for a short step), and there the foot already moves at swing speed: a foot in
+    // the band that moves is a foot that slides, however well the stances are locked.
     for (int t = w.from + 1; t < w.to; ++t)
-      low[t] = floor_y + lift * std::sqrt(std::sin(kPi * double(t - w.from) / span));
+      low[t] = floor_y +
+               std::max(off_floor, lift * std::sqrt(std::sin(kPi * double(t - w.from) / span)));
   }
+  // A clip cut mid-swing: the foot arrives from the air before its first contact, or leaves after
+  // its last one and is not back on the floor by the end (the cases the swings above do not
+  // cover). Those frames are off the floor too.
+  if (off_floor == 0) return low;
+  if (!segments.empty() && segments.front().first > 1 &&
+      !nearFloor(clip, joint, 0, floor_y, scale, o))
+    for (int t = 0; t < segments.front().first; ++t) low[t] = floor_y + off_floor;
+  if (!segments.empty() && segments.back().last < end &&
+      !(segments.back().last < end - 1 && nearFloor(clip, joint, end, floor_y, scale, o)))
+    for (int t = segments.back().last + 1; t <= end; ++t) low[t] = floor_y + off_floor;
   return low;
 }
 
-// A contact over which the generated foot travels farther than the lock may move it (twice
-// `max_shift`) cannot be held whole: at a fast gallop the model's stance foot moves at half the
-// body's speed or more. It is cut down to the frames around its slowest one where the foot stays
-// within `max_shift` of its place there (at least 2, one still frame pair), locked at that place;
-// the frames cut off join the swings on either side and are lifted with them. Real stances at
-// such speeds last 2-3 frames at 20 fps.
+// A contact in which the generated foot strays farther from the lock than the lock may move it
+// (`max_shift`) cannot be held whole: at a fast gallop the model's stance foot moves at half the
+// body's speed or more, and in a long stance it can drift away from where it stood. It is cut down
+// to the frames around its slowest one where the foot stays within `max_shift` of its place there,
+// locked at that place; the frames cut off join the swings on either side and are lifted with them.
+// Real stances at such speeds last 1-3 frames at 20 fps (80-150 ms at a gallop).
 void trimUnholdable(const MotionClip& clip, int joint, double max_shift,
                     std::vector<Segment>& segments) {
   const std::vector<double> speed = horizontalSpeeds(clip, joint, 1);
   for (Segment& s : segments) {
-    if (horizontalDistance(clip.joint(s.first, joint), clip.joint(s.last, joint)) <=
-        2.0 * max_shift)
-      continue;
+    double farthest = 0;  // from the lock: what the leg would have to reach
+    for (int t = s.first; t <= s.last; ++t)
+      farthest = std::max(farthest, horizontalDistance(clip.joint(t, joint), s.lock));
+    if (farthest <= max_shift) continue;
     int slowest = s.first;
     for (int t = s.first; t <= s.last; ++t)
       if (speed[t] < speed[slowest]) slowest = t;
@@ -245,12 +272,9 @@ void trimUnholdable(const MotionClip& clip, int joint, double max_shift,
     int a = slowest, b = slowest;
     while (a > s.first && holds(a - 1)) --a;
     while (b < s.last && holds(b + 1)) ++b;
-    if (a == b) {
-      if (b < s.last)
-        ++b;
-      else
-        --a;
-    }
+    // Neither neighbour can be held: the foot touches down at its slowest frame only. Two frames
+    // locked to one place would have the leg let go in between, and the foot skid along the floor
+    // at gallop speed.
     s.first = a;
     s.last = b;
     s.lock = Vec3{place.x, 0, place.z};

@@ -78,6 +78,29 @@ void addPhysicalMetrics(Samples& s, const std::vector<MotionClip>& clips,
   s["skate_share"].push_back(contacts ? skating / contacts : 0.0);
 }
 
+// addPhysicalMetrics for each species' clips on their own, into by_species[species].
+void addPhysicalMetricsBySpecies(std::map<std::string, Samples>& by_species,
+                                 const std::vector<MotionClip>& clips,
+                                 const std::vector<EvalItem>& items) {
+  std::map<std::string, std::pair<std::vector<MotionClip>, std::vector<EvalItem>>> groups;
+  for (size_t i = 0; i < clips.size(); ++i) {
+    auto& g = groups[items[i].species];
+    g.first.push_back(clips[i]);
+    g.second.push_back(items[i]);
+  }
+  for (const auto& [species, g] : groups)
+    addPhysicalMetrics(by_species[species], g.first, g.second);
+}
+
+// The rows of addPhysicalMetricsBySpecies: "ROW / SPECIES", species in name order. Every repeat
+// sees the same clips (only captions and crops change), so each species has one sample per
+// repeat unless all its clips were skipped in one; its cells' n says so.
+void appendSpeciesRows(EvalTable& table, const std::string& row_name,
+                       const std::map<std::string, Samples>& by_species) {
+  for (const auto& [species, samples] : by_species)
+    table.rows.push_back(rowOf(row_name + " / " + species, samples));
+}
+
 uint64_t generationSeed(uint64_t seed, int repeat, size_t item, int draw = 0) {
   return (seed * 0x9E3779B97F4A7C15ull) ^ (static_cast<uint64_t>(repeat) << 40) ^
          (static_cast<uint64_t>(draw) << 24) ^ item;
@@ -167,6 +190,8 @@ EvalTable evaluateGeneration(const Dataset& data, const Evaluator& evaluator,
 
   Samples real;
   std::vector<Samples> rows(models.size());
+  std::map<std::string, Samples> real_by_species;
+  std::vector<std::map<std::string, Samples>> rows_by_species(models.size());
   const int steps = o.repeats * static_cast<int>(1 + models.size());
   int done = 0;
   for (int r = 0; r < o.repeats; ++r) {
@@ -177,6 +202,7 @@ EvalTable evaluateGeneration(const Dataset& data, const Evaluator& evaluator,
     if (progress) progress("repeat " + std::to_string(r + 1) + ": real motions", done, steps);
     addEmbeddingMetrics(real, text, evaluator.embedMotions(real_clips), reference, o, r, true);
     addPhysicalMetrics(real, real_clips, items);
+    if (o.by_species) addPhysicalMetricsBySpecies(real_by_species, real_clips, items);
     ++done;
     for (size_t m = 0; m < models.size(); ++m) {
       if (!models[m].model) {
@@ -188,6 +214,7 @@ EvalTable evaluateGeneration(const Dataset& data, const Evaluator& evaluator,
       const std::vector<MotionClip> clips = generateFor(*models[m].model, items, o, r, 0);
       addEmbeddingMetrics(rows[m], text, evaluator.embedMotions(clips), reference, o, r, true);
       addPhysicalMetrics(rows[m], clips, items);
+      if (o.by_species) addPhysicalMetricsBySpecies(rows_by_species[m], clips, items);
       if (mm) {
         // K generations of each of the first T items: (T, K, D) embeddings.
         const size_t t = std::min(items.size(), static_cast<size_t>(o.multimodality_texts));
@@ -209,6 +236,11 @@ EvalTable evaluateGeneration(const Dataset& data, const Evaluator& evaluator,
         models[m].model ? rowOf(models[m].name, rows[m]) : EvalRow{models[m].name, {}, {}};
     row.note = models[m].note;
     table.rows.push_back(row);
+  }
+  if (o.by_species) {
+    appendSpeciesRows(table, "Real", real_by_species);
+    for (size_t m = 0; m < models.size(); ++m)
+      if (models[m].model) appendSpeciesRows(table, models[m].name, rows_by_species[m]);
   }
   table.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return table;

@@ -45,6 +45,11 @@ struct EvalRunOptions {
   int multimodality_pairs = 10;
   int generation_batch = 32;
   GenerationSettings settings;  // iterations, steps, guidance, cleanup for every model
+  // evaluateGeneration also adds, after the table's rows, one row per (row, species) with the
+  // physical metrics (MME, skating, penetration) over that species' clips only, named
+  // "ROW / SPECIES": where a split's skating or MME comes from. The embedding metrics are not
+  // split, as R-precision's batches and FID's statistics need the whole set.
+  bool by_species = false;
 };
 
 // A model row: `model` null means the row is listed with `note` only (a variant not trained).

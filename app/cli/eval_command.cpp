@@ -30,7 +30,8 @@ namespace {
 const char kUsage[] =
     "usage: xmogen eval --data DIR [--model BUNDLE] [--evaluator EVAL_BUNDLE]\n"
     "                   [--table generation|compressors|ablations] [--split test|test_unseen|val]\n"
-    "                   [--repeats N] [--max-texts N] [--multimodality] [--variants DIR]\n"
+    "                   [--repeats N] [--max-texts N] [--multimodality] [--by-species]\n"
+    "                   [--variants DIR]\n"
     "                   [--json OUT] [--seed S] [--batch B] [generation options]\n"
     "\n"
     "Generates a motion for every caption of a test split and judges it with the evaluator's\n"
@@ -59,6 +60,9 @@ const char kUsage[] =
     "  --repeats N         repeats (default 10)\n"
     "  --max-texts N       evaluate a fixed subset of N test clips (default: all)\n"
     "  --multimodality     also MultiModality: 30 generations of each of 96 texts, 10 pairs\n"
+    "  --by-species        also a row per species for Real and each model (\"X-MoGen / okapi\")\n"
+    "                      with MME, skating and penetration over that species' clips only\n"
+    "                      (generation and ablations tables)\n"
     "  --json OUT          also write the table as JSON (atomically)\n"
     "  --seed S            seed of caption choice, crops and generations (default 0)\n"
     "  --batch B           generations per batch (default 32)\n";
@@ -101,7 +105,7 @@ int run(const std::vector<std::string>& argv) {
   const Args args(argv,
                   generationValueOptions({"data", "evaluator", "table", "split", "repeats",
                                           "max-texts", "variants", "json", "seed", "batch"}),
-                  generationFlagOptions({"multimodality"}));
+                  generationFlagOptions({"multimodality", "by-species"}));
   const std::string table_name = args.get("table", "generation");
   if (table_name != "generation" && table_name != "compressors" && table_name != "ablations")
     throw UsageError("--table: expected generation, compressors or ablations, got '" + table_name +
@@ -116,6 +120,9 @@ int run(const std::vector<std::string>& argv) {
   o.items.seed = static_cast<uint64_t>(args.getInt("seed", 0, 0, 1L << 62));
   o.generation_batch = static_cast<int>(args.getInt("batch", 32, 1, 4096));
   if (args.has("multimodality")) o.multimodality_texts = 96;
+  o.by_species = args.has("by-species");
+  if (o.by_species && table_name == "compressors")
+    throw UsageError("--by-species: expected --table generation or ablations, got compressors");
   const std::filesystem::path json_out = args.get("json", "");
   if (!json_out.empty() && json_out.extension() != ".json")
     throw UsageError("--json: expected a .json path, got '" + json_out.string() + "'");

@@ -5,8 +5,10 @@
 // tests/models/evaluator_test.cpp, the metrics' values in tests/models/eval_metrics_test.cpp).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -128,6 +130,63 @@ TEST_CASE("eval cli: the generation table has a Real row and every metric over t
   CHECK(vj["info"]["temperature"] == "0.8");
   CHECK(vj["info"]["foot_cleanup"] == "on");
   CHECK(j["info"]["guidance"] == "2");  // the tiny config's own, above
+}
+
+TEST_CASE("eval cli: --by-species splits MME, skating and penetration by species", "[cli][eval]") {
+  const TinyEval& e = tinyEval();
+  const fs::path json = e.root / "by_species.json";
+  const auto r =
+      runCommand(e.base("--by-species --repeats 2 --max-texts 16 --json " + json.string()));
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const nlohmann::json j = readJson(json);
+  REQUIRE(j["rows"].size() > 2);
+  CHECK(j["rows"][0]["name"] == "Real");
+  CHECK(j["rows"][1]["name"] == "X-MoGen");
+  std::set<std::string> real_species, model_species;
+  for (size_t i = 2; i < j["rows"].size(); ++i) {
+    const std::string name = j["rows"][i]["name"];
+    const auto slash = name.find(" / ");
+    REQUIRE(slash != std::string::npos);
+    const std::string row = name.substr(0, slash), species = name.substr(slash + 3);
+    (row == "Real" ? real_species : model_species).insert(species);
+    CHECK((row == "Real" || row == "X-MoGen"));
+    const auto& m = j["rows"][i]["metrics"];
+    // Only the metrics that a species' own clips define.
+    CHECK_FALSE(m.contains("top1"));
+    CHECK_FALSE(m.contains("fid"));
+    for (const char* key : {"mme", "skate_speed", "skate_share", "penetration"}) {
+      INFO(name << " " << key);
+      REQUIRE(m.contains(key));
+      CHECK(m[key]["n"] == 2);
+    }
+    if (row == "Real") CHECK(m["mme"]["mean"].get<double>() < 1e-3);  // the clips' own bones
+  }
+  // The test split holds the seen species (the okapi is test_unseen's), each row gets them all.
+  CHECK(real_species == model_species);
+  CHECK(real_species.size() >= 2);
+  CHECK(real_species.count("okapi") == 0);
+  // A row's pooled figure is a weighted mean of its species' figures: between their extremes.
+  for (const std::string row : {"Real", "X-MoGen"}) {
+    const auto& pooled = j["rows"][row == "Real" ? 0 : 1]["metrics"];
+    for (const char* key : {"mme", "skate_speed", "penetration"}) {
+      double lo = 1e9, hi = -1e9;
+      for (size_t i = 2; i < j["rows"].size(); ++i)
+        if (j["rows"][i]["name"].get<std::string>().rfind(row + " / ", 0) == 0) {
+          const double v = j["rows"][i]["metrics"][key]["mean"];
+          lo = std::min(lo, v);
+          hi = std::max(hi, v);
+        }
+      INFO(row << " " << key);
+      CHECK(pooled[key]["mean"].get<double>() >= lo - 1e-9);
+      CHECK(pooled[key]["mean"].get<double>() <= hi + 1e-9);
+    }
+  }
+  CHECK(r.output.find("X-MoGen / ") != std::string::npos);
+  // The compressors table has no skating to split.
+  const auto c = runCommand(e.base("--table compressors --by-species --repeats 1"));
+  CHECK(c.exit_code == 2);
+  CHECK(c.output.find("--by-species") != std::string::npos);
 }
 
 TEST_CASE("eval cli: ablation and compressor tables list untrained variants with their command",

@@ -12,11 +12,11 @@ using namespace xmogen;
 
 namespace {
 
-MotionClip zooWalk(const Species& s) {
+MotionClip zooWalk(const Species& s, double speed_share = 1.0) {
   ActionSpec walk;
   walk.kind = ActionKind::kWalk;
   walk.duration_s = 5;
-  walk.speed_mps = s.gait.walk_speed_mps;
+  walk.speed_mps = speed_share * s.gait.walk_speed_mps;
   Rng rng(3);
   return synthesizeMotion(s, {walk}, rng);
 }
@@ -77,8 +77,8 @@ void moveContact(MotionClip& c, int t, const Chain& k, const Vec3& move) {
 
 // A quadruped zoo walk whose paws are pulled down onto the floor in every frame: the swings now
 // drag along the ground, as a blurred generated swing does.
-MotionClip draggingWalk(const Species& s) {
-  MotionClip c = zooWalk(s);
+MotionClip draggingWalk(const Species& s, double speed_share = 1.0) {
+  MotionClip c = zooWalk(s, speed_share);
   for (int t = 0; t < c.frames; ++t)
     for (const Chain& k : chainsOf(BodyPlan::kQuadruped))
       moveContact(c, t, k, Vec3{0, -c.joint(t, k.contact).y, 0});
@@ -191,10 +191,32 @@ TEST_CASE("foot cleanup lifts dragging swings off the floor", "[cleanup]") {
             << " (zoo) / " << c.before.mean_contact_speed_mps << " (dragging) -> "
             << c.after.mean_contact_speed_mps << " m/s");
     CHECK(c.before.mean_contact_speed_mps > 0.3);
-    // Within the 1.5 x of the zoo's own walk the evaluation asks of generated motion, plus the
-    // metric's resolution for a foot that lands (one frame pair at the end of a swing).
-    CHECK(c.after.mean_contact_speed_mps < 1.5 * c.zoo.mean_contact_speed_mps + 0.1);
+    // Within the 1.5 x of the zoo's own walk that the evaluation asks of generated motion: a
+    // quadruped's swing leaves the contact band from its first frame, so no frame pair in the
+    // band moves but what a lock could not hold (the 5 s walk starts and ends mid-stride, so
+    // the clip's edges are covered too). 1 mm/s: a lock held to within a fraction of a mm.
+    CHECK(c.after.mean_contact_speed_mps <= 1.5 * c.zoo.mean_contact_speed_mps + 0.001);
     CHECK(maxRootShift(c.clip, groundClip(dragging, s.plan)) == 0);
+    CHECK(measureMotionQuality(c.clip, footJoints(s.plan)).max_bone_std_m < 1e-4);
+  }
+}
+
+TEST_CASE("foot cleanup: a quadruped's swinging foot leaves the floor from its first frame",
+          "[cleanup]") {
+  // A generated swing is flattened toward the floor, and a slow walk's short steps get a low arc
+  // (a shorter step lifts less): the frames after lift-off and before touch-down, or the whole
+  // of a short swing, stay in the contact band while the foot moves. A slow dragging walk, its
+  // paws averaged over +-1 frame as the model blurs them.
+  for (const char* id : {"dog_labrador", "horse", "tiger", "okapi"}) {
+    const Species& s = builtinSpecies().at(id);
+    const MotionClip walk = zooWalk(s, 0.4);
+    const MotionClip spoiled = blurredFeet(s, draggingWalk(s, 0.4), 1);
+    const Cleaned c = cleanAndMeasure(s, walk, spoiled);
+    INFO(id << ": contacts " << c.report.contacts << ", skating " << c.zoo.mean_contact_speed_mps
+            << " (zoo) / " << c.before.mean_contact_speed_mps << " (spoiled) -> "
+            << c.after.mean_contact_speed_mps << " m/s, share " << c.after.skating_share);
+    CHECK(c.before.mean_contact_speed_mps > 0.3);
+    CHECK(c.after.mean_contact_speed_mps <= 1.5 * c.zoo.mean_contact_speed_mps + 0.001);
     CHECK(measureMotionQuality(c.clip, footJoints(s.plan)).max_bone_std_m < 1e-4);
   }
 }
