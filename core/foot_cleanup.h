@@ -11,11 +11,13 @@
 // an absolute floor speed and a share of the body's own speed; thresholds scale with the pelvis
 // height, like the skating metric's (core/motion_metrics.h), so a cat and an elephant are judged
 // alike. Between two footfalls the foot clears the floor (see lowestHeights in the .cpp), higher
-// in a trot or gallop, as the zoo's gaits lift.
+// in a trot or gallop, as the zoo's gaits lift; a four-legged body's paw is above the contact
+// band from the first frame of its swing, so that a foot is either planted or in the air.
 //
 // At a gallop a generated stance foot moves at half the body's speed or more, so a contact can
 // span more ground than any lock can hold. Such a contact is cut down to the frames around its
-// slowest one that the leg can hold, and the rest of it swings (trimUnholdable in the .cpp).
+// slowest one that the leg can hold (that one frame alone if need be), and the rest of it swings
+// (trimUnholdable in the .cpp).
 //
 // First the clip is put on the floor (groundClip): a generated body often stands a centimetre or
 // two too low or high as a whole. Lifting only its feet would bend its knees into a crouch, which
@@ -37,7 +39,7 @@ struct FootCleanupOptions {
   double still_speed = 0.35;       // slower than this is planted (x pelvis height per second)...
   double body_speed_share = 0.8;   // ...or slower than this share of the body's own speed;
   double swing_speed_share = 1.6;  // a swing starts above this share of it (and twice still_speed)
-  int min_contact_frames = 2;      // shorter touches are left alone (a gallop stands 2 frames)
+  int min_contact_frames = 2;      // shorter touches are not detected (a gallop stands 2 frames)
   int max_gap_frames = 2;          // a contact broken for at most this many frames...
   double same_place = 0.05;        // ...with the foot back within this (x pelvis height) is one
   int blend_frames = 3;            // frames over which the first / last lock fades in / out
