@@ -287,10 +287,10 @@ EvalTable evaluateCompressors(const Dataset& data, const Evaluator& evaluator,
       for (const EvalItem& it : items) {
         const torch::Tensor latents = codec.encodeClip(it.real);
         if (codecs[c].as_generated) {
-          MotionClip clip = codec.decodeTokens(latents, it.reference, rootStartOf(it.real, 0));
-          if (o.settings.foot_cleanup)
-            clip = cleanFootContacts(clip, it.plan, o.settings.cleanup, nullptr);
-          clips.push_back(std::move(clip));
+          // All 4L frames, from the real clip's root start (generation starts at the origin:
+          // only the placement differs).
+          clips.push_back(decodeAsGenerated(codec, latents, it.reference, it.plan, o.settings, -1,
+                                            rootStartOf(it.real, 0)));
           continue;
         }
         // Decoded features -> positions, without enforcing the skeleton (see the header).

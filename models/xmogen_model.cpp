@@ -62,6 +62,16 @@ std::string requestName(size_t i, size_t n) {
 
 }  // namespace
 
+MotionClip decodeAsGenerated(MotionCodec& codec, const torch::Tensor& latents,
+                             const BoneLengths& bones, BodyPlan plan,
+                             const GenerationSettings& settings, int frames, const RootStart& start,
+                             FootCleanupReport* report) {
+  MotionClip clip = codec.decodeTokens(latents, bones, start);
+  if (frames >= 0) clip = clipFrames(clip, {0, frames - 1});
+  if (settings.foot_cleanup) clip = cleanFootContacts(clip, plan, settings.cleanup, report);
+  return clip;
+}
+
 XMoGenModel::XMoGenModel() : state_(std::make_unique<State>()) {}
 XMoGenModel::~XMoGenModel() = default;
 
@@ -209,10 +219,8 @@ std::vector<GeneratedMotion> XMoGenModel::generate(const std::vector<MotionReque
     if (result.cancelled) continue;
     const torch::Tensor latents =
         result.latents[static_cast<int64_t>(i)].slice(0, 0, batch.tokens[i]);
-    const MotionClip decoded = s.codec->decodeTokens(latents, g.bones);
-    g.clip = clipFrames(decoded, {0, frames[i] - 1});
-    if (settings.foot_cleanup)
-      g.clip = cleanFootContacts(g.clip, g.plan, settings.cleanup, &g.cleanup);
+    g.clip =
+        decodeAsGenerated(*s.codec, latents, g.bones, g.plan, settings, frames[i], {}, &g.cleanup);
   }
   return out;
 }

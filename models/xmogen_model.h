@@ -27,6 +27,7 @@
 #include "core/clip_edit.h"
 #include "core/foot_cleanup.h"
 #include "core/motion_clip.h"
+#include "core/motion_features.h"
 #include "core/skeleton.h"
 #include "models/model_config.h"
 #include "models/sampler.h"
@@ -66,6 +67,17 @@ using GenerationProgress = std::function<void(int iteration, int iterations)>;
 // preview of the iterations. Costs one AE decode per iteration.
 using GenerationPreview =
     std::function<void(int iteration, int iterations, const MotionClip& partial)>;
+
+class MotionCodec;
+
+// What generate() makes of one sample's raw (L, d) latents: the clip they decode to on the
+// skeleton `bones` from `start`, its first `frames` frames (all of them when frames < 0), then
+// the foot cleanup when `settings` ask for it (its report into `report`). The evaluation's
+// "decoded as generated" row uses it too, so that row stays what generation does.
+MotionClip decodeAsGenerated(MotionCodec& codec, const torch::Tensor& latents,
+                             const BoneLengths& bones, BodyPlan plan,
+                             const GenerationSettings& settings, int frames = -1,
+                             const RootStart& start = {}, FootCleanupReport* report = nullptr);
 
 class XMoGenModel {
  public:
