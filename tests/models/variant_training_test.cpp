@@ -87,6 +87,7 @@ TEST_CASE("variant plan: the stages each shipped variant copies, trains and leav
       {"ae_fsq", {"textenc", "cgae"}, {"ae"}, {"mcm", "gen"}},
       {"ae_rvq", {"textenc", "cgae"}, {"ae"}, {"mcm", "gen"}},
       {"ae8k", {"textenc", "cgae"}, {"ae", "mcm", "gen"}, {}},
+      {"ae32k", {"textenc", "cgae"}, {"ae", "mcm", "gen"}, {}},
   };
   for (const Expected& e : expected) {
     INFO(e.variant);
