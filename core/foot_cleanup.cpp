@@ -194,26 +194,32 @@ std::vector<double> lowestHeights(const MotionClip& clip, BodyPlan plan, int joi
                                   const std::vector<double>& ground_speed,
                                   const FootCleanupOptions& o) {
   std::vector<double> low(clip.frames, floor_y);
+  if (segments.empty()) return low;
+  const Segment& first = segments.front();
+  const Segment& last = segments.back();
+  const int end = clip.frames - 1;
   // The swings: between two contacts, and from the first frame / to the last one when the foot
   // stands on the floor there but not long enough to count as a contact (a clip cut mid-stride).
+  const bool swing_from_start = first.first > 1 && nearFloor(clip, joint, 0, floor_y, scale, o);
+  const bool swing_to_end = last.last < end - 1 && nearFloor(clip, joint, end, floor_y, scale, o);
   struct Swing {
     int from, to;     // the frames on the floor before and after
     Vec3 start, end;  // where the foot leaves and lands
   };
   std::vector<Swing> swings;
-  if (!segments.empty() && segments.front().first > 1 &&
-      nearFloor(clip, joint, 0, floor_y, scale, o))
-    swings.push_back({0, segments.front().first, clip.joint(0, joint), segments.front().lock});
+  if (swing_from_start) swings.push_back({0, first.first, clip.joint(0, joint), first.lock});
   for (size_t k = 0; k + 1 < segments.size(); ++k)
     swings.push_back(
         {segments[k].last, segments[k + 1].first, segments[k].lock, segments[k + 1].lock});
-  const int end = clip.frames - 1;
-  if (!segments.empty() && segments.back().last < end - 1 &&
-      nearFloor(clip, joint, end, floor_y, scale, o))
-    swings.push_back({segments.back().last, end, segments.back().lock, clip.joint(end, joint)});
-  // Quadrupeds only: a walking person's toe skims the floor by 1-2 cm at mid-swing (the minimum
-  // toe clearance of gait studies), inside the band, and the zoo's bipeds do the same (their
-  // Real rows skate 0.015-0.05 m/s for it), so a biped swing keeps the arc alone.
+  if (swing_to_end) swings.push_back({last.last, end, last.lock, clip.joint(end, joint)});
+  // Off the floor from the first frame after lift-off to the last before touch-down: above the
+  // band in which a foot counts as standing (contact_height, the skating metric's band too). The
+  // arc alone starts low (its first frame of a walk's 6-frame swing is at 0.7 x its height, less
+  // for a short step), and there the foot already moves at swing speed: a foot in the band that
+  // moves is a foot that slides, however well the stances are locked. Quadrupeds only: a walking
+  // person's toe skims the floor by 1-2 cm at mid-swing (the minimum toe clearance of gait
+  // studies), inside the band, and the zoo's bipeds do the same (their Real rows skate
+  // 0.015-0.05 m/s for it), so a biped swing keeps the arc alone.
   const double off_floor =
       plan == BodyPlan::kQuadruped ? kOffFloorMargin * o.contact_height * scale : 0.0;
   for (const Swing& w : swings) {
@@ -225,26 +231,17 @@ std::vector<double> lowestHeights(const MotionClip& clip, BodyPlan plan, int joi
     const double full = std::max(o.swing_lift * scale, runningSwingLift(plan, v, hip_height));
     const double lift = full * std::min(1.0, step / (o.full_step * scale));
     const int span = w.to - w.from;
-    // Off the floor from the first frame after lift-off to the last before touch-down: above the
-    // band in which a foot counts as standing (contact_height, the skating metric's band too;
-    // off_floor above).
-    // The arc alone starts low (its first frame of a walk's 6-frame swing is at 0.7 x its
-    // height, less for a short step), and there the foot already moves at swing speed: a foot in
-    // the band that moves is a foot that slides, however well the stances are locked.
     for (int t = w.from + 1; t < w.to; ++t)
       low[t] = floor_y +
                std::max(off_floor, lift * std::sqrt(std::sin(kPi * double(t - w.from) / span)));
   }
   // A clip cut mid-swing: the foot arrives from the air before its first contact, or leaves after
-  // its last one and is not back on the floor by the end (the cases the swings above do not
-  // cover). Those frames are off the floor too.
+  // its last one and is not back on the floor by the end. Those frames are off the floor too.
   if (off_floor == 0) return low;
-  if (!segments.empty() && segments.front().first > 1 &&
-      !nearFloor(clip, joint, 0, floor_y, scale, o))
-    for (int t = 0; t < segments.front().first; ++t) low[t] = floor_y + off_floor;
-  if (!segments.empty() && segments.back().last < end &&
-      !(segments.back().last < end - 1 && nearFloor(clip, joint, end, floor_y, scale, o)))
-    for (int t = segments.back().last + 1; t <= end; ++t) low[t] = floor_y + off_floor;
+  if (first.first > 1 && !swing_from_start)
+    for (int t = 0; t < first.first; ++t) low[t] = floor_y + off_floor;
+  if (last.last < end && !swing_to_end)
+    for (int t = last.last + 1; t <= end; ++t) low[t] = floor_y + off_floor;
   return low;
 }
 

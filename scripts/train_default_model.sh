@@ -49,48 +49,34 @@ if [ ! -f "$zoo/species.json" ]; then
   "$xmogen" data synth --out "$zoo" --clips "$clips" --seed 7 >"$logs/synth.log" 2>&1
 fi
 
-# train STAGE SEED: one stage into the bundle, skipped when its part is there, resumed when its
-# run folder has a checkpoint.
+# train STAGE SEED [two]: one stage into the bundle, skipped when its part is there, resumed when
+# its run folder has a checkpoint. With `two`, as two data-parallel ranks (README, "Training"):
+# rank 0 writes the bundle and $logs/STAGE.log, rank 1 logs to STAGE.rank1.log, each rank keeps
+# its own checkpoint so --resume works the same way; XMOGEN_MODEL_PORT picks the loopback port
+# they meet on (default 29500).
 train() {
-  local stage=$1 seed=$2 resume=()
+  local stage=$1 seed=$2 ranks=1 resume=() pids=() logs_of=() r failed=0
+  [ "${3:-}" = two ] && ranks=2
   if [ -f "$bundle/$stage.safetensors" ]; then
     say "$stage: already trained, skipped"
     return
   fi
   [ -f "$bundle.runs/$stage/checkpoint.safetensors" ] && resume=(--resume)
-  say "$stage: training (log $logs/$stage.log)"
-  "$xmogen" train "$stage" --data "$zoo" --out "$bundle" --config "$config" --seed "$seed" \
-    --threads 1 "${resume[@]}" >"$logs/$stage.log" 2>&1 || {
-    say "$stage: FAILED (tail of $logs/$stage.log:)"
-    tail -5 "$logs/$stage.log" >&2
-    return 1
-  }
-  say "$stage: done"
-}
-
-# train_ranks STAGE SEED: as train, but as two data-parallel ranks (README, "Training"); rank 0
-# writes the bundle and the log, each rank its own checkpoint, so --resume works the same way.
-# XMOGEN_MODEL_PORT picks the loopback port the ranks meet on (default 29500).
-train_ranks() {
-  local stage=$1 seed=$2 resume=() pids=() r failed=0
-  if [ -f "$bundle/$stage.safetensors" ]; then
-    say "$stage: already trained, skipped"
-    return
-  fi
-  [ -f "$bundle.runs/$stage/checkpoint.safetensors" ] && resume=(--resume)
-  say "$stage: training as two ranks (logs $logs/$stage.log, $logs/$stage.rank1.log)"
-  for r in 0 1; do
-    local log=$logs/$stage.log
-    [ $r -eq 1 ] && log=$logs/$stage.rank1.log
-    RANK=$r WORLD_SIZE=2 MASTER_ADDR=127.0.0.1 MASTER_PORT=${XMOGEN_MODEL_PORT:-29500} \
-      "$xmogen" train "$stage" --data "$zoo" --out "$bundle" --config "$config" --seed "$seed" \
-      --threads 1 "${resume[@]}" >"$log" 2>&1 &
+  logs_of=("$logs/$stage.log")
+  [ $ranks -eq 2 ] && logs_of+=("$logs/$stage.rank1.log")
+  say "$stage: training${3:+ as two ranks} (log ${logs_of[*]})"
+  for ((r = 0; r < ranks; r++)); do
+    local rank_env=()
+    [ $ranks -gt 1 ] && rank_env=(RANK=$r WORLD_SIZE=$ranks MASTER_ADDR=127.0.0.1
+      MASTER_PORT="${XMOGEN_MODEL_PORT:-29500}")
+    env "${rank_env[@]}" "$xmogen" train "$stage" --data "$zoo" --out "$bundle" \
+      --config "$config" --seed "$seed" --threads 1 "${resume[@]}" >"${logs_of[$r]}" 2>&1 &
     pids+=($!)
   done
-  for r in 0 1; do wait "${pids[$r]}" || failed=1; done
+  for pid in "${pids[@]}"; do wait "$pid" || failed=1; done
   if [ $failed -ne 0 ]; then
-    say "$stage: FAILED (tail of $logs/$stage.log and $logs/$stage.rank1.log:)"
-    tail -5 "$logs/$stage.log" "$logs/$stage.rank1.log" >&2
+    say "$stage: FAILED (tail of ${logs_of[*]}:)"
+    tail -5 "${logs_of[@]}" >&2
     return 1
   fi
   say "$stage: done"
@@ -124,7 +110,7 @@ wait $pid2 || status=1
 if [ $status -eq 0 ]; then
   # gen needs textenc: wait for lane 1 to get past it (the evaluator may still be training).
   while [ ! -f "$bundle/textenc.safetensors" ] && kill -0 $pid1 2>/dev/null; do sleep 10; done
-  if [ -f "$bundle/textenc.safetensors" ]; then train_ranks gen 7 || status=1; else status=1; fi
+  if [ -f "$bundle/textenc.safetensors" ]; then train gen 7 two || status=1; else status=1; fi
 fi
 wait $pid1 || status=1
 if [ $status -ne 0 ]; then
