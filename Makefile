@@ -30,7 +30,7 @@ model: build
 	./scripts/train_default_model.sh $(BUILD)
 
 # The ablation table (issue 6): each part switched off, trained from the shipped bundle, then
-# evaluated; GEN_STEPS=1500 for a matched shorter budget (scripts/train_ablations.sh).
+# evaluated; GEN_STEPS=1000 for a matched shorter budget (scripts/train_ablations.sh).
 ablations: build
 	./scripts/train_ablations.sh $(BUILD)
 
