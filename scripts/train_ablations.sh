@@ -4,32 +4,31 @@
 # models/variant_training.h), then `xmogen eval --table ablations` on the zoo's test and
 # test_unseen splits.
 #
-#   lane 1: [full] -> no_cgae -> no_mcm -> no_words   (generator only)
-#   lane 2: no_morph (ae -> mcm -> gen)
+#   [full gen] -> no_cgae gen -> no_mcm gen -> no_words gen -> no_morph ae -> mcm -> gen
 #
-# no_morph's autoencoder trains the config's 16,000 steps whatever GEN_STEPS is, so its lane gets
-# one generator and the other lane the rest: the two lanes then end close together.
-#
-# Two lanes of one LibTorch thread each, as in scripts/train_default_model.sh. Measured on the
-# 2-core CI machine with both lanes busy: a generator step takes ~2.5 s (0.37-0.42 steps/s), an
-# autoencoder step ~0.4 s, so at the config's generator budget (5,000 steps) lane 1's four
-# generators take about 14 h. GEN_STEPS=N trains every row's generator N steps instead, the
-# full model's too (its other parts are the shipped ones), so the rows still differ only in the
-# part switched off: GEN_STEPS=1000 trains lane 1 in about 2 h 10 min with no_words (42 min) left out;
-# lane 2 then takes longest (about 2 h 30 min: the AE below, then mcm and one generator), and
-# the table's evaluation takes about 20 min more. To leave a row out, touch its marker
-# (work/ablations/NAME.done.gen). The autoencoder of no_morph always trains the config's steps
-# (16,000: about 1 h 45 min at ~0.4 s per step, twice the 53 min that 8,000 took), like the
-# shipped one it is compared with.
+# One stage after another, each as two data-parallel ranks of one LibTorch thread (README,
+# "Training"), as `make model` trains its generator. On this 2-core machine two ranks make a
+# generator step 1.2 steps/s, where the two one-thread lanes this script used to run made 0.37-0.42
+# each: one 1,000-step generator takes ~14 min instead of ~42, and no_morph's autoencoder (the
+# config's 16,000 steps whatever GEN_STEPS is, like the shipped one it is compared with) ~42 min.
+# At the config's generator budget (5,000 steps) the five generators take about 6 h; GEN_STEPS=N
+# trains every row's generator N steps instead, the full model's too (its other parts are the
+# shipped ones), so the rows still differ only in the part switched off: GEN_STEPS=1000 trains in
+# about 1 h 55 min and evaluates in about 20 min more. To leave a row out, touch its markers
+# (work/ablations/NAME.done.STAGE).
 #
 # A rerun continues where it stopped: a finished stage is skipped (a marker beside its bundle),
-# an interrupted one resumes from its last checkpoint. Every bundle's manifest records the exact
-# command, seed and git commit of each stage.
+# an interrupted one resumes from its last checkpoint (both ranks, same threads). Every bundle's
+# manifest records the exact command, seed and git commit of each stage.
 #
 # usage: scripts/train_ablations.sh [BUILD]   (environment: XMOGEN_ABLATION_WORK=work folder,
 #        default work/ablations; XMOGEN_DATA=zoo folder, default work/model/zoo20k, synthesised
 #        as the recipe does when missing; GEN_STEPS=generator steps, default the config's;
-#        XMOGEN=binary, default BUILD/app/xmogen)
+#        XMOGEN=binary, default BUILD/app/xmogen; XMOGEN_ABLATION_PORT=the ranks' loopback port,
+#        default 29510; and, so that a test can run it all with `tiny`: XMOGEN_ABLATION_FROM=the
+#        bundle the variants start from and XMOGEN_ABLATION_EVALUATOR, default the shipped ones,
+#        XMOGEN_ABLATION_CONFIG, default `default`, XMOGEN_ABLATION_REPEATS and
+#        XMOGEN_ABLATION_TEXTS, default 10 and 128)
 set -euo pipefail
 build=${1:-build}
 cd "$(dirname "$0")/.."
@@ -40,8 +39,11 @@ mkdir -p "$work/logs"
 work=$(realpath "$work")
 logs=$work/logs
 zoo=${XMOGEN_DATA:-work/model/zoo20k}
-shipped=$repo/resources/models/default
-evaluator=$repo/resources/models/evaluator
+shipped=$(realpath "${XMOGEN_ABLATION_FROM:-$repo/resources/models/default}")
+evaluator=$(realpath "${XMOGEN_ABLATION_EVALUATOR:-$repo/resources/models/evaluator}")
+config=${XMOGEN_ABLATION_CONFIG:-default}
+repeats=${XMOGEN_ABLATION_REPEATS:-10}
+texts=${XMOGEN_ABLATION_TEXTS:-128}
 gen_steps=${GEN_STEPS:-}
 steps=()
 [ -n "$gen_steps" ] && steps=(--steps "$gen_steps")
@@ -57,24 +59,32 @@ if [ ! -f "$zoo/species.json" ]; then
 fi
 zoo=$(realpath "$zoo")
 
-# train NAME STAGE [ARGS...]: one stage into $work/NAME, skipped when done, resumed when its run
-# folder has a checkpoint.
+# train NAME STAGE [ARGS...]: one stage into $work/NAME as two ranks, skipped when done, resumed
+# when its run folder has a checkpoint. Rank 0 writes the bundle and logs to NAME.log, rank 1 to
+# NAME.rank1.log.
 train() {
-  local name=$1 stage=$2 resume=()
+  local name=$1 stage=$2 resume=() pids=() r failed=0
   shift 2
   local out=$work/$name
+  local logs_of=("$logs/$name.log" "$logs/$name.rank1.log")
   if [ -f "$out.done.$stage" ]; then
     say "$name $stage: done already, skipped"
     return
   fi
   [ -f "$out.runs/$stage/checkpoint.safetensors" ] && resume=(--resume)
-  say "$name $stage: training (log $logs/$name.log)"
-  "$xmogen" train "$stage" --data "$zoo" --out "$out" --config default --seed 7 --threads 1 \
-    "${resume[@]}" "$@" >>"$logs/$name.log" 2>&1 || {
-    say "$name $stage: FAILED (tail of $logs/$name.log:)"
-    tail -5 "$logs/$name.log" >&2
+  say "$name $stage: training as two ranks (log ${logs_of[*]})"
+  for r in 0 1; do
+    RANK=$r WORLD_SIZE=2 MASTER_ADDR=127.0.0.1 MASTER_PORT="${XMOGEN_ABLATION_PORT:-29510}" \
+      "$xmogen" train "$stage" --data "$zoo" --out "$out" --config "$config" --seed 7 \
+      --threads 1 "${resume[@]}" "$@" >>"${logs_of[$r]}" 2>&1 &
+    pids+=($!)
+  done
+  for pid in "${pids[@]}"; do wait "$pid" || failed=1; done
+  if [ $failed -ne 0 ]; then
+    say "$name $stage: FAILED (tail of ${logs_of[*]}:)"
+    tail -5 "${logs_of[@]}" >&2
     return 1
-  }
+  fi
   touch "$out.done.$stage"
   say "$name $stage: done"
 }
@@ -85,25 +95,15 @@ variant() {  # variant NAME STAGE [ARGS...]
   train "$name" "$stage" --variant "$name" --from "$shipped" "$@"
 }
 
-lane1() {
-  if [ -n "$gen_steps" ]; then
-    # The full model at the same generator budget: the shipped parts, its generator trained again.
-    [ -d "$work/full" ] || cp -r "$shipped" "$work/full"
-    train full gen "${steps[@]}"
-  fi
-  variant no_cgae gen "${steps[@]}" && variant no_mcm gen "${steps[@]}" &&
-    variant no_words gen "${steps[@]}"
-}
-lane2() {
-  variant no_morph ae && variant no_morph mcm && variant no_morph gen "${steps[@]}"
-}
-lane1 &
-pid1=$!
-lane2 &
-pid2=$!
 status=0
-wait $pid1 || status=1
-wait $pid2 || status=1
+if [ -n "$gen_steps" ]; then
+  # The full model at the same generator budget: the shipped parts, its generator trained again.
+  [ -d "$work/full" ] || cp -r "$shipped" "$work/full"
+  train full gen "${steps[@]}" || status=1
+fi
+[ $status -eq 0 ] && variant no_cgae gen "${steps[@]}" && variant no_mcm gen "${steps[@]}" &&
+  variant no_words gen "${steps[@]}" && variant no_morph ae && variant no_morph mcm &&
+  variant no_morph gen "${steps[@]}" || status=1
 if [ $status -ne 0 ]; then
   echo "ablations: a stage failed; see $logs/*.log, then run this again to continue" >&2
   exit 1
@@ -115,11 +115,11 @@ model=$shipped
 evaluate() {  # evaluate SPLIT: the table as text and JSON, each written whole or not at all
   local split=$1 table=$work/ablations_$1.md
   "$xmogen" eval --table ablations --model "$model" --variants "$work" --evaluator "$evaluator" \
-    --data "$zoo" --split "$split" --repeats 10 --max-texts 128 --threads 1 \
+    --data "$zoo" --split "$split" --repeats "$repeats" --max-texts "$texts" --threads 1 \
     --json "$work/ablations_$split.json" >"$table.tmp" 2>"$logs/eval_$split.log" &&
     mv "$table.tmp" "$table"
 }
-say "eval test and test_unseen (10 repeats, 128 texts, one thread each)"
+say "eval test and test_unseen ($repeats repeats, $texts texts, one thread each)"
 evaluate test &
 pid1=$!
 evaluate test_unseen &
