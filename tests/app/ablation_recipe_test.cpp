@@ -3,7 +3,6 @@
 // as two data-parallel ranks, both tables are written with a row per part switched off, and a
 // rerun skips every finished stage and leaves the weights as they were.
 #include <filesystem>
-#include <fstream>
 #include <random>
 #include <string>
 #include <vector>
@@ -11,6 +10,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include "recipe_commands.h"
 #include "run_command.h"
 #include "test_paths.h"
 
@@ -18,19 +18,6 @@ namespace fs = std::filesystem;
 using namespace xmogen;
 
 namespace {
-
-nlohmann::json readJsonFile(const fs::path& path) {
-  std::ifstream in(path);
-  REQUIRE(in.good());
-  return nlohmann::json::parse(in);
-}
-
-std::string modelRecipeCommand(const fs::path& work, int port) {
-  return "XMOGEN=" + test::xmogenExe() + " XMOGEN_MODEL_WORK=" + work.string() +
-         " XMOGEN_MODEL_CONFIG=tiny XMOGEN_MODEL_CLIPS=240 XMOGEN_NO_INSTALL=1" +
-         " XMOGEN_MODEL_PORT=" + std::to_string(port) + " " + XMOGEN_SOURCE_DIR +
-         "/scripts/train_default_model.sh";
-}
 
 std::string ablationCommand(const fs::path& model_work, const fs::path& work, int port) {
   return "XMOGEN=" + test::xmogenExe() + " XMOGEN_ABLATION_WORK=" + work.string() +
@@ -55,7 +42,7 @@ TEST_CASE("ablation recipe: every row trains as two ranks, both tables have ever
   const fs::path work = root / "ablations";
   // Ports of its own, so that two test runs side by side do not meet on one.
   const int port = 30000 + int(std::random_device{}() % 20000);
-  const auto model = test::runCommand(modelRecipeCommand(model_work, port));
+  const auto model = test::runCommand(test::tinyModelRecipeCommand(model_work, port));
   INFO(model.output);
   REQUIRE(model.exit_code == 0);
 
@@ -76,7 +63,7 @@ TEST_CASE("ablation recipe: every row trains as two ranks, both tables have ever
                                  {"no_morph", {"ae", "mcm", "gen"}}};
   for (const Row& row : rows) {
     INFO(row.name);
-    const nlohmann::json manifest = readJsonFile(work / row.name / "manifest.json");
+    const nlohmann::json manifest = test::readJsonFile(work / row.name / "manifest.json");
     for (const char* stage : row.trained) {
       INFO(stage);
       const nlohmann::json& record = manifest.at("stages").at(stage);
@@ -90,7 +77,8 @@ TEST_CASE("ablation recipe: every row trains as two ranks, both tables have ever
   for (const char* split : {"test", "test_unseen"}) {
     INFO(split);
     CHECK(fs::file_size(work / (std::string("ablations_") + split + ".md")) > 0);
-    const nlohmann::json table = readJsonFile(work / (std::string("ablations_") + split + ".json"));
+    const nlohmann::json table =
+        test::readJsonFile(work / (std::string("ablations_") + split + ".json"));
     int trained_rows = 0;
     for (const auto& row : table.at("rows")) {
       const std::string name = row.at("name");
@@ -109,7 +97,7 @@ TEST_CASE("ablation recipe: every row trains as two ranks, both tables have ever
   }
 
   const auto sha = [&](const char* row) {
-    return readJsonFile(work / row / "manifest.json")
+    return test::readJsonFile(work / row / "manifest.json")
         .at("files")
         .at("gen.safetensors")
         .at("sha256")

@@ -3,35 +3,18 @@
 // stage's command and the generator's two data-parallel ranks in the manifest, and a rerun skips
 // every finished stage and leaves the bundle's weights as they were.
 #include <filesystem>
-#include <fstream>
 #include <random>
 #include <string>
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include "recipe_commands.h"
 #include "run_command.h"
 #include "test_paths.h"
 
 namespace fs = std::filesystem;
 using namespace xmogen;
-
-namespace {
-
-nlohmann::json readManifest(const fs::path& bundle) {
-  std::ifstream in(bundle / "manifest.json");
-  REQUIRE(in.good());
-  return nlohmann::json::parse(in);
-}
-
-std::string recipeCommand(const fs::path& work, int port) {
-  return "XMOGEN=" + test::xmogenExe() + " XMOGEN_MODEL_WORK=" + work.string() +
-         " XMOGEN_MODEL_CONFIG=tiny XMOGEN_MODEL_CLIPS=240 XMOGEN_NO_INSTALL=1" +
-         " XMOGEN_MODEL_PORT=" + std::to_string(port) + " " + XMOGEN_SOURCE_DIR +
-         "/scripts/train_default_model.sh";
-}
-
-}  // namespace
 
 TEST_CASE("model recipe: trains every stage (gen as two ranks), then a rerun skips them all",
           "[model][cli]") {
@@ -42,7 +25,7 @@ TEST_CASE("model recipe: trains every stage (gen as two ranks), then a rerun ski
   const fs::path work = test::freshTempPath("model_recipe");
   // A port of its own, so that two test runs side by side do not meet on one.
   const int port = 30000 + int(std::random_device{}() % 20000);
-  const auto first = test::runCommand(recipeCommand(work, port));
+  const auto first = test::runCommand(test::tinyModelRecipeCommand(work, port));
   INFO(first.output);
   REQUIRE(first.exit_code == 0);
   CHECK(first.output.find("gen: training as two ranks") != std::string::npos);
@@ -52,7 +35,7 @@ TEST_CASE("model recipe: trains every stage (gen as two ranks), then a rerun ski
     CHECK(fs::file_size(bundle / (std::string(part) + ".safetensors")) > 0);
   CHECK(fs::file_size(work / "evaluator" / "evaluator.safetensors") > 0);
 
-  const nlohmann::json manifest = readManifest(bundle);
+  const nlohmann::json manifest = test::readJsonFile(bundle / "manifest.json");
   CHECK(manifest.at("config").at("name") == "tiny");
   const nlohmann::json& stages = manifest.at("stages");
   for (const char* stage : {"textenc", "cgae", "ae", "mcm", "gen"}) {
@@ -66,12 +49,14 @@ TEST_CASE("model recipe: trains every stage (gen as two ranks), then a rerun ski
   CHECK(stages.at("ae").value("ranks", 1) == 1);
 
   const std::string gen_sha = manifest.at("files").at("gen.safetensors").at("sha256");
-  const auto second = test::runCommand(recipeCommand(work, port + 1));
+  const auto second = test::runCommand(test::tinyModelRecipeCommand(work, port + 1));
   INFO(second.output);
   REQUIRE(second.exit_code == 0);
   for (const char* stage : {"textenc", "cgae", "ae", "mcm", "gen", "evaluator"})
     CHECK(second.output.find(std::string(stage) + ": already trained, skipped") !=
           std::string::npos);
-  CHECK(readManifest(bundle).at("files").at("gen.safetensors").at("sha256") == gen_sha);
+  CHECK(
+      test::readJsonFile(bundle / "manifest.json").at("files").at("gen.safetensors").at("sha256") ==
+      gen_sha);
   fs::remove_all(work);
 }
