@@ -32,6 +32,8 @@
 set -euo pipefail
 build=${1:-build}
 cd "$(dirname "$0")/.."
+# shellcheck source=scripts/lib/ranks.sh
+source scripts/lib/ranks.sh
 repo=$PWD
 xmogen=$(realpath "${XMOGEN:-$build/app/xmogen}")
 work=${XMOGEN_ABLATION_WORK:-work/ablations}
@@ -63,28 +65,22 @@ zoo=$(realpath "$zoo")
 # when its run folder has a checkpoint. Rank 0 writes the bundle and logs to NAME.log, rank 1 to
 # NAME.rank1.log.
 train() {
-  local name=$1 stage=$2 resume=() pids=() r failed=0
+  local name=$1 stage=$2 resume=() logs_of=()
   shift 2
   local out=$work/$name
-  local logs_of=("$logs/$name.log" "$logs/$name.rank1.log")
   if [ -f "$out.done.$stage" ]; then
     say "$name $stage: done already, skipped"
     return
   fi
   [ -f "$out.runs/$stage/checkpoint.safetensors" ] && resume=(--resume)
+  mapfile -t logs_of < <(rank_logs 2 "$logs/$name")
   say "$name $stage: training as two ranks (log ${logs_of[*]})"
-  for r in 0 1; do
-    RANK=$r WORLD_SIZE=2 MASTER_ADDR=127.0.0.1 MASTER_PORT="${XMOGEN_ABLATION_PORT:-29510}" \
-      "$xmogen" train "$stage" --data "$zoo" --out "$out" --config "$config" --seed 7 \
-      --threads 1 "${resume[@]}" "$@" >>"${logs_of[$r]}" 2>&1 &
-    pids+=($!)
-  done
-  for pid in "${pids[@]}"; do wait "$pid" || failed=1; done
-  if [ $failed -ne 0 ]; then
-    say "$name $stage: FAILED (tail of ${logs_of[*]}:)"
-    tail -5 "${logs_of[@]}" >&2
+  run_ranks 2 "${XMOGEN_ABLATION_PORT:-29510}" "$logs/$name" \
+    "$xmogen" train "$stage" --data "$zoo" --out "$out" --config "$config" --seed 7 \
+    --threads 1 "${resume[@]}" "$@" || {
+    say "$name $stage: FAILED (the tail of ${logs_of[*]} is above)"
     return 1
-  fi
+  }
   touch "$out.done.$stage"
   say "$name $stage: done"
 }

@@ -24,6 +24,8 @@
 set -euo pipefail
 build=${1:-build}
 cd "$(dirname "$0")/.."
+# shellcheck source=scripts/lib/ranks.sh
+source scripts/lib/ranks.sh
 repo=$PWD
 xmogen=$(realpath "${XMOGEN:-$build/app/xmogen}")
 work=${XMOGEN_MODEL_WORK:-work/model}
@@ -55,30 +57,21 @@ fi
 # its own checkpoint so --resume works the same way; XMOGEN_MODEL_PORT picks the loopback port
 # they meet on (default 29500).
 train() {
-  local stage=$1 seed=$2 ranks=1 resume=() pids=() logs_of=() r failed=0
+  local stage=$1 seed=$2 ranks=1 resume=() logs_of=()
   [ "${3:-}" = two ] && ranks=2
   if [ -f "$bundle/$stage.safetensors" ]; then
     say "$stage: already trained, skipped"
     return
   fi
   [ -f "$bundle.runs/$stage/checkpoint.safetensors" ] && resume=(--resume)
-  logs_of=("$logs/$stage.log")
-  [ $ranks -eq 2 ] && logs_of+=("$logs/$stage.rank1.log")
+  mapfile -t logs_of < <(rank_logs $ranks "$logs/$stage")
   say "$stage: training${3:+ as two ranks} (log ${logs_of[*]})"
-  for ((r = 0; r < ranks; r++)); do
-    local rank_env=()
-    [ $ranks -gt 1 ] && rank_env=(RANK=$r WORLD_SIZE=$ranks MASTER_ADDR=127.0.0.1
-      MASTER_PORT="${XMOGEN_MODEL_PORT:-29500}")
-    env "${rank_env[@]}" "$xmogen" train "$stage" --data "$zoo" --out "$bundle" \
-      --config "$config" --seed "$seed" --threads 1 "${resume[@]}" >"${logs_of[$r]}" 2>&1 &
-    pids+=($!)
-  done
-  for pid in "${pids[@]}"; do wait "$pid" || failed=1; done
-  if [ $failed -ne 0 ]; then
-    say "$stage: FAILED (tail of ${logs_of[*]}:)"
-    tail -5 "${logs_of[@]}" >&2
+  run_ranks $ranks "${XMOGEN_MODEL_PORT:-29500}" "$logs/$stage" \
+    "$xmogen" train "$stage" --data "$zoo" --out "$bundle" --config "$config" --seed "$seed" \
+    --threads 1 "${resume[@]}" || {
+    say "$stage: FAILED (the tail of ${logs_of[*]} is above)"
     return 1
-  fi
+  }
   say "$stage: done"
 }
 
@@ -90,10 +83,9 @@ train_evaluator() {
   fi
   [ -f "$evaluator.runs/evaluator/checkpoint.safetensors" ] && resume=(--resume)
   say "evaluator: training (log $logs/evaluator.log)"
-  "$xmogen" train evaluator --data "$zoo" --out "$evaluator" --config "$config" --seed 11 \
-    --threads 1 "${resume[@]}" >"$logs/evaluator.log" 2>&1 || {
-    say "evaluator: FAILED (tail of $logs/evaluator.log:)"
-    tail -5 "$logs/evaluator.log" >&2
+  run_ranks 1 "" "$logs/evaluator" "$xmogen" train evaluator --data "$zoo" --out "$evaluator" \
+    --config "$config" --seed 11 --threads 1 "${resume[@]}" || {
+    say "evaluator: FAILED (the tail of $logs/evaluator.log is above)"
     return 1
   }
   say "evaluator: done"
