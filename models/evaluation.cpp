@@ -119,6 +119,7 @@ std::vector<MotionClip> generateFor(const XMoGenModel& model, const std::vector<
       r.species = items[i].species;
       r.frames = items[i].frames;
       r.seed = generationSeed(o.items.seed, repeat, i, draw);
+      if (o.reference_skeleton) r.bones = items[i].reference;
       requests.push_back(r);
     }
     for (GeneratedMotion& g : model.generate(requests, o.settings))

@@ -50,6 +50,11 @@ struct EvalRunOptions {
   // "ROW / SPECIES": where a split's skating or MME comes from. The embedding metrics are not
   // split, as R-precision's batches and FID's statistics need the whole set.
   bool by_species = false;
+  // Generate on each clip's reference skeleton (the dataset's species.json) instead of the CGAE's
+  // prediction for its species: the generator with a perfect prior. On seen species the two
+  // differ by the CGAE's few mm; on held-out species this separates the prior's error from the
+  // generator's (MME then reads ~0, as the decoded positions are fitted to the bones given).
+  bool reference_skeleton = false;
 };
 
 // A model row: `model` null means the row is listed with `note` only (a variant not trained).

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/bones_file.h"
 #include "core/prompt_check.h"
 #include "core/rng.h"
 #include "core/species_table.h"
@@ -175,7 +176,16 @@ std::vector<GeneratedMotion> XMoGenModel::generate(const std::vector<MotionReque
                                   "]");
     if (!(r.individual_temperature >= 0) || !std::isfinite(r.individual_temperature))
       throw std::invalid_argument(who + ": individual_temperature must be finite and >= 0");
+    if (r.bones && r.individual_temperature > 0)
+      throw std::invalid_argument(who +
+                                  ": bones and individual_temperature > 0 both choose the "
+                                  "skeleton; expected one of them");
+    if (r.bones) {
+      const std::string problem = skeletonBonesProblem(*r.bones);
+      if (!problem.empty()) throw std::invalid_argument(who + ": bones: " + problem);
+    }
     out.push_back(skeletonFor(r.species, r.seed, r.individual_temperature));
+    if (r.bones) out.back().bones = *r.bones;
   }
   const TextFeatures text = s.tower->encode(prompts);
 

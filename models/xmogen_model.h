@@ -21,6 +21,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,10 @@ struct MotionRequest {
   int frames = 0;                     // 0: predicted by the length estimator
   uint64_t seed = 0;                  // noise, unmasking order and (if sampled) the individual
   double individual_temperature = 0;  // 0: the species' typical member; > 0: z ~ N(0, t^2 I)
+  // The skeleton to generate on (metres, core/bones_file.h), instead of the CGAE's prediction for
+  // the species: an animator's own rig, or the species' measured bones. The species still gives
+  // the body plan. Unset: the CGAE's member above. Not together with individual_temperature > 0.
+  std::optional<BoneLengths> bones = std::nullopt;
 };
 
 struct GenerationSettings {

@@ -31,7 +31,7 @@ const char kUsage[] =
     "usage: xmogen eval --data DIR [--model BUNDLE] [--evaluator EVAL_BUNDLE]\n"
     "                   [--table generation|compressors|ablations] [--split test|test_unseen|val]\n"
     "                   [--repeats N] [--max-texts N] [--multimodality] [--by-species]\n"
-    "                   [--variants DIR]\n"
+    "                   [--variants DIR] [--skeleton cgae|reference]\n"
     "                   [--json OUT] [--seed S] [--batch B] [generation options]\n"
     "\n"
     "Generates a motion for every caption of a test split and judges it with the evaluator's\n"
@@ -63,6 +63,9 @@ const char kUsage[] =
     "  --by-species        also a row per species for Real and each model (\"X-MoGen / okapi\")\n"
     "                      with MME, skating and penetration over that species' clips only\n"
     "                      (generation and ablations tables)\n"
+    "  --skeleton WHICH    cgae (default): generate on the CGAE's skeleton for each species, as\n"
+    "                      `xmogen generate` does; reference: on the dataset's reference bones\n"
+    "                      (a perfect prior: on held-out species, what the prior's error costs)\n"
     "  --json OUT          also write the table as JSON (atomically)\n"
     "  --seed S            seed of caption choice, crops and generations (default 0)\n"
     "  --batch B           generations per batch (default 32)\n";
@@ -102,10 +105,11 @@ std::shared_ptr<MotionCodec> codecOf(const std::filesystem::path& dir) {
 }
 
 int run(const std::vector<std::string>& argv) {
-  const Args args(argv,
-                  generationValueOptions({"data", "evaluator", "table", "split", "repeats",
-                                          "max-texts", "variants", "json", "seed", "batch"}),
-                  generationFlagOptions({"multimodality", "by-species"}));
+  const Args args(
+      argv,
+      generationValueOptions({"data", "evaluator", "table", "split", "repeats", "max-texts",
+                              "variants", "json", "seed", "batch", "skeleton"}),
+      generationFlagOptions({"multimodality", "by-species"}));
   const std::string table_name = args.get("table", "generation");
   if (table_name != "generation" && table_name != "compressors" && table_name != "ablations")
     throw UsageError("--table: expected generation, compressors or ablations, got '" + table_name +
@@ -123,6 +127,14 @@ int run(const std::vector<std::string>& argv) {
   o.by_species = args.has("by-species");
   if (o.by_species && table_name == "compressors")
     throw UsageError("--by-species: expected --table generation or ablations, got compressors");
+  const std::string skeleton = args.get("skeleton", "cgae");
+  if (skeleton != "cgae" && skeleton != "reference")
+    throw UsageError("--skeleton: expected cgae or reference, got '" + skeleton + "'");
+  if (args.has("skeleton") && table_name == "compressors")
+    throw UsageError(
+        "--skeleton: expected --table generation or ablations (the compressors "
+        "table decodes on the reference bones), got compressors");
+  o.reference_skeleton = skeleton == "reference";
   const std::filesystem::path json_out = args.get("json", "");
   if (!json_out.empty() && json_out.extension() != ".json")
     throw UsageError("--json: expected a .json path, got '" + json_out.string() + "'");
@@ -182,6 +194,7 @@ int run(const std::vector<std::string>& argv) {
     table.info["guidance"] = formatSetting(sampler.guidance);
     table.info["temperature"] = formatSetting(sampler.temperature);
     table.info["foot_cleanup"] = o.settings.foot_cleanup ? "on" : "off";
+    table.info["skeleton"] = skeleton;
   }
   std::fprintf(stderr, "\r\033[K");
   table.info["model"] = model_dir.string();

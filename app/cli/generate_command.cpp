@@ -2,6 +2,7 @@
 // the model bundle (models/xmogen_model.h).
 #include <chrono>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -9,6 +10,7 @@
 #include "app/cli/commands.h"
 #include "app/cli/generation_args.h"
 #include "app/cli/progress_bar.h"
+#include "core/bones_file.h"
 
 namespace xmogen::cli {
 
@@ -32,7 +34,10 @@ std::string usage() {
              "  --seed S             random seed (default 0)\n"
              "  --variants K         how many motions (default 1)\n"
              "  --individual T       sample the individual's bones with temperature T\n"
-             "                       (default 0: the species' typical member)\n") +
+             "                       (default 0: the species' typical member)\n"
+             "  --bones FILE         generate on these bone lengths instead (your rig's, or a\n"
+             "                       T-pose from xmogen tpose --out FILE.json, edited): JSON\n"
+             "                       {\"bones\": [24 lengths in metres, bone parent(j) -> j]}\n") +
          kGenerationOptionsHelp;
 }
 const std::string kUsage = usage();
@@ -45,9 +50,10 @@ const std::string kUsage = usage();
 }
 
 int run(const std::vector<std::string>& argv) {
-  const Args args(argv,
-                  generationValueOptions({"species", "frames", "seed", "variants", "individual"}),
-                  generationFlagOptions({}));
+  const Args args(
+      argv,
+      generationValueOptions({"species", "frames", "seed", "variants", "individual", "bones"}),
+      generationFlagOptions({}));
   if (args.positionals().size() != 1)
     throw UsageError("expected one prompt (quote it: xmogen generate \"a dog trots\" ...)");
   const std::vector<std::filesystem::path> outs = outputPaths(args);
@@ -57,8 +63,14 @@ int run(const std::vector<std::string>& argv) {
   [[maybe_unused]] const int frames = static_cast<int>(args.getInt("frames", 0, 1, 100000));
   [[maybe_unused]] const uint64_t seed = static_cast<uint64_t>(args.getInt("seed", 0, 0, 1L << 62));
   [[maybe_unused]] const double individual = args.getDouble("individual", 0);
+  if (args.has("bones") && individual != 0)
+    throw UsageError("--bones and --individual both choose the skeleton; give one of them");
+  // Read before the model opens, so that a bad file fails fast and nothing is written.
+  [[maybe_unused]] const std::optional<BoneLengths> bones =
+      args.has("bones") ? std::optional<BoneLengths>(readBonesFile(args.get("bones")))
+                        : std::nullopt;
 #if XMOGEN_HAVE_TORCH
-  const MotionRequest request{prompt, species, frames, seed, individual};
+  const MotionRequest request{prompt, species, frames, seed, individual, bones};
   OpenedModel opened = openModel(args);
   std::vector<MotionRequest> requests;
   for (int k = 0; k < variants; ++k) {
@@ -80,8 +92,10 @@ int run(const std::vector<std::string>& argv) {
       writeMotion(path, m, args);
       written += (written.empty() ? "" : ", ") + path.string();
     }
-    std::printf("%s: %d frames (%.1f s) of %s (%s)%s\n", written.c_str(), m.clip.frames,
+    const std::string skeleton = bones ? ", on the bones of " + args.get("bones") : "";
+    std::printf("%s: %d frames (%.1f s) of %s (%s%s)%s\n", written.c_str(), m.clip.frames,
                 m.clip.durationSeconds(), m.species.c_str(), m.resolved_as.c_str(),
+                skeleton.c_str(),
                 opened.settings.foot_cleanup
                     ? (", " + std::to_string(m.cleanup.contacts) + " foot contacts locked").c_str()
                     : "");

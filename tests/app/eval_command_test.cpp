@@ -189,6 +189,33 @@ TEST_CASE("eval cli: --by-species splits MME, skating and penetration by species
   CHECK(c.output.find("--by-species") != std::string::npos);
 }
 
+TEST_CASE(
+    "eval cli: --skeleton reference generates on the dataset's bones, separating the "
+    "prior's error",
+    "[cli][eval]") {
+  const TinyEval& e = tinyEval();
+  double mme[2] = {0, 0};
+  for (const std::string skeleton : {"cgae", "reference"}) {
+    const fs::path json = e.root / ("skeleton_" + skeleton + ".json");
+    const auto r = runCommand(e.base("--split test_unseen --repeats 2 --max-texts 16 --skeleton " +
+                                     skeleton + " --json " + json.string()));
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    const nlohmann::json j = readJson(json);
+    CHECK(j["info"]["skeleton"] == skeleton);
+    REQUIRE(j["rows"][1]["name"] == "X-MoGen");
+    mme[skeleton == "reference"] = j["rows"][1]["metrics"]["mme"]["mean"];
+  }
+  // The okapi was held out of the CGAE's training: its predicted bones are off by more than a
+  // millimetre, while on its measured bones the generated motion has them (fitted exactly).
+  CHECK(mme[0] > 1e-3);
+  CHECK(mme[1] < 1e-4);
+  const auto bad = runCommand(e.base("--skeleton measured"));
+  CHECK(bad.exit_code == 2);
+  CHECK(bad.output.find("expected cgae or reference") != std::string::npos);
+  CHECK(runCommand(e.base("--table compressors --skeleton reference")).exit_code == 2);
+}
+
 TEST_CASE("eval cli: ablation and compressor tables list untrained variants with their command",
           "[cli][eval]") {
   const TinyEval& e = tinyEval();

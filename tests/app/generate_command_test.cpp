@@ -11,7 +11,11 @@
 #include <sstream>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "core/atomic_file.h"
+#include "core/clip_io.h"
+#include "core/motion_metrics.h"
 #include "core/sha256.h"
 #include "core/species_table.h"
 #include "core/zoo_dataset.h"
@@ -159,6 +163,75 @@ TEST_CASE("generate cli: bad prompts, species, frames and bundles exit 1 and wri
   CHECK(run("'walks'", "--species human --steps 0" + b.model()).exit_code == 2);
   CHECK(runCommand(xmogenExe() + " generate 'walks' --out x.txt").exit_code == 2);
   CHECK(runCommand(xmogenExe() + " edit in.npy --mask 3-9 --prompt hi --out x.npy").exit_code == 2);
+  fs::remove_all(dir);
+}
+
+TEST_CASE(
+    "generate cli: --bones generates on the file's skeleton; a bad file exits 1 naming "
+    "the field, and writes nothing",
+    "[cli][generate]") {
+  const TinyBundle& b = tinyBundle();
+  const fs::path dir = scratch("bones");
+  // An animator's okapi: the CGAE's T-pose (xmogen tpose), its neck made twice as long.
+  const auto tpose = runCommand(xmogenExe() + " tpose --species okapi --model " +
+                                b.bundle.string() + " --out " + (dir / "okapi.json").string());
+  INFO(tpose.output);
+  REQUIRE(tpose.exit_code == 0);
+  std::ifstream tpose_in(dir / "okapi.json");
+  const nlohmann::json predicted = nlohmann::json::parse(tpose_in);
+  std::vector<double> bones = predicted.at("samples").at(0).at("bones").get<std::vector<double>>();
+  REQUIRE(bones.size() == size_t(xmogen::kNumBones));
+  bones[xmogen::kNeck - 1] *= 2;
+  xmogen::writeFileAtomically(dir / "rig.json", nlohmann::json{{"bones", bones}}.dump());
+
+  const std::string base = xmogenExe() + " generate 'an okapi walks' --species okapi --frames 48" +
+                           b.model() + " --bones ";
+  const auto rig =
+      runCommand(base + (dir / "rig.json").string() + " --out " + (dir / "rig.npy").string());
+  INFO(rig.output);
+  REQUIRE(rig.exit_code == 0);
+  CHECK(rig.output.find("on the bones of " + (dir / "rig.json").string()) != std::string::npos);
+  const xmogen::BoneLengths got = xmogen::meanBoneLengths(xmogen::readClipNpy(dir / "rig.npy"));
+  for (int i = 0; i < xmogen::kNumBones; ++i) CHECK(std::abs(got[i] - bones[i]) < 1e-4);
+  // tpose's own output is a bones file too: its first sample's bones, the CGAE's.
+  const auto own =
+      runCommand(base + (dir / "okapi.json").string() + " --out " + (dir / "own.npy").string());
+  REQUIRE(own.exit_code == 0);
+  const xmogen::BoneLengths own_bones =
+      xmogen::meanBoneLengths(xmogen::readClipNpy(dir / "own.npy"));
+  CHECK(std::abs(own_bones[xmogen::kNeck - 1] - bones[xmogen::kNeck - 1] / 2) < 1e-4);
+
+  struct Case {
+    std::string name, text, expect;
+  };
+  std::vector<double> negative = bones, part_tail = bones;
+  negative[xmogen::kLeftAnkle - 1] = -0.1;
+  part_tail[xmogen::kTail3 - 1] = 0;
+  const Case cases[] = {
+      {"missing.json", "", "cannot open"},
+      {"text.json", "bones: 1 2 3", "not JSON"},
+      {"short.json", R"({"bones": [0.1, 0.2]})", "field 'bones' must be an array of 24 numbers"},
+      {"none.json", R"({"lengths": []})", "no field 'bones'"},
+      {"string.json", nlohmann::json{{"bones", std::vector<std::string>(24, "x")}}.dump(),
+       "bones[0] (left_hip) is \"x\"; expected a number"},
+      {"negative.json", nlohmann::json{{"bones", negative}}.dump(),
+       "bones[6] (left_ankle) is -0.1; expected > 0"},
+      {"tail.json", nlohmann::json{{"bones", part_tail}}.dump(), "partly 0"},
+      {"cm.json", nlohmann::json{{"bones", bones}, {"units", "cm"}}.dump(), "expected \"metres\""},
+  };
+  const fs::path out = dir / "x.npy";
+  for (const Case& c : cases) {
+    if (!c.text.empty()) xmogen::writeFileAtomically(dir / c.name, c.text);
+    const auto r = runCommand(base + (dir / c.name).string() + " --out " + out.string());
+    INFO(c.name << "\n" << r.output.substr(0, 400));
+    CHECK(r.exit_code == 1);
+    CHECK(r.output.find((dir / c.name).string()) != std::string::npos);
+    CHECK(r.output.find(c.expect) != std::string::npos);
+    CHECK_FALSE(fs::exists(out));
+  }
+  CHECK(runCommand(base + (dir / "rig.json").string() + " --individual 0.5 --out " + out.string())
+            .exit_code == 2);
+  CHECK_FALSE(fs::exists(out));
   fs::remove_all(dir);
 }
 

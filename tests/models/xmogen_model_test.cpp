@@ -152,6 +152,16 @@ TEST_CASE("model: same seed same bytes; frames and bone lengths as asked, seen a
   CHECK(first[2].plan == BodyPlan::kQuadruped);
   CHECK(first[2].resolved_as == "okapi");
 
+  // Bones given with the request (an animator's rig): the motion is on them, not on the CGAE's.
+  MotionRequest rig = requests[1];
+  rig.bones = model.skeletonFor("giraffe").bones;
+  for (int i = 0; i < kNumBones; ++i) (*rig.bones)[i] *= i + 1 == kNeck ? 0.5 : 0.8;
+  const auto on_rig = model.generate({rig}, settings);
+  CHECK(maxBoneError(on_rig[0].clip, *rig.bones) < 1e-4);
+  CHECK(on_rig[0].bones == *rig.bones);
+  CHECK(on_rig[0].plan == BodyPlan::kQuadruped);
+  CHECK(on_rig[0].resolved_as == "giraffe");
+
   // Another seed, another motion; a request in a batch equals the same request alone.
   std::vector<MotionRequest> other{requests[0]};
   other[0].seed = 8;
@@ -208,6 +218,13 @@ TEST_CASE("model: bad requests and bundles are refused with what was expected", 
   CHECK_THAT(refusal({"walks", "human", 4000, 0, 0}), Contains("outside the range"));
   CHECK_THAT(refusal({"walks", "human", 2, 0, 0}), Contains("outside the range"));
   CHECK_THROWS_AS(model.generate({{"walks", "blorptwig", 40, 0, 0}}, settings), UnknownSpeciesName);
+  MotionRequest bad_bones{"walks", "human", 40, 0, 0};
+  bad_bones.bones = model.skeletonFor("human").bones;
+  (*bad_bones.bones)[kLeftAnkle - 1] = std::nan("");
+  CHECK_THAT(refusal(bad_bones), Contains("bones: bones[6] (left_ankle) is nan"));
+  bad_bones.bones = model.skeletonFor("human").bones;
+  bad_bones.individual_temperature = 0.5;
+  CHECK_THAT(refusal(bad_bones), Contains("expected one of them"));
 
   CHECK_THROWS_WITH(XMoGenModel::open(tiny.bundle, "default"),
                     Contains("trained with config 'tiny'"));
