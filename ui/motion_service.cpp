@@ -32,6 +32,7 @@ class ModelService final : public MotionService {
       r.species = request.species;
       r.frames = request.frames;
       r.seed = request.seed + static_cast<uint64_t>(k);
+      r.bones = request.bones;
       requests.push_back(r);
     }
     GenerationSettings s = settings(request.quality);

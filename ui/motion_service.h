@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,9 @@ struct GenerateRequest {
   double guidance = 3.0;  // the studio starts it at the bundle's own (defaultGuidance)
   QualityPreset quality = QualityPreset::kDraft;
   int variants = 1;  // seeds seed, seed+1, ...
+  // The skeleton to generate on: Invent's preview as the user left it (its individual, its
+  // bone sliders). Unset: the species' typical member from the CGAE.
+  std::optional<BoneLengths> bones = std::nullopt;
 };
 
 struct ServiceMotion {

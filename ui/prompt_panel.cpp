@@ -40,7 +40,8 @@ void StudioUi::promptPanel() {
   ImGui::Combo("quality", &quality, "Draft (fast)\0Final\0");
   request_.quality = quality == 0 ? QualityPreset::kDraft : QualityPreset::kFinal;
   ImGui::SliderInt("variants", &request_.variants, 1, 4);
-  ImGui::TextDisabled("species: %s", request_.species.c_str());
+  ImGui::TextDisabled("species: %s%s", request_.species.c_str(),
+                      request_.bones ? " (Invent's bones)" : "");
 
   const bool busy = controller_.busy();
   if (busy) ImGui::BeginDisabled();

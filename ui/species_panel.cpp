@@ -37,6 +37,15 @@ const std::vector<BoneGroup>& boneGroups() {
 
 }  // namespace
 
+void StudioUi::useSpeciesPreview() {
+  const auto& preview = controller_.speciesPreview();
+  if (!preview) return;
+  // The skeleton shown, not just its name: a rerolled individual and the sliders' changes are
+  // what the user chose, and generation keeps the bones it is given.
+  request_.species = preview->species;
+  request_.bones = preview->bones;
+}
+
 void StudioUi::speciesPanel() {
   beginPanel("Species", layout_.species);
   ImGui::InputTextWithHint("##filter", "search species or family", &species_filter_);
@@ -54,7 +63,10 @@ void StudioUi::speciesPanel() {
           lower(s.id + " " + s.display_name + " " + s.family).find(filter) == std::string::npos)
         continue;
       const std::string label = s.display_name + "  (" + s.family + ")##" + s.id;
-      if (ImGui::Selectable(label.c_str(), request_.species == s.id)) request_.species = s.id;
+      if (ImGui::Selectable(label.c_str(), request_.species == s.id && !request_.bones)) {
+        request_.species = s.id;
+        request_.bones.reset();  // a table species: its own typical member
+      }
     }
   }
   ImGui::EndChild();
@@ -85,7 +97,7 @@ void StudioUi::speciesPanel() {
       controller_.previewSpecies(preview->species, invent_seed_, invent_temperature_);
     }
     ImGui::SameLine();
-    if (ImGui::Button("Use for generation")) request_.species = preview->species;
+    if (ImGui::Button("Use for generation")) useSpeciesPreview();
     const auto& groups = boneGroups();
     for (size_t g = 0; g < groups.size(); ++g) {
       float scale = invent_scales_[g];

@@ -51,6 +51,9 @@ class StudioUi {
   // The prompt panel's fields (tests and scripts set them as a user would by typing).
   GenerateRequest& request() { return request_; }
   std::string& inventName() { return invent_name_; }
+  // Invent's "Use for generation": the preview's species and its bones as shown (after Reroll
+  // and the sliders) into the request. Picking a species in the list clears the bones.
+  void useSpeciesPreview();
   render::OrbitCamera& camera() { return camera_; }
   const UiRect& viewportRect() const { return viewport_; }
   const UiRect& timelineTracksRect() const { return tracks_; }

@@ -8,6 +8,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "core/motion_metrics.h"
 #include "core/project_autosave.h"
 #include "studio_fixtures.h"
 #include "ui/key_codes.h"
@@ -329,6 +330,27 @@ TEST_CASE("Invent shows an unknown name's near matches, a known one's T-pose", "
   const double before = controller.speciesPreview()->bones[kLeftKnee - 1];
   controller.scalePreviewBone(kLeftKnee - 1, 1.5);
   CHECK(controller.speciesPreview()->bones[kLeftKnee - 1] == Approx(1.5 * before));
+
+  // "Use for generation" generates on the skeleton as shown, the slider's longer thigh too.
+  studio.ui().useSpeciesPreview();
+  GenerateRequest& request = studio.ui().request();
+  CHECK(request.species == "okapi");
+  REQUIRE(request.bones.has_value());
+  request.prompt = "an okapi walks forward";
+  request.frames = 40;
+  controller.generate(request);
+  controller.waitForJobs();
+  REQUIRE(controller.project().takes.size() == 1);
+  const BoneLengths shown = controller.speciesPreview()->bones;
+  const BoneLengths got = meanBoneLengths(*controller.project().takes.back().motion);
+  for (int b = 0; b < kNumBones; ++b) CHECK(got[b] == Approx(shown[b]).margin(1e-4));
+  // Without the preview's bones (a species picked in the list) the CGAE's thigh comes back.
+  request.bones.reset();
+  controller.generate(request);
+  controller.waitForJobs();
+  REQUIRE(controller.project().takes.size() == 2);
+  CHECK(meanBoneLengths(*controller.project().takes.back().motion)[kLeftKnee - 1] ==
+        Approx(before).margin(1e-4));
   std::filesystem::remove_all(dir);
 }
 
