@@ -17,27 +17,29 @@ std::string number(double v) {
   return s.str();
 }
 
-std::string boneName(int i) {
-  return "bones[" + std::to_string(i) + "] (" + jointName(i + 1) + ")";
+std::string boneName(const std::string& field, int i) {
+  return field + "[" + std::to_string(i) + "] (" + jointName(i + 1) + ")";
 }
 
 }  // namespace
 
-std::string skeletonBonesProblem(const BoneLengths& bones) {
+std::string skeletonBonesProblem(const BoneLengths& bones, const std::string& field) {
   int tail_bones_set = 0;
   for (int i = 0; i < kNumBones; ++i) {
     const double b = bones[i];
     const bool tail = i + 1 >= kTail1;
-    if (!std::isfinite(b)) return boneName(i) + " is " + number(b) + "; expected a finite length";
+    if (!std::isfinite(b))
+      return boneName(field, i) + " is " + number(b) + "; expected a finite length";
     if (tail) {
-      if (b < 0) return boneName(i) + " is " + number(b) + "; expected >= 0 (0: no tail)";
+      if (b < 0) return boneName(field, i) + " is " + number(b) + "; expected >= 0 (0: no tail)";
       tail_bones_set += b > 0;
     } else if (b <= 0) {
-      return boneName(i) + " is " + number(b) + "; expected > 0";
+      return boneName(field, i) + " is " + number(b) + "; expected > 0";
     }
   }
   if (tail_bones_set != 0 && tail_bones_set != kNumBones + 1 - kTail1)
-    return "the tail's bones (" + boneName(kTail1 - 1) + " to " + boneName(kNumBones - 1) +
+    return "the tail's bones (" + boneName(field, kTail1 - 1) + " to " +
+           boneName(field, kNumBones - 1) +
            ") are partly 0; expected all three > 0 (a tail) or all 0 (none)";
   return "";
 }
@@ -79,14 +81,14 @@ BoneLengths readBonesFile(const std::filesystem::path& path) {
   if (!array->is_array() || array->size() != static_cast<size_t>(kNumBones))
     throw std::runtime_error(
         where + ": field '" + field + "' must be an array of " + std::to_string(kNumBones) +
-        " numbers (metres, bone parent(j) -> j " + "for j = 1.." + std::to_string(kNumBones) +
+        " numbers (metres, bone parent(j) -> j for j = 1.." + std::to_string(kNumBones) +
         "), got " +
         (array->is_array() ? std::to_string(array->size()) + " elements" : array->type_name()));
   BoneLengths bones{};
   for (int i = 0; i < kNumBones; ++i) {
     const nlohmann::json& v = (*array)[static_cast<size_t>(i)];
     if (!v.is_number())
-      throw std::runtime_error(where + ": field '" + field + "': " + boneName(i) + " is " +
+      throw std::runtime_error(where + ": field '" + field + "': " + boneName("bones", i) + " is " +
                                v.dump() + "; expected a number (metres)");
     bones[i] = v.get<double>();
   }

@@ -11,9 +11,10 @@
 namespace xmogen {
 
 // Why `bones` cannot be a skeleton, or "" when it can: every length finite, each of the body's
-// bones (joints 1-21) > 0, and the tail's three either all 0 (no tail) or all > 0, as in
-// species.json. The message names the bone: "bones[6] (left_ankle) is -0.1; expected > 0".
-std::string skeletonBonesProblem(const BoneLengths& bones);
+// bones (joints 1-21) > 0, and the tail's three either all 0 (no tail) or all > 0. The species
+// table checks its rows with it too. The message names the bone as FIELD[i]:
+// "bones[6] (left_ankle) is -0.1; expected > 0".
+std::string skeletonBonesProblem(const BoneLengths& bones, const std::string& field = "bones");
 
 // Reads a bones file: a JSON object with "bones", an array of kNumBones lengths in metres (index
 // j-1 for bone parent(j)->j, DESIGN §2), or the output of `xmogen tpose --out FILE.json`, whose

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.h"
+#include "core/bones_file.h"
 #include "core/text_match.h"
 
 namespace xmogen {
@@ -85,21 +86,19 @@ Species parseSpecies(const json& j, const std::string& where_prefix) {
     throw std::runtime_error(r.where() + ": field 'bones_m' must be an array of " +
                              std::to_string(kNumBones) + " lengths in metres");
   for (int i = 0; i < kNumBones; ++i) {
-    const int joint = i + 1;
-    if (!bones[i].is_number() || !std::isfinite(bones[i].get<double>()) ||
-        bones[i].get<double>() < 0)
+    if (!bones[i].is_number())
       throw std::runtime_error(r.where() + ": bones_m[" + std::to_string(i) + "] (" +
-                               jointName(joint) + ") must be a finite length >= 0");
+                               jointName(i + 1) + ") must be a length in metres");
     s.bones[i] = bones[i].get<double>();
-    const bool tail_bone = joint >= kTail1;
-    if (tail_bone && (s.bones[i] > 0) != s.has_tail)
-      throw std::runtime_error(
-          r.where() + ": bones_m[" + std::to_string(i) + "] (" + jointName(joint) + ") must be " +
-          (s.has_tail ? "> 0 because has_tail is true" : "0 because has_tail is false"));
-    if (!tail_bone && s.bones[i] <= 0)
-      throw std::runtime_error(r.where() + ": bones_m[" + std::to_string(i) + "] (" +
-                               jointName(joint) + ") must be > 0");
   }
+  // The rules every skeleton keeps (core/bones_file.h), then the tail agreeing with has_tail.
+  const std::string problem = skeletonBonesProblem(s.bones, "bones_m");
+  if (!problem.empty()) throw std::runtime_error(r.where() + ": " + problem);
+  if ((s.bones[kTail1 - 1] > 0) != s.has_tail)
+    throw std::runtime_error(
+        r.where() + ": bones_m[" + std::to_string(kTail1 - 1) + "] (" + jointName(kTail1) +
+        ") must be " +
+        (s.has_tail ? "> 0 because has_tail is true" : "0 because has_tail is false"));
   s.shoulder_height_m = r.number("shoulder_height_m");
   s.hip_height_m = r.number("hip_height_m");
   s.mass_kg = r.number("mass_kg");
