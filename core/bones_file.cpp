@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/atomic_file.h"
+
 namespace xmogen {
 
 namespace {
@@ -44,7 +46,7 @@ std::string skeletonBonesProblem(const BoneLengths& bones, const std::string& fi
   return "";
 }
 
-BoneLengths readBonesFile(const std::filesystem::path& path) {
+SkeletonFile readSkeletonFile(const std::filesystem::path& path) {
   const std::string where = path.string();
   std::ifstream in(path);
   if (!in) throw std::runtime_error(where + ": cannot open the bones file");
@@ -61,6 +63,26 @@ BoneLengths readBonesFile(const std::filesystem::path& path) {
   if (j.contains("units") && j["units"] != "metres")
     throw std::runtime_error(where + ": field 'units' is " + j["units"].dump() +
                              "; expected \"metres\"");
+  SkeletonFile out;
+  if (j.contains("species")) {
+    if (!j["species"].is_string())
+      throw std::runtime_error(where + ": field 'species' is " + j["species"].dump() +
+                               "; expected a string (the species' name)");
+    out.species = j["species"].get<std::string>();
+  }
+  if (j.contains("bone_order")) {
+    const std::vector<std::string> names = boneOrderNames();
+    const nlohmann::json& order = j["bone_order"];
+    if (!order.is_array() || order.size() != names.size())
+      throw std::runtime_error(where + ": field 'bone_order' must be an array of " +
+                               std::to_string(names.size()) + " bone names (\"" + names[0] +
+                               "\", ...)");
+    for (size_t i = 0; i < names.size(); ++i)
+      if (order[i] != names[i])
+        throw std::runtime_error(where + ": field 'bone_order[" + std::to_string(i) + "]' is " +
+                                 order[i].dump() + "; expected \"" + names[i] +
+                                 "\" (this build's bone order)");
+  }
   const nlohmann::json* array = nullptr;
   std::string field = "bones";
   if (j.contains("bones")) {
@@ -84,7 +106,7 @@ BoneLengths readBonesFile(const std::filesystem::path& path) {
         " numbers (metres, bone parent(j) -> j for j = 1.." + std::to_string(kNumBones) +
         "), got " +
         (array->is_array() ? std::to_string(array->size()) + " elements" : array->type_name()));
-  BoneLengths bones{};
+  BoneLengths& bones = out.bones;
   for (int i = 0; i < kNumBones; ++i) {
     const nlohmann::json& v = (*array)[static_cast<size_t>(i)];
     if (!v.is_number())
@@ -94,7 +116,32 @@ BoneLengths readBonesFile(const std::filesystem::path& path) {
   }
   const std::string problem = skeletonBonesProblem(bones);
   if (!problem.empty()) throw std::runtime_error(where + ": field '" + field + "': " + problem);
-  return bones;
+  return out;
+}
+
+BoneLengths readBonesFile(const std::filesystem::path& path) {
+  return readSkeletonFile(path).bones;
+}
+
+std::vector<std::string> boneOrderNames() {
+  std::vector<std::string> names;
+  for (int j = 1; j < kNumJoints; ++j)
+    names.push_back(std::string(jointName(parentOf(j))) + "->" + jointName(j));
+  return names;
+}
+
+void writeBonesFile(const std::filesystem::path& path, const std::string& species,
+                    const BoneLengths& bones) {
+  const std::string problem = skeletonBonesProblem(bones);
+  if (!problem.empty()) throw std::runtime_error(path.string() + ": not written: " + problem);
+  nlohmann::ordered_json j;
+  j["format"] = "xmogen-bones";
+  j["version"] = 1;
+  j["species"] = species;
+  j["units"] = "metres";
+  j["bone_order"] = boneOrderNames();
+  j["bones"] = std::vector<double>(bones.begin(), bones.end());
+  writeFileAtomically(path, j.dump(1) + "\n");
 }
 
 }  // namespace xmogen

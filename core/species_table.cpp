@@ -185,9 +185,7 @@ SpeciesTable SpeciesTable::parse(const std::string& text, const std::string& whe
 }
 
 void SpeciesTable::save(const std::filesystem::path& path) const {
-  json bone_names = json::array();
-  for (int j = 1; j < kNumJoints; ++j)
-    bone_names.push_back(std::string(jointName(parentOf(j))) + "->" + jointName(j));
+  const json bone_names = boneOrderNames();
   json list = json::array();
   for (const Species& s : rows_) list.push_back(toJson(s));
   const json doc{{"format", "xmogen-species"},

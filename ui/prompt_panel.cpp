@@ -40,8 +40,14 @@ void StudioUi::promptPanel() {
   ImGui::Combo("quality", &quality, "Draft (fast)\0Final\0");
   request_.quality = quality == 0 ? QualityPreset::kDraft : QualityPreset::kFinal;
   ImGui::SliderInt("variants", &request_.variants, 1, 4);
-  ImGui::TextDisabled("species: %s%s", request_.species.c_str(),
-                      request_.bones ? " (Invent's bones)" : "");
+  ImGui::TextDisabled("species: %s%s%s%s", request_.species.c_str(), request_.bones ? " (" : "",
+                      request_.bones ? bones_source_.c_str() : "", request_.bones ? ")" : "");
+  const Take* take = controller_.selectedTake();
+  const bool has_skeleton = take && !take->species.empty();
+  ImGui::SameLine();
+  if (!has_skeleton) ImGui::BeginDisabled();
+  if (ImGui::SmallButton("Use the take's skeleton")) useTakeSkeleton();
+  if (!has_skeleton) ImGui::EndDisabled();
 
   const bool busy = controller_.busy();
   if (busy) ImGui::BeginDisabled();

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cctype>
 
+#include "core/motion_metrics.h"
 #include "core/species_table.h"
 #include "ui/studio_ui.h"
 
@@ -44,6 +45,39 @@ void StudioUi::useSpeciesPreview() {
   // what the user chose, and generation keeps the bones it is given.
   request_.species = preview->species;
   request_.bones = preview->bones;
+  bones_source_ = "Invent's bones";
+}
+
+bool StudioUi::useTakeSkeleton() {
+  const Take* take = controller_.selectedTake();
+  if (!take || !take->motion || take->species.empty()) return false;
+  // Generation fits the decoded positions to the bones it is given (rigid, to 1e-4 m), so the
+  // take's mean lengths are those bones; an imported take's are its capture's.
+  request_.species = take->species;
+  request_.bones = meanBoneLengths(*take->motion);
+  bones_source_ = "take " + std::to_string(take->id) + "'s bones";
+  return true;
+}
+
+// Invent's skeleton to and from a bones file (the format of `xmogen generate --bones`).
+void StudioUi::bonesFileControls() {
+  ImGui::SetNextItemWidth(-110);
+  ImGui::InputTextWithHint("##bonesfile", "bones file (.json)", &bones_path_);
+  ImGui::SameLine();
+  const bool can_save = controller_.speciesPreview().has_value();
+  if (!can_save) ImGui::BeginDisabled();
+  if (ImGui::Button("Save")) controller_.savePreviewBones(bones_path_);
+  if (!can_save) ImGui::EndDisabled();
+  ImGui::SameLine();
+  if (ImGui::Button("Load")) {
+    const std::string species = controller_.loadPreviewBones(bones_path_);
+    if (!species.empty()) {
+      // The sliders scale from the loaded lengths.
+      invent_name_ = species;
+      for (float& s : invent_scales_) s = 1;
+      controller_.selectTake(0);  // the viewport shows the preview
+    }
+  }
 }
 
 void StudioUi::speciesPanel() {
@@ -51,7 +85,7 @@ void StudioUi::speciesPanel() {
   ImGui::InputTextWithHint("##filter", "search species or family", &species_filter_);
   const std::string filter = lower(species_filter_);
   // Room below the list for Invent: its name field, and the preview's controls once it is back.
-  const float invent_height = controller_.speciesPreview() ? 200.0f : 90.0f;
+  const float invent_height = controller_.speciesPreview() ? 250.0f : 140.0f;
   ImGui::BeginChild("list", {0, std::max(80.0f, ImGui::GetContentRegionAvail().y - invent_height)},
                     true);
   for (BodyPlan plan : {BodyPlan::kBiped, BodyPlan::kQuadruped}) {
@@ -66,6 +100,7 @@ void StudioUi::speciesPanel() {
       if (ImGui::Selectable(label.c_str(), request_.species == s.id && !request_.bones)) {
         request_.species = s.id;
         request_.bones.reset();  // a table species: its own typical member
+        bones_source_.clear();
       }
     }
   }
@@ -108,6 +143,7 @@ void StudioUi::speciesPanel() {
       }
     }
   }
+  bonesFileControls();
   ImGui::End();
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/bones_file.h"
 #include "core/clip_export.h"
 #include "core/png_writer.h"
 #include "core/project_autosave.h"
@@ -307,6 +308,76 @@ void StudioController::scalePreviewBone(int bone, double scale) {
   if (!species_preview_ || bone < 0 || bone >= kNumBones || !(scale > 0)) return;
   species_preview_->bones[bone] *= scale;
   species_preview_->pose = restPose(species_preview_->plan, species_preview_->bones);
+}
+
+bool StudioController::savePreviewBones(const std::filesystem::path& path) {
+  if (!species_preview_) {
+    say("save bones: Invent a species first");
+    return false;
+  }
+  try {
+    if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+    writeBonesFile(path, species_preview_->species, species_preview_->bones);
+  } catch (const std::exception& e) {
+    say(std::string("save bones: ") + e.what());
+    return false;
+  }
+  say("saved the bones of " + species_preview_->species + " to " + path.string());
+  return true;
+}
+
+std::string StudioController::loadPreviewBones(const std::filesystem::path& path) {
+  SkeletonFile file;
+  try {
+    file = readSkeletonFile(path);
+  } catch (const std::exception& e) {
+    species_preview_error_ = e.what();
+    say(std::string("load bones: ") + e.what());
+    return "";
+  }
+  const std::string species = !file.species.empty() ? file.species
+                              : species_preview_    ? species_preview_->species
+                                                    : "";
+  if (species.empty()) {
+    species_preview_error_ = path.string() +
+                             ": the file names no species (field 'species'); Invent one first "
+                             "to load these bones onto it";
+    say("load bones: " + species_preview_error_);
+    return "";
+  }
+  const std::string loaded = "loaded the bones of " + path.string() + " onto " + species;
+  if (species_preview_ && species_preview_->species == species) {
+    species_preview_->bones = file.bones;
+    species_preview_->pose = restPose(species_preview_->plan, file.bones);
+    species_preview_error_.clear();
+    say(loaded);
+    return species;
+  }
+  if (!service_) {
+    species_preview_error_ = "no model is loaded: Invent needs the CGAE";
+    return "";
+  }
+  // The species' body plan and name resolution come from the CGAE; the lengths from the file.
+  const BoneLengths bones = file.bones;
+  jobs_.submit("species preview", [=](JobContext&) -> std::function<void()> {
+    try {
+      SkeletonPreview p = service_->skeleton(species, 0, 0);
+      p.bones = bones;
+      p.pose = restPose(p.plan, bones);
+      return [this, p = std::move(p), loaded] {
+        species_preview_ = p;
+        species_preview_error_.clear();
+        say(loaded);
+      };
+    } catch (const UnknownSpeciesName& e) {
+      const std::string why = path.string() + ": field 'species': " + e.what();
+      return [this, why] {
+        species_preview_error_ = why;  // the preview shown stays
+        say("load bones: " + why);
+      };
+    }
+  });
+  return species;
 }
 
 void StudioController::exportTake(int take_id, const std::filesystem::path& path, double fps,

@@ -58,6 +58,16 @@ class StudioController {
   const std::string& speciesPreviewError() const { return species_preview_error_; }
   // Bone-length overrides of the preview (the Invent sliders): scales bone j-1 of the preview.
   void scalePreviewBone(int bone, double scale);
+  // Invent's bones files (core/bones_file.h, what `xmogen generate --bones` reads), so a skeleton
+  // made with the sliders outlives the session and travels to the CLI and back:
+  //  - save: the preview's bones as shown, with its species' name, written atomically; false
+  //    when not written (why, naming the file, in messages());
+  //  - load: a file's bones onto the preview. The file's species when it names one (previewed
+  //    first, in the background, when it is not the one shown), else the preview's. Returns the
+  //    species the bones go onto, or "" when refused (the reason, naming the file and the field,
+  //    in speciesPreviewError(); the preview stays as it was).
+  bool savePreviewBones(const std::filesystem::path& path);
+  std::string loadPreviewBones(const std::filesystem::path& path);
 
   // ---- export (background): the selected take, or its [begin, end) frames, at fps
   // (.glb/.bvh/.npy/.gif; .png: the playhead's frame).

@@ -54,6 +54,12 @@ class StudioUi {
   // Invent's "Use for generation": the preview's species and its bones as shown (after Reroll
   // and the sliders) into the request. Picking a species in the list clears the bones.
   void useSpeciesPreview();
+  // The Prompt panel's "Use the take's skeleton": the selected take's species and the bones it
+  // was made on (measured from its motion) into the request, e.g. a reopened project's take made
+  // on Invent's bones. False (nothing changed) when no take is selected or it names no species.
+  bool useTakeSkeleton();
+  // Invent's bones file field (Save bones / Load bones).
+  std::string& bonesPath() { return bones_path_; }
   render::OrbitCamera& camera() { return camera_; }
   const UiRect& viewportRect() const { return viewport_; }
   const UiRect& timelineTracksRect() const { return tracks_; }
@@ -75,6 +81,7 @@ class StudioUi {
   void beginPanel(const char* name, const PanelRect& rect, int extra_flags = 0);
   void promptPanel();
   void speciesPanel();
+  void bonesFileControls();
   void viewportPanel();
   // The colour behind every panel (they draw no background of their own).
   static std::array<float, 3> panelBackground();
@@ -92,6 +99,8 @@ class StudioUi {
   uint64_t invent_seed_ = 0;
   double invent_temperature_ = 0;
   std::array<float, 5> invent_scales_{1, 1, 1, 1, 1};  // the Invent sliders, per bone group
+  std::string bones_path_ = "out/skeleton.bones.json";
+  std::string bones_source_;  // what request_.bones came from, for the Prompt panel
   int bridge_frames_ = 20;
   int export_format_ = 0, export_fps_ = 2;  // indices into the panels' lists
   bool export_selection_only_ = false, show_seconds_ = false;

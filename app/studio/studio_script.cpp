@@ -53,6 +53,10 @@ const std::map<std::string, Spec>& specs() {
       {"save", {0, 1, false, "save [PATH]"}},
       {"open", {1, 1, false, "open PATH"}},
       {"invent", {0, 1000, true, "invent NAME"}},
+      {"save-bones", {1, 1, false, "save-bones PATH"}},
+      {"load-bones", {1, 1, false, "load-bones PATH"}},
+      {"use-invent", {0, 0, false, "use-invent"}},
+      {"use-take-skeleton", {0, 0, false, "use-take-skeleton"}},
       {"frames-run", {1, 1, false, "frames-run N"}},
       {"key", {1, 1, false, "key [CTRL+][SHIFT+]KEY"}},
       {"expect-takes", {1, 1, false, "expect-takes N"}},
@@ -186,6 +190,7 @@ class Runner {
       r.prompt = c.rest;
     } else if (n == "species") {
       r.species = c.rest;
+      r.bones.reset();  // as a pick in the list: the species' typical member
     } else if (n == "frames") {
       r.frames = static_cast<int>(integer(c, 0, 0, 100000));
     } else if (n == "seed") {
@@ -262,6 +267,23 @@ class Runner {
       ui.inventName() = c.rest;
       ctl().previewSpecies(c.rest, 0, 0.0);
       invent_pending_ = true;
+    } else if (n == "save-bones") {
+      if (!ctl().speciesPreview()) fail(c, "save-bones: invent a species first");
+      ui.bonesPath() = c.args[0];
+      if (!ctl().savePreviewBones(c.args[0])) fail(c, ctl().messages().back());
+    } else if (n == "load-bones") {
+      ui.bonesPath() = c.args[0];
+      const std::string species = ctl().loadPreviewBones(c.args[0]);
+      if (species.empty()) fail(c, "load-bones: " + ctl().speciesPreviewError());
+      ui.inventName() = species;
+      invent_pending_ = true;  // the file's species may be previewed first, in the background
+    } else if (n == "use-invent") {
+      if (!ctl().speciesPreview()) fail(c, "use-invent: invent a species first (and wait)");
+      ui.useSpeciesPreview();
+    } else if (n == "use-take-skeleton") {
+      selected(c);
+      if (!ui.useTakeSkeleton())
+        fail(c, "use-take-skeleton: the selected take names no species (an import?)");
     } else if (n == "frames-run") {
       const long count = integer(c, 0, 0, 100000000);
       for (long i = 0; i < count; ++i) frame(c);

@@ -83,3 +83,51 @@ TEST_CASE(
   CHECK_THAT(fails("absent.json", ""), Contains("absent.json: cannot open"));
   fs::remove_all(dir);
 }
+
+TEST_CASE(
+    "bones file: writeBonesFile reads back exactly, with its species; a wrong bone order "
+    "or bad bones are refused",
+    "[bones]") {
+  const fs::path dir = test::freshTempPath("bones_file_write");
+  fs::create_directories(dir);
+  BoneLengths okapi = builtinSpecies().find("giraffe")->bones;
+  okapi[kNeck - 1] *= 0.37;  // an edited rig: lengths no species has
+  writeBonesFile(dir / "okapi.bones.json", "okapi", okapi);
+  const SkeletonFile back = readSkeletonFile(dir / "okapi.bones.json");
+  CHECK(back.bones == okapi);  // bit for bit: JSON doubles round-trip
+  CHECK(back.species == "okapi");
+  CHECK(readBonesFile(dir / "okapi.bones.json") == okapi);
+
+  // The file names its bones in order; another order is refused by name, not silently misread.
+  nlohmann::json j = nlohmann::json::parse(readFile(dir / "okapi.bones.json"));
+  REQUIRE(j["bone_order"].size() == static_cast<size_t>(kNumBones));
+  CHECK(j["bone_order"][0] == "pelvis->left_hip");
+  std::swap(j["bone_order"][3], j["bone_order"][4]);
+  writeFileAtomically(dir / "swapped.json", j.dump());
+  const auto error = [](const fs::path& path) -> std::string {
+    try {
+      readSkeletonFile(path);
+    } catch (const std::runtime_error& e) {
+      return e.what();
+    }
+    return "";
+  };
+  CHECK_THAT(error(dir / "swapped.json"),
+             Contains("field 'bone_order[3]' is \"right_hip->right_knee\"") &&
+                 Contains("expected \"left_hip->left_knee\""));
+  writeFileAtomically(dir / "species.json", R"({"species": 3, "bones": []})");
+  CHECK_THAT(error(dir / "species.json"), Contains("field 'species' is 3; expected a string"));
+
+  // Bad bones are not written, and the file already there stays as it was.
+  const std::string before = readFile(dir / "okapi.bones.json");
+  BoneLengths bad = okapi;
+  bad[kLeftAnkle - 1] = NAN;
+  try {
+    writeBonesFile(dir / "okapi.bones.json", "okapi", bad);
+    FAIL("NaN bones were written");
+  } catch (const std::runtime_error& e) {
+    CHECK_THAT(e.what(), Contains("okapi.bones.json: not written: bones[6] (left_ankle)"));
+  }
+  CHECK(readFile(dir / "okapi.bones.json") == before);
+  fs::remove_all(dir);
+}

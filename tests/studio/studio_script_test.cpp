@@ -10,6 +10,8 @@
 #include "app/studio/studio_messages.h"
 #include "app/studio/studio_options.h"
 #include "app/studio/studio_script.h"
+#include "core/bones_file.h"
+#include "core/species_table.h"
 #include "test_paths.h"
 #include "ui/key_codes.h"
 
@@ -197,6 +199,20 @@ TEST_CASE("studio script: runs on the controller and fails naming the line", "[s
         "r.script:2: invent: no model is loaded: Invent needs "
         "the CGAE");
   CHECK(run("open " + (dir / "absent.json").string() + "\n").find("r.script:1: open: ") == 0);
+  // Invent's bones files and skeletons: each refusal names the line and what is missing.
+  CHECK(run("save-bones " + (dir / "b.json").string() + "\n") ==
+        "r.script:1: save-bones: invent a species first");
+  CHECK_FALSE(fs::exists(dir / "b.json"));
+  CHECK_THAT(run("load-bones " + (dir / "absent.json").string() + "\n"),
+             Catch::StartsWith("r.script:1: load-bones: " + (dir / "absent.json").string() +
+                               ": cannot open"));
+  const BoneLengths okapi_rig = builtinSpecies().find("giraffe")->bones;
+  writeBonesFile(dir / "okapi.bones.json", "okapi", okapi_rig);
+  CHECK(run("load-bones " + (dir / "okapi.bones.json").string() + "\n") ==
+        "r.script:1: load-bones: no model is loaded: Invent needs the CGAE");
+  CHECK(run("use-invent\n") == "r.script:1: use-invent: invent a species first (and wait)");
+  CHECK(run("use-take-skeleton\n") ==
+        "r.script:1: use-take-skeleton: no take is selected (generate or select one first)");
   // Saving an empty project works (and is what a user's Ctrl+S would write).
   CHECK(run("save\nexpect-file " + (dir / "p.xmogen.json").string() + "\n") == "");
   fs::remove_all(dir);

@@ -8,6 +8,10 @@
 
 #include <catch2/catch.hpp>
 
+#include <nlohmann/json.hpp>
+
+#include "core/atomic_file.h"
+#include "core/bones_file.h"
 #include "core/motion_metrics.h"
 #include "core/project_autosave.h"
 #include "studio_fixtures.h"
@@ -351,6 +355,52 @@ TEST_CASE("Invent shows an unknown name's near matches, a known one's T-pose", "
   REQUIRE(controller.project().takes.size() == 2);
   CHECK(meanBoneLengths(*controller.project().takes.back().motion)[kLeftKnee - 1] ==
         Approx(before).margin(1e-4));
+
+  // Invent's skeleton to a bones file (`xmogen generate --bones`'s format) and back.
+  const std::filesystem::path bones_file = dir / "rig" / "okapi.bones.json";
+  REQUIRE(controller.savePreviewBones(bones_file));
+  const SkeletonFile saved = readSkeletonFile(bones_file);
+  CHECK(saved.species == "okapi");
+  CHECK(saved.bones == shown);
+  // With another species shown, loading the file previews the okapi again, on the file's bones.
+  controller.previewSpecies("tiger", 0, 0);
+  controller.waitForJobs();
+  REQUIRE(controller.speciesPreview()->species == "tiger");
+  CHECK(controller.loadPreviewBones(bones_file) == "okapi");
+  controller.waitForJobs();
+  REQUIRE(controller.speciesPreview().has_value());
+  CHECK(controller.speciesPreview()->species == "okapi");
+  CHECK(controller.speciesPreview()->plan == BodyPlan::kQuadruped);
+  CHECK(controller.speciesPreview()->bones == shown);
+  const auto rest = restPose(BodyPlan::kQuadruped, shown);
+  for (int j = 0; j < kNumJoints; ++j) CHECK(controller.speciesPreview()->pose[j].y == rest[j].y);
+  // A broken file is refused naming the file and the bone; the preview stays as it was.
+  BoneLengths broken = shown;
+  broken[kLeftAnkle - 1] = -0.1;
+  writeFileAtomically(
+      dir / "broken.json",
+      nlohmann::json{{"bones", std::vector<double>(broken.begin(), broken.end())}}.dump());
+  CHECK(controller.loadPreviewBones(dir / "broken.json").empty());
+  CHECK_THAT(controller.speciesPreviewError(),
+             Catch::Contains("broken.json") && Catch::Contains("bones[6] (left_ankle) is -0.1"));
+  CHECK(controller.speciesPreview()->bones == shown);
+
+  // Reopened, the project's first take gives its skeleton back to the Prompt panel: the Invent
+  // bones it was made on are not lost with the session.
+  controller.saveAs(dir / "p.json");
+  controller.flushWrites();
+  controller.open(dir / "p.json");
+  const int first = controller.project().takes.front().id;
+  controller.selectTake(first);
+  request.bones.reset();
+  request.species = "tiger";
+  REQUIRE(studio.ui().useTakeSkeleton());
+  CHECK(request.species == "okapi");
+  REQUIRE(request.bones.has_value());
+  for (int b = 0; b < kNumBones; ++b) CHECK((*request.bones)[b] == Approx(shown[b]).margin(1e-4));
+  studio.frames(2);  // the Prompt panel says whose bones they are
+  controller.selectTake(0);
+  CHECK_FALSE(studio.ui().useTakeSkeleton());
   std::filesystem::remove_all(dir);
 }
 
