@@ -101,6 +101,70 @@ MotionClip decodeMotion(const Fields& f) {
   return clip;
 }
 
+nlohmann::json bonesJson(const std::optional<BoneLengths>& bones) {
+  if (!bones) return nullptr;
+  return std::vector<double>(bones->begin(), bones->end());
+}
+
+std::optional<BoneLengths> bonesFrom(const Fields& f, const std::string& field) {
+  const nlohmann::json& v = f.at(field);
+  if (v.is_null()) return std::nullopt;
+  if (!v.is_array() || v.size() != static_cast<size_t>(kNumBones))
+    f.fail(field,
+           "expected null or an array of " + std::to_string(kNumBones) + " bone lengths (metres)");
+  BoneLengths b{};
+  for (int i = 0; i < kNumBones; ++i) {
+    if (!v[static_cast<size_t>(i)].is_number())
+      f.fail(field, "element " + std::to_string(i) + " is " + v[static_cast<size_t>(i)].dump() +
+                        "; expected a number (metres)");
+    b[i] = v[static_cast<size_t>(i)].get<double>();
+  }
+  return b;
+}
+
+nlohmann::json draftToJson(const ProjectDraft& d) {
+  nlohmann::json preview = nullptr;
+  if (d.preview_bones)
+    preview = {{"species", d.preview_species}, {"bones", bonesJson(d.preview_bones)}};
+  return {{"prompt", d.prompt},
+          {"species", d.species},
+          {"frames", d.frames},
+          {"seed", d.seed},
+          {"guidance", d.guidance},
+          {"quality", d.final_quality ? "final" : "draft"},
+          {"variants", d.variants},
+          {"bones", bonesJson(d.bones)},
+          {"bones_source", d.bones_source},
+          {"invent_name", d.invent_name},
+          {"preview", preview}};
+}
+
+ProjectDraft draftFromJson(const nlohmann::json& j, const std::string& source) {
+  const Fields f(j, source, "draft");
+  ProjectDraft d;
+  d.prompt = f.text("prompt");
+  d.species = f.text("species");
+  d.frames = static_cast<int>(f.integer("frames", 0, kMaxInt));
+  d.seed = f.unsignedInteger("seed");
+  d.guidance = f.number("guidance");
+  const std::string quality = f.text("quality");
+  if (quality != "draft" && quality != "final") f.fail("quality", "expected draft or final");
+  d.final_quality = quality == "final";
+  d.variants = static_cast<int>(f.integer("variants", 1, kMaxInt));
+  d.bones = bonesFrom(f, "bones");
+  d.bones_source = f.text("bones_source");
+  d.invent_name = f.text("invent_name");
+  if (const auto& p = f.at("preview"); !p.is_null()) {
+    const Fields pf(p, source, "draft.preview");
+    d.preview_species = pf.text("species");
+    d.preview_bones = bonesFrom(pf, "bones");
+    if (!d.preview_bones)
+      pf.fail("bones",
+              "expected an array of " + std::to_string(kNumBones) + " bone lengths (metres)");
+  }
+  return d;
+}
+
 }  // namespace
 
 nlohmann::json projectToJson(const Project& project) {
@@ -127,13 +191,15 @@ nlohmann::json projectToJson(const Project& project) {
   if (project.mask)
     mask = {
         {"take", project.mask->take}, {"begin", project.mask->begin}, {"end", project.mask->end}};
-  return {{"format", "xmogen-project"},
-          {"version", kProjectFormatVersion},
-          {"fps", kFps},
-          {"next_take_id", project.next_take_id},
-          {"selected_take", project.selected_take},
-          {"mask", mask},
-          {"takes", takes}};
+  nlohmann::json j = {{"format", "xmogen-project"},
+                      {"version", kProjectFormatVersion},
+                      {"fps", kFps},
+                      {"next_take_id", project.next_take_id},
+                      {"selected_take", project.selected_take},
+                      {"mask", mask},
+                      {"takes", takes}};
+  if (project.draft) j["draft"] = draftToJson(*project.draft);
+  return j;
 }
 
 Project projectFromJson(const nlohmann::json& j, const std::string& source) {
@@ -180,6 +246,8 @@ Project projectFromJson(const nlohmann::json& j, const std::string& source) {
     take.motion = std::make_shared<const MotionClip>(decodeMotion(t));
     p.takes.push_back(std::move(take));
   }
+  if (const auto it = j.find("draft"); it != j.end() && !it->is_null())
+    p.draft = draftFromJson(*it, source);
   if (const std::string broken = validateProject(p); !broken.empty())
     throw ProjectFileError(source + ": " + broken);
   return p;

@@ -6,7 +6,14 @@
 //    "takes": [{"id": 1, "name": "...", "origin": "generated", "sources": [], "prompt": "...",
 //               "species": "tiger", "seed": 7, "guidance": 3.0, "steps": 10, "status": "new",
 //               "track": 0, "start_frame": 0,
-//               "motion": {"frames": 80, "encoding": "float32le-base64", "data": "..."}}]}
+//               "motion": {"frames": 80, "encoding": "float32le-base64", "data": "..."}}],
+//    "draft": {"prompt": "...", "species": "okapi", "frames": 80, "seed": 1, "guidance": 3.0,
+//              "quality": "draft" | "final", "variants": 1, "bones": [24 metres] | null,
+//              "bones_source": "Invent's bones", "invent_name": "okapi",
+//              "preview": {"species": "okapi", "bones": [24 metres]} | null}}
+//
+// "draft" (the panels' state, core/studio_project.h ProjectDraft) is optional: files written
+// before it existed load with none.
 //
 // Joint positions travel as little-endian float32 in base64: exact (a save and a load give the
 // same bits) and a third of the size of JSON numbers. A file that is not such a project, or whose

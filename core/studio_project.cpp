@@ -3,6 +3,8 @@
 #include <cmath>
 #include <set>
 
+#include "core/bones_file.h"
+
 namespace xmogen {
 
 const char* takeStatusName(TakeStatus status) {
@@ -68,6 +70,13 @@ int Project::add(Take take) {
   return takes.back().id;
 }
 
+bool ProjectDraft::operator==(const ProjectDraft& o) const {
+  return prompt == o.prompt && species == o.species && frames == o.frames && seed == o.seed &&
+         guidance == o.guidance && final_quality == o.final_quality && variants == o.variants &&
+         bones == o.bones && bones_source == o.bones_source && invent_name == o.invent_name &&
+         preview_species == o.preview_species && preview_bones == o.preview_bones;
+}
+
 std::string validateProject(const Project& project) {
   if (project.next_take_id < 1) return "rule 1: next_take_id must be >= 1";
   std::set<int> ids;
@@ -99,6 +108,21 @@ std::string validateProject(const Project& project) {
                " is not another take of the project";
   if (project.selected_take != 0 && !ids.count(project.selected_take))
     return "rule 5: selected_take " + std::to_string(project.selected_take) + " is not a take";
+  if (project.draft) {
+    const ProjectDraft& d = *project.draft;
+    if (d.frames < 0 || d.variants < 1 || !std::isfinite(d.guidance))
+      return "rule 7: draft: frames must be >= 0, variants >= 1 and guidance finite";
+    if (d.bones)
+      if (const std::string why = skeletonBonesProblem(*d.bones, "draft.bones"); !why.empty())
+        return "rule 7: " + why;
+    if (d.preview_bones) {
+      if (const std::string why = skeletonBonesProblem(*d.preview_bones, "draft.preview_bones");
+          !why.empty())
+        return "rule 7: " + why;
+      if (d.preview_species.empty())
+        return "rule 7: draft: preview_bones need the preview's species (preview_species)";
+    }
+  }
   if (project.mask) {
     const Mask& m = *project.mask;
     const Take* t = project.find(m.take);

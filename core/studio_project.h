@@ -12,7 +12,9 @@
 //  4. track >= 0 and start_frame >= 0 (where the take sits on the timeline, frames), steps >= 0,
 //     guidance finite;
 //  5. selected_take is 0 (none) or a take's id;
-//  6. a mask names a take and 0 <= begin < end <= that take's frames (frames, end exclusive).
+//  6. a mask names a take and 0 <= begin < end <= that take's frames (frames, end exclusive);
+//  7. a draft has frames >= 0, variants >= 1, a finite guidance, and skeletons for its bones
+//     (core/bones_file.h skeletonBonesProblem), its preview's with the preview's species named.
 #pragma once
 
 #include <cstdint>
@@ -22,6 +24,7 @@
 #include <vector>
 
 #include "core/motion_clip.h"
+#include "core/skeleton.h"
 
 namespace xmogen {
 
@@ -61,11 +64,41 @@ struct Mask {
   int end = 0;    // one past the last frame
 };
 
+// What the panels hold that is not a take yet: the Prompt panel's request and Invent's skeleton.
+// Why it is in the file: an animator's typed prompt, or a skeleton tuned with Invent's sliders, is
+// work too, and a crash or a reopened project must not lose it. It is not part of the undo
+// history (typing a prompt is not an edit of the takes): the studio keeps it beside
+// ProjectHistory and puts it into the Project only to write it.
+struct ProjectDraft {
+  std::string prompt;
+  std::string species = "human_adult_man";
+  int frames = 80;  // 0: the model's length estimator
+  uint64_t seed = 1;
+  double guidance = 3.0;
+  bool final_quality = false;  // the quality preset: Draft (false) or Final
+  int variants = 1;
+  // The skeleton to generate on, and what it came from ("Invent's bones", "take 3's bones");
+  // unset: the species' typical member.
+  std::optional<BoneLengths> bones;
+  std::string bones_source;
+  std::string invent_name = "okapi";  // Invent's name field
+  // Invent's preview as the user left it (rerolled, the sliders moved, a bones file loaded);
+  // unset: none was shown.
+  std::string preview_species;
+  std::optional<BoneLengths> preview_bones;
+
+  bool operator==(const ProjectDraft& o) const;
+  bool operator!=(const ProjectDraft& o) const { return !(*this == o); }
+};
+
 struct Project {
   std::vector<Take> takes;  // in creation order
   int next_take_id = 1;
   int selected_take = 0;  // 0: none
   std::optional<Mask> mask;
+  // The panels' draft, as the file holds it (unset in files written before it existed, and in
+  // the studio's undo snapshots).
+  std::optional<ProjectDraft> draft;
 
   const Take* find(int id) const;
   Take* find(int id);

@@ -52,7 +52,7 @@ void StudioUi::statusBar() {
   beginPanel("##status", layout_.status,
              ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar);
   const auto& messages = controller_.messages();
-  const bool dirty = controller_.history().dirty();
+  const bool dirty = controller_.unsaved();
   ImGui::Text("%s%s  |  %s", controller_.projectPath().filename().string().c_str(),
               dirty ? " *" : "", messages.empty() ? "ready" : messages.back().c_str());
   ImGui::End();

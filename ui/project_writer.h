@@ -40,12 +40,14 @@ class ProjectWriter {
   enum class Kind { kSave, kAutosave, kDiscardAutosave };
 
   // Which state of which document a task writes: opaque to the writer (compared for rule 4),
-  // handed back in its Result. The studio uses (its history's epoch, the history's revision).
+  // handed back in its Result. The studio uses (its history's epoch, the history's revision,
+  // the revision of the panels' draft).
   struct Stamp {
     uint64_t document = 0;
     uint64_t revision = 0;
+    uint64_t draft = 0;
     bool operator==(const Stamp& o) const {
-      return document == o.document && revision == o.revision;
+      return document == o.document && revision == o.revision && draft == o.draft;
     }
   };
 

@@ -293,12 +293,14 @@ void StudioController::previewSpecies(const std::string& name, uint64_t seed, do
       return [this, p = std::move(p)] {
         species_preview_ = p;
         species_preview_error_.clear();
+        notePreview();
       };
     } catch (const UnknownSpeciesName& e) {
       const std::string why = e.what();
       return [this, why] {
         species_preview_.reset();
         species_preview_error_ = why;
+        notePreview();
       };
     }
   });
@@ -308,6 +310,58 @@ void StudioController::scalePreviewBone(int bone, double scale) {
   if (!species_preview_ || bone < 0 || bone >= kNumBones || !(scale > 0)) return;
   species_preview_->bones[bone] *= scale;
   species_preview_->pose = restPose(species_preview_->plan, species_preview_->bones);
+  notePreview();
+}
+
+void StudioController::notePreview() {
+  ProjectDraft next = draft_;
+  next.preview_species = species_preview_ ? species_preview_->species : "";
+  if (species_preview_)
+    next.preview_bones = species_preview_->bones;
+  else
+    next.preview_bones.reset();
+  changeDraft(next);
+}
+
+void StudioController::changeDraft(const ProjectDraft& next) {
+  if (next == draft_) return;
+  draft_ = next;
+  ++draft_revision_;
+}
+
+void StudioController::setRequestDraft(const ProjectDraft& fields) {
+  ProjectDraft next = fields;
+  next.preview_species = draft_.preview_species;
+  next.preview_bones = draft_.preview_bones;
+  changeDraft(next);
+  if (adopt_next_draft_) draft_saved_revision_ = draft_revision_;
+  adopt_next_draft_ = false;
+}
+
+Project StudioController::snapshot() const {
+  Project p = project();
+  p.draft = draft_;
+  return p;
+}
+
+void StudioController::takeDraftFrom(Project& loaded, bool saved) {
+  std::optional<ProjectDraft> d = std::move(loaded.draft);
+  loaded.draft.reset();  // the history's snapshots hold no draft (it is not undoable)
+  if (!d) {
+    // An older file: it holds what the panels show now.
+    adopt_next_draft_ = true;
+    draft_saved_revision_ = draft_revision_;
+    return;
+  }
+  adopt_next_draft_ = false;
+  draft_ = *d;
+  ++draft_revision_;
+  if (saved) draft_saved_revision_ = draft_revision_;
+  ++draft_epoch_;
+  species_preview_.reset();
+  species_preview_error_.clear();
+  if (draft_.preview_bones && service_)
+    showPreviewOn(draft_.preview_species, *draft_.preview_bones, "", "Invent's preview");
 }
 
 bool StudioController::savePreviewBones(const std::filesystem::path& path) {
@@ -350,6 +404,7 @@ std::string StudioController::loadPreviewBones(const std::filesystem::path& path
     species_preview_->bones = file.bones;
     species_preview_->pose = restPose(species_preview_->plan, file.bones);
     species_preview_error_.clear();
+    notePreview();
     say(loaded);
     return species;
   }
@@ -357,27 +412,32 @@ std::string StudioController::loadPreviewBones(const std::filesystem::path& path
     species_preview_error_ = "no model is loaded: Invent needs the CGAE";
     return "";
   }
-  // The species' body plan and name resolution come from the CGAE; the lengths from the file.
-  const BoneLengths bones = file.bones;
+  showPreviewOn(species, file.bones, loaded, "load bones: " + path.string() + ": field 'species'");
+  return species;
+}
+
+void StudioController::showPreviewOn(const std::string& species, const BoneLengths& bones,
+                                     std::string said, std::string what) {
+  // The species' body plan and name resolution come from the CGAE; the lengths are the given.
   jobs_.submit("species preview", [=](JobContext&) -> std::function<void()> {
     try {
       SkeletonPreview p = service_->skeleton(species, 0, 0);
       p.bones = bones;
       p.pose = restPose(p.plan, bones);
-      return [this, p = std::move(p), loaded] {
+      return [this, p = std::move(p), said] {
         species_preview_ = p;
         species_preview_error_.clear();
-        say(loaded);
+        notePreview();
+        if (!said.empty()) say(said);
       };
     } catch (const UnknownSpeciesName& e) {
-      const std::string why = path.string() + ": field 'species': " + e.what();
+      const std::string why = what + ": " + e.what();
       return [this, why] {
         species_preview_error_ = why;  // the preview shown stays
-        say("load bones: " + why);
+        say(why);
       };
     }
   });
-  return species;
 }
 
 void StudioController::exportTake(int take_id, const std::filesystem::path& path, double fps,
@@ -434,7 +494,7 @@ void StudioController::saveAs(const std::filesystem::path& path) {
   std::vector<std::filesystem::path> discard;
   if (path != project_path_) discard.push_back(project_path_);
   save_path_ = path;
-  writer_.save(path, project(), stamp(), std::move(discard));
+  writer_.save(path, snapshot(), stamp(), std::move(discard));
 }
 
 void StudioController::flushWrites() {
@@ -460,6 +520,7 @@ void StudioController::applyWrites() {
     // earlier save to a path a later Save As has left.
     if (current && (r.project == save_path_ || r.project == project_path_)) {
       history_.markSaved(r.stamp.revision);
+      draft_saved_revision_ = r.stamp.draft;
       since_autosave_s_ = 0;
       if (r.project == save_path_ && r.project != project_path_) {
         const std::filesystem::path old = project_path_;
@@ -467,7 +528,7 @@ void StudioController::applyWrites() {
         // Edits made while the save was on its way are autosaved where the project now lives,
         // and only then is the old path's autosave (which may hold them) removed again: an
         // autosave of it asked for meanwhile may have landed after the save removed it.
-        if (history_.dirty()) autosaveNow();
+        if (unsaved()) autosaveNow();
         writer_.discardAutosave(old);
       }
     }
@@ -487,7 +548,8 @@ void StudioController::open(const std::filesystem::path& path) {
     return say(std::string("open: ") + e.what());  // the open project stays as it was
   }
   // Unsaved work of the project being closed goes to its autosave first: nothing is lost.
-  if (history_.dirty()) autosaveNow();
+  if (unsaved()) autosaveNow();
+  takeDraftFrom(loaded, /*saved=*/true);
   history_ = ProjectHistory(std::move(loaded));
   history_.markSaved();
   plans_.clear();
@@ -508,7 +570,9 @@ void StudioController::recover(const std::filesystem::path& autosave) {
   recovery_answered_ = true;
   try {
     // An edit on top of the file's state: dirty (not saved yet), and Undo goes back to the file.
-    commit("recover autosave", loadProject(autosave));
+    Project recovered = loadProject(autosave);
+    takeDraftFrom(recovered, /*saved=*/false);
+    commit("recover autosave", std::move(recovered));
     plans_.clear();
     ++document_epoch_;
     fitPlaybackToSelection();
@@ -533,7 +597,7 @@ void StudioController::declineRecovery(const std::filesystem::path& autosave) {
 
 void StudioController::autosaveNow() {
   since_autosave_s_ = 0;
-  if (!history_.dirty()) return;
+  if (!unsaved()) return;
   // An autosave left by an earlier session that nobody answered for is never overwritten:
   // the first autosave of this session keeps it aside first.
   // (Once per opened project; it waits for writes on their way, if any, not to race them.)
@@ -542,7 +606,7 @@ void StudioController::autosaveNow() {
     writer_.waitIdle();
     if (const auto offer = recoveryFor(project_path_)) declineRecovery(*offer);
   }
-  writer_.autosave(project_path_, project(), stamp());
+  writer_.autosave(project_path_, snapshot(), stamp());
 }
 
 void StudioController::tick(double dt_s) {

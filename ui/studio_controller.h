@@ -69,6 +69,20 @@ class StudioController {
   bool savePreviewBones(const std::filesystem::path& path);
   std::string loadPreviewBones(const std::filesystem::path& path);
 
+  // ---- the panels' draft (core/studio_project.h ProjectDraft): the Prompt panel's request and
+  // Invent's preview, written with every save and autosave and brought back by open() and
+  // recover(), so a typed prompt or a tuned skeleton outlives a crash; not undoable. The Prompt
+  // panel's fields are the UI's (setRequestDraft, every frame), the preview's the controller's.
+  const ProjectDraft& draft() const { return draft_; }
+  // Bumped whenever open() or recover() brings a draft from a file: the panels show it then.
+  uint64_t draftEpoch() const { return draft_epoch_; }
+  // The Prompt panel's fields and Invent's name (the preview fields of `fields` are ignored).
+  // A change is an unsaved change, except the first after start or after opening a file with
+  // no draft: that one is what the panels showed, nothing typed yet.
+  void setRequestDraft(const ProjectDraft& fields);
+  // The takes (the history) or the draft differ from what the project file holds.
+  bool unsaved() const { return history_.dirty() || draft_revision_ != draft_saved_revision_; }
+
   // ---- export (background): the selected take, or its [begin, end) frames, at fps
   // (.glb/.bvh/.npy/.gif; .png: the playhead's frame).
   void exportTake(int take, const std::filesystem::path& path, double fps,
@@ -134,7 +148,20 @@ class StudioController {
   void fitPlaybackToSelection();
   // UI thread: applies the outcomes of the finished saves and autosaves.
   void applyWrites();
-  ProjectWriter::Stamp stamp() const { return {history_epoch_, history_.revision()}; }
+  ProjectWriter::Stamp stamp() const {
+    return {history_epoch_, history_.revision(), draft_revision_};
+  }
+  // The project as written: the document with the panels' draft.
+  Project snapshot() const;
+  void changeDraft(const ProjectDraft& next);  // a new revision when it differs
+  void notePreview();                          // Invent's preview (or none) into the draft
+  // The preview of `species` (resolved by the CGAE, in the background) on `bones`; `said` on
+  // success, errors prefixed with `what`.
+  void showPreviewOn(const std::string& species, const BoneLengths& bones, std::string said,
+                     std::string what);
+  // open() / recover(): the loaded file's draft becomes the panels' (and the preview is shown
+  // again); `saved`: it is what the project file holds.
+  void takeDraftFrom(Project& loaded, bool saved);
   static QualityPreset presetOf(const Take& take, const MotionService* service);
 
   // Whether a job's result still belongs to the document it was started on: open() and
@@ -148,6 +175,9 @@ class StudioController {
   std::map<int, BodyPlan> plans_;    // per take id, from generation (else inferred)
   std::optional<SkeletonPreview> species_preview_;
   std::string species_preview_error_;
+  ProjectDraft draft_;
+  uint64_t draft_revision_ = 0, draft_saved_revision_ = 0, draft_epoch_ = 0;
+  bool adopt_next_draft_ = true;  // see setRequestDraft
   double since_autosave_s_ = 0;
   mutable std::mutex live_mutex_;
   LivePreview live_;

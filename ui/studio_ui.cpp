@@ -31,6 +31,7 @@ StudioUi::StudioUi(StudioController& controller) : controller_(controller) {
 StudioUi::~StudioUi() = default;
 
 void StudioUi::frame() {
+  showDraftOfDocument();
   controller_.tick(ImGui::GetIO().DeltaTime);
   layout();
   promptPanel();
@@ -42,6 +43,42 @@ void StudioUi::frame() {
   statusBar();
   recoveryPrompt();
   shortcuts();
+  // Not when this frame opened or recovered a project: its draft is shown next frame, and the
+  // fields of the one closed must not overwrite it.
+  if (controller_.draftEpoch() == shown_draft_epoch_) controller_.setRequestDraft(fieldsAsDraft());
+}
+
+ProjectDraft StudioUi::fieldsAsDraft() const {
+  ProjectDraft d;
+  d.prompt = request_.prompt;
+  d.species = request_.species;
+  d.frames = request_.frames;
+  d.seed = request_.seed;
+  d.guidance = request_.guidance;
+  d.final_quality = request_.quality == QualityPreset::kFinal;
+  d.variants = request_.variants;
+  d.bones = request_.bones;
+  d.bones_source = request_.bones ? bones_source_ : "";
+  d.invent_name = invent_name_;
+  return d;
+}
+
+void StudioUi::showDraftOfDocument() {
+  if (controller_.draftEpoch() == shown_draft_epoch_) return;
+  shown_draft_epoch_ = controller_.draftEpoch();
+  const ProjectDraft& d = controller_.draft();
+  request_.prompt = d.prompt;
+  request_.species = d.species;
+  request_.frames = d.frames;
+  request_.seed = d.seed;
+  request_.guidance = d.guidance;
+  request_.quality = d.final_quality ? QualityPreset::kFinal : QualityPreset::kDraft;
+  request_.variants = std::max(1, d.variants);
+  request_.bones = d.bones;
+  bones_source_ = d.bones ? d.bones_source : "";
+  invent_name_ = d.invent_name;
+  // The sliders scale from the preview's lengths as saved.
+  for (float& s : invent_scales_) s = 1;
 }
 
 void StudioUi::recoveryPrompt() {
@@ -57,7 +94,10 @@ void StudioUi::recoveryPrompt() {
   if (ImGui::BeginPopupModal("Recover unsaved work?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
     ImGui::Text("%s is newer than the project: the studio stopped before it was saved.",
                 recovery_offer_ ? recovery_offer_->string().c_str() : "the autosave");
-    if (ImGui::Button("Recover")) answerRecovery(true);
+    const bool recover = ImGui::Button("Recover");
+    const ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
+    recover_button_ = {lo.x, lo.y, hi.x - lo.x, hi.y - lo.y};
+    if (recover) answerRecovery(true);
     ImGui::SameLine();
     if (ImGui::Button("Keep the saved project")) answerRecovery(false);
     if (!recovery_offer_) ImGui::CloseCurrentPopup();

@@ -60,6 +60,10 @@ class StudioUi {
   bool useTakeSkeleton();
   // Invent's bones file field (Save bones / Load bones).
   std::string& bonesPath() { return bones_path_; }
+  // The panels' fields to and from the controller's draft (StudioController::draft): frame()
+  // shows a draft that open() or recover() brought, first thing, and reports the fields last.
+  // Scripts call it after `open`, before they set fields of their own.
+  void showDraftOfDocument();
   render::OrbitCamera& camera() { return camera_; }
   const UiRect& viewportRect() const { return viewport_; }
   const UiRect& timelineTracksRect() const { return tracks_; }
@@ -71,6 +75,8 @@ class StudioUi {
   // The autosave the recovery prompt offers (nullopt when none, or once answered).
   const std::optional<std::filesystem::path>& recoveryOffer() const { return recovery_offer_; }
   void answerRecovery(bool recover);
+  // Where the recovery prompt's Recover button was last drawn (tests click it).
+  const UiRect& recoverButtonRect() const { return recover_button_; }
   const char* exportFormat() const;
   // How often the 3-D view was drawn (it is redrawn only when what it shows changes).
   uint64_t viewRedraws() const { return view_redraws_; }
@@ -100,7 +106,9 @@ class StudioUi {
   double invent_temperature_ = 0;
   std::array<float, 5> invent_scales_{1, 1, 1, 1, 1};  // the Invent sliders, per bone group
   std::string bones_path_ = "out/skeleton.bones.json";
-  std::string bones_source_;  // what request_.bones came from, for the Prompt panel
+  std::string bones_source_;        // what request_.bones came from, for the Prompt panel
+  uint64_t shown_draft_epoch_ = 0;  // the controller's draftEpoch() the fields show
+  ProjectDraft fieldsAsDraft() const;
   int bridge_frames_ = 20;
   int export_format_ = 0, export_fps_ = 2;  // indices into the panels' lists
   bool export_selection_only_ = false, show_seconds_ = false;
@@ -114,7 +122,7 @@ class StudioUi {
   bool camera_framed_ = false;
   render::SceneStyle style_;
   PanelLayout layout_;
-  UiRect viewport_, tracks_, ruler_;
+  UiRect viewport_, tracks_, ruler_, recover_button_;
   int shown_take_ = 0, second_take_ = 0, framed_take_ = -1;
   // Viewport scene cache: rebuilt when the shown take (or its motion) changes.
   std::unique_ptr<render::ClipScene> scene_;

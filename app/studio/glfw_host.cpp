@@ -138,7 +138,7 @@ void GlfwHost::render(const std::filesystem::path* capture) {
 
 void GlfwHost::updateTitle() {
   const std::string title = "xmogen studio - " + controller_.projectPath().filename().string() +
-                            (controller_.history().dirty() ? " *" : "");
+                            (controller_.unsaved() ? " *" : "");
   if (title != title_) glfwSetWindowTitle(window_, title.c_str());
   title_ = title;
 }

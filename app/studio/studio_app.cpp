@@ -117,7 +117,7 @@ class AutosaveOnExit {
     done_ = true;
     controller_.flushWrites();
     printMessages(cursor_, controller_);  // "saved FILE", or why not
-    if (!controller_.history().dirty()) return true;
+    if (!controller_.unsaved()) return true;
     controller_.autosaveNow();
     controller_.flushWrites();
     const std::vector<std::string> messages = printMessages(cursor_, controller_);

@@ -263,6 +263,7 @@ class Runner {
       ctl().flushWrites();  // the next command sees the file (and "saved" or why not is said)
     } else if (n == "open") {
       ctl().open(c.args[0]);
+      ui.showDraftOfDocument();  // the file's prompt and species, before the next line's own
     } else if (n == "invent") {
       ui.inventName() = c.rest;
       ctl().previewSpecies(c.rest, 0, 0.0);

@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include "core/atomic_file.h"
+#include "core/species_table.h"
 #include "test_paths.h"
 
 using namespace xmogen;
@@ -79,6 +80,8 @@ void checkSame(const Project& a, const Project& b) {
     CHECK(x.motion->xyz == y.motion->xyz);  // bit-exact floats
   }
 }
+
+BoneLengths builtinSpeciesBonesForTest() { return builtinSpecies().find("giraffe")->bones; }
 
 std::string loadError(const fs::path& path) {
   try {
@@ -185,5 +188,93 @@ TEST_CASE("project file: an invalid project is not saved and the old file is kep
   int files = 0;
   for (const auto& e : fs::directory_iterator(dir)) files += e.is_regular_file();
   CHECK(files == 1);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("project file: the panels' draft round-trips exactly; a file without one loads with none",
+          "[project]") {
+  const fs::path dir = freshDir("draft");
+  Project p = sampleProject();
+  ProjectDraft d;
+  d.prompt = "an okapi walks forward\nthen stops";
+  d.species = "okapi";
+  d.frames = 0;  // the length estimator's
+  d.seed = 18446744073709551557ull;
+  d.guidance = 2.5;
+  d.final_quality = true;
+  d.variants = 3;
+  BoneLengths rig{};
+  for (int i = 0; i < kNumBones; ++i) rig[i] = 0.1 + 0.013 * i + 1e-9 * i;
+  d.bones = rig;
+  d.bones_source = "take 2's bones";
+  d.invent_name = "okapi";
+  d.preview_species = "okapi";
+  rig[kNeck - 1] *= 1.37;
+  d.preview_bones = rig;
+  p.draft = d;
+  saveProject(dir / "p.json", p);
+  const Project back = loadProject(dir / "p.json");
+  checkSame(p, back);
+  REQUIRE(back.draft.has_value());
+  CHECK(*back.draft == d);  // every field, the bones bit for bit
+  CHECK(back.draft->preview_bones != back.draft->bones);
+
+  // A default draft (nothing typed yet) round-trips too, with no bones and no preview.
+  p.draft = ProjectDraft{};
+  saveProject(dir / "p.json", p);
+  CHECK(*loadProject(dir / "p.json").draft == ProjectDraft{});
+
+  // Files written before drafts existed have no "draft" field: they load, with none.
+  nlohmann::json old = projectToJson(sampleProject());
+  REQUIRE_FALSE(old.contains("draft"));
+  writeFileAtomically(dir / "old.json", old.dump());
+  CHECK_FALSE(loadProject(dir / "old.json").draft.has_value());
+  fs::remove_all(dir);
+}
+
+TEST_CASE("project file: a broken draft is refused naming the field; an invalid one is not saved",
+          "[project]") {
+  const fs::path dir = freshDir("draft_bad");
+  const fs::path path = dir / "p.json";
+  Project p = sampleProject();
+  p.draft = ProjectDraft{};
+  p.draft->preview_species = "okapi";
+  p.draft->preview_bones = builtinSpeciesBonesForTest();
+  const nlohmann::json good = projectToJson(p);
+  const auto withChange = [&](auto change) {
+    nlohmann::json j = good;
+    change(j);
+    writeFileAtomically(path, j.dump());
+    return loadError(path);
+  };
+  CHECK(withChange([](auto&) {}).empty());
+  CHECK_THAT(withChange([](auto& j) { j["draft"]["quality"] = "best"; }),
+             Catch::Contains(path.string() + ": draft.quality: expected draft or final"));
+  CHECK_THAT(withChange([](auto& j) { j["draft"].erase("prompt"); }),
+             Catch::Contains("draft.prompt: missing"));
+  CHECK_THAT(withChange([](auto& j) { j["draft"]["variants"] = 0; }),
+             Catch::Contains("draft.variants: expected 1 .."));
+  CHECK_THAT(withChange([](auto& j) {
+               j["draft"]["bones"] = {1, 2};
+             }),
+             Catch::Contains("draft.bones: expected null or an array of 24"));
+  CHECK_THAT(withChange([](auto& j) { j["draft"]["preview"]["bones"][6] = "long"; }),
+             Catch::Contains("draft.preview.bones: element 6 is \"long\""));
+  CHECK_THAT(withChange([](auto& j) { j["draft"]["preview"]["bones"][6] = -0.1; }),
+             Catch::Contains("rule 7: draft.preview_bones[6] (left_ankle) is -0.1; expected > 0"));
+  CHECK_THAT(withChange([](auto& j) { j["draft"]["preview"]["bones"] = nullptr; }),
+             Catch::Contains("draft.preview.bones: expected an array"));
+
+  // Saving refuses what loading would, and keeps the file there.
+  saveProject(path, p);
+  const std::string before = readFile(path);
+  Project bad = p;
+  bad.draft->bones = BoneLengths{};  // all 0: no skeleton
+  CHECK_THROWS_WITH(saveProject(path, bad),
+                    Catch::Contains("not saved") && Catch::Contains("rule 7: draft.bones[0]"));
+  bad = p;
+  bad.draft->preview_species.clear();
+  CHECK_THROWS_WITH(saveProject(path, bad), Catch::Contains("preview_species"));
+  CHECK(readFile(path) == before);
   fs::remove_all(dir);
 }

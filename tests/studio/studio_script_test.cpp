@@ -11,6 +11,7 @@
 #include "app/studio/studio_options.h"
 #include "app/studio/studio_script.h"
 #include "core/bones_file.h"
+#include "core/project_file.h"
 #include "core/species_table.h"
 #include "test_paths.h"
 #include "ui/key_codes.h"
@@ -215,6 +216,21 @@ TEST_CASE("studio script: runs on the controller and fails naming the line", "[s
         "r.script:1: use-take-skeleton: no take is selected (generate or select one first)");
   // Saving an empty project works (and is what a user's Ctrl+S would write).
   CHECK(run("save\nexpect-file " + (dir / "p.xmogen.json").string() + "\n") == "");
+  // `open` shows the file's draft in the fields at once, so the script's next lines set their
+  // own over it (and a later frame does not bring the file's back).
+  {
+    Project drafted;
+    drafted.draft = ProjectDraft{};
+    drafted.draft->prompt = "a lynx stalks";
+    drafted.draft->species = "lynx";
+    saveProject(dir / "drafted.json", drafted);
+    CHECK(run("open " + (dir / "drafted.json").string() + "\n") == "");
+    CHECK(host.ui().request().prompt == "a lynx stalks");
+    CHECK(host.ui().request().species == "lynx");
+    CHECK(run("open " + (dir / "drafted.json").string() + "\nprompt a lynx sits\nframes-run 2\n") ==
+          "");
+    CHECK(host.ui().request().prompt == "a lynx sits");
+  }
   fs::remove_all(dir);
 }
 

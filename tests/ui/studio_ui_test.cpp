@@ -406,3 +406,119 @@ TEST_CASE("Invent shows an unknown name's near matches, a known one's T-pose", "
 
 }  // namespace
 }  // namespace xmogen::ui
+
+namespace xmogen::ui {
+namespace {
+
+TEST_CASE("a typed prompt and Invent's tuned skeleton survive a crash and a reopened project",
+          "[studio][ui]") {
+  const auto dir = test::freshTempPath("studio_ui_draft");
+  std::filesystem::create_directories(dir);
+  const auto project = dir / "p.json";
+  BoneLengths tuned{};
+  {
+    StudioController controller(test::openShippedModel(), project);
+    HeadlessStudio studio(controller);
+    studio.frames(2);
+    // What the panels show at start is not an unsaved change: nothing was typed yet.
+    CHECK_FALSE(controller.unsaved());
+    studio.click(kPromptX, kPromptY);
+    studio.type("an okapi walks forward then stops");
+    studio.ui().request().seed = 41;
+    studio.ui().request().quality = QualityPreset::kFinal;
+    studio.frames(1);
+    CHECK(controller.unsaved());
+    CHECK(controller.draft().prompt == "an okapi walks forward then stops");
+    CHECK(controller.draft().seed == 41);
+    controller.previewSpecies("okapi", 3, 0.7);  // a rerolled individual
+    controller.waitForJobs();
+    controller.scalePreviewBone(kNeck - 1, 1.6);
+    tuned = controller.speciesPreview()->bones;
+    studio.ui().useSpeciesPreview();
+    studio.frames(1);
+    REQUIRE(controller.draft().preview_bones.has_value());
+    CHECK(*controller.draft().preview_bones == tuned);
+    CHECK(controller.draft().bones == std::optional<BoneLengths>(tuned));
+    CHECK(controller.draft().bones_source == "Invent's bones");
+    // The minute's autosave; then the studio dies without saving (no take was ever made).
+    controller.autosaveNow();
+    controller.flushWrites();
+    REQUIRE(std::filesystem::exists(autosavePathFor(project)));
+  }
+  {
+    StudioController controller(test::openShippedModel(), project);
+    HeadlessStudio studio(controller);
+    studio.frames(2);
+    REQUIRE(studio.ui().recoveryOffer().has_value());
+    // Clicked, as a user would: the recovery lands in the middle of a frame, whose end must not
+    // report the fields of before it over the draft just recovered.
+    const UiRect button = studio.ui().recoverButtonRect();
+    REQUIRE(button.w > 0);
+    studio.click(button.x + button.w / 2, button.y + button.h / 2);
+    studio.frames(2);
+    REQUIRE_FALSE(studio.ui().recoveryOffer().has_value());
+    controller.waitForJobs();  // Invent's preview is shown again, in the background
+    studio.frames(1);
+    const GenerateRequest& r = studio.ui().request();
+    CHECK(r.prompt == "an okapi walks forward then stops");
+    CHECK(r.seed == 41);
+    CHECK(r.quality == QualityPreset::kFinal);
+    CHECK(r.species == "okapi");
+    CHECK(r.bones == std::optional<BoneLengths>(tuned));
+    CHECK(studio.ui().inventName() == "okapi");
+    REQUIRE(controller.speciesPreview().has_value());
+    CHECK(controller.speciesPreview()->bones == tuned);
+    CHECK(controller.speciesPreview()->plan == BodyPlan::kQuadruped);
+    CHECK(controller.unsaved());  // recovered, not saved yet
+    // Saved, the project file holds the draft, and the window is clean.
+    controller.save();
+    controller.flushWrites();
+    CHECK_FALSE(controller.unsaved());
+    CHECK_FALSE(std::filesystem::exists(autosavePathFor(project)));
+    REQUIRE(loadProject(project).draft.has_value());
+    CHECK(loadProject(project).draft->prompt == "an okapi walks forward then stops");
+  }
+  {
+    // Opened again: the fields and the preview as saved, and nothing unsaved.
+    StudioController controller(test::openShippedModel(), dir / "other.json");
+    HeadlessStudio studio(controller);
+    studio.frames(2);
+    studio.ui().request().prompt = "typed before opening";
+    studio.frames(1);
+    controller.open(project);
+    studio.frames(1);
+    controller.waitForJobs();
+    studio.frames(1);
+    CHECK(studio.ui().request().prompt == "an okapi walks forward then stops");
+    CHECK(studio.ui().request().bones == std::optional<BoneLengths>(tuned));
+    REQUIRE(controller.speciesPreview().has_value());
+    CHECK(controller.speciesPreview()->bones == tuned);
+    CHECK_FALSE(controller.unsaved());
+    // A change to the fields alone is an unsaved change, autosaved like any other.
+    studio.ui().request().prompt = "an okapi trots";
+    studio.frames(1);
+    CHECK(controller.unsaved());
+    controller.autosaveNow();
+    controller.flushWrites();
+    CHECK(loadProject(autosavePathFor(project)).draft->prompt == "an okapi trots");
+  }
+  {
+    // A file written before drafts existed: it opens with the fields as they are, clean.
+    Project old = loadProject(project);
+    old.draft.reset();
+    saveProject(dir / "old.json", old);
+    StudioController controller(nullptr, dir / "unused.json");
+    HeadlessStudio studio(controller);
+    studio.frames(1);
+    studio.ui().request().prompt = "kept";
+    studio.frames(1);
+    controller.open(dir / "old.json");
+    studio.frames(2);
+    CHECK(studio.ui().request().prompt == "kept");
+    CHECK_FALSE(controller.unsaved());
+  }
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace xmogen::ui
