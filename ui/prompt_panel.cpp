@@ -40,14 +40,18 @@ void StudioUi::promptPanel() {
   ImGui::Combo("quality", &quality, "Draft (fast)\0Final\0");
   request_.quality = quality == 0 ? QualityPreset::kDraft : QualityPreset::kFinal;
   ImGui::SliderInt("variants", &request_.variants, 1, 4);
-  ImGui::TextDisabled("species: %s%s%s%s", request_.species.c_str(), request_.bones ? " (" : "",
-                      request_.bones ? bones_source_.c_str() : "", request_.bones ? ")" : "");
   const Take* take = controller_.selectedTake();
   const bool has_skeleton = take && !take->species.empty();
-  ImGui::SameLine();
   if (!has_skeleton) ImGui::BeginDisabled();
-  if (ImGui::SmallButton("Use the take's skeleton")) useTakeSkeleton();
+  if (ImGui::SmallButton("take's skeleton")) useTakeSkeleton();
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip(
+        "Generate on the selected take's species and bones (e.g. Invent's, in a "
+        "reopened project)");
   if (!has_skeleton) ImGui::EndDisabled();
+  ImGui::SameLine();
+  ImGui::TextDisabled("%s%s%s", request_.species.c_str(), request_.bones ? ", " : "",
+                      request_.bones ? bones_source_.c_str() : "");
 
   const bool busy = controller_.busy();
   if (busy) ImGui::BeginDisabled();

@@ -82,12 +82,32 @@ void StudioUi::bonesFileControls() {
 
 void StudioUi::speciesPanel() {
   beginPanel("Species", layout_.species);
+  // Two tabs, so each has the panel's height: the table's list, and Invent with its preview's
+  // controls. A preview that appears (Invent, a script, a reopened project's draft) brings its tab
+  // to the front.
+  const auto& preview = controller_.speciesPreview();
+  const std::string preview_species = preview ? preview->species : "";
+  const bool bring_invent = !preview_species.empty() && preview_species != tab_preview_species_;
+  tab_preview_species_ = preview_species;
+  if (ImGui::BeginTabBar("##species_tabs")) {
+    if (ImGui::BeginTabItem("Table")) {
+      speciesList();
+      ImGui::EndTabItem();
+    }
+    if (ImGui::BeginTabItem("Invent", nullptr, bring_invent ? ImGuiTabItemFlags_SetSelected : 0)) {
+      inventTab();
+      ImGui::EndTabItem();
+    }
+    ImGui::EndTabBar();
+  }
+  ImGui::End();
+}
+
+void StudioUi::speciesList() {
+  ImGui::SetNextItemWidth(-1);
   ImGui::InputTextWithHint("##filter", "search species or family", &species_filter_);
   const std::string filter = lower(species_filter_);
-  // Room below the list for Invent: its name field, and the preview's controls once it is back.
-  const float invent_height = controller_.speciesPreview() ? 250.0f : 140.0f;
-  ImGui::BeginChild("list", {0, std::max(80.0f, ImGui::GetContentRegionAvail().y - invent_height)},
-                    true);
+  ImGui::BeginChild("list", {0, 0}, true);
   for (BodyPlan plan : {BodyPlan::kBiped, BodyPlan::kQuadruped}) {
     const char* header = plan == BodyPlan::kBiped ? "Bipeds" : "Quadrupeds";
     if (!ImGui::CollapsingHeader(header, ImGuiTreeNodeFlags_DefaultOpen)) continue;
@@ -105,8 +125,11 @@ void StudioUi::speciesPanel() {
     }
   }
   ImGui::EndChild();
+}
 
-  ImGui::TextUnformatted("Invent: any animal name");
+void StudioUi::inventTab() {
+  ImGui::TextUnformatted("Any animal name:");
+  ImGui::SetNextItemWidth(-70);
   const bool enter =
       ImGui::InputText("##invent", &invent_name_, ImGuiInputTextFlags_EnterReturnsTrue);
   ImGui::SameLine();
@@ -125,6 +148,8 @@ void StudioUi::speciesPanel() {
   } else if (preview) {
     ImGui::Text("%s as %s (%s)", preview->species.c_str(), preview->resolved_as.c_str(),
                 preview->plan == BodyPlan::kBiped ? "biped" : "quadruped");
+  }
+  if (preview) {
     if (ImGui::Button("Reroll individual")) {
       ++invent_seed_;
       invent_temperature_ = 0.7;
@@ -136,6 +161,7 @@ void StudioUi::speciesPanel() {
     const auto& groups = boneGroups();
     for (size_t g = 0; g < groups.size(); ++g) {
       float scale = invent_scales_[g];
+      ImGui::SetNextItemWidth(-120);
       if (ImGui::SliderFloat(groups[g].name, &scale, 0.5f, 2.0f, "x%.2f") && scale > 0) {
         for (int j : groups[g].joints)
           controller_.scalePreviewBone(j - 1, scale / invent_scales_[g]);
@@ -144,7 +170,6 @@ void StudioUi::speciesPanel() {
     }
   }
   bonesFileControls();
-  ImGui::End();
 }
 
 }  // namespace xmogen::ui

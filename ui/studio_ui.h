@@ -87,6 +87,8 @@ class StudioUi {
   void beginPanel(const char* name, const PanelRect& rect, int extra_flags = 0);
   void promptPanel();
   void speciesPanel();
+  void speciesList();  // the Species panel's tabs
+  void inventTab();
   void bonesFileControls();
   void viewportPanel();
   // The colour behind every panel (they draw no background of their own).
@@ -106,8 +108,9 @@ class StudioUi {
   double invent_temperature_ = 0;
   std::array<float, 5> invent_scales_{1, 1, 1, 1, 1};  // the Invent sliders, per bone group
   std::string bones_path_ = "out/skeleton.bones.json";
-  std::string bones_source_;        // what request_.bones came from, for the Prompt panel
-  uint64_t shown_draft_epoch_ = 0;  // the controller's draftEpoch() the fields show
+  std::string bones_source_;         // what request_.bones came from, for the Prompt panel
+  std::string tab_preview_species_;  // the preview's species the Species panel's tabs last saw
+  uint64_t shown_draft_epoch_ = 0;   // the controller's draftEpoch() the fields show
   ProjectDraft fieldsAsDraft() const;
   int bridge_frames_ = 20;
   int export_format_ = 0, export_fps_ = 2;  // indices into the panels' lists

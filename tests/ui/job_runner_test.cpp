@@ -94,7 +94,9 @@ TEST_CASE("a job still gets CPU while other work keeps every core busy", "[ui][j
   stop = true;
   for (std::thread& t : busy) t.join();
   INFO("50 ms of the job's CPU took " << wall_s.load() << " s of wall time");
-  CHECK(wall_s.load() >= 0.05);
+  // CPU time cannot outrun wall time, but the two clocks tick differently: a millisecond of
+  // slack (measured once: 0.0499985 s of wall for 0.05 s of CPU).
+  CHECK(wall_s.load() >= 0.049);
   CHECK(wall_s.load() < 8.0);
 }
 #endif
