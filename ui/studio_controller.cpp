@@ -298,9 +298,8 @@ void StudioController::previewSpecies(const std::string& name, uint64_t seed, do
     } catch (const UnknownSpeciesName& e) {
       const std::string why = e.what();
       return [this, why] {
-        species_preview_.reset();
+        // A typo does not throw away the skeleton shown (rerolled, tuned with the sliders).
         species_preview_error_ = why;
-        notePreview();
       };
     }
   });

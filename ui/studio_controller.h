@@ -52,7 +52,7 @@ class StudioController {
   void transition(int take_a, int take_b, int bridge_frames, const std::string& prompt,
                   uint64_t seed, QualityPreset quality);
   // The CGAE's T-pose of any animal name (speciesPreview() when it is back; an unknown name
-  // leaves the reason and near matches in speciesPreviewError()).
+  // leaves the reason and near matches in speciesPreviewError(), and the preview as it was).
   void previewSpecies(const std::string& name, uint64_t seed, double temperature);
   const std::optional<SkeletonPreview>& speciesPreview() const { return species_preview_; }
   const std::string& speciesPreviewError() const { return species_preview_error_; }

@@ -374,6 +374,12 @@ TEST_CASE("Invent shows an unknown name's near matches, a known one's T-pose", "
   CHECK(controller.speciesPreview()->bones == shown);
   const auto rest = restPose(BodyPlan::kQuadruped, shown);
   for (int j = 0; j < kNumJoints; ++j) CHECK(controller.speciesPreview()->pose[j].y == rest[j].y);
+  // A misspelt name says so and keeps the skeleton shown.
+  controller.previewSpecies("okapj", 0, 0);
+  controller.waitForJobs();
+  CHECK_THAT(controller.speciesPreviewError(), Catch::Contains("okapj"));
+  REQUIRE(controller.speciesPreview().has_value());
+  CHECK(controller.speciesPreview()->bones == shown);
   // A broken file is refused naming the file and the bone; the preview stays as it was.
   BoneLengths broken = shown;
   broken[kLeftAnkle - 1] = -0.1;
