@@ -92,6 +92,14 @@ std::string loadError(const fs::path& path) {
   return "";
 }
 
+// The load error of `good` edited by `change`, written to `path` ("" when it loads).
+template <typename Change>
+std::string loadErrorOfChanged(nlohmann::json j, Change change, const fs::path& path) {
+  change(j);
+  writeFileAtomically(path, j.dump());
+  return loadError(path);
+}
+
 }  // namespace
 
 TEST_CASE("project file: save and load give back the same project, floats bit-exact", "[project]") {
@@ -111,12 +119,7 @@ TEST_CASE("project file: a corrupt or invalid file is refused naming the file an
   const fs::path dir = freshDir("corrupt");
   const fs::path path = dir / "p.json";
   const nlohmann::json good = projectToJson(sampleProject());
-  const auto withChange = [&](auto change) {
-    nlohmann::json j = good;
-    change(j);
-    writeFileAtomically(path, j.dump());
-    return loadError(path);
-  };
+  const auto withChange = [&](auto change) { return loadErrorOfChanged(good, change, path); };
   writeFileAtomically(path, good.dump().substr(0, 300));  // truncated
   CHECK_THAT(loadError(path), Catch::Contains(path.string()) && Catch::Contains("not a project"));
   CHECK_THAT(withChange([](auto& j) { j["format"] = "something"; }),
@@ -241,12 +244,7 @@ TEST_CASE("project file: a broken draft is refused naming the field; an invalid 
   p.draft->preview_species = "okapi";
   p.draft->preview_bones = builtinSpeciesBonesForTest();
   const nlohmann::json good = projectToJson(p);
-  const auto withChange = [&](auto change) {
-    nlohmann::json j = good;
-    change(j);
-    writeFileAtomically(path, j.dump());
-    return loadError(path);
-  };
+  const auto withChange = [&](auto change) { return loadErrorOfChanged(good, change, path); };
   CHECK(withChange([](auto&) {}).empty());
   CHECK_THAT(withChange([](auto& j) { j["draft"]["quality"] = "best"; }),
              Catch::Contains(path.string() + ": draft.quality: expected draft or final"));
