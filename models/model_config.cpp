@@ -180,6 +180,7 @@ ModelConfig parseModelConfig(const std::string& text, const std::string& where) 
     s.nonNegative("guidance", &c.sample.guidance)
         .oneOf("solver", &c.sample.solver, {"euler", "heun"});
     s.nonNegative("temperature", &c.sample.temperature);
+    s.oneOf("guidance_schedule", &c.sample.guidance_schedule, {"constant", "linear"});
   }
   return c;
 }
@@ -263,7 +264,8 @@ std::string modelConfigJson(const ModelConfig& c) {
                  {"ode_steps", c.sample.ode_steps},
                  {"guidance", c.sample.guidance},
                  {"solver", c.sample.solver},
-                 {"temperature", c.sample.temperature}}}};
+                 {"temperature", c.sample.temperature},
+                 {"guidance_schedule", c.sample.guidance_schedule}}}};
   return j.dump(1);
 }
 

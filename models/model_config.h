@@ -101,6 +101,7 @@ struct SampleConfig {
   double guidance = 3.0;        // omega
   std::string solver = "heun";  // "euler" or "heun"
   double temperature = 1.0;     // scale of the flow head's starting noise (chosen on val)
+  std::string guidance_schedule = "constant";  // or "linear" (models/sampler.h)
 };
 
 struct ModelConfig {

@@ -91,6 +91,21 @@ const char* odeSolverName(OdeSolver solver) {
   return solver == OdeSolver::kEuler ? "euler" : "heun";
 }
 
+GuidanceSchedule parseGuidanceSchedule(const std::string& name) {
+  if (name == "constant") return GuidanceSchedule::kConstant;
+  if (name == "linear") return GuidanceSchedule::kLinear;
+  throw std::invalid_argument("guidance schedule must be constant or linear, got '" + name + "'");
+}
+
+const char* guidanceScheduleName(GuidanceSchedule schedule) {
+  return schedule == GuidanceSchedule::kConstant ? "constant" : "linear";
+}
+
+double scheduledGuidance(double omega, GuidanceSchedule schedule, int64_t known, int64_t length) {
+  if (schedule == GuidanceSchedule::kConstant || length <= 0) return omega;
+  return 1.0 + (omega - 1.0) * static_cast<double>(known) / static_cast<double>(length);
+}
+
 SamplerOptions SamplerOptions::fromConfig(const SampleConfig& config) {
   SamplerOptions options;
   options.iterations = config.iterations;
@@ -98,6 +113,7 @@ SamplerOptions SamplerOptions::fromConfig(const SampleConfig& config) {
   options.solver = parseOdeSolver(config.solver);
   options.guidance = config.guidance;
   options.temperature = config.temperature;
+  options.guidance_schedule = parseGuidanceSchedule(config.guidance_schedule);
   options.validate();
   return options;
 }
@@ -220,13 +236,19 @@ SampleResult Sampler::sample(const SampleRequests& requests, const SampleCallbac
       result.cancelled = true;
       break;
     }
-    // Flat (b * L + i) indices of the positions chosen this iteration, request by request.
+    // Flat (b * L + i) indices of the positions chosen this iteration, request by request, and
+    // the guidance weight of each (its request's, at this iteration).
     std::vector<int64_t> chosen;
+    std::vector<float> weights;
     for (int64_t b = 0; b < batch; ++b) {
       const RequestPlan& p = plans[b];
       const int unknown = static_cast<int>(p.order.size());
+      const double omega =
+          scheduledGuidance(options_.guidance, options_.guidance_schedule,
+                            requests.tokens[b] - p.remaining[r], requests.tokens[b]);
       for (int k = unknown - p.remaining[r - 1]; k < unknown - p.remaining[r]; ++k) {
         chosen.push_back(b * length + p.order[k]);
+        weights.push_back(static_cast<float>(omega));
       }
     }
     if (!chosen.empty()) {
@@ -242,12 +264,16 @@ SampleResult Sampler::sample(const SampleRequests& requests, const SampleCallbac
           noise.reshape({batch * length, d}).index_select(0, index) * options_.temperature;
       const double omega = options_.guidance;
       const int64_t n = index.size(0);
+      const bool constant = options_.guidance_schedule == GuidanceSchedule::kConstant;
+      const torch::Tensor omegas =
+          constant ? torch::Tensor() : torch::tensor(weights, torch::kFloat).unsqueeze(1);
       const torch::Tensor z1 = integrateFlow(
           [&](const torch::Tensor& z, double tau) {
             if (!guided) return head.velocity(z, tau, context);
             const torch::Tensor v = head.velocity(z, tau, context, 2);
             // v_u + omega * (v_c - v_u)
-            return torch::lerp(v.narrow(0, n, n), v.narrow(0, 0, n), omega);
+            if (constant) return torch::lerp(v.narrow(0, n, n), v.narrow(0, 0, n), omega);
+            return torch::lerp(v.narrow(0, n, n), v.narrow(0, 0, n), omegas);
           },
           z0, options_.ode_steps, options_.solver);
       tokens.view({batch * length, d}).index_copy_(0, index, z1);

@@ -16,7 +16,8 @@
 //     iteration the head's ODE from tau = 0 (noise * temperature) to tau = 1 in N Euler or
 //     Heun steps, each evaluation one call of the head's inference path (FlowHeadInference:
 //     condition projections once per iteration, time MLP once per call) on both halves
-//     together, guided as v = v_u + omega * (v_c - v_u). The results become known tokens.
+//     together, guided as v = v_u + omega * (v_c - v_u) (omega per request and iteration under
+//     a linear guidance schedule). The results become known tokens.
 //  4. Under c10::InferenceMode with the generator in eval mode (its previous mode is restored).
 //
 // Guarantees:
@@ -50,6 +51,18 @@ enum class OdeSolver { kEuler, kHeun };
 OdeSolver parseOdeSolver(const std::string& name);
 const char* odeSolverName(OdeSolver solver);
 
+// How the guidance weight moves over the iterations. Constant: omega at every iteration. Linear
+// (MAR's "linear" CFG schedule, Li et al. 2024): the tokens chosen at iteration r are guided
+// with 1 + (omega - 1) * k_r / L, k_r the request's tokens known after r (given ones included) of
+// its L, so the first tokens, which fix the motion's layout, are sampled nearly unguided (more
+// varied) and the last ones, filled in around them, at the full weight.
+enum class GuidanceSchedule { kConstant, kLinear };
+// "constant" | "linear"; std::invalid_argument naming the value otherwise.
+GuidanceSchedule parseGuidanceSchedule(const std::string& name);
+const char* guidanceScheduleName(GuidanceSchedule schedule);
+// The weight of the tokens chosen at an iteration after which `known` of `length` are known.
+double scheduledGuidance(double omega, GuidanceSchedule schedule, int64_t known, int64_t length);
+
 // Validity rules (validate() throws std::invalid_argument naming the field):
 //  1. iterations >= 1, ode_steps >= 1;  2. guidance and temperature finite, temperature >= 0.
 struct SamplerOptions {
@@ -58,6 +71,7 @@ struct SamplerOptions {
   OdeSolver solver = OdeSolver::kHeun;
   double guidance = 3.0;  // omega; 1 = conditional only (no unconditional pass), 0 = unconditional
   double temperature = 1.0;  // scale of the initial noise at tau = 0
+  GuidanceSchedule guidance_schedule = GuidanceSchedule::kConstant;
   uint64_t seed = 0;
   static SamplerOptions fromConfig(const SampleConfig& config);
   void validate() const;

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# A sweep of the sampler's settings (classifier-free guidance, initial-noise temperature,
-# masked-generation iterations) with `xmogen eval` on the zoo's VALIDATION clips: the settings
-# a bundle ships with are chosen here, then reported once on test and test_unseen, so the test
-# splits never pick them.
+# A sweep of the sampler's settings (classifier-free guidance and its schedule, initial-noise
+# temperature, masked-generation iterations) with `xmogen eval` on the zoo's VALIDATION clips:
+# the settings a bundle ships with are chosen here, then reported once on test and test_unseen,
+# so the test splits never pick them.
 #
 # Each point is one `xmogen eval --split val` run; its table is written as text and JSON
 # (atomically) under the sweep folder, and a rerun skips the points already there. The summary
@@ -14,6 +14,7 @@
 #     SWEEP_OUT    results folder [work/sweep]          EVALUATOR  [resources/models/evaluator]
 #     GUIDANCE     guidance weights ["1.5 2 3 4"]       TEMPERATURE  noise scales ["1"]
 #     ITERATIONS   masked iterations ["10"]             REPEATS [3]   MAX_TEXTS [128]
+#     SCHEDULES    guidance schedules ["constant"]      (constant | linear, models/sampler.h)
 #     JOBS         points evaluated at once, one thread each [nproc]
 set -euo pipefail
 build=${1:-build}
@@ -32,13 +33,14 @@ if [ ! -f "$zoo/species.json" ]; then
 fi
 mkdir -p "$out"
 
-point() {  # point G T I: one evaluation, skipped when its table exists
+point() {  # point G T I S: one evaluation, skipped when its table exists
   local name="g$1_t$2_i$3" table
+  [ "$4" = constant ] || name="${name}_$4"  # the constant schedule keeps the older points' names
   table=$out/$name.md
   [ -f "$table" ] && return 0
   "$xmogen" eval --data "$zoo" --model "$model" --evaluator "$evaluator" --split val \
     --repeats "$repeats" --max-texts "$max_texts" --threads 1 \
-    --guidance "$1" --temperature "$2" --iterations "$3" \
+    --guidance "$1" --temperature "$2" --iterations "$3" --guidance-schedule "$4" \
     --json "$out/$name.json" >"$table.tmp" 2>"$out/$name.log" && mv "$table.tmp" "$table" || {
     echo "sweep: $name FAILED (see $out/$name.log)" >&2
     return 1
@@ -50,8 +52,10 @@ status=0
 for g in ${GUIDANCE:-1.5 2 3 4}; do
   for t in ${TEMPERATURE:-1}; do
     for i in ${ITERATIONS:-10}; do
-      while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do wait -n || status=1; done
-      point "$g" "$t" "$i" &
+      for s in ${SCHEDULES:-constant}; do
+        while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do wait -n || status=1; done
+        point "$g" "$t" "$i" "$s" &
+      done
     done
   done
 done
@@ -62,6 +66,6 @@ first=$(ls "$out"/*.md 2>/dev/null | head -1)
 [ -n "$first" ] || exit 1
 sed -n '1,3p' "$first"
 for table in "$out"/*.md; do
-  printf '%-16s %s\n' "$(basename "$table" .md)" "$(grep '^X-MoGen' "$table")"
+  printf '%-23s %s\n' "$(basename "$table" .md)" "$(grep '^X-MoGen' "$table")"
 done
 exit $status

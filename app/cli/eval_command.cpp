@@ -193,6 +193,7 @@ int run(const std::vector<std::string>& argv) {
     table.info["solver"] = odeSolverName(sampler.solver);
     table.info["guidance"] = formatSetting(sampler.guidance);
     table.info["temperature"] = formatSetting(sampler.temperature);
+    table.info["guidance_schedule"] = guidanceScheduleName(sampler.guidance_schedule);
     table.info["foot_cleanup"] = o.settings.foot_cleanup ? "on" : "off";
     table.info["skeleton"] = skeleton;
   }

@@ -16,7 +16,7 @@ namespace xmogen::cli {
 
 std::set<std::string> generationValueOptions(std::set<std::string> own) {
   for (const char* o : {"model", "config", "threads", "iterations", "steps", "solver", "guidance",
-                        "temperature", "out", "fps"})
+                        "temperature", "guidance-schedule", "out", "fps"})
     own.insert(o);
   return own;
 }
@@ -34,6 +34,9 @@ const char kGenerationOptionsHelp[] =
     "  --solver euler|heun  ODE solver (default: the bundle's config)\n"
     "  --guidance W         classifier-free guidance weight (default: the bundle's config)\n"
     "  --temperature T      scale of the initial noise (default: the bundle's config)\n"
+    "  --guidance-schedule constant|linear\n"
+    "                       guidance at every iteration, or rising with the tokens known\n"
+    "                       (default: the bundle's config)\n"
     "  --no-cleanup         keep the raw generated feet (no foot-contact cleanup)\n"
     "  --threads N          LibTorch threads (default: all cores)\n"
     "  --fps N              export frame rate (default 30 for .glb/.bvh, 20 for .npy/.gif)\n";
@@ -87,6 +90,13 @@ OpenedModel openModel(const Args& args) {
   }
   s.sampler.guidance = args.getDouble("guidance", s.sampler.guidance);
   s.sampler.temperature = args.getDouble("temperature", s.sampler.temperature);
+  if (args.has("guidance-schedule")) {
+    try {
+      s.sampler.guidance_schedule = parseGuidanceSchedule(args.get("guidance-schedule"));
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--guidance-schedule: ") + e.what());
+    }
+  }
   try {
     s.sampler.validate();
   } catch (const std::invalid_argument& e) {

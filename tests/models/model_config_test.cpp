@@ -61,6 +61,8 @@ TEST_CASE("model configs: bad files name the field and what was expected", "[con
              Catch::Contains("expected one of euler, heun"));
   CHECK_THAT(loadError("{\"name\": \"x\", \"sample\": {\"temperature\": -0.5}}"),
              Catch::Contains("sample.temperature: expected a finite number >= 0"));
+  CHECK_THAT(loadError("{\"name\": \"x\", \"sample\": {\"guidance_schedule\": \"cubic\"}}"),
+             Catch::Contains("sample.guidance_schedule: expected one of constant, linear"));
   CHECK_THAT(loadError("{\"name\": \"x\", \"train\": {\"ema_decay\": 1.5}}"),
              Catch::Contains("train.ema_decay"));
   CHECK_THAT(loadError("{\"name\": \"x\", \"train\": {\"window_frames\": 30}}"),

@@ -386,6 +386,50 @@ TEST_CASE("sampler: omega = 1 (conditional only) matches the batched CFG path at
   CHECK(maxAbsDiff(cond_only.tokens, uncond.tokens) > 1e-2);
 }
 
+TEST_CASE("sampler: the linear guidance schedule weights each iteration by the tokens known",
+          "[sampler]") {
+  CHECK(scheduledGuidance(3.0, GuidanceSchedule::kLinear, 5, 10) == 2.0);
+  CHECK(scheduledGuidance(3.0, GuidanceSchedule::kLinear, 10, 10) == 3.0);
+  CHECK(scheduledGuidance(3.0, GuidanceSchedule::kConstant, 1, 10) == 3.0);
+  CHECK(parseGuidanceSchedule(guidanceScheduleName(GuidanceSchedule::kLinear)) ==
+        GuidanceSchedule::kLinear);
+  CHECK_THROWS_WITH(parseGuidanceSchedule("cubic"), Catch::Contains("cubic"));
+
+  const ModelConfig c = tiny();
+  XMoGenGenerator gen = untrainedGenerator(c, 24);
+  const SampleRequests r = requests({12}, randomText(1, 5, 24, 4), tposes(1));
+  SamplerOptions constant = options(3, 3.0);
+  SamplerOptions linear = constant;
+  linear.guidance_schedule = GuidanceSchedule::kLinear;
+  const auto after_first = [&](const SamplerOptions& o) {
+    torch::Tensor first;
+    Sampler(gen, o).sample(r, [&](const SampleProgress& p) {
+      if (p.iteration == 1) first = p.tokens.clone();
+    });
+    return first;
+  };
+  // Iteration 1 of 4 generates 1 of the 12 tokens (the cosine counts above): under the linear
+  // schedule it is what a constant weight of 1 + 2 / 12 generates there.
+  SamplerOptions first_weight = constant;
+  first_weight.guidance = 1.0 + 2.0 / 12.0;
+  CHECK(maxAbsDiff(after_first(linear), after_first(first_weight)) < 1e-6);
+  CHECK(maxAbsDiff(after_first(linear), after_first(constant)) > 1e-3);
+  // The whole sample differs from the constant schedule's, and stays finite.
+  const SampleResult a = Sampler(gen, constant).sample(r), b = Sampler(gen, linear).sample(r);
+  CHECK(maxAbsDiff(a.tokens, b.tokens) > 1e-3);
+  CHECK(torch::isfinite(b.tokens).all().item<bool>());
+  // With one iteration every token is known after it: the full weight, as constant.
+  constant.iterations = linear.iterations = 1;
+  CHECK(maxAbsDiff(Sampler(gen, constant).sample(r).tokens, Sampler(gen, linear).sample(r).tokens) <
+        1e-6);
+  // The config's schedule reaches the sampler.
+  ModelConfig scheduled = c;
+  scheduled.sample.guidance_schedule = "linear";
+  CHECK(SamplerOptions::fromConfig(scheduled.sample).guidance_schedule ==
+        GuidanceSchedule::kLinear);
+  CHECK(SamplerOptions::fromConfig(c.sample).guidance_schedule == GuidanceSchedule::kConstant);
+}
+
 TEST_CASE("sampler: temperature 0 starts every token at the noise mean", "[sampler]") {
   const ModelConfig c = tiny();
   XMoGenGenerator gen = untrainedGenerator(c, 24);
