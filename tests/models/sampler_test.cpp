@@ -369,6 +369,18 @@ TEST_CASE("sampler: a batch equals single runs with the per-request seeds", "[sa
     UNSCOPED_INFO("max |batch - single| with padding: " << diff);
     CHECK(diff < 1e-4);
   }
+  SECTION("the linear guidance schedule weighs each request by its own tokens known") {
+    SamplerOptions linear = options(40);
+    linear.guidance_schedule = GuidanceSchedule::kLinear;
+    const SampleResult both = Sampler(gen, linear).sample(requests({9, 5}, text, tp));
+    SampleRequests single = requests({5}, rows(text, 1, 1), tp.narrow(0, 1, 1));
+    single.seeds = {requestSeed(40, 1)};
+    linear.seed = 0;
+    const double diff =
+        maxAbsDiff(both.tokens[1].narrow(0, 0, 5), Sampler(gen, linear).sample(single).tokens[0]);
+    UNSCOPED_INFO("max |batch - single| under the linear schedule: " << diff);
+    CHECK(diff < 1e-4);
+  }
 }
 
 TEST_CASE("sampler: omega = 1 (conditional only) matches the batched CFG path at omega = 1",
