@@ -184,6 +184,9 @@ SampleResult Sampler::sample(const SampleRequests& requests, const SampleCallbac
   for (int64_t l : requests.tokens) length = std::max(length, l);
   const int iterations = options_.iterations;
   const bool guided = options_.guidance != 1.0;
+  // Under the constant schedule every token takes options_.guidance; only a schedule needs a
+  // weight per chosen token.
+  const bool scheduled = guided && options_.guidance_schedule != GuidanceSchedule::kConstant;
 
   // Validity, known mask and known tokens (normalised) of the padded batch.
   auto valid_acc = torch::zeros({batch, length}, torch::kBool);
@@ -237,19 +240,20 @@ SampleResult Sampler::sample(const SampleRequests& requests, const SampleCallbac
       break;
     }
     // Flat (b * L + i) indices of the positions chosen this iteration, request by request, and
-    // the guidance weight of each (its request's, at this iteration).
+    // under a schedule the guidance weight of each (its request's, at this iteration).
     std::vector<int64_t> chosen;
     std::vector<float> weights;
     for (int64_t b = 0; b < batch; ++b) {
       const RequestPlan& p = plans[b];
       const int unknown = static_cast<int>(p.order.size());
-      const double omega =
-          scheduledGuidance(options_.guidance, options_.guidance_schedule,
-                            requests.tokens[b] - p.remaining[r], requests.tokens[b]);
       for (int k = unknown - p.remaining[r - 1]; k < unknown - p.remaining[r]; ++k) {
         chosen.push_back(b * length + p.order[k]);
-        weights.push_back(static_cast<float>(omega));
       }
+      if (scheduled)
+        weights.resize(chosen.size(),
+                       static_cast<float>(scheduledGuidance(
+                           options_.guidance, options_.guidance_schedule,
+                           requests.tokens[b] - p.remaining[r], requests.tokens[b])));
     }
     if (!chosen.empty()) {
       const torch::Tensor index = torch::tensor(chosen, torch::kLong);
@@ -264,16 +268,15 @@ SampleResult Sampler::sample(const SampleRequests& requests, const SampleCallbac
           noise.reshape({batch * length, d}).index_select(0, index) * options_.temperature;
       const double omega = options_.guidance;
       const int64_t n = index.size(0);
-      const bool constant = options_.guidance_schedule == GuidanceSchedule::kConstant;
       const torch::Tensor omegas =
-          constant ? torch::Tensor() : torch::tensor(weights, torch::kFloat).unsqueeze(1);
+          scheduled ? torch::tensor(weights, torch::kFloat).unsqueeze(1) : torch::Tensor();
       const torch::Tensor z1 = integrateFlow(
           [&](const torch::Tensor& z, double tau) {
             if (!guided) return head.velocity(z, tau, context);
             const torch::Tensor v = head.velocity(z, tau, context, 2);
             // v_u + omega * (v_c - v_u)
-            if (constant) return torch::lerp(v.narrow(0, n, n), v.narrow(0, 0, n), omega);
-            return torch::lerp(v.narrow(0, n, n), v.narrow(0, 0, n), omegas);
+            if (scheduled) return torch::lerp(v.narrow(0, n, n), v.narrow(0, 0, n), omegas);
+            return torch::lerp(v.narrow(0, n, n), v.narrow(0, 0, n), omega);
           },
           z0, options_.ode_steps, options_.solver);
       tokens.view({batch * length, d}).index_copy_(0, index, z1);
