@@ -6,7 +6,7 @@
 #
 # Each point is one `xmogen eval --split val` run; its table is written as text and JSON
 # (atomically) under the sweep folder, and a rerun skips the points already there. The summary
-# at the end lists every point's X-MoGen row beside the Real row.
+# at the end lists every point's model row (line 4, under the Real row) beside the Real row.
 #
 # usage: scripts/sweep_sampler.sh [BUILD]
 #   environment (defaults in brackets):
@@ -66,6 +66,6 @@ first=$(ls "$out"/*.md 2>/dev/null | head -1)
 [ -n "$first" ] || exit 1
 sed -n '1,3p' "$first"
 for table in "$out"/*.md; do
-  printf '%-23s %s\n' "$(basename "$table" .md)" "$(grep '^X-MoGen' "$table")"
+  printf '%-23s %s\n' "$(basename "$table" .md)" "$(sed -n 4p "$table")"
 done
 exit $status

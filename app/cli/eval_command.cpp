@@ -83,6 +83,19 @@ const VariantRow kAblations[] = {{"no_words", "w/o word features W"},
                                  {"mardm_like", "MARDM-like baseline"}};
 const VariantRow kCompressors[] = {{"ae_vq", "VQ"}, {"ae_fsq", "FSQ"}, {"ae_rvq", "RVQ"}};
 
+// The generation table's row for --model, named for what the bundle is. `xmogen train --variant`
+// names a variant's config BASE+VARIANT: an ablation or the baseline gets its ablation-table
+// label, so a MARDM-like bundle scored with --model is not printed as X-MoGen; another variant
+// (a compressor, an AE budget) is X-MoGen with the variant's name; any other bundle is X-MoGen.
+std::string modelRowLabel(const std::string& config_name) {
+  const auto plus = config_name.rfind('+');
+  if (plus == std::string::npos) return "X-MoGen";
+  const std::string variant = config_name.substr(plus + 1);
+  for (const VariantRow& v : kAblations)
+    if (variant == v.variant) return v.label;
+  return "X-MoGen (" + variant + ")";
+}
+
 std::string trainHint(const std::string& variant, const std::filesystem::path& model,
                       const std::filesystem::path& dir) {
   return "not trained: xmogen train all --variant " + variant + " --from " + model.string() +
@@ -175,7 +188,8 @@ int run(const std::vector<std::string>& argv) {
     const OpenedModel opened = openModel(args);
     o.settings = opened.settings;
     std::vector<NamedModel> models{
-        {table_name == "ablations" ? "X-MoGen (full)" : "X-MoGen", opened.model, ""}};
+        {table_name == "ablations" ? "X-MoGen (full)" : modelRowLabel(opened.model->config().name),
+         opened.model, ""}};
     if (table_name == "ablations") {
       for (const VariantRow& v : kAblations) {
         const auto dir = variants / v.variant;

@@ -259,6 +259,16 @@ TEST_CASE("eval cli: trained variants get their rows in the ablation and compres
     CHECK_FALSE(row.contains("note"));
   }
   CHECK(found);
+  // Scored on its own with --model, an ablation's bundle is named by its table label, not as
+  // X-MoGen (a MARDM-like baseline would otherwise be printed as the model it is compared with).
+  const fs::path alone = e.root / "no_words_alone.json";
+  const auto g =
+      runCommand(xmogenExe() + " eval --data " + e.zoo.string() + " --model " +
+                 (variants / "no_words").string() + " --evaluator " + e.evaluator.string() +
+                 " --threads 1 --repeats 1 --max-texts 6 --json " + alone.string());
+  INFO(g.output);
+  REQUIRE(g.exit_code == 0);
+  CHECK(readJson(alone)["rows"][1]["name"] == "w/o word features W");
   const fs::path cj = e.root / "compressors.json";
   const auto c = runCommand(e.base("--table compressors --repeats 1 --max-texts 8 --variants " +
                                    variants.string() + " --json " + cj.string()));
