@@ -97,6 +97,11 @@ ModelConfig variantConfig(const ModelConfig& base, const std::string& variant) {
   return c;
 }
 
+std::string variantOfConfigName(const std::string& config_name) {
+  const auto plus = config_name.rfind('+');
+  return plus == std::string::npos ? "" : config_name.substr(plus + 1);
+}
+
 std::vector<std::string> differingConfigFields(const ModelConfig& a, const ModelConfig& b) {
   const json ja = json::parse(modelConfigJson(a)), jb = json::parse(modelConfigJson(b));
   std::vector<std::string> out;

@@ -33,6 +33,8 @@ std::vector<std::string> configVariantNames();
 nlohmann::json configVariantOverrides(const std::string& variant);
 // `base` with the variant's overrides, named "BASE+VARIANT".
 ModelConfig variantConfig(const ModelConfig& base, const std::string& variant);
+// The VARIANT of a config named "BASE+VARIANT" (variant names have no '+'); "" for a base config.
+std::string variantOfConfigName(const std::string& config_name);
 
 // "section.field" of every field (name excluded) whose value differs between a and b, sorted.
 std::vector<std::string> differingConfigFields(const ModelConfig& a, const ModelConfig& b);

@@ -11,6 +11,7 @@
 #include "app/cli/commands.h"
 #include "app/cli/generation_args.h"
 #include "models/compute_threads.h"
+#include "models/config_variants.h"
 
 #if XMOGEN_HAVE_TORCH
 #include "core/atomic_file.h"
@@ -83,14 +84,13 @@ const VariantRow kAblations[] = {{"no_words", "w/o word features W"},
                                  {"mardm_like", "MARDM-like baseline"}};
 const VariantRow kCompressors[] = {{"ae_vq", "VQ"}, {"ae_fsq", "FSQ"}, {"ae_rvq", "RVQ"}};
 
-// The generation table's row for --model, named for what the bundle is. `xmogen train --variant`
-// names a variant's config BASE+VARIANT: an ablation or the baseline gets its ablation-table
-// label, so a MARDM-like bundle scored with --model is not printed as X-MoGen; another variant
-// (a compressor, an AE budget) is X-MoGen with the variant's name; any other bundle is X-MoGen.
+// The generation table's row for --model, named for what the bundle is: an ablation's or the
+// baseline's bundle gets its ablation-table label, so a MARDM-like bundle scored with --model is
+// not printed as X-MoGen; another variant (a compressor, an AE budget) is X-MoGen with the
+// variant's name; any other bundle is X-MoGen.
 std::string modelRowLabel(const std::string& config_name) {
-  const auto plus = config_name.rfind('+');
-  if (plus == std::string::npos) return "X-MoGen";
-  const std::string variant = config_name.substr(plus + 1);
+  const std::string variant = variantOfConfigName(config_name);
+  if (variant.empty()) return "X-MoGen";
   for (const VariantRow& v : kAblations)
     if (variant == v.variant) return v.label;
   return "X-MoGen (" + variant + ")";

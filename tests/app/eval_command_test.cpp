@@ -51,8 +51,9 @@ struct TinyEval {
     std::error_code ec;
     fs::remove_all(root, ec);
   }
-  std::string base(const std::string& extra = "") const {
-    return xmogenExe() + " eval --data " + zoo.string() + " --model " + bundle.string() +
+  std::string base(const std::string& extra = "") const { return base(bundle, extra); }
+  std::string base(const fs::path& model, const std::string& extra) const {
+    return xmogenExe() + " eval --data " + zoo.string() + " --model " + model.string() +
            " --evaluator " + evaluator.string() + " --threads 1 " + extra;
   }
 };
@@ -262,10 +263,8 @@ TEST_CASE("eval cli: trained variants get their rows in the ablation and compres
   // Scored on its own with --model, an ablation's bundle is named by its table label, not as
   // X-MoGen (a MARDM-like baseline would otherwise be printed as the model it is compared with).
   const fs::path alone = e.root / "no_words_alone.json";
-  const auto g =
-      runCommand(xmogenExe() + " eval --data " + e.zoo.string() + " --model " +
-                 (variants / "no_words").string() + " --evaluator " + e.evaluator.string() +
-                 " --threads 1 --repeats 1 --max-texts 6 --json " + alone.string());
+  const auto g = runCommand(
+      e.base(variants / "no_words", "--repeats 1 --max-texts 6 --json " + alone.string()));
   INFO(g.output);
   REQUIRE(g.exit_code == 0);
   CHECK(readJson(alone)["rows"][1]["name"] == "w/o word features W");

@@ -41,6 +41,7 @@ TEST_CASE("config variants: every shipped variant changes exactly the fields it 
     INFO(name);
     const ModelConfig v = variantConfig(base, name);
     CHECK(v.name == "default+" + name);
+    CHECK(variantOfConfigName(v.name) == name);
     std::vector<std::string> keys;
     const json overrides = configVariantOverrides(name);  // items() must not outlive it
     for (const auto& [key, value] : overrides.items()) keys.push_back(key);
@@ -49,6 +50,7 @@ TEST_CASE("config variants: every shipped variant changes exactly the fields it 
   }
   const ModelConfig mardm = variantConfig(builtinModelConfig("default"), "mardm_like");
   CHECK(mardm.name == "default+mardm_like");
+  CHECK(variantOfConfigName("default").empty());
   CHECK(mardm.mtrans.text_mode == "adaln");
   CHECK_FALSE(mardm.mtrans.use_tpose);
   CHECK(mardm.ae.morph_weight == 0);
