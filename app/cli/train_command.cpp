@@ -48,7 +48,7 @@ constexpr char kUsage[] =
     "  --seed S        seed (default 0)\n"
     "  --variant NAME  train a variant of the config (resources/configs/variants.json: no_words,\n"
     "                  no_cgae, no_morph, no_mcm, mardm_like, ae_vq, ae_fsq, ae_rvq, ae8k,\n"
-    "                  ae32k), a config named CONFIG+NAME\n"
+    "                  ae32k, plain_ae), a config named CONFIG+NAME\n"
     "  --from BUNDLE   with --variant: copy the stages the variant does not change from this\n"
     "                  bundle of CONFIG and train only the others (`all`: only those)\n";
 

@@ -31,7 +31,7 @@ TEST_CASE("config variants: every shipped variant changes exactly the fields it 
           "[config][variants]") {
   const std::vector<std::string> names = configVariantNames();
   for (const char* expected : {"no_words", "no_cgae", "no_morph", "no_mcm", "mardm_like", "ae_vq",
-                               "ae_fsq", "ae_rvq", "ae8k", "ae32k"})
+                               "ae_fsq", "ae_rvq", "ae8k", "ae32k", "plain_ae"})
     CHECK(std::count(names.begin(), names.end(), expected) == 1);
   const ModelConfig tiny = builtinModelConfig("tiny");
   // Against default, the config the variants are trained from (mardm_like switches off its foot
