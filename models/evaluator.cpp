@@ -2,13 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
+#include "core/atomic_file.h"
+#include "core/config_section.h"
 #include "core/motion_features.h"
 #include "core/species_table.h"
 #include "models/bundle.h"
@@ -25,69 +25,6 @@ namespace nn = torch::nn;
 // map onto whole tokens.
 constexpr int64_t kTimeMultiple = 4;
 constexpr int64_t kEmbedBatch = 64;
-
-// One section of the config: known, typed, in-range fields; an unknown key is a typo.
-class Fields {
- public:
-  Fields(const json& doc, const std::string& section, const std::string& where)
-      : where_(where + ": " + section) {
-    if (!doc.contains(section)) return;
-    j_ = &doc.at(section);
-    if (!j_->is_object()) throw std::runtime_error(where_ + ": expected an object");
-  }
-  void finish() const {
-    if (!j_) return;
-    for (const auto& [key, value] : j_->items())
-      if (!used_.count(key)) throw std::runtime_error(where_ + "." + key + ": unknown field");
-  }
-  Fields& positive(const char* key, int* out) {
-    if (const json* v = get(key)) {
-      if (!v->is_number_integer() || v->get<long>() <= 0 || v->get<long>() > 1000000000)
-        throw std::runtime_error(where_ + "." + key + ": expected a positive integer");
-      *out = v->get<int>();
-    }
-    return *this;
-  }
-  Fields& number(const char* key, double* out, double min, double max, bool min_open) {
-    if (const json* v = get(key)) {
-      const bool ok = v->is_number() && std::isfinite(v->get<double>()) &&
-                      (min_open ? v->get<double>() > min : v->get<double>() >= min) &&
-                      v->get<double>() <= max;
-      if (!ok)
-        throw std::runtime_error(where_ + "." + key + ": expected a finite number " +
-                                 (min_open ? "> " : ">= ") + std::to_string(min) +
-                                 (std::isfinite(max) ? " and <= " + std::to_string(max) : ""));
-      *out = v->get<double>();
-    }
-    return *this;
-  }
-  Fields& boolean(const char* key, bool* out) {
-    if (const json* v = get(key)) {
-      if (!v->is_boolean())
-        throw std::runtime_error(where_ + "." + key + ": expected true or false");
-      *out = v->get<bool>();
-    }
-    return *this;
-  }
-  const std::string& where() const { return where_; }
-
- private:
-  const json* get(const char* key) {
-    used_.insert(key);
-    return j_ && j_->contains(key) ? &j_->at(key) : nullptr;
-  }
-  std::string where_;
-  const json* j_ = nullptr;
-  std::set<std::string> used_;
-};
-
-std::string readText(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path.string() + ": cannot read");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // Masked mean and max over time of (B, T, C) outputs whose first lengths[b] rows are valid.
 torch::Tensor meanMaxPool(const torch::Tensor& h, const torch::Tensor& lengths) {
@@ -148,7 +85,7 @@ EvaluatorConfig parseEvaluatorConfig(const std::string& text, const std::string&
   EvaluatorConfig c;
   c.name = doc["name"].get<std::string>();
   {
-    Fields f(doc, "embedding", where);
+    ConfigSection f(doc, "embedding", where);
     f.positive("dim", &c.dim).positive("max_rows", &c.max_rows);
     f.finish();
     if (c.max_rows % kTimeMultiple != 0)
@@ -156,25 +93,25 @@ EvaluatorConfig parseEvaluatorConfig(const std::string& text, const std::string&
                                ".max_rows: must be a multiple of 4 (two stride-2 stages)");
   }
   {
-    Fields f(doc, "motion", where);
+    ConfigSection f(doc, "motion", where);
     f.positive("channels", &c.motion_channels).positive("hidden", &c.motion_hidden);
     f.boolean("gru", &c.motion_gru);
     f.finish();
   }
   {
-    Fields f(doc, "text", where);
+    ConfigSection f(doc, "text", where);
     f.positive("word_dim", &c.word_dim).positive("hidden", &c.text_hidden);
     f.positive("max_words", &c.max_words).positive("min_word_count", &c.min_word_count);
     f.finish();
   }
   {
-    Fields f(doc, "loss", where);
+    ConfigSection f(doc, "loss", where);
     f.number("temperature", &c.temperature, 0.0, 1.0, /*min_open=*/true);
     f.boolean("learn_temperature", &c.learn_temperature);
     f.finish();
   }
   {
-    Fields f(doc, "train", where);
+    ConfigSection f(doc, "train", where);
     f.positive("batch", &c.batch).number("lr", &c.lr, 0.0, INFINITY, false);
     f.positive("warmup_steps", &c.warmup_steps);
     f.number("weight_decay", &c.weight_decay, 0.0, INFINITY, false);
@@ -190,7 +127,7 @@ EvaluatorConfig parseEvaluatorConfig(const std::string& text, const std::string&
 }
 
 EvaluatorConfig loadEvaluatorConfig(const std::filesystem::path& path) {
-  return parseEvaluatorConfig(readText(path), path.string());
+  return parseEvaluatorConfig(readFile(path), path.string());
 }
 
 EvaluatorConfig builtinEvaluatorConfig(const std::string& name) {

@@ -1,8 +1,6 @@
 #include "models/evaluator_training.h"
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <memory>
 #include <random>
 #include <stdexcept>
@@ -10,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/dataset.h"
+#include "core/git_commit.h"
 #include "core/motion_features.h"
 #include "core/safetensors.h"
 #include "models/bundle.h"
@@ -72,19 +71,6 @@ EvaluatorTrainSet loadTrainSet(const Dataset& dataset, const EvaluatorConfig& co
   for (size_t i = 0; i < set.captions.size(); ++i)
     for (const std::string& c : set.captions[i]) set.ids[i].push_back(tokenizer.encode(c));
   return set;
-}
-
-// XMOGEN_GIT_COMMIT, else `git rev-parse HEAD` of the working folder; empty when neither works.
-std::string gitCommit() {
-  if (const char* env = std::getenv("XMOGEN_GIT_COMMIT")) return env;
-  std::string out;
-  if (FILE* p = ::popen("git rev-parse HEAD 2>/dev/null", "r")) {
-    char buf[128];
-    while (std::fgets(buf, sizeof buf, p)) out += buf;
-    if (::pclose(p) != 0) out.clear();
-  }
-  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
-  return out;
 }
 
 // --out may be new, an empty folder or an evaluator bundle (replaced at the end); anything else

@@ -9,87 +9,12 @@
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.h"
+#include "core/config_section.h"
 #include "core/species_table.h"
 
 namespace xmogen {
 
-namespace {
-
 using nlohmann::json;
-
-// One section of the file ("ae", "train", ...): fields are optional (the struct holds the
-// defaults) but must be known, typed and in range; an unknown key is a typo and is refused.
-class Section {
- public:
-  Section(const json& doc, const std::string& name, const std::string& file)
-      : where_(file + ": " + name) {
-    if (!doc.contains(name)) return;
-    j_ = &doc.at(name);
-    if (!j_->is_object()) throw std::runtime_error(where_ + ": expected an object");
-  }
-  ~Section() noexcept(false) {
-    if (!j_ || std::uncaught_exceptions() > 0) return;
-    for (const auto& [key, value] : j_->items())
-      if (!used_.count(key)) throw std::runtime_error(where_ + "." + key + ": unknown field");
-  }
-
-  Section& positive(const char* key, int* out) {
-    if (const json* v = get(key)) {
-      if (!v->is_number_integer() || v->get<long>() <= 0)
-        throw std::runtime_error(where_ + "." + key + ": expected a positive integer");
-      *out = v->get<int>();
-    }
-    return *this;
-  }
-  Section& nonNegative(const char* key, double* out, double max_exclusive = INFINITY) {
-    if (const json* v = get(key)) {
-      if (!v->is_number() || !std::isfinite(v->get<double>()) || v->get<double>() < 0 ||
-          v->get<double>() >= max_exclusive)
-        throw std::runtime_error(where_ + "." + key + ": expected a finite number >= 0" +
-                                 (std::isfinite(max_exclusive)
-                                      ? " and < " + std::to_string(max_exclusive)
-                                      : std::string()));
-      *out = v->get<double>();
-    }
-    return *this;
-  }
-  Section& oneOf(const char* key, std::string* out, const std::set<std::string>& allowed) {
-    if (const json* v = get(key)) {
-      if (!v->is_string() || !allowed.count(v->get<std::string>())) {
-        std::string list;
-        for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        throw std::runtime_error(where_ + "." + key + ": expected one of " + list);
-      }
-      *out = v->get<std::string>();
-    }
-    return *this;
-  }
-  Section& boolean(const char* key, bool* out) {
-    if (const json* v = get(key)) {
-      if (!v->is_boolean())
-        throw std::runtime_error(where_ + "." + key + ": expected true or false");
-      *out = v->get<bool>();
-    }
-    return *this;
-  }
-  void divisible(const char* width_key, int width, const char* heads_key, int heads) const {
-    if (width % heads != 0)
-      throw std::runtime_error(where_ + ": " + width_key + " (" + std::to_string(width) +
-                               ") must be divisible by " + heads_key + " (" +
-                               std::to_string(heads) + ")");
-  }
-
- private:
-  const json* get(const char* key) {
-    used_.insert(key);
-    return j_ && j_->contains(key) ? &j_->at(key) : nullptr;
-  }
-  std::string where_;
-  const json* j_ = nullptr;
-  std::set<std::string> used_;
-};
-
-}  // namespace
 
 ModelConfig loadModelConfig(const std::filesystem::path& path) {
   return parseModelConfig(readFile(path), path.string());
@@ -112,19 +37,21 @@ ModelConfig parseModelConfig(const std::string& text, const std::string& where) 
   ModelConfig c;
   c.name = doc["name"].get<std::string>();
   {
-    Section s(doc, "text", f);
+    ConfigSection s(doc, "text", f);
     s.positive("width", &c.text.width).positive("layers", &c.text.layers);
     s.positive("heads", &c.text.heads).positive("max_words", &c.text.max_words);
     s.positive("min_word_count", &c.text.min_word_count).nonNegative("dropout", &c.text.dropout, 1);
     s.divisible("width", c.text.width, "heads", c.text.heads);
+    s.finish();
   }
   {
-    Section s(doc, "cgae", f);
+    ConfigSection s(doc, "cgae", f);
     s.positive("hidden", &c.cgae.hidden).positive("layers", &c.cgae.layers);
     s.positive("latent", &c.cgae.latent).nonNegative("beta", &c.cgae.beta);
+    s.finish();
   }
   {
-    Section s(doc, "ae", f);
+    ConfigSection s(doc, "ae", f);
     s.positive("width", &c.ae.width).positive("latent", &c.ae.latent);
     s.positive("res_blocks", &c.ae.res_blocks).positive("dilation_growth", &c.ae.dilation_growth);
     s.nonNegative("morph_weight", &c.ae.morph_weight).nonNegative("foot_weight", &c.ae.foot_weight);
@@ -132,27 +59,31 @@ ModelConfig parseModelConfig(const std::string& text, const std::string& where) 
     s.oneOf("bottleneck", &c.ae.bottleneck, {"none", "vq", "fsq", "rvq"});
     s.positive("codebook_size", &c.ae.codebook_size).positive("rvq_levels", &c.ae.rvq_levels);
     s.positive("fsq_levels", &c.ae.fsq_levels);
+    s.finish();
   }
   {
-    Section s(doc, "mcm", f);
+    ConfigSection s(doc, "mcm", f);
     s.positive("hidden", &c.mcm.hidden);
+    s.finish();
   }
   {
-    Section s(doc, "mtrans", f);
+    ConfigSection s(doc, "mtrans", f);
     s.positive("width", &c.mtrans.width).positive("layers", &c.mtrans.layers);
     s.positive("heads", &c.mtrans.heads).positive("ffn", &c.mtrans.ffn);
     s.nonNegative("dropout", &c.mtrans.dropout, 1).nonNegative("cond_drop", &c.mtrans.cond_drop, 1);
     s.boolean("use_words", &c.mtrans.use_words).boolean("use_tpose", &c.mtrans.use_tpose);
     s.oneOf("text_mode", &c.mtrans.text_mode, {"cross", "adaln"});
     s.divisible("width", c.mtrans.width, "heads", c.mtrans.heads);
+    s.finish();
   }
   {
-    Section s(doc, "flow", f);
+    ConfigSection s(doc, "flow", f);
     s.positive("width", &c.flow.width).positive("blocks", &c.flow.blocks);
     s.positive("draws", &c.flow.draws).nonNegative("guide_weight", &c.flow.guide_weight);
+    s.finish();
   }
   {
-    Section s(doc, "train", f);
+    ConfigSection s(doc, "train", f);
     s.positive("batch", &c.train.batch).nonNegative("lr", &c.train.lr);
     s.positive("warmup_steps", &c.train.warmup_steps);
     s.nonNegative("weight_decay", &c.train.weight_decay)
@@ -173,14 +104,16 @@ ModelConfig parseModelConfig(const std::string& text, const std::string& where) 
       throw std::runtime_error(f +
                                ": train.gen_max_frames: must be a multiple of 4 (two "
                                "stride-2 stages)");
+    s.finish();
   }
   {
-    Section s(doc, "sample", f);
+    ConfigSection s(doc, "sample", f);
     s.positive("iterations", &c.sample.iterations).positive("ode_steps", &c.sample.ode_steps);
     s.nonNegative("guidance", &c.sample.guidance)
         .oneOf("solver", &c.sample.solver, {"euler", "heun"});
     s.nonNegative("temperature", &c.sample.temperature);
     s.oneOf("guidance_schedule", &c.sample.guidance_schedule, {"constant", "linear"});
+    s.finish();
   }
   return c;
 }

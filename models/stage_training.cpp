@@ -8,17 +8,16 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
+#include "core/atomic_file.h"
 #include "core/dataset.h"
+#include "core/git_commit.h"
 #include "core/median.h"
 #include "core/safetensors.h"
 #include "core/species_table.h"
@@ -63,27 +62,6 @@ int stepsOf(const ModelConfig& config, const std::string& stage, int requested) 
   if (stage == "ae") return t.ae_steps;
   if (stage == "mcm") return t.mcm_steps;
   return t.gen_steps;
-}
-
-std::string readText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path.string() + ": cannot read");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// XMOGEN_GIT_COMMIT, else `git rev-parse HEAD` of the working folder; empty when neither works.
-std::string gitCommit() {
-  if (const char* env = std::getenv("XMOGEN_GIT_COMMIT")) return env;
-  std::string out;
-  if (FILE* p = ::popen("git rev-parse HEAD 2>/dev/null", "r")) {
-    char buf[128];
-    while (std::fgets(buf, sizeof buf, p)) out += buf;
-    if (::pclose(p) != 0) out.clear();
-  }
-  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
-  return out;
 }
 
 // The existing bundle at `dir`, or none when nothing is there. Refuses a folder that is not a
@@ -204,7 +182,7 @@ void writeBundle(const StageRunOptions& o, const CheckedRequest& r, const StageJ
     }
     for (const std::string& part : current->parts()) w.addPart(part, current->tensors(part));
   }
-  w.setSpecies(json::parse(readText(r.dataset.dir() / "species.json")));
+  w.setSpecies(json::parse(readFile(r.dataset.dir() / "species.json")));
   w.setStats(r.dataset.readStats());
   job.write(w);
   const std::string commit = gitCommit();
