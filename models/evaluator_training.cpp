@@ -10,11 +10,11 @@
 #include "core/dataset.h"
 #include "core/git_commit.h"
 #include "core/motion_features.h"
-#include "core/safetensors.h"
 #include "models/bundle.h"
 #include "models/compute_threads.h"
 #include "models/evaluator.h"
 #include "models/stage_training.h"
+#include "models/train_resume.h"
 #include "models/trainer.h"
 #include "models/vocabulary.h"
 
@@ -84,21 +84,6 @@ void checkOut(const fs::path& out) {
   if (!m.contains("kind") || m["kind"] != "evaluator")
     throw std::runtime_error(out.string() +
                              " is a model bundle, not an evaluator bundle: choose another --out");
-}
-
-void checkResume(const fs::path& run_dir, int steps) {
-  const fs::path checkpoint = run_dir / "checkpoint.safetensors";
-  if (!fs::exists(checkpoint))
-    throw std::runtime_error(checkpoint.string() +
-                             ": no checkpoint to resume from (run without --resume)");
-  const SafetensorsFile file = SafetensorsFile::read(checkpoint);
-  const auto it = file.metadata().find("step");
-  if (it == file.metadata().end())
-    throw std::runtime_error(checkpoint.string() + ": metadata 'step' is missing");
-  if (std::stoi(it->second) > steps)
-    throw std::runtime_error(checkpoint.string() + ": checkpoint at step " + it->second +
-                             " is past this run's " + std::to_string(steps) +
-                             " steps (give --steps of at least that)");
 }
 
 // Step s's batch: distinct clips (a partial Fisher-Yates shuffle), one caption each, a random
@@ -188,7 +173,7 @@ void trainEvaluator(const EvaluatorTrainOptions& o,
   const Dataset dataset = Dataset::open(o.data);
   checkOut(o.out);
   const fs::path run_dir = evaluatorRunDir(o.out);
-  if (o.resume) checkResume(run_dir, steps);
+  if (o.resume) checkResumeCheckpoint(run_dir, steps);
 
   setComputeThreads(o.threads > 0 ? o.threads : defaultTrainThreads());
   const auto set = std::make_shared<const EvaluatorTrainSet>(loadTrainSet(dataset, config));

@@ -19,7 +19,6 @@
 #include "core/dataset.h"
 #include "core/git_commit.h"
 #include "core/median.h"
-#include "core/safetensors.h"
 #include "core/species_table.h"
 #include "core/zoo_dataset.h"
 #include "models/bundle.h"
@@ -27,6 +26,7 @@
 #include "models/config_variants.h"
 #include "models/distributed.h"
 #include "models/model_config.h"
+#include "models/train_resume.h"
 #include "models/train_stage_jobs.h"
 #include "models/trainer.h"
 
@@ -244,19 +244,8 @@ fs::path stageRunDir(const fs::path& bundle, const std::string& stage) {
 void checkStageRequest(const StageRunOptions& options) { check(options); }
 
 void checkResumable(const StageRunOptions& o) {
-  const fs::path checkpoint = stageRunDir(o.bundle, o.stage) / "checkpoint.safetensors";
-  if (!fs::exists(checkpoint))
-    throw std::runtime_error(checkpoint.string() +
-                             ": no checkpoint to resume from (run without --resume)");
-  const SafetensorsFile file = SafetensorsFile::read(checkpoint);
-  const auto it = file.metadata().find("step");
-  if (it == file.metadata().end())
-    throw std::runtime_error(checkpoint.string() + ": metadata 'step' is missing");
-  const int steps = stepsOf(requestConfig(o), o.stage, o.steps);
-  if (std::stoi(it->second) > steps)
-    throw std::runtime_error(checkpoint.string() + ": checkpoint at step " + it->second +
-                             " is past this run's " + std::to_string(steps) +
-                             " steps (give --steps of at least that)");
+  checkResumeCheckpoint(stageRunDir(o.bundle, o.stage),
+                        stepsOf(requestConfig(o), o.stage, o.steps));
 }
 
 StageRunResult trainStage(const StageRunOptions& o) {
