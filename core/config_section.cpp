@@ -27,16 +27,12 @@ ConfigSection& ConfigSection::positive(const char* key, int* out) {
   return *this;
 }
 
-ConfigSection& ConfigSection::number(const char* key, double* out, double min, double max,
-                                     bool min_open) {
+ConfigSection& ConfigSection::positiveAtMost(const char* key, double* out, double max) {
   if (const json* v = get(key)) {
-    const bool ok = v->is_number() && std::isfinite(v->get<double>()) &&
-                    (min_open ? v->get<double>() > min : v->get<double>() >= min) &&
-                    v->get<double>() <= max;
-    if (!ok)
-      throw std::runtime_error(where_ + "." + key + ": expected a finite number " +
-                               (min_open ? "> " : ">= ") + std::to_string(min) +
-                               (std::isfinite(max) ? " and <= " + std::to_string(max) : ""));
+    if (!v->is_number() || !std::isfinite(v->get<double>()) || v->get<double>() <= 0 ||
+        v->get<double>() > max)
+      throw std::runtime_error(where_ + "." + key +
+                               ": expected a finite number > 0 and <= " + std::to_string(max));
     *out = v->get<double>();
   }
   return *this;

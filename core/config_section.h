@@ -19,8 +19,8 @@ class ConfigSection {
 
   // An integer from 1 to 1e9 (a larger one would not fit the int it is read into).
   ConfigSection& positive(const char* key, int* out);
-  // A finite number from `min` (excluded when `min_open`) to `max` (included).
-  ConfigSection& number(const char* key, double* out, double min, double max, bool min_open);
+  // A finite number above 0 and at most `max`.
+  ConfigSection& positiveAtMost(const char* key, double* out, double max);
   // A finite number from 0 (included) to `max_exclusive` (excluded).
   ConfigSection& nonNegative(const char* key, double* out, double max_exclusive = INFINITY);
   ConfigSection& oneOf(const char* key, std::string* out, const std::set<std::string>& allowed);

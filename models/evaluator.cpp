@@ -106,16 +106,16 @@ EvaluatorConfig parseEvaluatorConfig(const std::string& text, const std::string&
   }
   {
     ConfigSection f(doc, "loss", where);
-    f.number("temperature", &c.temperature, 0.0, 1.0, /*min_open=*/true);
+    f.positiveAtMost("temperature", &c.temperature, 1.0);
     f.boolean("learn_temperature", &c.learn_temperature);
     f.finish();
   }
   {
     ConfigSection f(doc, "train", where);
-    f.positive("batch", &c.batch).number("lr", &c.lr, 0.0, INFINITY, false);
+    f.positive("batch", &c.batch).nonNegative("lr", &c.lr);
     f.positive("warmup_steps", &c.warmup_steps);
-    f.number("weight_decay", &c.weight_decay, 0.0, INFINITY, false);
-    f.number("grad_clip", &c.grad_clip, 0.0, INFINITY, false);
+    f.nonNegative("weight_decay", &c.weight_decay);
+    f.nonNegative("grad_clip", &c.grad_clip);
     f.positive("log_every", &c.log_every).positive("checkpoint_every", &c.checkpoint_every);
     f.positive("steps", &c.steps);
     f.finish();

@@ -35,7 +35,7 @@ TEST_CASE("a config section reads its fields and keeps the defaults of those it 
   bool words = true;
   ConfigSection s(doc, "ae", "f.json");
   s.positive("width", &width).positive("layers", &layers);
-  s.nonNegative("foot_weight", &foot).number("lr", &lr, 0, 1, true);
+  s.nonNegative("foot_weight", &foot).positiveAtMost("lr", &lr, 1);
   s.oneOf("bottleneck", &bottleneck, {"none", "vq"}).boolean("use_words", &words);
   s.finish();
   CHECK(width == 192);
@@ -74,10 +74,10 @@ TEST_CASE("a config section refuses unknown, mistyped and out-of-range fields by
       refusal({{"ae", {{"drop", -0.1}}}}, [&](ConfigSection& s) { s.nonNegative("drop", &d); }),
       Contains("ae.drop: expected a finite number >= 0"));
   CHECK_THAT(
-      refusal({{"ae", {{"t", 0.0}}}}, [&](ConfigSection& s) { s.number("t", &d, 0, 1, true); }),
+      refusal({{"ae", {{"t", 0.0}}}}, [&](ConfigSection& s) { s.positiveAtMost("t", &d, 1); }),
       Contains("ae.t: expected a finite number > 0"));
   CHECK(refusal({{"ae", {{"t", 1.0}}}}, [&](ConfigSection& s) {
-          s.number("t", &d, 0, 1, true);
+          s.positiveAtMost("t", &d, 1);
         }).empty());
   CHECK_THAT(refusal({{"ae", {{"mode", "adam"}}}},
                      [&](ConfigSection& s) {
