@@ -66,8 +66,11 @@ class Parser {
     expect("Time:");
     const Token& ft = next("a frame time after 'Frame Time:'");
     bvh_.frame_time_s = number(ft);
-    if (!(bvh_.frame_time_s > 0))
-      fail(ft.line, "Frame Time is " + std::string(ft.text) + ", expected seconds > 0");
+    // Capture runs at 1 fps or more; a larger figure is milliseconds written by mistake, and would
+    // be resampled into millions of frames.
+    if (!(bvh_.frame_time_s > 0 && bvh_.frame_time_s <= 1))
+      fail(ft.line, "Frame Time is " + std::string(ft.text) +
+                        ", expected seconds per frame in (0, 1] (0.0333333 for 30 fps)");
     bvh_.channels_per_frame = channel_count_;
     const size_t expected = static_cast<size_t>(bvh_.frames) * channel_count_;
     const size_t available = tokens_.size() - pos_;

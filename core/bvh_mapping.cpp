@@ -279,6 +279,9 @@ RigMapping loadRigMapping(const std::filesystem::path& path) {
     throw std::runtime_error(path.string() +
                              ": expected {\"body_plan\": \"biped\"|\"quadruped\", \"joints\": "
                              "{\"pelvis\": \"Hips\", ...}}");
+  if (j.contains("body_plan") && !j["body_plan"].is_string())
+    throw std::runtime_error(path.string() + ": field 'body_plan' is " + j["body_plan"].dump() +
+                             ", expected \"biped\" or \"quadruped\"");
   const std::string plan = j.value("body_plan", "biped");
   if (!parseBodyPlan(plan, &m.plan))
     throw std::runtime_error(path.string() + ": field 'body_plan' is '" + plan +

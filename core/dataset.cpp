@@ -1,5 +1,6 @@
 #include "core/dataset.h"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -48,9 +49,11 @@ Caption parseCaptionLine(const std::string& line, const std::string& where) {
     if (used != a.size()) throw std::invalid_argument(a);
     c.end_s = std::stod(b, &used);
     if (used != b.size()) throw std::invalid_argument(b);
+    // stod reads "nan" and "inf", against which every range check below compares false.
+    if (!std::isfinite(c.start_s) || !std::isfinite(c.end_s)) throw std::invalid_argument(b);
   } catch (const std::exception&) {
     throw std::runtime_error(where +
-                             ": start and end must be numbers in seconds "
+                             ": start and end must be finite numbers in seconds "
                              "(caption#start_sec#end_sec)");
   }
   if (c.start_s < 0 || c.end_s < 0 || (c.end_s > 0 && c.end_s < c.start_s))

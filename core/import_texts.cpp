@@ -1,7 +1,9 @@
 // Text side of the importers: source caption lines, split files, species names, BVH captions.
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <regex>
 #include <stdexcept>
@@ -205,13 +207,21 @@ CaptionIndex CaptionIndex::load(const std::filesystem::path& path) {
     for (size_t r = 0; r < csv.rows.size(); ++r) {
       const auto& row = csv.rows[r];
       const std::string where = path.string() + ":" + std::to_string(csv.line_numbers[r]);
-      try {
-        const int s = std::stoi(row.at(subject)), t = std::stoi(row.at(trial));
-        const std::string d = trim(row.at(description));
-        if (!d.empty()) index.by_key_.emplace(std::to_string(s) + "_" + std::to_string(t), d);
-      } catch (const std::invalid_argument&) {
-        throw std::runtime_error(where + ": subject and trial must be integers");
-      }
+      // The whole cell, as a number of the index's size: stoi read "2a" as 2 and let a 12-digit
+      // cell escape as a bare "stoi" error.
+      const auto number = [&](const std::string& column) {
+        const std::string cell = trim(row.at(column));
+        char* end = nullptr;
+        errno = 0;
+        const long v = std::strtol(cell.c_str(), &end, 10);
+        if (cell.empty() || *end != '\0' || errno == ERANGE || v < 0 || v > 1000000)
+          throw std::runtime_error(where + ": subject and trial must be whole numbers, got '" +
+                                   cell + "'");
+        return v;
+      };
+      const long s = number(subject), t = number(trial);
+      const std::string d = trim(row.at(description));
+      if (!d.empty()) index.by_key_.emplace(std::to_string(s) + "_" + std::to_string(t), d);
     }
     return index;
   }

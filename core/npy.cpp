@@ -1,6 +1,8 @@
 #include "core/npy.h"
 
+#include <cstdint>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 
 #include "core/atomic_file.h"
@@ -48,6 +50,8 @@ std::vector<int64_t> parseShape(const std::string& v, const std::filesystem::pat
     if (c >= '0' && c <= '9') {
       num += c;
     } else if (c == ',') {
+      // 18 digits fit an int64; a longer dimension cannot be a real array's.
+      if (num.size() > 18) fail(path, "npy shape '" + v + "' has a dimension too large to read");
       if (!num.empty()) shape.push_back(std::stoll(num));
       num.clear();
     } else if (c != ' ' && c != 'L') {
@@ -103,8 +107,17 @@ NpyArray readNpy(const std::filesystem::path& path) {
   out.shape = parseShape(headerValue(header, "shape", path), path);
   for (int64_t d : out.shape)
     if (d < 0) fail(path, "negative dimension in npy shape");
-  const size_t count = static_cast<size_t>(out.size());
+  // The byte count is multiplied out with an overflow check: a shape whose product wraps around
+  // could otherwise match the data's size and be read past its end.
   const size_t data_start = header_start + header_len;
+  uint64_t count64 = 1;
+  for (int64_t d : out.shape) {
+    if (d != 0 && count64 > std::numeric_limits<uint64_t>::max() / item / uint64_t(d))
+      fail(path, "npy shape " + headerValue(header, "shape", path) +
+                     " is too large: its byte count overflows");
+    count64 *= uint64_t(d);
+  }
+  const size_t count = static_cast<size_t>(count64);
   const size_t expected = count * item;
   if (bytes.size() - data_start < expected)
     fail(path, "truncated data: " + std::to_string(bytes.size() - data_start) + " bytes for " +

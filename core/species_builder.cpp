@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "core/csv_reader.h"
+#include "core/species_table.h"
 
 namespace xmogen {
 
@@ -266,6 +267,11 @@ std::vector<Species> buildSpeciesFromCsv(const std::filesystem::path& csv_path) 
     // Elephants say "cannot jump"; animals over a tonne do not leave the ground with all feet.
     s.gait.can_jump = lower(gait_text).find("cannot jump") == std::string::npos && s.mass_kg < 1000;
     s.source = r.present("source") ? r.text("source") : "";
+    // The table's rules, here where the CSV line can be named (species.h).
+    validateSpecies(s, where);
+    for (const Species& earlier : out)
+      if (earlier.id == s.id)
+        throw std::runtime_error(where + ": species '" + s.id + "' appears twice");
     out.push_back(std::move(s));
   }
   return out;

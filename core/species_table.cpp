@@ -193,8 +193,13 @@ void SpeciesTable::save(const std::filesystem::path& path) const {
                  {"units", "metres, m/s, kg"},
                  {"bone_order", bone_names},
                  {"species", list}};
-  writeFileAtomically(path, doc.dump(1) + "\n");
+  const std::string text = doc.dump(1) + "\n";
+  // Every later command loads this file: one it would refuse is not written over a good one.
+  parse(text, path.string() + " (not written)");
+  writeFileAtomically(path, text);
 }
+
+void validateSpecies(const Species& s, const std::string& where) { parseSpecies(toJson(s), where); }
 
 const Species* SpeciesTable::find(std::string_view id) const {
   for (const Species& s : rows_)

@@ -20,7 +20,8 @@ class SpeciesTable {
   static SpeciesTable load(const std::filesystem::path& path);
   // The same rules for JSON text (a bundle manifest's table); `where` names it in messages.
   static SpeciesTable parse(const std::string& text, const std::string& where);
-  // Writes atomically (temporary file + rename).
+  // Writes atomically (temporary file + rename), and only a table that load() accepts: otherwise
+  // throws the loader's message and leaves `path` as it was.
   void save(const std::filesystem::path& path) const;
 
   const std::vector<Species>& all() const { return rows_; }
@@ -33,6 +34,10 @@ class SpeciesTable {
  private:
   std::vector<Species> rows_;
 };
+
+// Throws std::runtime_error starting with `where` when `s` breaks a rule of species.h that
+// load() would refuse (rules 2-4 and rule 1 without uniqueness, which is the table's).
+void validateSpecies(const Species& s, const std::string& where);
 
 // Folder of shipped resources: $XMOGEN_RESOURCE_DIR if set, else the source tree's resources/.
 std::filesystem::path resourceDir();

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "models/train_resume.h"
 #include "models/trainer.h"
 
 namespace xmogen {
@@ -76,12 +77,12 @@ int TrainLoop::loadCheckpoint(double* elapsed_s) {
   if (field("format") != kCheckpointFormat)
     throw std::runtime_error(where + ": format '" + field("format") + "', expected '" +
                              kCheckpointFormat + "'");
-  const int step = std::stoi(field("step"));
-  if (step < 0 || step > options_.total_steps)
+  const int64_t step = checkpointInteger(meta, "step", where);
+  if (step > options_.total_steps)
     throw std::runtime_error(where + ": checkpoint step " + std::to_string(step) +
                              " is outside this run's " + std::to_string(options_.total_steps) +
                              " steps");
-  *elapsed_s = std::stod(field("elapsed_s"));
+  *elapsed_s = checkpointNumber(meta, "elapsed_s", where);
   const TensorMap all = tensorsFromSafetensors(file);
 
   for (const auto& [name, module] : modules_) {
@@ -90,7 +91,7 @@ int TrainLoop::loadCheckpoint(double* elapsed_s) {
     const auto e = emas_.find(name);
     if (e != emas_.end())
       e->second->load(withPrefix(all, "ema/" + name + "/"),
-                      std::stoll(field("ema_updates/" + name)), where);
+                      checkpointInteger(meta, "ema_updates/" + name, where), where);
   }
   const auto optim = all.find("optimizer");
   if (optim == all.end()) throw std::runtime_error(where + ": tensor 'optimizer' is missing");

@@ -1,6 +1,7 @@
 #include "app/cli/args.h"
 
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <sstream>
 
@@ -85,8 +86,10 @@ double Args::getDouble(const std::string& option, double fallback) const {
   const std::string s = get(option);
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || *end != '\0')
-    throw UsageError("--" + option + " expects a number, got '" + s + "'");
+  // strtod reads "nan", "inf" and overflows to inf: no option means any of them, and every
+  // range check downstream compares false against NaN.
+  if (s.empty() || *end != '\0' || !std::isfinite(v))
+    throw UsageError("--" + option + " expects a finite number, got '" + s + "'");
   return v;
 }
 

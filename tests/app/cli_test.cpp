@@ -31,6 +31,15 @@ TEST_CASE("cli: usage errors exit 2 and say what is wrong", "[cli]") {
   const auto bad_number = runCommand(xmogenExe() + " data synth --out /tmp/x --clips many");
   CHECK(bad_number.exit_code == 2);
   CHECK(bad_number.output.find("--clips expects an integer, got 'many'") != std::string::npos);
+  // strtod reads these as numbers; the data import's resampler crashed on an infinite rate.
+  for (const char* value : {"nan", "inf", "-inf", "1e999"}) {
+    INFO(value);
+    const auto not_finite = runCommand(xmogenExe() + " data import /tmp/x --format animo4d --fps " +
+                                       value + " --out /tmp/xmogen_cli_y");
+    CHECK(not_finite.exit_code == 2);
+    CHECK(not_finite.output.find("--fps expects a finite number, got '" + std::string(value) +
+                                 "'") != std::string::npos);
+  }
   const auto missing = runCommand(xmogenExe() + " data synth --clips 3");
   CHECK(missing.exit_code == 2);
   CHECK(missing.output.find("missing required option --out") != std::string::npos);

@@ -192,6 +192,9 @@ TEST_CASE("bvh mapping: a user JSON mapping for unknown names", "[bvh]") {
                     Catch::Contains("'pelvsi' is not one of our joint names"));
   writeFileAtomically(path, "{\"body_plan\": \"hexapod\", \"joints\": {}}");
   CHECK_THROWS_WITH(loadRigMapping(path), Catch::Contains("'hexapod'"));
+  writeFileAtomically(path, "{\"body_plan\": 2, \"joints\": {}}");
+  CHECK_THROWS_WITH(loadRigMapping(path),
+                    Catch::Contains(path.string()) && Catch::Contains("field 'body_plan' is 2"));
 }
 
 TEST_CASE("bvh mapping: a rig with more than four legs is refused", "[bvh]") {

@@ -103,6 +103,9 @@ TEST_CASE("bvh: bad files are refused with file, line and problem", "[bvh]") {
   s = good;
   s.replace(s.find("Frame Time: 0.5"), 15, "Frame Time: 0");
   CHECK_THAT(errorOf(s), Catch::Contains("Frame Time is 0"));
+  s = good;  // milliseconds by mistake: would resample 2 frames into 2,000
+  s.replace(s.find("Frame Time: 0.5"), 15, "Frame Time: 33.3");
+  CHECK_THAT(errorOf(s), Catch::Contains("Frame Time is 33.3") && Catch::Contains("(0, 1]"));
   // Duplicate names (a "cycle" in a name-based hierarchy).
   s = good;
   s.replace(s.find("JOINT Leg"), 9, "JOINT Hips");

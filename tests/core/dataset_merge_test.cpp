@@ -166,6 +166,15 @@ TEST_CASE("import: BVH caption indexes (CMU and two-column)", "[import]") {
   CHECK(*CaptionIndex::load(dir / "two.csv").find("walk.bvh") == "a dog walks, then sits");
   writeFileAtomically(dir / "two.tsv", "clip\tlabel\tframes\nD1_003\tdog sits\t952\n");
   CHECK(*CaptionIndex::load(dir / "two.tsv").find("D1_003.bvh") == "dog sits");
+  // A subject or trial cell that is not a whole number names the line and the cell.
+  for (const char* cell : {"2a", "99999999999", "-1"}) {
+    INFO(cell);
+    writeFileAtomically(dir / "cmu_bad.csv",
+                        std::string("Subject,Trial,Description\n1,1,walk\n") + cell + ",3,run\n");
+    CHECK_THROWS_WITH(
+        CaptionIndex::load(dir / "cmu_bad.csv"),
+        Catch::Contains("cmu_bad.csv:3") && Catch::Contains("got '" + std::string(cell) + "'"));
+  }
   writeFileAtomically(dir / "bad.csv", "walk.bvh\n");
   CHECK_THROWS_WITH(CaptionIndex::load(dir / "bad.csv"),
                     Catch::Contains("bad.csv:1") && Catch::Contains("two columns"));

@@ -85,3 +85,21 @@ TEST_CASE("npy refuses other dtypes, Fortran order, big endian and truncation", 
   CHECK_THAT(readError(good + "xx"), Catch::Contains("trailing bytes"));
   CHECK_THROWS_WITH(readNpy(tmp("does_not_exist.npy")), Catch::Contains("cannot open"));
 }
+
+TEST_CASE("npy refuses a shape whose byte count overflows, even when it wraps to the data's size",
+          "[npy]") {
+  std::vector<float> f(6, 1.0f);
+  std::string bytes = encodeNpy({2, 3}, f.data(), false);
+  // 922337203685477582 x 5 x 4 bytes is 2^64 + 24: it wraps to the 24 bytes the file holds.
+  const std::string big = "(922337203685477582, 5)";
+  const size_t at = bytes.find("(2, 3)");
+  bytes.replace(at, 6, big);
+  const size_t pad = bytes.find("   \n");  // the header's padding keeps its length
+  REQUIRE(pad != std::string::npos);
+  bytes.erase(pad, big.size() - 6);
+  CHECK_THAT(readError(bytes), Catch::Contains("bad.npy") && Catch::Contains("too large"));
+  std::string digits = encodeNpy({2, 3}, f.data(), false);
+  digits.replace(digits.find("(2, 3)"), 6, "(123456789012345678901, 3)");
+  digits.erase(digits.find("   \n"), 20);
+  CHECK_THAT(readError(digits), Catch::Contains("too large"));
+}

@@ -82,6 +82,49 @@ TEST_CASE("shipped species.json is exactly what the measurements CSV builds", "[
   CHECK(readFile(path) == readFile(resourceDir() / "species.json"));
 }
 
+TEST_CASE("species build: a CSV row the table's rules refuse names its line; nothing is written",
+          "[species]") {
+  const auto csv = test::sharedPath("species/measurements.csv");
+  if (csv.empty()) return;
+  const std::string good = readFile(csv);
+  const auto edited = tempPath("edited.csv");
+  auto buildError = [&](const std::string& from, const std::string& to) {
+    std::string text = good;
+    const size_t at = text.find(from);
+    REQUIRE(at != std::string::npos);
+    text.replace(at, from.size(), to);
+    writeFileAtomically(edited, text);
+    try {
+      buildSpeciesFromCsv(edited);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  // Line 2 is the adult man, line 3 the adult woman.
+  CHECK_THAT(buildError("\nhuman_adult_man,", "\nRed Fox,"),
+             Catch::Contains("edited.csv:2") && Catch::Contains("field 'id'"));
+  CHECK_THAT(buildError("\nhuman_adult_woman,", "\nhuman_adult_man,"),
+             Catch::Contains("edited.csv:3") && Catch::Contains("appears twice"));
+  CHECK_THAT(buildError(",78.0,1.4,2.8,8.0,", ",78.0,9.4,2.8,8.0,"),
+             Catch::Contains("edited.csv:2") && Catch::Contains("walk_mps <= trot_mps"));
+}
+
+TEST_CASE("species table: save refuses a table load() would refuse and keeps the file",
+          "[species]") {
+  const auto path = tempPath("kept.json");
+  builtinSpecies().save(path);
+  const std::string before = readFile(path);
+  std::vector<Species> rows = builtinSpecies().all();
+  rows[1].gait.walk_speed_mps = rows[1].gait.top_speed_mps * 2;
+  CHECK_THROWS_WITH(SpeciesTable(rows).save(path),
+                    Catch::Contains("kept.json (not written)") && Catch::Contains("species[1]"));
+  rows = builtinSpecies().all();
+  rows.push_back(rows[0]);
+  CHECK_THROWS_WITH(SpeciesTable(rows).save(path), Catch::Contains("appears twice"));
+  CHECK(readFile(path) == before);
+}
+
 TEST_CASE("species table: save then load round-trips", "[species]") {
   const auto path = tempPath("roundtrip.json");
   builtinSpecies().save(path);

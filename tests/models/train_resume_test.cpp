@@ -1,0 +1,66 @@
+// The checks a --resume makes on a checkpoint's metadata before anything is loaded.
+#include "models/train_resume.h"
+
+#include <functional>
+
+#include <catch2/catch.hpp>
+
+#include "core/atomic_file.h"
+#include "core/safetensors.h"
+#include "tests/test_paths.h"
+
+using namespace xmogen;
+
+namespace {
+
+std::string refusal(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("resume: checkpoint metadata is read whole, or refused naming the file and the key",
+          "[train_resume]") {
+  const std::map<std::string, std::string> meta{{"step", "40"},
+                                                {"elapsed_s", "12.5"},
+                                                {"bad", "4x"},
+                                                {"neg", "-1"},
+                                                {"huge", "99999999999999999999"},
+                                                {"nan", "nan"},
+                                                {"inf", "inf"},
+                                                {"empty", ""}};
+  CHECK(checkpointInteger(meta, "step", "c.safetensors") == 40);
+  CHECK(checkpointNumber(meta, "elapsed_s", "c.safetensors") == 12.5);
+  for (const char* key : {"bad", "neg", "huge", "empty"}) {
+    INFO(key);
+    CHECK_THAT(refusal([&] { checkpointInteger(meta, key, "c.safetensors"); }),
+               Catch::Contains("c.safetensors: metadata '" + std::string(key) + "'") &&
+                   Catch::Contains("expected a whole number"));
+  }
+  for (const char* key : {"nan", "inf", "bad"}) {
+    INFO(key);
+    CHECK_THAT(refusal([&] { checkpointNumber(meta, key, "c.safetensors"); }),
+               Catch::Contains("metadata '" + std::string(key) + "'") &&
+                   Catch::Contains("expected a finite number"));
+  }
+  CHECK_THAT(refusal([&] { checkpointInteger(meta, "absent", "c.safetensors"); }),
+             Catch::Contains("metadata 'absent' is missing"));
+}
+
+TEST_CASE("resume: a checkpoint whose step is not a number is refused before training",
+          "[train_resume]") {
+  const auto dir = test::freshTempPath("train_resume_bad_step");
+  std::filesystem::create_directories(dir);
+  const float x = 1;
+  const std::string bytes = encodeSafetensors(
+      {{"w", {SafeDtype::F32, {1}, std::string_view(reinterpret_cast<const char*>(&x), 4)}}},
+      {{"step", "x"}});
+  writeFileAtomically(dir / "checkpoint.safetensors", bytes);
+  CHECK_THAT(refusal([&] { checkResumeCheckpoint(dir, 100); }),
+             Catch::Contains("checkpoint.safetensors: metadata 'step' is 'x'"));
+}
