@@ -76,7 +76,9 @@ std::vector<fs::path> staleFrames(const fs::path& dir, int frames) {
   for (const auto& entry : fs::directory_iterator(dir)) {
     std::smatch m;
     const std::string name = entry.path().filename().string();
-    if (entry.is_regular_file() && std::regex_match(name, m, kFrame) && std::stol(m[1]) >= frames)
+    // A number of 10 digits or more is past any clip, and past stol's range.
+    if (entry.is_regular_file() && std::regex_match(name, m, kFrame) &&
+        (m[1].length() > 9 || std::stol(m[1]) >= frames))
       stale.push_back(entry.path());
   }
   return stale;

@@ -109,6 +109,7 @@ TEST_CASE("render cli writes one PNG or a folder of frames", "[render][cli]") {
   // A folder: frame_0000.png .. frame_0011.png; stale frames of a longer earlier clip go.
   fs::create_directories(dir / "frames");
   writeFileAtomically(dir / "frames" / "frame_0030.png", "stale");
+  writeFileAtomically(dir / "frames" / "frame_99999999999999999999.png", "stale");  // past a long
   writeFileAtomically(dir / "frames" / "notes.txt", "kept");
   r = test::runCommand(exe + " --size 32x32 --out " + (dir / "frames").string());
   REQUIRE(r.exit_code == 0);
@@ -116,6 +117,7 @@ TEST_CASE("render cli writes one PNG or a folder of frames", "[render][cli]") {
   CHECK(test::decodePng(readFile(dir / "frames" / "frame_0011.png")).ok);
   CHECK(!fs::exists(dir / "frames" / "frame_0012.png"));
   CHECK(!fs::exists(dir / "frames" / "frame_0030.png"));
+  CHECK(!fs::exists(dir / "frames" / "frame_99999999999999999999.png"));
   CHECK(fs::exists(dir / "frames" / "notes.txt"));
   fs::remove_all(dir);
 }
