@@ -1,13 +1,14 @@
 #include "core/dataset.h"
 
-#include <cmath>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
 #include "core/clip_io.h"
+#include "core/number_text.h"
 
 namespace xmogen {
 
@@ -42,20 +43,14 @@ Caption parseCaptionLine(const std::string& line, const std::string& where) {
   if (middle == std::string::npos || middle < first)
     throw std::runtime_error(where + ": expected caption#start_sec#end_sec");
   c.text = line.substr(0, middle);
-  try {
-    size_t used = 0;
-    const std::string a = line.substr(middle + 1, last - middle - 1), b = line.substr(last + 1);
-    c.start_s = std::stod(a, &used);
-    if (used != a.size()) throw std::invalid_argument(a);
-    c.end_s = std::stod(b, &used);
-    if (used != b.size()) throw std::invalid_argument(b);
-    // stod reads "nan" and "inf", against which every range check below compares false.
-    if (!std::isfinite(c.start_s) || !std::isfinite(c.end_s)) throw std::invalid_argument(b);
-  } catch (const std::exception&) {
+  const std::optional<double> start = parseFiniteNumber(line.substr(middle + 1, last - middle - 1));
+  const std::optional<double> end = parseFiniteNumber(line.substr(last + 1));
+  if (!start || !end)
     throw std::runtime_error(where +
                              ": start and end must be finite numbers in seconds "
                              "(caption#start_sec#end_sec)");
-  }
+  c.start_s = *start;
+  c.end_s = *end;
   if (c.start_s < 0 || c.end_s < 0 || (c.end_s > 0 && c.end_s < c.start_s))
     throw std::runtime_error(where + ": expected 0 <= start_sec <= end_sec (0#0 = whole clip)");
   return c;

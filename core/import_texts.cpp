@@ -1,10 +1,9 @@
 // Text side of the importers: source caption lines, split files, species names, BVH captions.
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <regex>
 #include <stdexcept>
 
@@ -12,6 +11,7 @@
 #include "core/csv_reader.h"
 #include "core/dataset_import.h"
 #include "core/gravity.h"
+#include "core/number_text.h"
 
 namespace xmogen {
 
@@ -211,15 +211,13 @@ CaptionIndex CaptionIndex::load(const std::filesystem::path& path) {
       // cell escape as a bare "stoi" error.
       const auto number = [&](const std::string& column) {
         const std::string cell = trim(row.at(column));
-        char* end = nullptr;
-        errno = 0;
-        const long v = std::strtol(cell.c_str(), &end, 10);
-        if (cell.empty() || *end != '\0' || errno == ERANGE || v < 0 || v > 1000000)
+        const std::optional<long long> v = parseWholeNumber(cell);
+        if (!v || *v < 0 || *v > 1000000)
           throw std::runtime_error(where + ": subject and trial must be whole numbers, got '" +
                                    cell + "'");
-        return v;
+        return *v;
       };
-      const long s = number(subject), t = number(trial);
+      const long long s = number(subject), t = number(trial);
       const std::string d = trim(row.at(description));
       if (!d.empty()) index.by_key_.emplace(std::to_string(s) + "_" + std::to_string(t), d);
     }

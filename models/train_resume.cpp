@@ -1,11 +1,10 @@
 #include "models/train_resume.h"
 
-#include <cerrno>
-#include <cmath>
-#include <cstdlib>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
+#include "core/number_text.h"
 #include "core/safetensors.h"
 
 namespace xmogen {
@@ -37,24 +36,21 @@ const std::string& entry(const std::map<std::string, std::string>& metadata, con
 int64_t checkpointInteger(const std::map<std::string, std::string>& metadata,
                           const std::string& key, const std::string& where) {
   const std::string& s = entry(metadata, key, where);
-  char* end = nullptr;
-  errno = 0;
-  const long long v = std::strtoll(s.c_str(), &end, 10);
-  if (s.empty() || *end != '\0' || errno == ERANGE || v < 0)
+  const std::optional<long long> v = parseWholeNumber(s);
+  if (!v || *v < 0)
     throw std::runtime_error(where + ": metadata '" + key + "' is '" + s +
                              "', expected a whole number >= 0");
-  return v;
+  return *v;
 }
 
 double checkpointNumber(const std::map<std::string, std::string>& metadata, const std::string& key,
                         const std::string& where) {
   const std::string& s = entry(metadata, key, where);
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || *end != '\0' || !std::isfinite(v))
+  const std::optional<double> v = parseFiniteNumber(s);
+  if (!v)
     throw std::runtime_error(where + ": metadata '" + key + "' is '" + s +
                              "', expected a finite number");
-  return v;
+  return *v;
 }
 
 }  // namespace xmogen

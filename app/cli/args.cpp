@@ -1,9 +1,9 @@
 #include "app/cli/args.h"
 
-#include <cerrno>
-#include <cmath>
-#include <cstdlib>
+#include <optional>
 #include <sstream>
+
+#include "core/number_text.h"
 
 namespace xmogen::cli {
 
@@ -70,27 +70,20 @@ std::vector<std::string> Args::getAll(const std::string& option) const {
 long Args::getInt(const std::string& option, long fallback, long min_value, long max_value) const {
   if (!values_.count(option)) return fallback;
   const std::string s = get(option);
-  char* end = nullptr;
-  errno = 0;
-  const long v = std::strtol(s.c_str(), &end, 10);
-  if (s.empty() || *end != '\0' || errno != 0)
-    throw UsageError("--" + option + " expects an integer, got '" + s + "'");
-  if (v < min_value || v > max_value)
+  const std::optional<long long> v = parseWholeNumber(s);
+  if (!v) throw UsageError("--" + option + " expects an integer, got '" + s + "'");
+  if (*v < min_value || *v > max_value)
     throw UsageError("--" + option + " must be between " + std::to_string(min_value) + " and " +
                      std::to_string(max_value) + ", got " + s);
-  return v;
+  return static_cast<long>(*v);
 }
 
 double Args::getDouble(const std::string& option, double fallback) const {
   if (!values_.count(option)) return fallback;
   const std::string s = get(option);
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  // strtod reads "nan", "inf" and overflows to inf: no option means any of them, and every
-  // range check downstream compares false against NaN.
-  if (s.empty() || *end != '\0' || !std::isfinite(v))
-    throw UsageError("--" + option + " expects a finite number, got '" + s + "'");
-  return v;
+  const std::optional<double> v = parseFiniteNumber(s);
+  if (!v) throw UsageError("--" + option + " expects a finite number, got '" + s + "'");
+  return *v;
 }
 
 }  // namespace xmogen::cli
