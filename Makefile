@@ -25,7 +25,8 @@ demo: build
 studio: build
 	./scripts/studio.sh $(BUILD)
 
-# Trains the shipped models from scratch (about 2 h 45 min on 2 cores): scripts/train_default_model.sh.
+# Trains the shipped models from scratch (1 h 57 min on 2 cores, measured in docs/RESULTS.md):
+# scripts/train_default_model.sh.
 model: build
 	./scripts/train_default_model.sh $(BUILD)
 

@@ -1,6 +1,7 @@
 #include "core/clip_export.h"
 
 #include <cctype>
+#include <cstdio>
 #include <stdexcept>
 
 #include "core/clip_io.h"
@@ -26,13 +27,25 @@ bool isExportableExtension(const std::filesystem::path& path) {
 
 const char* exportableExtensionsText() { return ".npy, .glb, .bvh or .gif"; }
 
+double exportFps(const std::filesystem::path& path, double fps, double clip_fps) {
+  if (!(fps >= 0)) throw std::invalid_argument("export: fps must be > 0");
+  const std::string e = lowerExtension(path);
+  // .npy and .gif keep the clip's rate by default: the dataset's, and 20 fps is the one rate a
+  // GIF's whole-centisecond delays give exactly.
+  const double rate = fps > 0 ? fps : (e == ".npy" || e == ".gif" ? clip_fps : 30.0);
+  if (e == ".gif" && rate > 50) {
+    char got[32];
+    std::snprintf(got, sizeof got, "%g", rate);
+    throw std::invalid_argument(
+        path.string() + ": a GIF plays at most 50 fps (whole-centisecond delays), got " + got);
+  }
+  return rate;
+}
+
 void exportClip(const std::filesystem::path& path, BodyPlan plan, const MotionClip& clip,
                 double clip_fps, const ClipExportOptions& options) {
   const std::string e = lowerExtension(path);
-  if (options.fps < 0) throw std::invalid_argument("export: fps must be > 0");
-  // .npy and .gif keep the clip's rate by default: the dataset's, and 20 fps is the one rate a
-  // GIF's whole-centisecond delays give exactly.
-  const double fps = options.fps > 0 ? options.fps : (e == ".npy" || e == ".gif" ? clip_fps : 30.0);
+  const double fps = exportFps(path, options.fps, clip_fps);
   if (e == ".glb") {
     GltfExportOptions o;
     o.fps = fps;
@@ -47,10 +60,6 @@ void exportClip(const std::filesystem::path& path, BodyPlan plan, const MotionCl
   } else if (e == ".npy") {
     writeClipNpy(path, fps == clip_fps ? clip : resampleClip(clip, clip_fps, fps));
   } else if (e == ".gif") {
-    if (fps > 50)
-      throw std::invalid_argument(path.string() +
-                                  ": a GIF plays at most 50 fps (whole-centisecond " +
-                                  "delays), got " + std::to_string(fps));
     const MotionClip at_fps = fps == clip_fps ? clip : resampleClip(clip, clip_fps, fps);
     if (options.gif_preview) {
       writeGif(path, options.gif_preview(at_fps, plan, fps));

@@ -31,6 +31,12 @@ struct ClipExportOptions {
 void exportClip(const std::filesystem::path& path, BodyPlan plan, const MotionClip& clip,
                 double clip_fps, const ClipExportOptions& options = {});
 
+// The frame rate exportClip writes `path` at for an options.fps: fps itself, or for 0 the
+// format's default (30 for .glb and .bvh, `clip_fps` for .npy and .gif). std::invalid_argument
+// naming the file when the format cannot play that rate (a GIF above 50 fps), so that a verb can
+// refuse it before generating instead of after.
+double exportFps(const std::filesystem::path& path, double fps, double clip_fps);
+
 // True for the extensions exportClip writes.
 bool isExportableExtension(const std::filesystem::path& path);
 // Those extensions for a message: ".npy, .glb, .bvh or .gif".

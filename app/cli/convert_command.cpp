@@ -1,5 +1,5 @@
 // xmogen convert IN OUT: any importable motion file (.bvh, .npy) to any exportable one (.glb,
-// .bvh, .npy), through our 25-joint clips (core/bvh_import.h, core/clip_export.h).
+// .bvh, .npy, .gif), through our 25-joint clips (core/bvh_import.h, core/clip_export.h).
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -9,6 +9,7 @@
 
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
+#include "app/cli/fps_option.h"
 #include "app/cli/preview_renderer.h"
 #include "core/bvh.h"
 #include "core/bvh_export.h"
@@ -27,11 +28,13 @@ const char kUsage[] =
     "\n"
     "Converts motion between file types. IN: .bvh (any rig with a known joint-name table,\n"
     "including files written by xmogen) or .npy joint positions (T, 25|22, 3) at 20 fps.\n"
-    "OUT: .glb (glTF 2.0 binary), .bvh, or .npy (25 joints, metres, our conventions).\n"
+    "OUT: .glb (glTF 2.0 binary), .bvh, .npy (25 joints, metres, our conventions) or .gif\n"
+    "(a preview).\n"
     "\n"
     "  --species NAME        species id; gives the body plan (required for .npy input unless\n"
     "                        OUT is .npy) and the leg length for BVH unit detection\n"
-    "  --fps N               output frame rate (default 30 for .glb/.bvh, 20 for .npy)\n"
+    "  --fps N               output frame rate in (0, 1000] (default 30 for .glb/.bvh, 20 for\n"
+    "                        .npy/.gif; a .gif plays at most 50)\n"
     "  --name TAKE           glTF animation name (default: OUT's stem)\n"
     "  --rotation-order XYZ  BVH channel order (default ZYX)\n"
     "  --units m|cm          BVH output length unit (default m)\n";
@@ -61,8 +64,7 @@ int runConvert(const std::vector<std::string>& argv) {
     throw UsageError(std::string("OUT must end in ") + exportableExtensionsText() + ", got '" +
                      out.string() + "'");
   ClipExportOptions o;
-  o.fps = args.getDouble("fps", 0);
-  if (o.fps < 0 || o.fps > 1000) throw UsageError("--fps must be in (0, 1000]");
+  o.fps = exportFpsOption(args, {out}, 0);
   o.take_name = args.get("name", "");
   o.gif_preview = gifPreview();
   o.rotation_order = args.get("rotation-order", "ZYX");
@@ -109,7 +111,7 @@ int runConvert(const std::vector<std::string>& argv) {
 
 }  // namespace
 
-const Command kConvertCommand{"convert", "", "any motion file (.bvh, .npy) -> .glb, .bvh or .npy",
-                              kUsage, runConvert};
+const Command kConvertCommand{
+    "convert", "", "any motion file (.bvh, .npy) -> .glb, .bvh, .npy or .gif", kUsage, runConvert};
 
 }  // namespace xmogen::cli

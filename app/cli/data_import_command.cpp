@@ -58,7 +58,8 @@ int run(const std::vector<std::string>& argv) {
   opt.source_fps = args.getDouble("fps", 0);
   opt.strict = args.has("strict");
   opt.force = args.has("force");
-  if (opt.source_fps < 0) throw UsageError("--fps must be positive");
+  if (args.has("fps") && !(opt.source_fps > 0))
+    throw UsageError("--fps must be positive, got '" + args.get("fps") + "'");
   if ((!opt.captions.empty() || !opt.mapping.empty()) && format != "bvh")
     throw UsageError("--captions and --mapping apply to --format bvh only");
   if (args.has("fps") && format != "animo4d")

@@ -28,7 +28,7 @@ std::string usage() {
              "  --prompt TEXT        what happens in the masked frames\n"
              "  --species NAME       who performs the clip (default human)\n"
              "  --seed S             random seed (default 0)\n") +
-         kGenerationOptionsHelp;
+         kModelOptionsHelp + kFpsOptionHelp;
 }
 const std::string kUsage = usage();
 

@@ -17,6 +17,7 @@
 #include "core/atomic_file.h"
 #include "core/dataset.h"
 #include "core/eval_table.h"
+#include "core/species_table.h"
 #include "models/bundle.h"
 #include "models/bundle_parts.h"
 #include "models/evaluation.h"
@@ -28,48 +29,73 @@ namespace xmogen::cli {
 
 namespace {
 
-const char kUsage[] =
-    "usage: xmogen eval --data DIR [--model BUNDLE] [--evaluator EVAL_BUNDLE]\n"
-    "                   [--table generation|compressors|ablations] [--split test|test_unseen|val]\n"
-    "                   [--repeats N] [--max-texts N] [--multimodality] [--by-species]\n"
-    "                   [--variants DIR] [--skeleton cgae|reference]\n"
-    "                   [--json OUT] [--seed S] [--batch B] [generation options]\n"
-    "\n"
-    "Generates a motion for every caption of a test split and judges it with the evaluator's\n"
-    "text-motion embeddings: R-precision top-1/2/3 (shuffled batches of 32), FID, MM-Dist,\n"
-    "Diversity (300 pairs), MME (m), foot skating (mean contact speed, share of skating contact\n"
-    "frames) and floor penetration; a Real row judges the ground truth the same way. Every\n"
-    "figure is mean ± 1.96σ/√n over the repeats, each with its own caption choice, crops and\n"
-    "generation seeds.\n"
-    "\n"
-    "  --data DIR          dataset folder (xmogen data synth / import) with the split\n"
-    "  --model BUNDLE      model bundle (default resources/models/default)\n"
-    "  --evaluator DIR     evaluator bundle, `xmogen train evaluator` (default\n"
-    "                      resources/models/evaluator)\n"
-    "  --table NAME        generation (default): Real and the model;\n"
-    "                      compressors: reconstructions through the model's AE and the VQ, FSQ,\n"
-    "                      RVQ variants (Top-1, FID, MM-Dist, MME), as the paper's Table 3,\n"
-    "                      and the model's AE decoded as generation decodes (the species'\n"
-    "                      skeleton, foot cleanup): the floor its decoder sets for generation;\n"
-    "                      ablations: the model against its variants no_words, no_cgae,\n"
-    "                      no_morph, no_mcm and the MARDM-like baseline, as Table 4\n"
-    "  --variants DIR      where variant bundles are, one folder per variant name (default\n"
-    "                      BUNDLE.variants); a missing one is listed with the command to train it\n"
-    "  --split NAME        test (default), test_unseen (species held out of training) or val\n"
-    "                      (the validation clips: choose generation options there, then\n"
-    "                      report them on test)\n"
-    "  --repeats N         repeats (default 10)\n"
-    "  --max-texts N       evaluate a fixed subset of N test clips (default: all)\n"
-    "  --multimodality     also MultiModality: 30 generations of each of 96 texts, 10 pairs\n"
-    "  --by-species        also a row per species for Real and each model (\"X-MoGen / okapi\")\n"
-    "                      with MME, skating and penetration over that species' clips only\n"
-    "                      (generation and ablations tables)\n"
-    "  --skeleton WHICH    cgae (default): generate on the CGAE's skeleton for each species, as\n"
-    "                      `xmogen generate` does; reference: on the dataset's reference bones\n"
-    "                      (a perfect prior: on held-out species, what the prior's error costs)\n"
-    "  --json OUT          also write the table as JSON (atomically)\n"
-    "  --seed S            seed of caption choice, crops and generations (default 0)\n"
-    "  --batch B           generations per batch (default 32)\n";
+std::string usage() {
+  return std::string(
+             "usage: xmogen eval --data DIR [--model BUNDLE] [--evaluator EVAL_BUNDLE]\n"
+             "                   [--table generation|compressors|ablations] [--split "
+             "test|test_unseen|val]\n"
+             "                   [--repeats N] [--max-texts N] [--multimodality] [--by-species]\n"
+             "                   [--variants DIR] [--skeleton cgae|reference]\n"
+             "                   [--json OUT] [--seed S] [--batch B] [model and sampler options]\n"
+             "\n"
+             "Generates a motion for every caption of a test split and judges it with the "
+             "evaluator's\n"
+             "text-motion embeddings: R-precision top-1/2/3 (shuffled batches of 32), FID, "
+             "MM-Dist,\n"
+             "Diversity (300 pairs), MME (m), foot skating (mean contact speed, share of skating "
+             "contact\n"
+             "frames) and floor penetration; a Real row judges the ground truth the same way. "
+             "Every\n"
+             "figure is mean ± 1.96σ/√n over the repeats, each with its own caption choice, crops "
+             "and\n"
+             "generation seeds.\n"
+             "\n"
+             "  --data DIR          dataset folder (xmogen data synth / import) with the split\n"
+             "  --evaluator DIR     evaluator bundle, `xmogen train evaluator` (default\n"
+             "                      resources/models/evaluator)\n"
+             "  --table NAME        generation (default): Real and the model;\n"
+             "                      compressors: reconstructions through the model's AE and the "
+             "VQ, FSQ,\n"
+             "                      RVQ variants (Top-1, FID, MM-Dist, MME), as the paper's Table "
+             "3,\n"
+             "                      and the model's AE decoded as generation decodes (the "
+             "species'\n"
+             "                      skeleton, foot cleanup): the floor its decoder sets for "
+             "generation;\n"
+             "                      ablations: the model against its variants no_words, no_cgae,\n"
+             "                      no_morph, no_mcm and the MARDM-like baseline, as Table 4\n"
+             "  --variants DIR      where variant bundles are, one folder per variant name "
+             "(default\n"
+             "                      BUNDLE.variants); a missing one is listed with the command to "
+             "train it\n"
+             "  --split NAME        test (default), test_unseen (species held out of training) or "
+             "val\n"
+             "                      (the validation clips: choose generation options there, then\n"
+             "                      report them on test)\n"
+             "  --repeats N         repeats (default 10)\n"
+             "  --max-texts N       evaluate a fixed subset of N test clips (default: all)\n"
+             "  --multimodality     also MultiModality: 30 generations of each of 96 texts, 10 "
+             "pairs\n"
+             "  --by-species        also a row per species for Real and each model (\"X-MoGen / "
+             "okapi\")\n"
+             "                      with MME, skating and penetration over that species' clips "
+             "only\n"
+             "                      (generation and ablations tables)\n"
+             "  --skeleton WHICH    cgae (default): generate on the CGAE's skeleton for each "
+             "species, as\n"
+             "                      `xmogen generate` does; reference: on the dataset's reference "
+             "bones\n"
+             "                      (a perfect prior: on held-out species, what the prior's error "
+             "costs)\n"
+             "  --json OUT          also write the table as JSON (atomically)\n"
+             "  --seed S            seed of caption choice, crops and generations (default 0)\n"
+             "  --batch B           generations per batch (default 32)\n"
+             "\n"
+             "The model and its sampler (the compressors table reads only --model, --threads and\n"
+             "--no-cleanup):\n") +
+         kModelOptionsHelp;
+}
+const std::string kUsage = usage();
 
 #if XMOGEN_HAVE_TORCH
 
@@ -118,11 +144,10 @@ std::shared_ptr<MotionCodec> codecOf(const std::filesystem::path& dir) {
 }
 
 int run(const std::vector<std::string>& argv) {
-  const Args args(
-      argv,
-      generationValueOptions({"data", "evaluator", "table", "split", "repeats", "max-texts",
-                              "variants", "json", "seed", "batch", "skeleton"}),
-      generationFlagOptions({"multimodality", "by-species"}));
+  const Args args(argv,
+                  modelValueOptions({"data", "evaluator", "table", "split", "repeats", "max-texts",
+                                     "variants", "json", "seed", "batch", "skeleton"}),
+                  generationFlagOptions({"multimodality", "by-species"}));
   const std::string table_name = args.get("table", "generation");
   if (table_name != "generation" && table_name != "compressors" && table_name != "ablations")
     throw UsageError("--table: expected generation, compressors or ablations, got '" + table_name +
@@ -154,9 +179,13 @@ int run(const std::vector<std::string>& argv) {
 
   const auto start = std::chrono::steady_clock::now();
   const Dataset data = Dataset::open(args.get("data"));
-  const Evaluator evaluator = Evaluator::open(args.get("evaluator", "resources/models/evaluator"));
+  // The shipped bundles by default, wherever xmogen is run from (as generate finds its model).
+  const std::string evaluator_dir =
+      args.get("evaluator", (resourceDir() / "models" / "evaluator").string());
+  const Evaluator evaluator = Evaluator::open(evaluator_dir);
   const std::filesystem::path model_dir =
-      std::filesystem::path(args.get("model", "resources/models/default")).lexically_normal();
+      std::filesystem::path(args.get("model", (resourceDir() / "models" / "default").string()))
+          .lexically_normal();
   const std::filesystem::path variants =
       args.has("variants") ? std::filesystem::path(args.get("variants"))
                            : std::filesystem::path(model_dir.string() + ".variants");
@@ -213,7 +242,7 @@ int run(const std::vector<std::string>& argv) {
   }
   std::fprintf(stderr, "\r\033[K");
   table.info["model"] = model_dir.string();
-  table.info["evaluator"] = args.get("evaluator", "resources/models/evaluator");
+  table.info["evaluator"] = evaluator_dir;
   table.info["data"] = data.dir().string();
   table.info["seed"] = std::to_string(o.items.seed);
   std::printf("%s", formatEvalTable(table).c_str());
@@ -241,6 +270,6 @@ int run(const std::vector<std::string>&) { throwNoModels(); }
 }  // namespace
 
 const Command kEvalCommand{"eval", "", "evaluate a model on a test split (the paper's tables)",
-                           kUsage, run};
+                           kUsage.c_str(), run};
 
 }  // namespace xmogen::cli

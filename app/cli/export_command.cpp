@@ -1,5 +1,5 @@
-// xmogen export IN.npy --species NAME --out OUT.glb|OUT.bvh: joint positions -> glTF or BVH
-// (core/clip_export.h; rotations solved by core/rotation_solver.h).
+// xmogen export IN.npy --species NAME --out OUT: joint positions -> glTF or BVH (or a resampled
+// .npy, a .gif preview) through core/clip_export.h; rotations solved by core/rotation_solver.h.
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -7,6 +7,7 @@
 
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
+#include "app/cli/fps_option.h"
 #include "app/cli/preview_renderer.h"
 #include "core/clip_export.h"
 #include "core/clip_io.h"
@@ -17,16 +18,18 @@ namespace xmogen::cli {
 namespace {
 
 const char kUsage[] =
-    "usage: xmogen export IN.npy --species NAME --out OUT.glb|OUT.bvh [--fps 30] [--name TAKE]\n"
-    "                     [--rotation-order ZYX] [--units m|cm]\n"
+    "usage: xmogen export IN.npy --species NAME --out OUT.glb|.bvh|.npy|.gif [--fps 30]\n"
+    "                     [--name TAKE] [--rotation-order ZYX] [--units m|cm]\n"
     "\n"
     "Solves joint rotations for a clip of joint positions (IN: float32 (T, 25, 3) or HumanML3D\n"
     "(T, 22, 3), metres, 20 fps) and writes it as glTF 2.0 binary (.glb: a skeleton of 25 named\n"
     "joint nodes, an armature skin, one animation) or BVH (.bvh), resampled to --fps.\n"
     "\n"
     "  --species NAME        species id from the species table; gives the body plan\n"
-    "  --out FILE            .glb or .bvh (.npy: a resampled copy; .gif: a stick-figure preview)\n"
-    "  --fps N               export frame rate, e.g. 20, 24, 30, 60 (default 30)\n"
+    "  --out FILE            .glb or .bvh (.npy: a resampled copy; .gif: a preview, drawn with\n"
+    "                        GL, or the stick figure where no GL context comes up)\n"
+    "  --fps N               export frame rate in (0, 1000], e.g. 20, 24, 30, 60 (default 30;\n"
+    "                        a .gif plays at most 50)\n"
     "  --name TAKE           glTF animation name (default: the output file's stem)\n"
     "  --rotation-order XYZ  BVH channel order for every joint (default ZYX)\n"
     "  --units m|cm          BVH length unit (default m)\n";
@@ -37,10 +40,10 @@ int runExport(const std::vector<std::string>& argv) {
   const std::filesystem::path in = args.positionals()[0];
   const std::filesystem::path out = args.get("out");
   if (!isExportableExtension(out))
-    throw UsageError("--out must end in .glb or .bvh, got '" + out.string() + "'");
+    throw UsageError(std::string("--out must end in ") + exportableExtensionsText() + ", got '" +
+                     out.string() + "'");
   ClipExportOptions o;
-  o.fps = args.getDouble("fps", 30);
-  if (!(o.fps > 0) || o.fps > 1000) throw UsageError("--fps must be in (0, 1000]");
+  o.fps = exportFpsOption(args, {out}, 30);
   o.take_name = args.get("name", "");
   o.gif_preview = gifPreview();
   o.rotation_order = args.get("rotation-order", "ZYX");

@@ -38,7 +38,7 @@ std::string usage() {
              "  --bones FILE         generate on these bone lengths instead (your rig's, or a\n"
              "                       T-pose from xmogen tpose --out FILE.json, edited): JSON\n"
              "                       {\"bones\": [24 lengths in metres, bone parent(j) -> j]}\n") +
-         kGenerationOptionsHelp;
+         kModelOptionsHelp + kFpsOptionHelp;
 }
 const std::string kUsage = usage();
 

@@ -1,7 +1,9 @@
 #include "app/cli/generation_args.h"
 
 #include <stdexcept>
+#include <utility>
 
+#include "app/cli/fps_option.h"
 #include "app/cli/preview_renderer.h"
 #include "core/clip_export.h"
 #include "core/species_table.h"
@@ -14,11 +16,16 @@
 
 namespace xmogen::cli {
 
-std::set<std::string> generationValueOptions(std::set<std::string> own) {
+std::set<std::string> modelValueOptions(std::set<std::string> own) {
   for (const char* o : {"model", "config", "threads", "iterations", "steps", "solver", "guidance",
-                        "temperature", "guidance-schedule", "out", "fps"})
+                        "temperature", "guidance-schedule"})
     own.insert(o);
   return own;
+}
+
+std::set<std::string> generationValueOptions(std::set<std::string> own) {
+  for (const char* o : {"out", "fps"}) own.insert(o);
+  return modelValueOptions(std::move(own));
 }
 
 std::set<std::string> generationFlagOptions(std::set<std::string> own) {
@@ -26,7 +33,7 @@ std::set<std::string> generationFlagOptions(std::set<std::string> own) {
   return own;
 }
 
-const char kGenerationOptionsHelp[] =
+const char kModelOptionsHelp[] =
     "  --model DIR          model bundle (default resources/models/default)\n"
     "  --config NAME        refuse a bundle trained with another config\n"
     "  --iterations R       masked-generation iterations (default: the bundle's config)\n"
@@ -38,8 +45,11 @@ const char kGenerationOptionsHelp[] =
     "                       guidance at every iteration, or rising with the tokens known\n"
     "                       (default: the bundle's config)\n"
     "  --no-cleanup         keep the raw generated feet (no foot-contact cleanup)\n"
-    "  --threads N          LibTorch threads (default: all cores)\n"
-    "  --fps N              export frame rate (default 30 for .glb/.bvh, 20 for .npy/.gif)\n";
+    "  --threads N          LibTorch threads (default: all cores)\n";
+
+const char kFpsOptionHelp[] =
+    "  --fps N              export frame rate, (0, 1000] (default 30 for .glb/.bvh, 20 for\n"
+    "                       .npy/.gif; a .gif plays at most 50)\n";
 
 std::vector<std::filesystem::path> outputPaths(const Args& args) {
   const std::vector<std::string> given = args.getAll("out");
@@ -55,8 +65,7 @@ std::vector<std::filesystem::path> outputPaths(const Args& args) {
         throw UsageError("--out " + out.string() + " is given twice");
     outs.push_back(out);
   }
-  const double fps = args.getDouble("fps", 30);
-  if (!(fps > 0) || fps > 1000) throw UsageError("--fps must be in (0, 1000]");
+  exportFpsOption(args, outs, 0);
   return outs;
 }
 

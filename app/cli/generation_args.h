@@ -15,11 +15,15 @@
 
 namespace xmogen::cli {
 
-// Value and flag options every generation verb accepts (add the verb's own).
+// Value options of openModel (the bundle, the sampler, threads), for the verbs that generate
+// without writing a file (eval); generationValueOptions adds --out and --fps to them. Flag
+// options every generation verb accepts (--no-cleanup). Add the verb's own.
+std::set<std::string> modelValueOptions(std::set<std::string> own);
 std::set<std::string> generationValueOptions(std::set<std::string> own);
 std::set<std::string> generationFlagOptions(std::set<std::string> own);
-// Their help text, for the verbs' usage.
-extern const char kGenerationOptionsHelp[];
+// Their help text, for the verbs' usage: openModel's options and --no-cleanup; --fps.
+extern const char kModelOptionsHelp[];
+extern const char kFpsOptionHelp[];
 
 // Every --out (repeated or comma-separated; each an extension exportClip writes, none twice) or
 // UsageError; checked before any work. outputPath: exactly one.

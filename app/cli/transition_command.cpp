@@ -28,7 +28,7 @@ std::string usage() {
              "  --species-b NAME     who performs B (default: A's)\n"
              "  --prompt TEXT        what happens in the bridge (default: unconditional)\n"
              "  --seed S             random seed (default 0)\n") +
-         kGenerationOptionsHelp;
+         kModelOptionsHelp + kFpsOptionHelp;
 }
 const std::string kUsage = usage();
 

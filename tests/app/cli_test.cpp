@@ -40,6 +40,15 @@ TEST_CASE("cli: usage errors exit 2 and say what is wrong", "[cli]") {
     CHECK(not_finite.output.find("--fps expects a finite number, got '" + std::string(value) +
                                  "'") != std::string::npos);
   }
+  // A source rate of 0 once passed as "the default" although the message says positive.
+  for (const char* value : {"0", "-5"}) {
+    INFO(value);
+    const auto r = runCommand(xmogenExe() + " data import /tmp/x --format animo4d --fps " + value +
+                              " --out /tmp/xmogen_cli_y");
+    CHECK(r.exit_code == 2);
+    CHECK(r.output.find("--fps must be positive, got '" + std::string(value) + "'") !=
+          std::string::npos);
+  }
   const auto missing = runCommand(xmogenExe() + " data synth --clips 3");
   CHECK(missing.exit_code == 2);
   CHECK(missing.output.find("missing required option --out") != std::string::npos);

@@ -307,7 +307,37 @@ TEST_CASE("eval cli: bad options are refused before any work, nothing written", 
   CHECK(no_evaluator.output.find("missing") != std::string::npos);
   const auto repeats = runCommand(e.base("--repeats 0"));
   CHECK(repeats.exit_code != 0);
+  // eval writes no motion: --out and --fps are not its options (they were once silently ignored).
+  for (const char* option : {"--out x.glb", "--fps 7"}) {
+    const auto r = runCommand(e.base(std::string(option) + " --json " + json.string()));
+    INFO(option << ": " << r.output);
+    CHECK(r.exit_code == 2);
+  }
   CHECK_FALSE(fs::exists(json));
+}
+
+TEST_CASE("eval cli: the default bundles are the resource folder's, wherever eval runs from",
+          "[cli][eval]") {
+  const TinyEval& e = tinyEval();
+  // A resource folder whose shipped bundles are the tiny ones; run from elsewhere, no --model or
+  // --evaluator: both are found through XMOGEN_RESOURCE_DIR, as generate finds its model.
+  const fs::path resources = e.root / "resources", elsewhere = e.root / "elsewhere";
+  fs::create_directories(resources / "models");
+  fs::create_directories(elsewhere);
+  fs::create_symlink(xmogen::resourceDir() / "species.json", resources / "species.json");
+  fs::create_directory_symlink(e.bundle, resources / "models" / "default");
+  fs::create_directory_symlink(e.evaluator, resources / "models" / "evaluator");
+  const fs::path json = e.root / "defaults.json";
+  const auto r =
+      runCommand("cd " + elsewhere.string() + " && XMOGEN_RESOURCE_DIR=" + resources.string() +
+                 " " + xmogenExe() + " eval --data " + e.zoo.string() +
+                 " --threads 1 --repeats 1 --max-texts 4 --json " + json.string());
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const nlohmann::json table = readJson(json);
+  CHECK(table["info"]["model"].get<std::string>() == (resources / "models" / "default").string());
+  CHECK(table["info"]["evaluator"].get<std::string>() ==
+        (resources / "models" / "evaluator").string());
 }
 
 #endif

@@ -162,6 +162,16 @@ TEST_CASE("generate cli: bad prompts, species, frames and bundles exit 1 and wri
   // Usage errors exit 2.
   CHECK(run("'walks'", "--species human --steps 0" + b.model()).exit_code == 2);
   CHECK(runCommand(xmogenExe() + " generate 'walks' --out x.txt").exit_code == 2);
+  // A GIF plays at most 50 fps: refused before generating, so the .npy beside it is not written
+  // either (it once was, and the run then failed on the .gif).
+  const fs::path gif = dir / "x.gif";
+  const auto fast_gif =
+      run("'walks'", "--species human --fps 60 --out " + gif.string() + b.model());
+  CHECK(fast_gif.exit_code == 2);
+  CHECK(fast_gif.output.find("at most 50 fps") != std::string::npos);
+  CHECK_FALSE(fs::exists(out));
+  CHECK_FALSE(fs::exists(gif));
+  CHECK(run("'walks'", "--species human --fps 0" + b.model()).exit_code == 2);
   CHECK(runCommand(xmogenExe() + " edit in.npy --mask 3-9 --prompt hi --out x.npy").exit_code == 2);
   fs::remove_all(dir);
 }

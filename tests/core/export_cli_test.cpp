@@ -58,7 +58,13 @@ TEST_CASE("export cli writes glb and bvh from a joints npy", "[export][cli]") {
   CHECK_THAT(r.output, Catch::Contains("tigr"));
   r = test::runCommand(exe + " --species tiger --out " + (dir / "x.fbx").string());
   CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Catch::Contains(".npy, .glb, .bvh or .gif"));
   CHECK(!fs::exists(dir / "x.glb"));
+  // A GIF plays at most 50 fps; the rate is checked before the clip is read.
+  r = test::runCommand(exe + " --species tiger --fps 60 --out " + (dir / "x.gif").string());
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Catch::Contains("at most 50 fps"));
+  CHECK(!fs::exists(dir / "x.gif"));
 }
 
 TEST_CASE("export cli convert goes from bvh to glb, bvh and npy and back", "[export][cli]") {
@@ -89,6 +95,12 @@ TEST_CASE("export cli convert goes from bvh to glb, bvh and npy and back", "[exp
   CHECK(r.exit_code == 1);
   r = test::runCommand(exe + (dir / "man.npy").string() + " " + (dir / "x.glb").string());
   CHECK(r.exit_code == 2);
+  // --fps 0 is not a rate (leaving --fps out gives each format's default).
+  r = test::runCommand(exe + (dir / "man.npy").string() + " " + (dir / "x.npy").string() +
+                       " --fps 0");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Catch::Contains("--fps must be in (0, 1000]"));
+  CHECK(!fs::exists(dir / "x.npy"));
   r = test::runCommand(exe + (dir / "missing.bvh").string() + " " + (dir / "x.glb").string());
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.output, Catch::Contains("missing.bvh"));
