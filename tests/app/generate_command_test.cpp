@@ -172,6 +172,9 @@ TEST_CASE("generate cli: bad prompts, species, frames and bundles exit 1 and wri
   CHECK_FALSE(fs::exists(out));
   CHECK_FALSE(fs::exists(gif));
   CHECK(run("'walks'", "--species human --fps 0" + b.model()).exit_code == 2);
+  const auto cold = run("'walks'", "--species human --individual -1" + b.model());
+  CHECK(cold.exit_code == 2);
+  CHECK(cold.output.find("--individual expects a temperature >= 0, got '-1'") != std::string::npos);
   CHECK(runCommand(xmogenExe() + " edit in.npy --mask 3-9 --prompt hi --out x.npy").exit_code == 2);
   fs::remove_all(dir);
 }
