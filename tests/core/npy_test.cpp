@@ -11,8 +11,10 @@ using namespace xmogen;
 
 namespace {
 
+// Per process: CTest runs the cases in parallel, and two of them write bad.npy.
 std::filesystem::path tmp(const std::string& name) {
-  return std::filesystem::temp_directory_path() / ("xmogen_npy_test_" + name);
+  return std::filesystem::temp_directory_path() /
+         ("xmogen_npy_test_" + std::to_string(long(::getpid())) + "_" + name);
 }
 
 std::string readError(const std::string& bytes) {
