@@ -38,17 +38,11 @@ std::string trim(const std::string& s) {
 double parseSeconds(const std::string& field, const std::string& where, const char* name,
                     const char* format) {
   const std::string f = trim(field);
-  size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(f, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (f.empty() || used != f.size() || !std::isfinite(v) || v < 0)
+  const std::optional<double> v = parseFiniteNumber(f);
+  if (!v || *v < 0)
     throw std::runtime_error(where + ": field '" + name + "' is '" + f +
                              "', expected a number of seconds >= 0 (" + format + ")");
-  return v;
+  return *v;
 }
 
 // caption + times from fields[first..]: caption may itself contain '#', so the caption is

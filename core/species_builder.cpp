@@ -4,10 +4,12 @@
 #include <cctype>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
 #include "core/csv_reader.h"
+#include "core/number_text.h"
 #include "core/species_table.h"
 
 namespace xmogen {
@@ -122,12 +124,11 @@ class RowReader {
   }
   double metres(const std::string& column) const {
     const std::string& s = text(column);
-    char* end = nullptr;
-    const double v = std::strtod(s.c_str(), &end);
-    if (*end != '\0' || !std::isfinite(v) || v < 0)
+    const std::optional<double> v = parseFiniteNumber(s);
+    if (!v || *v < 0)
       throw std::runtime_error(where_ + ": column '" + column + "' is '" + s +
                                "', expected a non-negative number");
-    return v;
+    return *v;
   }
   bool present(const std::string& column) const {
     auto it = row_.find(column);

@@ -1,7 +1,10 @@
 #include "models/distributed.h"
 
 #include <cstdlib>
+#include <optional>
 #include <stdexcept>
+
+#include "core/number_text.h"
 
 #ifdef XMOGEN_HAVE_C10D
 #include <torch/csrc/distributed/c10d/ProcessGroupGloo.hpp>
@@ -15,13 +18,12 @@ namespace {
 int envInt(const char* name, int lo, int hi) {
   const char* v = std::getenv(name);
   if (!v || !*v) throw std::runtime_error(std::string("distributed: ") + name + " is not set");
-  char* end = nullptr;
-  const long x = std::strtol(v, &end, 10);
-  if (*end != '\0' || x < lo || x > hi)
+  const std::optional<long long> x = parseWholeNumber(v);
+  if (!x || *x < lo || *x > hi)
     throw std::runtime_error(std::string("distributed: ") + name + "=" + v +
                              ": expected an integer in [" + std::to_string(lo) + ", " +
                              std::to_string(hi) + "]");
-  return int(x);
+  return static_cast<int>(*x);
 }
 
 // Flattens into one buffer so the ranks exchange one message per step, not one per tensor.

@@ -2,14 +2,15 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "app/studio/studio_messages.h"
+#include "core/number_text.h"
 #include "ui/key_codes.h"
 
 namespace xmogen::studio {
@@ -98,17 +99,16 @@ bool tokenize(const std::string& s, std::vector<std::string>* out) {
 }
 
 bool toLong(const std::string& s, long* v) {
-  char* end = nullptr;
-  errno = 0;
-  *v = std::strtol(s.c_str(), &end, 10);
-  return !s.empty() && *end == '\0' && errno == 0;
+  const std::optional<long long> n = parseWholeNumber(s);
+  if (n) *v = static_cast<long>(*n);
+  return n.has_value();
 }
 
+// Finite only: "inf" once passed the load check and reached the sampler as the guidance.
 bool parseDouble(const std::string& s, double* v) {
-  char* end = nullptr;
-  errno = 0;
-  *v = std::strtod(s.c_str(), &end);
-  return !s.empty() && *end == '\0' && errno == 0 && *v == *v;
+  const std::optional<double> n = parseFiniteNumber(s);
+  if (n) *v = *n;
+  return n.has_value();
 }
 
 std::string upper(std::string s) {
@@ -407,7 +407,7 @@ StudioScript StudioScript::parse(const std::string& text, const std::string& sou
     if (c.name == "quality" && c.args[0] != "draft" && c.args[0] != "final")
       fail("quality: expected draft or final, got '" + c.args[0] + "'");
     if (c.name == "guidance" && !parseDouble(c.args[0], &d))
-      fail("guidance: expected a number, got '" + c.args[0] + "'");
+      fail("guidance: expected a finite number, got '" + c.args[0] + "'");
     if (c.name == "export" && c.args.size() > 1 &&
         !(parseDouble(c.args[1], &d) && d > 0 && d <= 1000))
       fail("export: FPS must be a number in (0, 1000], got '" + c.args[1] + "'");

@@ -120,6 +120,7 @@ TEST_CASE("studio script: parsing keeps lines, strips comments, checks every com
   CHECK(errorOf("frames ten\n") == "t.script:1: frames: expected an integer, got 'ten'");
   CHECK(errorOf("quality best\n") == "t.script:1: quality: expected draft or final, got 'best'");
   CHECK(errorOf("export a.glb 0\n").find("t.script:1: export: FPS must be") == 0);
+  CHECK(errorOf("guidance inf\n") == "t.script:1: guidance: expected a finite number, got 'inf'");
   CHECK(errorOf("transition 1 two 10\n") ==
         "t.script:1: transition: expected an integer, got 'two'");
   CHECK(errorOf("key HYPER+Q\n").find("t.script:1: key: unknown key 'HYPER+Q'") == 0);
