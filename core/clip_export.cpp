@@ -49,6 +49,7 @@ void exportClip(const std::filesystem::path& path, BodyPlan plan, const MotionCl
   if (e == ".glb") {
     GltfExportOptions o;
     o.fps = fps;
+    o.bone_mesh = options.gltf_bone_mesh;
     const std::string name = options.take_name.empty() ? path.stem().string() : options.take_name;
     exportGltf(path, plan, {{name, clip, clip_fps}}, o);
   } else if (e == ".bvh") {

@@ -18,7 +18,8 @@ struct ClipExportOptions {
   // Export frame rate (.glb, .bvh, and .npy/.gif when it differs from the clip's). 0 = 30 for
   // .glb and .bvh, the clip's own rate for .npy (datasets are 20 fps) and .gif (at most 50).
   double fps = 0;
-  std::string take_name;  // glTF animation name; empty = the output file's stem
+  std::string take_name;       // glTF animation name; empty = the output file's stem
+  bool gltf_bone_mesh = true;  // .glb: the skinned bone mesh beside the armature (gltf_export.h)
   std::string rotation_order = "ZYX";
   BvhLengthUnit bvh_unit = BvhLengthUnit::kMetres;
   // Draws a .gif preview of a clip at `fps` (the GL renderer, render/clip_preview.h, which

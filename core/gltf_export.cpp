@@ -3,54 +3,74 @@
 #include <tiny_gltf.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 
 #include "core/atomic_file.h"
+#include "core/bone_mesh.h"
 
 namespace xmogen {
 
 namespace {
 
-// Appends float data to the single buffer as its own bufferView + accessor; returns the accessor.
+// Appends data to the single buffer, each array as its own bufferView + accessor.
 class BufferBuilder {
  public:
   explicit BufferBuilder(tinygltf::Model* model) : model_(model) { model_->buffers.emplace_back(); }
 
-  int addFloats(const std::vector<float>& values, int type, int components, bool with_min_max) {
+  // `target` = TINYGLTF_TARGET_ARRAY_BUFFER for vertex attributes, 0 for animation and skin data.
+  int addFloats(const std::vector<float>& values, int type, int components, bool with_min_max,
+                int target = 0) {
+    const int accessor =
+        addAccessor(values.data(), values.size() * sizeof(float), TINYGLTF_COMPONENT_TYPE_FLOAT,
+                    type, values.size() / components, target);
+    if (with_min_max) {
+      tinygltf::Accessor& a = model_->accessors[accessor];
+      a.minValues.assign(components, std::numeric_limits<double>::infinity());
+      a.maxValues.assign(components, -std::numeric_limits<double>::infinity());
+      for (size_t i = 0; i < values.size(); ++i) {
+        const int c = static_cast<int>(i % components);
+        a.minValues[c] = std::min<double>(a.minValues[c], values[i]);
+        a.maxValues[c] = std::max<double>(a.maxValues[c], values[i]);
+      }
+    }
+    return accessor;
+  }
+
+  // Unsigned bytes in groups of four (JOINTS_0 as VEC4): offsets stay 4-byte aligned.
+  int addByteQuads(const std::vector<uint8_t>& values, int target) {
+    return addAccessor(values.data(), values.size(), TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                       TINYGLTF_TYPE_VEC4, values.size() / 4, target);
+  }
+
+ private:
+  int addAccessor(const void* bytes, size_t size, int component_type, int type, size_t count,
+                  int target) {
     std::vector<unsigned char>& data = model_->buffers[0].data;
-    const size_t offset = data.size();  // floats only: offsets stay 4-byte aligned
-    data.resize(offset + values.size() * sizeof(float));
-    std::memcpy(data.data() + offset, values.data(), values.size() * sizeof(float));
+    const size_t offset = data.size();  // every array is a multiple of 4 bytes long
+    data.resize(offset + size);
+    std::memcpy(data.data() + offset, bytes, size);
 
     tinygltf::BufferView view;
     view.buffer = 0;
     view.byteOffset = offset;
-    view.byteLength = values.size() * sizeof(float);
+    view.byteLength = size;
+    view.target = target;
     model_->bufferViews.push_back(view);
 
     tinygltf::Accessor accessor;
     accessor.bufferView = static_cast<int>(model_->bufferViews.size()) - 1;
     accessor.byteOffset = 0;
-    accessor.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+    accessor.componentType = component_type;
     accessor.type = type;
-    accessor.count = values.size() / components;
-    if (with_min_max) {
-      accessor.minValues.assign(components, std::numeric_limits<double>::infinity());
-      accessor.maxValues.assign(components, -std::numeric_limits<double>::infinity());
-      for (size_t i = 0; i < values.size(); ++i) {
-        const int c = static_cast<int>(i % components);
-        accessor.minValues[c] = std::min<double>(accessor.minValues[c], values[i]);
-        accessor.maxValues[c] = std::max<double>(accessor.maxValues[c], values[i]);
-      }
-    }
+    accessor.count = count;
     model_->accessors.push_back(accessor);
     return static_cast<int>(model_->accessors.size()) - 1;
   }
 
- private:
   tinygltf::Model* model_;
 };
 
@@ -87,6 +107,64 @@ void addSkin(const RestSkeleton& rest, BufferBuilder* buffers, tinygltf::Model* 
   skin.skeleton = kPelvis;
   for (int j = 0; j < kNumJoints; ++j) skin.joints.push_back(j);
   model->skins.push_back(skin);
+}
+
+// glTF base colours are linear; the palette is sRGB.
+double linearOfSrgb(uint8_t c) {
+  const double v = c / 255.0;
+  return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+}
+
+// The bone mesh (core/bone_mesh.h) as one mesh of a primitive per body part, each with its
+// part's material, on a node of its own at the scene root with the skin: a skinned mesh's own
+// transform is ignored by glTF, so it gets none and no parent.
+void addBoneMesh(const RestSkeleton& rest, BufferBuilder* buffers, tinygltf::Model* model) {
+  const BoneMesh bones = boneMesh(rest);
+  tinygltf::Mesh mesh;
+  mesh.name = "xmogen_bones";
+  for (int part = 0; part < kNumBodyParts; ++part) {
+    const BoneMeshPart& p = bones.parts[part];
+    if (p.positions.empty()) continue;
+    std::vector<float> positions, normals, weights;
+    std::vector<uint8_t> joints;
+    for (size_t v = 0; v < p.positions.size(); ++v) {
+      for (double x : {p.positions[v].x, p.positions[v].y, p.positions[v].z})
+        positions.push_back(static_cast<float>(x));
+      for (double x : {p.normals[v].x, p.normals[v].y, p.normals[v].z})
+        normals.push_back(static_cast<float>(x));
+      joints.insert(joints.end(), {static_cast<uint8_t>(p.joints[v]), 0, 0, 0});
+      weights.insert(weights.end(), {1, 0, 0, 0});
+    }
+    tinygltf::Material material;
+    material.name = bodyPartName(static_cast<BodyPart>(part));
+    const Rgb c = bodyPartRgb(static_cast<BodyPart>(part));
+    material.pbrMetallicRoughness.baseColorFactor = {linearOfSrgb(c.r), linearOfSrgb(c.g),
+                                                     linearOfSrgb(c.b), 1.0};
+    material.pbrMetallicRoughness.metallicFactor = 0.0;
+    material.pbrMetallicRoughness.roughnessFactor = 0.7;
+    model->materials.push_back(material);
+
+    tinygltf::Primitive primitive;
+    primitive.mode = TINYGLTF_MODE_TRIANGLES;
+    primitive.material = static_cast<int>(model->materials.size()) - 1;
+    const int array = TINYGLTF_TARGET_ARRAY_BUFFER;
+    primitive.attributes["POSITION"] =
+        buffers->addFloats(positions, TINYGLTF_TYPE_VEC3, 3, true, array);
+    primitive.attributes["NORMAL"] =
+        buffers->addFloats(normals, TINYGLTF_TYPE_VEC3, 3, false, array);
+    primitive.attributes["JOINTS_0"] = buffers->addByteQuads(joints, array);
+    primitive.attributes["WEIGHTS_0"] =
+        buffers->addFloats(weights, TINYGLTF_TYPE_VEC4, 4, false, array);
+    mesh.primitives.push_back(primitive);
+  }
+  if (mesh.primitives.empty()) return;  // a skeleton with no bone long enough to draw
+  model->meshes.push_back(mesh);
+  tinygltf::Node node;
+  node.name = "xmogen_bones";
+  node.mesh = static_cast<int>(model->meshes.size()) - 1;
+  node.skin = 0;
+  model->nodes.push_back(node);
+  model->scenes[0].nodes.push_back(static_cast<int>(model->nodes.size()) - 1);
 }
 
 void addAnimation(const std::string& name, const JointRotations& r, double fps,
@@ -147,6 +225,7 @@ std::string gltfBinary(BodyPlan plan, const std::vector<GltfTake>& takes,
   BufferBuilder buffers(&model);
   addSkeletonNodes(rest, &model);
   addSkin(rest, &buffers, &model);
+  if (options.bone_mesh) addBoneMesh(rest, &buffers, &model);
   for (size_t i = 0; i < takes.size(); ++i) {
     const GltfTake& take = takes[i];
     const JointRotations solved = solveRotations(take.clip, rest);

@@ -8,8 +8,11 @@
 //    identity rest rotations every joint's rest frame is the world frame (y-up, facing +Z), so a
 //    rotation key is directly the joint's rotation relative to its parent away from the rest pose;
 //  - a skin listing the 25 joints with inverseBindMatrices of the rest pose (translation by minus
-//    the rest position), referenced by no mesh node: what Blender and three.js import as an
-//    armature (the validator reports the unused skin as UNUSED_OBJECT info);
+//    the rest position): what Blender and three.js import as an armature;
+//  - unless options.bone_mesh is off, a mesh of the bones (core/bone_mesh.h) skinned to it, one
+//    primitive and material per body part (trunk, left, right, tail, in the previews' colours),
+//    on a node "xmogen_bones" at the scene root, so that viewers that draw only meshes show the
+//    motion. Without it the skin is used by no mesh (the validator's UNUSED_OBJECT info);
 //  - one named animation per take: LINEAR samplers, times in seconds from 0 at the export fps
 //    (accessor min/max set), a rotation channel per joint (unit quaternions, sign-continuous over
 //    time) and a translation channel on the pelvis (root path, metres).
@@ -35,7 +38,8 @@ struct GltfTake {
 };
 
 struct GltfExportOptions {
-  double fps = 30;  // export frame rate (20, 24, 30, 60, or any > 0)
+  double fps = 30;        // export frame rate (20, 24, 30, 60, or any > 0)
+  bool bone_mesh = true;  // the skinned bone mesh beside the armature
 };
 
 // The .glb bytes. Throws std::invalid_argument for no takes, an empty take or fps <= 0, and

@@ -3,6 +3,7 @@
 // unnecessary (the GIF format stores palette indices anyway).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 

@@ -25,7 +25,6 @@ constexpr int kShades = 4;  // coverage levels 1/4 .. 4/4 of every material but 
 
 constexpr double kAzimuthRad = 35.0 * kPi / 180.0;
 constexpr double kElevationRad = 25.0 * kPi / 180.0;
-constexpr double kMinBoneM = 1e-4;  // shorter bones (tails of tailless species) are not drawn
 
 uint8_t paletteIndex(int material, int level) {
   return material == kBackground ? 0
@@ -43,13 +42,10 @@ Rgb materialColour(int m) {
     case kContact:
       return {40, 160, 90};
     case kBoneFirst + int(BodyPart::kTrunk):
-      return {72, 82, 100};
     case kBoneFirst + int(BodyPart::kLeft):
-      return {40, 112, 220};
     case kBoneFirst + int(BodyPart::kRight):
-      return {222, 84, 48};
     case kBoneFirst + int(BodyPart::kTail):
-      return {150, 92, 200};
+      return bodyPartRgb(static_cast<BodyPart>(m - kBoneFirst));
     default: {  // joints: their bone colour, darker
       const Rgb c = materialColour(m - 4);
       return {uint8_t(c.r * 6 / 10), uint8_t(c.g * 6 / 10), uint8_t(c.b * 6 / 10)};
@@ -310,7 +306,8 @@ void StickFigureRenderer::draw(std::vector<uint8_t>& samples, int t) const {
   }
   for (int j = 0; j < kNumJoints; ++j) {
     const int parent = parentOf(j);
-    if (parent < 0 || (clip_.joint(t, j) - clip_.joint(t, parent)).norm() < kMinBoneM) continue;
+    if (parent < 0 || (clip_.joint(t, j) - clip_.joint(t, parent)).norm() < kMinDrawnBoneM)
+      continue;
     const double depth = (screen[j].depth + screen[parent].depth) / 2;
     joint_depth[j] = std::min(joint_depth[j], depth);
     joint_depth[parent] = std::min(joint_depth[parent], depth);
@@ -320,7 +317,8 @@ void StickFigureRenderer::draw(std::vector<uint8_t>& samples, int t) const {
   for (int j = 0; j < kNumJoints; ++j) {
     // Joints of zero-length bones (a tailless species' tail on the pelvis) are not drawn.
     const int parent = parentOf(j);
-    if (parent >= 0 && (clip_.joint(t, j) - clip_.joint(t, parent)).norm() < kMinBoneM) continue;
+    if (parent >= 0 && (clip_.joint(t, j) - clip_.joint(t, parent)).norm() < kMinDrawnBoneM)
+      continue;
     prims.push_back({joint_depth[j] - 1e-6, 2 * j + 1, screen[j], screen[j], joint_radius_px_,
                      static_cast<uint8_t>(kJointFirst + int(bodyPartOf(j)))});
   }

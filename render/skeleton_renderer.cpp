@@ -348,7 +348,7 @@ void SkeletonRenderer::draw(const SceneFrame& scene, const OrbitCamera& camera, 
   gl_.Disable(GL_BLEND);
   gl_.DepthMask(GL_TRUE);
   ClipTest visible;
-  visible.everything = !cull_to_clip || x0 <= x && y0 <= y && x1 >= x + width && y1 >= y + height;
+  visible.everything = !cull_to_clip || (x0 <= x && y0 <= y && x1 >= x + width && y1 >= y + height);
   visible.view_projection = view_projection;
   visible.viewport = glm::vec4(x, y, width, height);
   visible.clip = glm::vec4(x0, y0, x1, y1);

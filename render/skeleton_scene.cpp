@@ -11,8 +11,6 @@ namespace xmogen::render {
 
 namespace {
 
-constexpr float kMinBoneM = 1e-4f;  // shorter bones (tails of tailless species) are not drawn
-
 glm::vec3 toGlm(const Vec3& v) {
   return {static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)};
 }
@@ -22,17 +20,8 @@ glm::vec4 rgb(int r, int g, int b, float a = 1) { return {r / 255.0f, g / 255.0f
 }  // namespace
 
 glm::vec4 bodyPartColour(BodyPart part) {
-  switch (part) {
-    case BodyPart::kTrunk:
-      return rgb(72, 82, 100);
-    case BodyPart::kLeft:
-      return rgb(40, 112, 220);
-    case BodyPart::kRight:
-      return rgb(222, 84, 48);
-    case BodyPart::kTail:
-      return rgb(150, 92, 200);
-  }
-  return rgb(0, 0, 0);
+  const Rgb c = bodyPartRgb(part);
+  return rgb(c.r, c.g, c.b);
 }
 
 ClipScene::ClipScene(const MotionClip& clip, BodyPlan plan, double fps)
@@ -74,7 +63,7 @@ ClipScene::ClipScene(const MotionClip& clip, BodyPlan plan, double fps)
     for (int t = 0; t < clip.frames; ++t)
       longest =
           std::max(longest, glm::length(toGlm(clip.joint(t, j) - clip.joint(t, parentOf(j)))));
-    drawn_bone_[j] = longest > kMinBoneM;
+    drawn_bone_[j] = longest > kMinDrawnBoneM;
   }
 
   const float extent = std::max(hi.x - lo.x, hi.z - lo.z);

@@ -57,13 +57,14 @@ else
   $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-# npm gltf-validator (pinned in tests/tools/package-lock.json) into tests/tools/node_modules,
-# where tests/tools/validate_gltf.mjs finds it. Skipped when already installed; the glTF tests
-# skip with a warning when it is absent, so a machine without network still runs every other test.
+# npm gltf-validator and three (pinned in tests/tools/package-lock.json) into
+# tests/tools/node_modules, where tests/tools/validate_gltf.mjs and threejs_pose.mjs find them.
+# Skipped when both are installed; the glTF tests skip with a warning when they are absent, so a
+# machine without network still runs every other test.
 tools_dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/tests/tools"
-if [ -d "$tools_dir/node_modules/gltf-validator" ]; then
-  echo "install-deps: gltf-validator present"
+if [ -d "$tools_dir/node_modules/gltf-validator" ] && [ -d "$tools_dir/node_modules/three" ]; then
+  echo "install-deps: gltf-validator and three present"
 elif command -v npm >/dev/null 2>&1; then
-  echo "install-deps: npm ci gltf-validator into $tools_dir/node_modules"
-  npm ci --prefix "$tools_dir" --no-audit --no-fund || echo "install-deps: warning: npm ci failed; glTF validation tests will be skipped"
+  echo "install-deps: npm ci gltf-validator and three into $tools_dir/node_modules"
+  npm ci --prefix "$tools_dir" --no-audit --no-fund || echo "install-deps: warning: npm ci failed; the glTF validation and three.js tests will be skipped"
 fi

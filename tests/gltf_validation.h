@@ -12,8 +12,8 @@
 
 namespace xmogen::test {
 
-// Validates `file`: CHECKs no errors and no warnings (one info is expected: the skin that no mesh
-// uses) and returns true; returns false (and WARNs) when node or the validator is absent.
+// Validates `file`: CHECKs no errors and no warnings (an armature-only file has one info: the skin
+// that no mesh uses) and returns true; returns false (and WARNs) when node or the validator is absent.
 inline bool validateWithKhronos(const std::filesystem::path& file) {
   const std::filesystem::path script =
       std::filesystem::path(XMOGEN_TEST_TOOLS_DIR) / "validate_gltf.mjs";

@@ -24,7 +24,7 @@ namespace {
 
 const char kUsage[] =
     "usage: xmogen convert IN OUT [--fps N] [--species NAME] [--name TAKE]\n"
-    "                      [--rotation-order ZYX] [--units m|cm]\n"
+    "                      [--rotation-order ZYX] [--units m|cm] [--no-mesh]\n"
     "\n"
     "Converts motion between file types. IN: .bvh (any rig with a known joint-name table,\n"
     "including files written by xmogen) or .npy joint positions (T, 25|22, 3) at 20 fps.\n"
@@ -37,7 +37,8 @@ const char kUsage[] =
     "                        .npy/.gif; a .gif plays at most 50)\n"
     "  --name TAKE           glTF animation name (default: OUT's stem)\n"
     "  --rotation-order XYZ  BVH channel order (default ZYX)\n"
-    "  --units m|cm          BVH output length unit (default m)\n";
+    "  --units m|cm          BVH output length unit (default m)\n"
+    "  --no-mesh             .glb: the armature only, without the bone mesh\n";
 
 std::string lowerExtension(const std::filesystem::path& p) {
   std::string e = p.extension().string();
@@ -57,7 +58,7 @@ bool usesOurJointNames(const BvhFile& bvh, BodyPlan* plan) {
 }
 
 int runConvert(const std::vector<std::string>& argv) {
-  const Args args(argv, {"species", "fps", "name", "rotation-order", "units"}, {});
+  const Args args(argv, {"species", "fps", "name", "rotation-order", "units"}, {"no-mesh"});
   if (args.positionals().size() != 2) throw UsageError("expected IN and OUT files");
   const std::filesystem::path in = args.positionals()[0], out = args.positionals()[1];
   if (!isExportableExtension(out))
@@ -66,6 +67,7 @@ int runConvert(const std::vector<std::string>& argv) {
   ClipExportOptions o;
   o.fps = exportFpsOption(args, {out}, 0);
   o.take_name = args.get("name", "");
+  o.gltf_bone_mesh = !args.has("no-mesh");
   o.gif_preview = gifPreview();
   o.rotation_order = args.get("rotation-order", "ZYX");
   if (args.has("units") && !parseBvhLengthUnit(args.get("units"), &o.bvh_unit))

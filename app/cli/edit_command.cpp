@@ -28,7 +28,7 @@ std::string usage() {
              "  --prompt TEXT        what happens in the masked frames\n"
              "  --species NAME       who performs the clip (default human)\n"
              "  --seed S             random seed (default 0)\n") +
-         kModelOptionsHelp + kFpsOptionHelp;
+         kModelOptionsHelp + kExportOptionsHelp;
 }
 const std::string kUsage = usage();
 
@@ -48,7 +48,7 @@ FrameRange parseMask(const std::string& text) {
 
 int run(const std::vector<std::string>& argv) {
   const Args args(argv, generationValueOptions({"mask", "prompt", "species", "seed"}),
-                  generationFlagOptions({}));
+                  generationFlagOptions({"no-mesh"}));
   if (args.positionals().size() != 1) throw UsageError("expected one input clip IN.npy");
   const std::filesystem::path out = outputPath(args);
   [[maybe_unused]] const FrameRange mask = parseMask(args.get("mask"));

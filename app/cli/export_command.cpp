@@ -19,11 +19,12 @@ namespace {
 
 const char kUsage[] =
     "usage: xmogen export IN.npy --species NAME --out OUT.glb|.bvh|.npy|.gif [--fps 30]\n"
-    "                     [--name TAKE] [--rotation-order ZYX] [--units m|cm]\n"
+    "                     [--name TAKE] [--rotation-order ZYX] [--units m|cm] [--no-mesh]\n"
     "\n"
     "Solves joint rotations for a clip of joint positions (IN: float32 (T, 25, 3) or HumanML3D\n"
     "(T, 22, 3), metres, 20 fps) and writes it as glTF 2.0 binary (.glb: a skeleton of 25 named\n"
-    "joint nodes, an armature skin, one animation) or BVH (.bvh), resampled to --fps.\n"
+    "joint nodes, an armature skin, a mesh of the bones skinned to it, one animation) or BVH\n"
+    "(.bvh), resampled to --fps.\n"
     "\n"
     "  --species NAME        species id from the species table; gives the body plan\n"
     "  --out FILE            .glb or .bvh (.npy: a resampled copy; .gif: a preview, drawn with\n"
@@ -32,10 +33,11 @@ const char kUsage[] =
     "                        a .gif plays at most 50)\n"
     "  --name TAKE           glTF animation name (default: the output file's stem)\n"
     "  --rotation-order XYZ  BVH channel order for every joint (default ZYX)\n"
-    "  --units m|cm          BVH length unit (default m)\n";
+    "  --units m|cm          BVH length unit (default m)\n"
+    "  --no-mesh             .glb: the armature only, without the bone mesh\n";
 
 int runExport(const std::vector<std::string>& argv) {
-  const Args args(argv, {"species", "out", "fps", "name", "rotation-order", "units"}, {});
+  const Args args(argv, {"species", "out", "fps", "name", "rotation-order", "units"}, {"no-mesh"});
   if (args.positionals().size() != 1) throw UsageError("expected one input file IN.npy");
   const std::filesystem::path in = args.positionals()[0];
   const std::filesystem::path out = args.get("out");
@@ -45,6 +47,7 @@ int runExport(const std::vector<std::string>& argv) {
   ClipExportOptions o;
   o.fps = exportFpsOption(args, {out}, 30);
   o.take_name = args.get("name", "");
+  o.gltf_bone_mesh = !args.has("no-mesh");
   o.gif_preview = gifPreview();
   o.rotation_order = args.get("rotation-order", "ZYX");
   if (args.has("units") && !parseBvhLengthUnit(args.get("units"), &o.bvh_unit))

@@ -38,7 +38,7 @@ std::string usage() {
              "  --bones FILE         generate on these bone lengths instead (your rig's, or a\n"
              "                       T-pose from xmogen tpose --out FILE.json, edited): JSON\n"
              "                       {\"bones\": [24 lengths in metres, bone parent(j) -> j]}\n") +
-         kModelOptionsHelp + kFpsOptionHelp;
+         kModelOptionsHelp + kExportOptionsHelp;
 }
 const std::string kUsage = usage();
 
@@ -53,7 +53,7 @@ int run(const std::vector<std::string>& argv) {
   const Args args(
       argv,
       generationValueOptions({"species", "frames", "seed", "variants", "individual", "bones"}),
-      generationFlagOptions({}));
+      generationFlagOptions({"no-mesh"}));
   if (args.positionals().size() != 1)
     throw UsageError("expected one prompt (quote it: xmogen generate \"a dog trots\" ...)");
   const std::vector<std::filesystem::path> outs = outputPaths(args);

@@ -47,9 +47,11 @@ const char kModelOptionsHelp[] =
     "  --no-cleanup         keep the raw generated feet (no foot-contact cleanup)\n"
     "  --threads N          LibTorch threads (default: all cores)\n";
 
-const char kFpsOptionHelp[] =
+const char kExportOptionsHelp[] =
     "  --fps N              export frame rate, (0, 1000] (default 30 for .glb/.bvh, 20 for\n"
-    "                       .npy/.gif; a .gif plays at most 50)\n";
+    "                       .npy/.gif; a .gif plays at most 50)\n"
+    "  --no-mesh            a .glb with the armature only (default: with a mesh of the\n"
+    "                       bones skinned to it, which viewers such as three.js draw)\n";
 
 std::vector<std::filesystem::path> outputPaths(const Args& args) {
   const std::vector<std::string> given = args.getAll("out");
@@ -121,6 +123,7 @@ void writeMotion(const std::filesystem::path& out, const GeneratedMotion& motion
   // 0: 30 fps for .glb/.bvh, the clip's own 20 fps for .npy (the dataset rate).
   options.fps = args.getDouble("fps", 0);
   options.gif_preview = gifPreview();
+  options.gltf_bone_mesh = !args.has("no-mesh");
   exportClip(out, motion.plan, motion.clip, kFps, options);
 }
 

@@ -21,9 +21,10 @@ namespace xmogen::cli {
 std::set<std::string> modelValueOptions(std::set<std::string> own);
 std::set<std::string> generationValueOptions(std::set<std::string> own);
 std::set<std::string> generationFlagOptions(std::set<std::string> own);
-// Their help text, for the verbs' usage: openModel's options and --no-cleanup; --fps.
+// Their help text, for the verbs' usage: openModel's options and --no-cleanup; --fps and
+// --no-mesh (a flag the writing verbs add to their own).
 extern const char kModelOptionsHelp[];
-extern const char kFpsOptionHelp[];
+extern const char kExportOptionsHelp[];
 
 // Every --out (repeated or comma-separated; each an extension exportClip writes, none twice) or
 // UsageError; checked before any work. outputPath: exactly one.
@@ -43,7 +44,8 @@ struct OpenedModel {
 // refusals (missing bundle, wrong config, damaged files) propagate as runtime errors.
 OpenedModel openModel(const Args& args);
 
-// Writes the motion (atomically, through exportClip) at --fps (default 30 for .glb/.bvh).
+// Writes the motion (atomically, through exportClip) at --fps (default 30 for .glb/.bvh), a .glb
+// without its bone mesh under --no-mesh.
 void writeMotion(const std::filesystem::path& out, const GeneratedMotion& motion, const Args& args);
 #endif
 

@@ -28,14 +28,14 @@ std::string usage() {
              "  --species-b NAME     who performs B (default: A's)\n"
              "  --prompt TEXT        what happens in the bridge (default: unconditional)\n"
              "  --seed S             random seed (default 0)\n") +
-         kModelOptionsHelp + kFpsOptionHelp;
+         kModelOptionsHelp + kExportOptionsHelp;
 }
 const std::string kUsage = usage();
 
 int run(const std::vector<std::string>& argv) {
   const Args args(argv,
                   generationValueOptions({"bridge", "species-a", "species-b", "prompt", "seed"}),
-                  generationFlagOptions({}));
+                  generationFlagOptions({"no-mesh"}));
   if (args.positionals().size() != 2) throw UsageError("expected two clips A.npy B.npy");
   const std::filesystem::path out = outputPath(args);
   [[maybe_unused]] const int bridge = static_cast<int>(args.getInt("bridge", 0, 1, 100000));

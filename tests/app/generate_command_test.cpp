@@ -95,6 +95,10 @@ TEST_CASE("generate cli: the same seed writes the same bytes; formats by extensi
   CHECK(multi.output.find("generated 1 motion in") != std::string::npos);
   for (const char* name : {"a.npy", "c.glb", "d.bvh"})
     CHECK(xmogen::sha256File(dir / "multi" / name) == xmogen::sha256File(dir / name));
+  // A .glb has the bone mesh unless --no-mesh.
+  CHECK(xmogen::readFile(dir / "c.glb").find("\"xmogen_bones\"") != std::string::npos);
+  REQUIRE(runCommand(base + (dir / "multi/bare.glb").string() + " --no-mesh").exit_code == 0);
+  CHECK(xmogen::readFile(dir / "multi/bare.glb").find("\"xmogen_bones\"") == std::string::npos);
   // The preview: one GIF frame per generated frame (20 fps, 5 cs each).
   const xmogen::test::DecodedGif gif =
       xmogen::test::decodeGif(xmogen::readFile(dir / "multi/p.gif"));

@@ -45,6 +45,15 @@ TEST_CASE("export cli writes glb and bvh from a joints npy", "[export][cli]") {
   const std::string glb = readFile(dir / "t.glb");
   CHECK(glb.substr(0, 4) == "glTF");
   CHECK(glb.find("\"prowl\"") != std::string::npos);
+  // The bone mesh by default; --no-mesh leaves the armature alone (the same joints and keys).
+  CHECK(glb.find("\"xmogen_bones\"") != std::string::npos);
+  r = test::runCommand(exe + " --species tiger --out " + (dir / "bare.glb").string() +
+                       " --fps 60 --name prowl --no-mesh");
+  CHECK(r.exit_code == 0);
+  const std::string bare = readFile(dir / "bare.glb");
+  CHECK(bare.find("\"xmogen_bones\"") == std::string::npos);
+  CHECK(bare.find("\"prowl\"") != std::string::npos);
+  CHECK(bare.size() < glb.size());
 
   r = test::runCommand(exe + " --species tiger --out " + (dir / "t.bvh").string() + " --fps 24");
   CHECK(r.exit_code == 0);

@@ -48,15 +48,24 @@ GltfPosed readBack(const std::string& bytes) {
   REQUIRE(loader.LoadBinaryFromMemory(&m, &err, &warn,
                                       reinterpret_cast<const unsigned char*>(bytes.data()),
                                       static_cast<unsigned>(bytes.size())));
-  REQUIRE(m.nodes.size() == kNumJoints);
   REQUIRE(m.skins.size() == 1);
-  // Map file nodes to our joints by name; parents from the node hierarchy, not our table.
+  // Map file nodes to our joints by name; parents from the node hierarchy, not our table. The
+  // one other node is the skinned bone mesh, at the scene root.
   std::vector<int> joint_of(m.nodes.size(), -1), parent(m.nodes.size(), -1);
+  int joints = 0;
   for (size_t n = 0; n < m.nodes.size(); ++n) {
     joint_of[n] = jointIndex(m.nodes[n].name);
-    REQUIRE(joint_of[n] >= 0);
+    if (joint_of[n] < 0) {
+      CHECK(m.nodes[n].name == "xmogen_bones");
+      CHECK(m.nodes[n].mesh >= 0);
+      CHECK(m.nodes[n].skin == 0);
+      continue;
+    }
+    ++joints;
     for (int c : m.nodes[n].children) parent[c] = static_cast<int>(n);
   }
+  REQUIRE(joints == kNumJoints);
+  REQUIRE(m.nodes.size() <= size_t(kNumJoints) + 1);
   GltfPosed out;
   for (const tinygltf::Animation& anim : m.animations) {
     out.animation_names.push_back(anim.name);
@@ -77,6 +86,7 @@ GltfPosed readBack(const std::string& bytes) {
       std::vector<Vec3> pos(m.nodes.size());
       std::vector<Quat> glob(m.nodes.size());
       for (size_t n = 0; n < m.nodes.size(); ++n) {  // parents precede children in our files
+        if (joint_of[n] < 0) continue;
         const auto& node = m.nodes[n];
         Vec3 t{node.translation[0], node.translation[1], node.translation[2]};
         if (!trans[n].empty()) t = {trans[n][3 * k], trans[n][3 * k + 1], trans[n][3 * k + 2]};
@@ -116,6 +126,11 @@ TEST_CASE("gltf export of every body plan passes the Khronos validator", "[gltf]
     exportGltf(file, s->plan, takes, {30});
     REQUIRE(fs::exists(file));
     test::validateWithKhronos(file);
+    GltfExportOptions armature_only;
+    armature_only.bone_mesh = false;
+    const fs::path bare = tempDir() / (s->id + "_armature.glb");
+    exportGltf(bare, s->plan, takes, armature_only);
+    test::validateWithKhronos(bare);
   }
 }
 
