@@ -1,6 +1,7 @@
 #include "core/atomic_file.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -11,13 +12,46 @@
 
 namespace xmogen {
 
+namespace {
+
+// The file a write to `path` must replace: `path` itself, or where its symbolic links lead (a
+// rename over the link would put a new file in the link's place and leave the linked file as it
+// was). A link that leads nowhere yet is followed too: the file is created where it points.
+std::filesystem::path writeTarget(const std::filesystem::path& path) {
+  std::filesystem::path target = path;
+  for (int hops = 0; hops < 40; ++hops) {  // as the kernel's own limit on a chain of links
+    std::error_code ec;
+    if (!std::filesystem::is_symlink(target, ec)) return target;
+    const std::filesystem::path next = std::filesystem::read_symlink(target, ec);
+    if (ec) return target;
+    target = next.is_absolute() ? next : target.parent_path() / next;
+  }
+  throw std::runtime_error(path.string() + ": too many levels of symbolic links");
+}
+
+// Flushes the folder's entry for a renamed file, so that the rename itself survives a crash.
+void syncFolderOf(const std::filesystem::path& file) {
+  const std::filesystem::path folder = file.has_parent_path() ? file.parent_path() : ".";
+  const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return;  // best effort: the data itself is on disk already
+  ::fsync(fd);
+  ::close(fd);
+}
+
+}  // namespace
+
 void writeFileAtomically(const std::filesystem::path& path, std::string_view bytes) {
+  const std::filesystem::path target = writeTarget(path);
   const std::filesystem::path tmp =
-      path.string() + ".tmp." + std::to_string(static_cast<long>(::getpid()));
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+      target.string() + ".tmp." + std::to_string(static_cast<long>(::getpid()));
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
   if (fd < 0)
     throw std::runtime_error(path.string() +
                              ": cannot create temporary file: " + std::strerror(errno));
+  // A file replaced keeps its permissions (a private 0600 project stays private); a new one
+  // gets the umask's.
+  struct stat old {};
+  if (::stat(target.c_str(), &old) == 0) ::fchmod(fd, old.st_mode & 07777);
   size_t done = 0;
   while (done < bytes.size()) {
     const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
@@ -35,11 +69,12 @@ void writeFileAtomically(const std::filesystem::path& path, std::string_view byt
     ::unlink(tmp.c_str());
     throw std::runtime_error(path.string() + ": flush failed: " + why);
   }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+  if (::rename(tmp.c_str(), target.c_str()) != 0) {
     const std::string why = std::strerror(errno);
     ::unlink(tmp.c_str());
     throw std::runtime_error(path.string() + ": rename into place failed: " + why);
   }
+  syncFolderOf(target);
 }
 
 std::string readFile(const std::filesystem::path& path) {

@@ -1,5 +1,7 @@
 // Writes that never leave a half-written file: data goes to a temporary file in the same folder,
-// is flushed, and is renamed over the target (rename is atomic on POSIX file systems).
+// is flushed, and is renamed over the target (rename is atomic on POSIX file systems). A target
+// that is a symbolic link is written where the link leads (the link stays), and a file replaced
+// keeps its permissions.
 #pragma once
 
 #include <filesystem>

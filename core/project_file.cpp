@@ -52,6 +52,10 @@ class Fields {
   int64_t integer(const std::string& field, int64_t min, int64_t max) const {
     const auto& v = at(field);
     if (!v.is_number_integer()) fail(field, "expected an integer");
+    // Above int64's range JSON reads it as unsigned: say the number the file holds.
+    if (v.is_number_unsigned() && v.get<uint64_t>() > static_cast<uint64_t>(max))
+      fail(field, "expected " + std::to_string(min) + " .. " + std::to_string(max) + ", got " +
+                      std::to_string(v.get<uint64_t>()));
     const int64_t x = v.get<int64_t>();
     if (x < min || x > max)
       fail(field, "expected " + std::to_string(min) + " .. " + std::to_string(max) + ", got " +
@@ -256,7 +260,13 @@ Project projectFromJson(const nlohmann::json& j, const std::string& source) {
 void saveProject(const std::filesystem::path& path, const Project& project) {
   if (const std::string broken = validateProject(project); !broken.empty())
     throw ProjectFileError(path.string() + ": not saved, the project breaks " + broken);
-  writeFileAtomically(path, projectToJson(project).dump(1) + "\n");
+  std::string text;
+  try {
+    text = projectToJson(project).dump(1) + "\n";
+  } catch (const nlohmann::json::exception& e) {  // validateProject should leave none
+    throw ProjectFileError(path.string() + ": not saved (JSON: " + e.what() + ")");
+  }
+  writeFileAtomically(path, text);
 }
 
 Project loadProject(const std::filesystem::path& path) {
@@ -264,7 +274,7 @@ Project loadProject(const std::filesystem::path& path) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // bad syntax, bad UTF-8, a number overflow
     throw ProjectFileError(path.string() + ": not a project file (JSON: " + e.what() + ")");
   }
   return projectFromJson(j, path.string());

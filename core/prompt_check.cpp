@@ -4,38 +4,11 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "core/utf8_text.h"
+
 namespace xmogen {
 
 namespace {
-
-// Length of the UTF-8 sequence starting at `i` and its code point, or 0 when it is malformed
-// (bad lead byte, truncated, bad continuation, overlong, surrogate or beyond U+10FFFF).
-size_t decodeUtf8(std::string_view s, size_t i, uint32_t* code) {
-  const auto b = [&](size_t k) { return static_cast<unsigned char>(s[k]); };
-  const unsigned char c = b(i);
-  size_t n;
-  uint32_t cp, min;
-  if (c < 0x80) {
-    *code = c;
-    return 1;
-  } else if ((c & 0xE0) == 0xC0) {
-    n = 2, cp = c & 0x1F, min = 0x80;
-  } else if ((c & 0xF0) == 0xE0) {
-    n = 3, cp = c & 0x0F, min = 0x800;
-  } else if ((c & 0xF8) == 0xF0) {
-    n = 4, cp = c & 0x07, min = 0x10000;
-  } else {
-    return 0;
-  }
-  if (i + n > s.size()) return 0;
-  for (size_t k = 1; k < n; ++k) {
-    if ((b(i + k) & 0xC0) != 0x80) return 0;
-    cp = (cp << 6) | (b(i + k) & 0x3F);
-  }
-  if (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return 0;
-  *code = cp;
-  return n;
-}
 
 bool isSpace(char c) {
   return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f';

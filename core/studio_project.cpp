@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <set>
+#include <utility>
 
 #include "core/bones_file.h"
+#include "core/utf8_text.h"
 
 namespace xmogen {
 
@@ -77,6 +79,37 @@ bool ProjectDraft::operator==(const ProjectDraft& o) const {
          preview_species == o.preview_species && preview_bones == o.preview_bones;
 }
 
+namespace {
+
+// The first text field that is not valid UTF-8, named, with the offset of its first bad byte.
+std::string textProblem(const Project& project) {
+  const auto bad = [](const std::string& where, const std::string& text) -> std::string {
+    const size_t at = invalidUtf8Offset(text);
+    if (at == std::string::npos) return "";
+    return where + " is not valid UTF-8 (byte " + std::to_string(at) + ")";
+  };
+  for (const Take& t : project.takes) {
+    const std::string which = "take " + std::to_string(t.id) + ": ";
+    for (const auto& [field, text] : {std::pair<const char*, const std::string&>{"name", t.name},
+                                      {"prompt", t.prompt},
+                                      {"species", t.species}})
+      if (std::string why = bad(which + field, text); !why.empty()) return why;
+  }
+  if (project.draft) {
+    const ProjectDraft& d = *project.draft;
+    for (const auto& [field, text] :
+         {std::pair<const char*, const std::string&>{"prompt", d.prompt},
+          {"species", d.species},
+          {"bones_source", d.bones_source},
+          {"invent_name", d.invent_name},
+          {"preview_species", d.preview_species}})
+      if (std::string why = bad(std::string("draft.") + field, text); !why.empty()) return why;
+  }
+  return "";
+}
+
+}  // namespace
+
 std::string validateProject(const Project& project) {
   if (project.next_take_id < 1) return "rule 1: next_take_id must be >= 1";
   std::set<int> ids;
@@ -123,6 +156,7 @@ std::string validateProject(const Project& project) {
         return "rule 7: draft: preview_bones need the preview's species (preview_species)";
     }
   }
+  if (const std::string why = textProblem(project); !why.empty()) return "rule 8: " + why;
   if (project.mask) {
     const Mask& m = *project.mask;
     const Take* t = project.find(m.take);

@@ -14,7 +14,8 @@
 //  5. selected_take is 0 (none) or a take's id;
 //  6. a mask names a take and 0 <= begin < end <= that take's frames (frames, end exclusive);
 //  7. a draft has frames >= 0, variants >= 1, a finite guidance, and skeletons for its bones
-//     (core/bones_file.h skeletonBonesProblem), its preview's with the preview's species named.
+//     (core/bones_file.h skeletonBonesProblem), its preview's with the preview's species named;
+//  8. every text (a take's name, prompt and species; the draft's) is valid UTF-8.
 #pragma once
 
 #include <cstdint>

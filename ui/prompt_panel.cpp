@@ -26,10 +26,23 @@ void StudioUi::promptPanel() {
   }
   const MotionService* service = controller_.service();
   const int lo = service ? service->minFrames() : 8, hi = service ? service->maxFrames() : 400;
-  ImGui::SliderInt("frames", &request_.frames, lo, hi);
-  request_.frames = std::clamp(request_.frames - request_.frames % 4, lo, hi);  // whole tokens
+  // 0 is "the length the model predicts from the prompt" (a draft or a script may hold it). A
+  // length from a file is shown as it is and only changed when the slider is moved, so opening
+  // a project changes nothing in it.
+  bool predicted = request_.frames == 0;
+  if (ImGui::Checkbox("auto", &predicted)) request_.frames = predicted ? 0 : std::clamp(80, lo, hi);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("The length the model predicts from the prompt");
   ImGui::SameLine();
-  ImGui::TextDisabled("%.2f s", request_.frames / static_cast<double>(kFps));
+  if (predicted) ImGui::BeginDisabled();
+  int frames = predicted ? std::clamp(80, lo, hi) : request_.frames;
+  if (ImGui::SliderInt("frames", &frames, lo, hi))
+    request_.frames = std::clamp(frames - frames % 4, lo, hi);  // whole tokens
+  if (predicted) ImGui::EndDisabled();
+  ImGui::SameLine();
+  if (predicted)
+    ImGui::TextDisabled("from the prompt");
+  else
+    ImGui::TextDisabled("%.2f s", request_.frames / static_cast<double>(kFps));
   int seed = static_cast<int>(request_.seed);
   if (ImGui::InputInt("seed", &seed)) request_.seed = static_cast<uint64_t>(std::max(0, seed));
   ImGui::SameLine();

@@ -11,6 +11,7 @@
 #include "core/project_file.h"
 #include "core/species_condition.h"
 #include "core/species_table.h"
+#include "core/utf8_text.h"
 #include "render/clip_preview.h"
 #include "render/offscreen_context.h"
 
@@ -26,8 +27,10 @@ MotionClip subClip(const MotionClip& clip, FrameSpan range) {
   return out;
 }
 
+// A take's name: the prompt's first 28 characters, cut between characters (never inside one:
+// the project file holds UTF-8 only).
 std::string shortName(const std::string& prompt) {
-  std::string s = prompt.substr(0, 28);
+  const std::string s = utf8Prefix(prompt, 28);
   return s.size() < prompt.size() ? s + "..." : s;
 }
 
@@ -58,7 +61,16 @@ BodyPlan StudioController::planOf(const Take& take) const {
 
 void StudioController::say(std::string message) {
   messages_.push_back(std::move(message));
-  if (messages_.size() > 200) messages_.erase(messages_.begin());
+  message_is_error_.push_back(false);
+  if (messages_.size() > 200) {
+    messages_.erase(messages_.begin());
+    message_is_error_.erase(message_is_error_.begin());
+  }
+}
+
+void StudioController::sayError(std::string message) {
+  say(std::move(message));
+  message_is_error_.back() = true;
 }
 
 void StudioController::commit(std::string label, Project next) {
@@ -126,7 +138,7 @@ void StudioController::addMotions(const std::string& label, std::vector<Take> ta
                                   const std::vector<BodyPlan>& plans, uint64_t epoch) {
   const std::string job = label.substr(0, label.find(' '));
   if (!sameDocument(epoch))
-    return say(job + ": its result belongs to the project open when it started; not added");
+    return sayError(job + ": its result belongs to the project open when it started; not added");
   Project next = project();
   // Each generation goes on a new track below the others, so takes never overlap; ids are never
   // reused (an undo takes next_take_id back), so a source id always means the take it meant.
@@ -140,7 +152,7 @@ void StudioController::addMotions(const std::string& label, std::vector<Take> ta
     for (size_t i = 0; finite && i < take.motion->xyz.size(); ++i)
       finite = std::isfinite(take.motion->xyz[i]);
     if (!finite) {
-      say(job + ": the model gave a motion with no frames or non-finite positions; not added");
+      sayError(job + ": the model gave a motion with no frames or non-finite positions; not added");
       continue;
     }
     // A source undone or deleted while the job ran is no longer there to point at (rule 3).
@@ -149,7 +161,8 @@ void StudioController::addMotions(const std::string& label, std::vector<Take> ta
                                       [&](int id) { return !next.find(id); }),
                        take.sources.end());
     if (take.sources.size() != before)
-      say(job + ": a take it was made from is gone (undone); the new take keeps no link to it");
+      sayError(job +
+               ": a take it was made from is gone (undone); the new take keeps no link to it");
     take.track = track + added;
     const int id = next.add(std::move(take));
     highest_take_id_ = std::max(highest_take_id_, id);
@@ -166,9 +179,9 @@ void StudioController::addMotions(const std::string& label, std::vector<Take> ta
 }
 
 void StudioController::generate(const GenerateRequest& request) {
-  if (!service_) return say("generate: no model is loaded (start with --model DIR)");
+  if (!service_) return sayError("generate: no model is loaded (start with --model DIR)");
   if (request.prompt.find_first_not_of(" \t\n") == std::string::npos)
-    return say("generate: type a prompt first");
+    return sayError("generate: type a prompt first");
   const GenerateRequest r = request;
   const uint64_t epoch = document_epoch_;
   jobs_.submit("generate", [this, r, epoch](JobContext& job) -> std::function<void()> {
@@ -214,7 +227,7 @@ void StudioController::generate(const GenerateRequest& request) {
         takes.push_back(std::move(t));
         plans.push_back(m.plan);
       }
-      if (takes.empty()) return say("generate: cancelled");
+      if (takes.empty()) return sayError("generate: cancelled");
       addMotions("generate \"" + shortName(r.prompt) + "\"", std::move(takes), plans, epoch);
       say("generated " + std::to_string(plans.size()) + " take(s) of " + r.species);
     };
@@ -228,11 +241,11 @@ QualityPreset StudioController::presetOf(const Take& take, const MotionService* 
 
 void StudioController::regenerateMask(const std::string& prompt, uint64_t seed,
                                       QualityPreset quality) {
-  if (!service_) return say("regenerate: no model is loaded");
-  if (!project().mask) return say("regenerate: drag on the timeline to mask a range first");
+  if (!service_) return sayError("regenerate: no model is loaded");
+  if (!project().mask) return sayError("regenerate: drag on the timeline to mask a range first");
   const Mask mask = *project().mask;
   const Take* source = project().find(mask.take);
-  if (!source) return say("regenerate: the masked take is gone");
+  if (!source) return sayError("regenerate: the masked take is gone");
   const Take base = *source;
   const BodyPlan plan = planOf(base);
   const uint64_t epoch = document_epoch_;
@@ -257,10 +270,10 @@ void StudioController::regenerateMask(const std::string& prompt, uint64_t seed,
 
 void StudioController::transition(int take_a, int take_b, int bridge_frames,
                                   const std::string& prompt, uint64_t seed, QualityPreset quality) {
-  if (!service_) return say("transition: no model is loaded");
+  if (!service_) return sayError("transition: no model is loaded");
   const Take* a = project().find(take_a);
   const Take* b = project().find(take_b);
-  if (!a || !b || take_a == take_b) return say("transition: select two different takes");
+  if (!a || !b || take_a == take_b) return sayError("transition: select two different takes");
   const Take ta = *a, tb = *b;
   const uint64_t epoch = document_epoch_;
   jobs_.submit("transition", [=](JobContext&) -> std::function<void()> {
@@ -365,14 +378,14 @@ void StudioController::takeDraftFrom(Project& loaded, bool saved) {
 
 bool StudioController::savePreviewBones(const std::filesystem::path& path) {
   if (!species_preview_) {
-    say("save bones: Invent a species first");
+    sayError("save bones: Invent a species first");
     return false;
   }
   try {
     if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
     writeBonesFile(path, species_preview_->species, species_preview_->bones);
   } catch (const std::exception& e) {
-    say(std::string("save bones: ") + e.what());
+    sayError(std::string("save bones: ") + e.what());
     return false;
   }
   say("saved the bones of " + species_preview_->species + " to " + path.string());
@@ -385,7 +398,7 @@ std::string StudioController::loadPreviewBones(const std::filesystem::path& path
     file = readSkeletonFile(path);
   } catch (const std::exception& e) {
     species_preview_error_ = e.what();
-    say(std::string("load bones: ") + e.what());
+    sayError(std::string("load bones: ") + e.what());
     return "";
   }
   const std::string species = !file.species.empty() ? file.species
@@ -395,7 +408,7 @@ std::string StudioController::loadPreviewBones(const std::filesystem::path& path
     species_preview_error_ = path.string() +
                              ": the file names no species (field 'species'); Invent one first "
                              "to load these bones onto it";
-    say("load bones: " + species_preview_error_);
+    sayError("load bones: " + species_preview_error_);
     return "";
   }
   const std::string loaded = "loaded the bones of " + path.string() + " onto " + species;
@@ -433,7 +446,7 @@ void StudioController::showPreviewOn(const std::string& species, const BoneLengt
       const std::string why = what + ": " + e.what();
       return [this, why] {
         species_preview_error_ = why;  // the preview shown stays
-        say(why);
+        sayError(why);
       };
     }
   });
@@ -442,7 +455,7 @@ void StudioController::showPreviewOn(const std::string& species, const BoneLengt
 void StudioController::exportTake(int take_id, const std::filesystem::path& path, double fps,
                                   std::optional<FrameSpan> range) {
   const Take* take = project().find(take_id);
-  if (!take) return say("export: select a take first");
+  if (!take) return sayError("export: select a take first");
   const MotionClip clip = range ? subClip(*take->motion, *range) : *take->motion;
   const BodyPlan plan = planOf(*take);
   const int playhead =
@@ -489,9 +502,15 @@ void StudioController::save() { saveAs(save_path_); }
 
 void StudioController::saveAs(const std::filesystem::path& path) {
   // The writer removes the autosave beside `path` and, saving elsewhere, the one beside the
-  // current path, once the file is written (rule 2 of ui/project_writer.h).
+  // current path, once the file is written (rule 2 of ui/project_writer.h): neither may be one
+  // an earlier session left for recovery that nobody answered for.
+  keepUnansweredAutosave(project_path_);
   std::vector<std::filesystem::path> discard;
-  if (path != project_path_) discard.push_back(project_path_);
+  if (path != project_path_) {
+    discard.push_back(project_path_);
+    writer_.waitIdle();
+    if (const auto other = recoveryFor(path)) keepAside(*other);
+  }
   save_path_ = path;
   writer_.save(path, snapshot(), stamp(), std::move(discard));
 }
@@ -508,8 +527,9 @@ void StudioController::applyWrites() {
   for (ProjectWriter::Result& r : writer_.poll()) {
     const bool autosave = r.kind == ProjectWriter::Kind::kAutosave;
     const bool current = r.stamp.document == history_epoch_;
+    if (autosave && current && r.project == project_path_) last_autosave_failed_ = !r.error.empty();
     if (!r.error.empty()) {
-      say((autosave ? "autosave: " : "save: ") + r.error);  // a failed save leaves it dirty
+      sayError((autosave ? "autosave: " : "save: ") + r.error);  // a failed save leaves it dirty
       // A failed Save As: Ctrl+S saves where the project lives again.
       if (!autosave && current && r.project == save_path_) save_path_ = project_path_;
       continue;
@@ -537,17 +557,27 @@ void StudioController::applyWrites() {
 
 void StudioController::open(const std::filesystem::path& path) {
   if (jobs_.busy())
-    return say("open: a " + jobs_.currentLabel() + " job is running; wait for it or cancel it");
+    return sayError("open: a " + jobs_.currentLabel() +
+                    " job is running; wait for it or cancel it");
   // A save still on its way may be of the very file being opened: read it once written.
   flushWrites();
   Project loaded;
   try {
     loaded = loadProject(path);
   } catch (const std::exception& e) {
-    return say(std::string("open: ") + e.what());  // the open project stays as it was
+    return sayError(std::string("open: ") + e.what());  // the open project stays as it was
   }
-  // Unsaved work of the project being closed goes to its autosave first: nothing is lost.
-  if (unsaved()) autosaveNow();
+  // Unsaved work of the project being closed goes to its autosave first, and is not closed
+  // unless it got there: nothing is lost.
+  if (unsaved()) {
+    last_autosave_failed_ = false;
+    autosaveNow();
+    flushWrites();
+    if (last_autosave_failed_)
+      return sayError("open: " + path.string() + " not opened: the unsaved changes of " +
+                      project_path_.string() +
+                      " could not be autosaved (said above); save them elsewhere first");
+  }
   takeDraftFrom(loaded, /*saved=*/true);
   history_ = ProjectHistory(std::move(loaded));
   history_.markSaved();
@@ -577,19 +607,28 @@ void StudioController::recover(const std::filesystem::path& autosave) {
     fitPlaybackToSelection();
     say("recovered " + autosave.string() + " (save to keep it)");
   } catch (const std::exception& e) {
-    say(std::string("recover: ") + e.what());
+    sayError(std::string("recover: ") + e.what());
   }
 }
 
 void StudioController::declineRecovery(const std::filesystem::path& autosave) {
   recovery_answered_ = true;
   writer_.waitIdle();  // no autosave of this session half-way to the file being moved (rare)
+  keepAside(autosave);
+}
+
+void StudioController::keepAside(const std::filesystem::path& autosave) {
   std::filesystem::path kept = autosave;
   kept += ".declined";
   std::error_code ec;
+  // One kept by an earlier session stays: the first free name, .declined.2, .declined.3, ...
+  for (int n = 2; std::filesystem::exists(std::filesystem::symlink_status(kept, ec)); ++n) {
+    kept = autosave;
+    kept += ".declined." + std::to_string(n);
+  }
   std::filesystem::rename(autosave, kept, ec);
   if (ec)
-    say("autosave not recovered, and could not be kept aside: " + ec.message());
+    sayError("autosave not recovered, and could not be kept aside: " + ec.message());
   else
     say("autosave not recovered; kept as " + kept.string());
 }
@@ -597,21 +636,22 @@ void StudioController::declineRecovery(const std::filesystem::path& autosave) {
 void StudioController::autosaveNow() {
   since_autosave_s_ = 0;
   if (!unsaved()) return;
-  // An autosave left by an earlier session that nobody answered for is never overwritten:
-  // the first autosave of this session keeps it aside first.
-  // (Once per opened project; it waits for writes on their way, if any, not to race them.)
-  if (!recovery_answered_) {
-    recovery_answered_ = true;
-    writer_.waitIdle();
-    if (const auto offer = recoveryFor(project_path_)) declineRecovery(*offer);
-  }
+  keepUnansweredAutosave(project_path_);
   writer_.autosave(project_path_, snapshot(), stamp());
+}
+
+void StudioController::keepUnansweredAutosave(const std::filesystem::path& project) {
+  // Once per opened project; it waits for writes on their way, if any, not to race them.
+  if (recovery_answered_) return;
+  recovery_answered_ = true;
+  writer_.waitIdle();
+  if (const auto offer = recoveryFor(project)) keepAside(*offer);
 }
 
 void StudioController::tick(double dt_s) {
   playback.update(dt_s);
   applyWrites();
-  for (std::string& e : jobs_.poll()) say(std::move(e));
+  for (std::string& e : jobs_.poll()) sayError(std::move(e));
   since_autosave_s_ += dt_s;
   if (since_autosave_s_ >= autosaveInterval()) autosaveNow();
 }

@@ -118,13 +118,16 @@ class StudioController {
   bool writing() const { return writer_.busy(); }
   // Loads a project; a refused file (ProjectFileError) leaves the open project as it was, and
   // so does a running job (its result would land in the wrong project). Unsaved changes of
-  // the closed project are autosaved first.
+  // the closed project are autosaved first, and if that autosave fails the open is refused
+  // (the project stays open, with its changes) rather than lose them.
   void open(const std::filesystem::path& path);
   // The autosave offered at start (core/project_autosave.h), if any.
   std::optional<std::filesystem::path> recoveryOffer(std::string* why = nullptr) const;
   void recover(const std::filesystem::path& autosave);
-  // Declines the offered autosave: it is kept aside as FILE.autosave.declined (the next
-  // autosave would replace it), so a wrong click loses nothing.
+  // Declines the offered autosave: it is kept aside as FILE.autosave.declined (or .declined.2,
+  // .3, ...: one kept by an earlier session is never replaced), so a wrong click loses nothing.
+  // An autosave nobody answered for is kept aside the same way before this session's first
+  // autosave or save of that project would replace or remove it.
   void declineRecovery(const std::filesystem::path& autosave);
   // Whether the recovery offer was answered already (by --recover or the prompt).
   bool recoveryAnswered() const { return recovery_answered_; }
@@ -136,12 +139,22 @@ class StudioController {
 
   PlaybackController playback;
   TimelineView timeline;
-  // Messages for the status bar and the log (errors of jobs and files), newest last.
+  // Messages for the status bar and the log, newest last (the newest 200): a success as a
+  // sentence ("saved FILE"), a failure of a job or a file as "LABEL: what". Which of them are
+  // failures is kept beside them, never read back from the text (a file name may hold ": ").
   const std::vector<std::string>& messages() const { return messages_; }
+  bool messageIsError(size_t index) const { return message_is_error_.at(index); }
   void say(std::string message);
+  void sayError(std::string message);
 
  private:
   void commit(std::string label, Project next);
+  // Before the first write of this session that would replace or remove the autosave beside
+  // `project` (an autosave, a save, a Save As over it): one left by an earlier session that
+  // nobody answered for is kept aside (declineRecovery).
+  void keepUnansweredAutosave(const std::filesystem::path& project);
+  // Renames an autosave to the first free FILE.autosave.declined[.N], and says so.
+  void keepAside(const std::filesystem::path& autosave);
   // Adds finished takes as one undoable edit, unless the document changed since `epoch`.
   void addMotions(const std::string& label, std::vector<Take> takes,
                   const std::vector<BodyPlan>& plans, uint64_t epoch);
@@ -182,12 +195,14 @@ class StudioController {
   mutable std::mutex live_mutex_;
   LivePreview live_;
   std::vector<std::string> messages_;
+  std::vector<bool> message_is_error_;  // beside messages_
   uint64_t document_epoch_ = 0;
   // Which ProjectHistory: open() starts a new one, whose revisions start again at 0, so a save
   // of the closed project that comes back late marks nothing and moves no path.
   uint64_t history_epoch_ = 0;
   int highest_take_id_ = 0;  // ids are never reused in a session, even after an undo
   bool recovery_answered_ = false;
+  bool last_autosave_failed_ = false;  // the latest autosave of the open project's (for open())
   // Writes only its own copies; destroyed after the jobs (which never reach it from their
   // thread), finishing the queued writes first.
   ProjectWriter writer_;

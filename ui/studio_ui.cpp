@@ -43,6 +43,10 @@ void StudioUi::frame() {
   statusBar();
   recoveryPrompt();
   shortcuts();
+  reportFieldsToDraft();
+}
+
+void StudioUi::reportFieldsToDraft() {
   // Not when this frame opened or recovered a project: its draft is shown next frame, and the
   // fields of the one closed must not overwrite it.
   if (controller_.draftEpoch() == shown_draft_epoch_) controller_.setRequestDraft(fieldsAsDraft());
@@ -165,7 +169,8 @@ const render::ClipScene* StudioUi::sceneOfShown() {
       try {
         scene_ = std::make_unique<render::ClipScene>(*take->motion, controller_.planOf(*take));
       } catch (const std::exception& e) {  // a damaged take: said, not drawn
-        if (scene_motion_ != take->motion.get()) controller_.say(std::string("view: ") + e.what());
+        if (scene_motion_ != take->motion.get())
+          controller_.sayError(std::string("view: ") + e.what());
         scene_.reset();
         scene_motion_ = take->motion.get();
         shown_take_ = take->id;

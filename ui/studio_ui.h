@@ -64,6 +64,10 @@ class StudioUi {
   // shows a draft that open() or recover() brought, first thing, and reports the fields last.
   // Scripts call it after `open`, before they set fields of their own.
   void showDraftOfDocument();
+  // The fields into the controller's draft, as frame() does last. Scripts call it after every
+  // command (and once before the first: the fields as shown), so a `save` right after `prompt`
+  // writes the prompt, and a field typed by a script is an unsaved change.
+  void reportFieldsToDraft();
   render::OrbitCamera& camera() { return camera_; }
   const UiRect& viewportRect() const { return viewport_; }
   const UiRect& timelineTracksRect() const { return tracks_; }

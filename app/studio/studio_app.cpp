@@ -19,10 +19,10 @@ namespace {
 namespace fs = std::filesystem;
 
 // Prints the messages new since the cursor's last look, and returns them.
-std::vector<std::string> printMessages(MessageCursor& cursor,
-                                       const ui::StudioController& controller) {
-  std::vector<std::string> messages = cursor.next(controller);
-  for (const std::string& m : messages) std::cout << "studio: " << m << "\n";
+std::vector<StudioMessage> printMessages(MessageCursor& cursor,
+                                         const ui::StudioController& controller) {
+  std::vector<StudioMessage> messages = cursor.next(controller);
+  for (const StudioMessage& m : messages) std::cout << "studio: " << m.text << "\n";
   std::cout.flush();
   return messages;
 }
@@ -45,11 +45,11 @@ void openProject(ui::StudioController& controller, const fs::path& project, Mess
     return;
   }
   controller.open(project);
-  for (const std::string& m : cursor.next(controller)) {
-    if (isErrorMessage(m))
-      throw std::runtime_error(m +
+  for (const StudioMessage& m : cursor.next(controller)) {
+    if (m.error)
+      throw std::runtime_error(m.text +
                                " (not starting over it: move it away or pass another --project)");
-    std::cout << "studio: " << m << "\n";
+    std::cout << "studio: " << m.text << "\n";
   }
 }
 
@@ -66,9 +66,9 @@ void offerRecovery(ui::StudioController& controller, bool recover, bool headless
   }
   if (recover) {
     controller.recover(*offer);
-    for (const std::string& m : cursor.next(controller)) {
-      if (isErrorMessage(m)) throw std::runtime_error(m);
-      std::cout << "studio: " << m << "\n";
+    for (const StudioMessage& m : cursor.next(controller)) {
+      if (m.error) throw std::runtime_error(m.text);
+      std::cout << "studio: " << m.text << "\n";
     }
     return;
   }
@@ -120,10 +120,9 @@ class AutosaveOnExit {
     if (!controller_.unsaved()) return true;
     controller_.autosaveNow();
     controller_.flushWrites();
-    const std::vector<std::string> messages = printMessages(cursor_, controller_);
-    const bool failed = std::any_of(messages.begin(), messages.end(), [](const std::string& m) {
-      return m.rfind("autosave: ", 0) == 0;
-    });
+    const std::vector<StudioMessage> messages = printMessages(cursor_, controller_);
+    const bool failed = std::any_of(messages.begin(), messages.end(),
+                                    [](const StudioMessage& m) { return m.error; });
     const std::string autosave = autosavePathFor(controller_.projectPath()).string();
     if (failed) {
       std::cerr << "xmogen-studio: unsaved changes were NOT kept: the autosave to " << autosave

@@ -121,8 +121,8 @@ bool generate(OffscreenHost& host, const ui::GenerateRequest& r, GenerationFrame
     if (!done && !busy && !controller.busy()) {
       // The job ended before this frame and its result brought no take: it failed.
       std::string why = "the generation made no take";
-      for (const std::string& m : messages.next(controller))
-        if (isErrorMessage(m)) why = m;
+      for (const StudioMessage& m : messages.next(controller))
+        if (m.error) why = m.text;
       std::cerr << "xmogen-studio: --bench: " << why << "\n";
       return false;
     }

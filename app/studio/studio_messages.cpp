@@ -2,7 +2,7 @@
 
 namespace xmogen::studio {
 
-std::vector<std::string> MessageCursor::next(const ui::StudioController& controller) {
+std::vector<StudioMessage> MessageCursor::next(const ui::StudioController& controller) {
   const std::vector<std::string>& all = controller.messages();
   size_t from = seen_;
   if (from > all.size() || (from > 0 && all[from - 1] != last_)) {
@@ -14,21 +14,12 @@ std::vector<std::string> MessageCursor::next(const ui::StudioController& control
         break;
       }
   }
-  std::vector<std::string> out(all.begin() + static_cast<long>(std::min(from, all.size())),
-                               all.end());
+  std::vector<StudioMessage> out;
+  for (size_t i = std::min(from, all.size()); i < all.size(); ++i)
+    out.push_back({all[i], controller.messageIsError(i)});
   seen_ = all.size();
   if (!all.empty()) last_ = all.back();
   return out;
-}
-
-bool isErrorMessage(const std::string& message) {
-  const size_t colon = message.find(": ");
-  if (colon == std::string::npos || colon == 0) return false;
-  for (size_t i = 0; i < colon; ++i) {
-    const char c = message[i];
-    if (!((c >= 'a' && c <= 'z') || c == ' ')) return false;
-  }
-  return true;
 }
 
 }  // namespace xmogen::studio

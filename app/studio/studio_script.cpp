@@ -123,8 +123,12 @@ class Runner {
 
   void run() {
     messages_.next(ctl());  // what came before the script was printed already
+    // The panels as the studio opened them are what the file holds, not a change.
+    host_.ui().showDraftOfDocument();
+    host_.ui().reportFieldsToDraft();
     for (const ScriptCommand& c : script_.commands()) {
       execute(c);
+      host_.ui().reportFieldsToDraft();  // a field set by `prompt`, `species`, ... is typed work
       drainMessages(c);
     }
     // The implicit wait: jobs queued by the last commands finish before the studio quits
@@ -159,11 +163,11 @@ class Runner {
   }
 
   void drainMessages(const ScriptCommand& c) {
-    for (const std::string& m : messages_.next(ctl())) {
-      std::cout << "studio: " << m << "\n";
-      if (isErrorMessage(m)) {
+    for (const StudioMessage& m : messages_.next(ctl())) {
+      std::cout << "studio: " << m.text << "\n";
+      if (m.error) {
         std::cout.flush();
-        fail(c, m);
+        fail(c, m.text);
       }
     }
     std::cout.flush();

@@ -158,6 +158,42 @@ TEST_CASE("project file: a corrupt or invalid file is refused naming the file an
     CHECK_THAT(loadError(path), Catch::Contains("rule 2") && Catch::Contains("finite"));
   }
   CHECK_THROWS_WITH(loadProject(dir / "missing.json"), Catch::Contains("missing.json"));
+  // A number beyond double's range is refused as a bad file naming it, not a bare JSON error.
+  {
+    std::string text = good.dump();
+    const size_t at = text.find("\"guidance\":");
+    REQUIRE(at != std::string::npos);
+    text.replace(at, text.find_first_of(",}", at) - at, "\"guidance\":1e400");
+    writeFileAtomically(path, text);
+    CHECK_THAT(loadError(path), Catch::Contains(path.string()) && Catch::Contains("not a project"));
+  }
+  // Above int64 the message gives the number the file holds, not its wrapped value.
+  CHECK_THAT(withChange([](auto& j) { j["next_take_id"] = 18446744073709551615ull; }),
+             Catch::Contains("next_take_id") && Catch::Contains("got 18446744073709551615"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("project file: text that is not UTF-8 is not saved, naming the take and the field",
+          "[project]") {
+  const fs::path dir = freshDir("utf8");
+  const fs::path path = dir / "p.json";
+  saveProject(path, sampleProject());
+  const std::string before = readFile(path);
+  Project bad = sampleProject();
+  bad.takes[0].name = "a person walks forward to t\xc3";  // a character cut in half
+  CHECK_THROWS_WITH(saveProject(path, bad),
+                    Catch::Contains(path.string()) && Catch::Contains("rule 8") &&
+                        Catch::Contains("take 1: name") && Catch::Contains("byte 27"));
+  Project draft = sampleProject();
+  draft.draft = ProjectDraft{};
+  draft.draft->prompt = "\xff";
+  CHECK_THROWS_WITH(saveProject(path, draft), Catch::Contains("draft.prompt"));
+  CHECK(readFile(path) == before);
+  // Accents, CJK and emoji are text like any other.
+  Project fine = sampleProject();
+  fine.takes[0].name = "t\xc3\xa9 \xe6\x97\xa5 \xf0\x9f\x90\x85";
+  saveProject(path, fine);
+  CHECK(loadProject(path).takes[0].name == fine.takes[0].name);
   fs::remove_all(dir);
 }
 

@@ -235,29 +235,43 @@ TEST_CASE("studio script: runs on the controller and fails naming the line", "[s
   fs::remove_all(dir);
 }
 
-TEST_CASE("studio messages: new ones since the last look, errors by their label", "[studio]") {
+TEST_CASE("studio messages: new ones since the last look, errors as they were said", "[studio]") {
   ui::StudioController controller(nullptr, "unused.xmogen.json");
   MessageCursor cursor;
+  const auto texts = [](const std::vector<StudioMessage>& ms) {
+    std::vector<std::string> out;
+    for (const StudioMessage& m : ms) out.push_back(m.text);
+    return out;
+  };
   CHECK(cursor.next(controller).empty());
   controller.say("generated 1 take(s) of tiger");
-  controller.say("export: cannot write out/a.glb");
-  CHECK(cursor.next(controller) ==
-        std::vector<std::string>{"generated 1 take(s) of tiger", "export: cannot write out/a.glb"});
+  controller.sayError("export: cannot write out/a.glb");
+  // A success whose file name holds "LABEL: " is still a success.
+  controller.say("saved take two: final.json");
+  const auto first = cursor.next(controller);
+  CHECK(texts(first) == std::vector<std::string>{"generated 1 take(s) of tiger",
+                                                 "export: cannot write out/a.glb",
+                                                 "saved take two: final.json"});
+  REQUIRE(first.size() == 3);
+  CHECK_FALSE(first[0].error);
+  CHECK(first[1].error);
+  CHECK_FALSE(first[2].error);
   CHECK(cursor.next(controller).empty());
-  // Past the controller's cap old messages go; the cursor still returns exactly the new ones.
-  for (int i = 0; i < 300; ++i) controller.say("m" + std::to_string(i));
+  // Past the controller's cap old messages go; the cursor still returns exactly the new ones,
+  // each with its own severity.
+  for (int i = 0; i < 300; ++i) {
+    if (i % 2)
+      controller.sayError("m" + std::to_string(i));
+    else
+      controller.say("m" + std::to_string(i));
+  }
   const auto batch = cursor.next(controller);
   REQUIRE_FALSE(batch.empty());
-  CHECK(batch.back() == "m299");
+  CHECK(batch.back().text == "m299");
+  CHECK(batch.back().error);
+  CHECK_FALSE(batch[batch.size() - 2].error);
   controller.say("last");
-  CHECK(cursor.next(controller) == std::vector<std::string>{"last"});
-
-  CHECK(isErrorMessage("generate: no model is loaded"));
-  CHECK(isErrorMessage("species preview: unknown species name"));
-  CHECK_FALSE(isErrorMessage("generated 1 take(s) of tiger"));
-  CHECK_FALSE(isErrorMessage("saved /tmp/a.xmogen.json"));
-  CHECK_FALSE(isErrorMessage("exported out/a: b.glb"));
-  CHECK_FALSE(isErrorMessage(": nothing"));
+  CHECK(texts(cursor.next(controller)) == std::vector<std::string>{"last"});
 }
 
 TEST_CASE("studio bench: nearest-rank frame-time percentiles", "[studio]") {

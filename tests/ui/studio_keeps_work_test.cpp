@@ -1,0 +1,136 @@
+// The studio never loses work through its own files: an autosave an earlier session left is not
+// deleted by a save nor replaced by a second one, a project is not closed while its changes
+// could not be autosaved, and a take named after a prompt with any characters saves.
+#include <chrono>
+#include <thread>
+
+#include <catch2/catch.hpp>
+
+#include "core/atomic_file.h"
+#include "core/project_autosave.h"
+#include "core/utf8_text.h"
+#include "studio_fixtures.h"
+#include "ui/studio_controller.h"
+
+namespace xmogen::ui {
+namespace {
+
+namespace fs = std::filesystem;
+
+// What a crashed session leaves beside `project`: an autosave with take 1 at `status`, newer
+// than the project file, that nobody has answered for.
+void leaveAutosave(const fs::path& project, TakeStatus status) {
+  test::crashWithAutosave(project, status);
+  REQUIRE(recoveryFor(project).has_value());
+}
+
+}  // namespace
+
+TEST_CASE("a save keeps an earlier session's unanswered autosave aside instead of deleting it",
+          "[studio][controller]") {
+  const auto dir = test::freshTempPath("studio_keeps_save");
+  const fs::path project = test::writeProjectOf(dir, 1);
+  leaveAutosave(project, TakeStatus::kRejected);
+  const fs::path autosave = autosavePathFor(project);
+  StudioController c(nullptr, project);
+  c.open(project);
+  c.setStatus(1, TakeStatus::kAccepted);
+  c.save();
+  c.flushWrites();
+  CHECK(loadProject(project).takes[0].status == TakeStatus::kAccepted);
+  CHECK_FALSE(fs::exists(autosave));  // the save removed its own project's autosave ...
+  fs::path kept = autosave;
+  kept += ".declined";
+  REQUIRE(fs::exists(kept));  // ... after keeping the earlier session's aside
+  CHECK(loadProject(kept).takes[0].status == TakeStatus::kRejected);
+
+  // Save As elsewhere: the new path's own unanswered autosave is kept aside too.
+  const fs::path other = test::writeProjectOf(dir / "other", 1);
+  leaveAutosave(other, TakeStatus::kRejected);
+  c.setStatus(1, TakeStatus::kNew);
+  c.saveAs(other);
+  c.flushWrites();
+  CHECK(c.projectPath() == other);
+  CHECK(loadProject(other).takes[0].status == TakeStatus::kNew);
+  fs::path other_kept = autosavePathFor(other);
+  other_kept += ".declined";
+  REQUIRE(fs::exists(other_kept));
+  CHECK(loadProject(other_kept).takes[0].status == TakeStatus::kRejected);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("an autosave kept aside never replaces one kept by an earlier session",
+          "[studio][controller]") {
+  const auto dir = test::freshTempPath("studio_keeps_declined");
+  const fs::path project = test::writeProjectOf(dir, 1);
+  const fs::path autosave = autosavePathFor(project);
+  const TakeStatus statuses[] = {TakeStatus::kRejected, TakeStatus::kAccepted};
+  for (TakeStatus status : statuses) {
+    leaveAutosave(project, status);
+    StudioController c(nullptr, project);
+    c.open(project);
+    c.declineRecovery(*c.recoveryOffer());
+    // Project and autosave times must differ for the next round's autosave to be offered.
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  fs::path first = autosave, second = autosave;
+  first += ".declined";
+  second += ".declined.2";
+  REQUIRE(fs::exists(first));
+  REQUIRE(fs::exists(second));
+  CHECK(loadProject(first).takes[0].status == TakeStatus::kRejected);
+  CHECK(loadProject(second).takes[0].status == TakeStatus::kAccepted);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("open refuses to close a project whose unsaved changes could not be autosaved",
+          "[studio][controller]") {
+  const auto dir = test::freshTempPath("studio_keeps_open");
+  const fs::path a = test::writeProjectOf(dir / "a", 1), b = test::writeProjectOf(dir / "b", 2);
+  // A folder where a's autosave would go: the autosave cannot be written (as on a full disk).
+  fs::create_directories(autosavePathFor(a));
+  StudioController c(nullptr, a);
+  c.open(a);
+  c.setStatus(1, TakeStatus::kAccepted);
+  c.open(b);
+  CHECK(c.projectPath() == a);  // still open, with its change
+  CHECK(c.project().takes.size() == 1);
+  CHECK(c.project().takes[0].status == TakeStatus::kAccepted);
+  CHECK(c.unsaved());
+  REQUIRE_FALSE(c.messages().empty());
+  CHECK(c.messageIsError(c.messages().size() - 1));
+  CHECK_THAT(c.messages().back(), Catch::Contains("not opened") && Catch::Contains(a.string()));
+  // Once the change is somewhere, the open goes ahead.
+  fs::remove(autosavePathFor(a));
+  c.open(b);
+  CHECK(c.projectPath() == b);
+  CHECK(c.project().takes.size() == 2);
+  CHECK(loadProject(autosavePathFor(a)).takes[0].status == TakeStatus::kAccepted);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a take named after a prompt with accents is cut between characters and saves",
+          "[studio][controller]") {
+  const auto dir = test::freshTempPath("studio_keeps_utf8");
+  fs::create_directories(dir);
+  StudioController c(test::openShippedModel(), dir / "p.json");
+  GenerateRequest r;
+  // "é" takes bytes 27 and 28: a name cut at 28 bytes would end inside it.
+  r.prompt = "a person walks forward to t\xc3\xa9 door";
+  r.species = "human";
+  r.frames = 40;
+  c.generate(r);
+  c.waitForJobs();
+  INFO((c.messages().empty() ? "" : c.messages().back()));
+  REQUIRE(c.project().takes.size() == 1);
+  const std::string& name = c.project().takes[0].name;
+  CHECK(invalidUtf8Offset(name) == std::string::npos);
+  CHECK(name == "a person walks forward to t\xc3\xa9...");
+  c.save();
+  c.flushWrites();
+  CHECK_FALSE(c.unsaved());
+  CHECK(loadProject(dir / "p.json").takes[0].name == name);
+  fs::remove_all(dir);
+}
+
+}  // namespace xmogen::ui
