@@ -25,6 +25,9 @@ packages=(
   # The studio (ui/, app/xmogen-studio): Dear ImGui 1.86 with its GLFW and OpenGL3 backends (it
   # links stb), GLFW 3, and Xvfb for the test that screenshots the real window.
   libimgui-dev libstb-dev libglfw3-dev xvfb xauth
+  # The export tests import the .glb and .bvh files into Blender itself (tests/tools/
+  # blender_pose.py, run headless); they skip with a warning without it.
+  blender
 )
 
 missing=()
