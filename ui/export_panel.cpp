@@ -35,6 +35,13 @@ void StudioUi::exportPanel() {
   if (!has_range) ImGui::BeginDisabled();
   ImGui::Checkbox("masked range only", &export_selection_only_);
   if (!has_range) ImGui::EndDisabled();
+  if (export_format_ == 0) {
+    ImGui::Checkbox("bone mesh", &export_bone_mesh_);
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip(
+          "A mesh of the bones skinned to the armature, which viewers that draw only meshes "
+          "(three.js, game engines) show; off: the armature alone");
+  }
   ImGui::InputText("file", &export_path_);
   if (!take) ImGui::BeginDisabled();
   if (ImGui::Button("Export", {-1, 0})) {
@@ -42,7 +49,7 @@ void StudioUi::exportPanel() {
     if (export_selection_only_ && has_range) range = FrameSpan{mask->begin, mask->end};
     double fps = kFpsChoices[export_fps_];
     if (export_format_ == 4 && fps > 50) fps = 30;  // GIF delays are whole centiseconds
-    controller_.exportTake(take->id, export_path_, fps, range);
+    controller_.exportTake(take->id, export_path_, fps, range, export_bone_mesh_);
   }
   if (!take) ImGui::EndDisabled();
   ImGui::End();
@@ -53,8 +60,13 @@ void StudioUi::statusBar() {
              ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar);
   const auto& messages = controller_.messages();
   const bool dirty = controller_.unsaved();
-  ImGui::Text("%s%s  |  %s", controller_.projectPath().filename().string().c_str(),
-              dirty ? " *" : "", messages.empty() ? "ready" : messages.back().c_str());
+  ImGui::Text("%s%s  |", controller_.projectPath().filename().string().c_str(), dirty ? " *" : "");
+  ImGui::SameLine();
+  // A failure reads in red until the next message: a save that did not happen must be seen.
+  if (!messages.empty() && controller_.messageIsError(messages.size() - 1))
+    ImGui::TextColored({0.95f, 0.35f, 0.3f, 1}, "%s", messages.back().c_str());
+  else
+    ImGui::TextUnformatted(messages.empty() ? "ready" : messages.back().c_str());
   ImGui::End();
 }
 

@@ -453,7 +453,7 @@ void StudioController::showPreviewOn(const std::string& species, const BoneLengt
 }
 
 void StudioController::exportTake(int take_id, const std::filesystem::path& path, double fps,
-                                  std::optional<FrameSpan> range) {
+                                  std::optional<FrameSpan> range, bool bone_mesh) {
   const Take* take = project().find(take_id);
   if (!take) return sayError("export: select a take first");
   const MotionClip clip = range ? subClip(*take->motion, *range) : *take->motion;
@@ -476,6 +476,7 @@ void StudioController::exportTake(int take_id, const std::filesystem::path& path
       ClipExportOptions o;
       o.fps = fps;
       o.take_name = name;
+      o.gltf_bone_mesh = bone_mesh;
       if (context)
         o.gif_preview = [&](const MotionClip& c, BodyPlan p, double f) {
           return render::renderClipGif(*context, c, p, f);

@@ -84,9 +84,10 @@ class StudioController {
   bool unsaved() const { return history_.dirty() || draft_revision_ != draft_saved_revision_; }
 
   // ---- export (background): the selected take, or its [begin, end) frames, at fps
-  // (.glb/.bvh/.npy/.gif; .png: the playhead's frame).
+  // (.glb/.bvh/.npy/.gif; .png: the playhead's frame); a .glb with the bone mesh unless
+  // `bone_mesh` is false (core/gltf_export.h).
   void exportTake(int take, const std::filesystem::path& path, double fps,
-                  std::optional<FrameSpan> range = std::nullopt);
+                  std::optional<FrameSpan> range = std::nullopt, bool bone_mesh = true);
 
   // While a generation runs: its first variant as filled in so far, after each sampler iteration
   // (null when none runs). Set from the job thread, read by the viewport.

@@ -119,6 +119,7 @@ class StudioUi {
   int bridge_frames_ = 20;
   int export_format_ = 0, export_fps_ = 2;  // indices into the panels' lists
   bool export_selection_only_ = false, show_seconds_ = false;
+  bool export_bone_mesh_ = true;  // .glb: the skinned bone mesh beside the armature
   std::string export_path_ = "out/take.glb";
   std::string project_path_field_;
   // Crash recovery: asked once, at the first frame, when an autosave is newer than the project.
