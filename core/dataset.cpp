@@ -9,6 +9,7 @@
 
 #include "core/clip_io.h"
 #include "core/number_text.h"
+#include "core/sha256.h"
 
 namespace xmogen {
 
@@ -131,5 +132,14 @@ std::vector<Caption> Dataset::readCaptions(const std::string& id) const {
 }
 
 FeatureStats Dataset::readStats() const { return FeatureStats::load(dir_ / "stats"); }
+
+std::string Dataset::fingerprint() const {
+  std::string parts;
+  for (const char* file : {"meta.jsonl", "splits/train.txt", "stats/mean.npy", "stats/std.npy"}) {
+    const std::filesystem::path p = dir_ / file;
+    parts += std::string(file) + " " + (std::filesystem::exists(p) ? sha256File(p) : "-") + "\n";
+  }
+  return sha256Hex(parts);
+}
 
 }  // namespace xmogen

@@ -49,6 +49,9 @@ class Dataset {
   MotionClip readClip(const std::string& id) const;
   std::vector<Caption> readCaptions(const std::string& id) const;
   FeatureStats readStats() const;
+  // A sha256 of what training takes from the dataset: the train split's clip ids, its feature
+  // statistics and the clips' metadata (a resumed run must be on the data it started on).
+  std::string fingerprint() const;
 
  private:
   std::filesystem::path dir_;

@@ -173,7 +173,11 @@ void trainEvaluator(const EvaluatorTrainOptions& o,
   const Dataset dataset = Dataset::open(o.data);
   checkOut(o.out);
   const fs::path run_dir = evaluatorRunDir(o.out);
-  if (o.resume) checkResumeCheckpoint(run_dir, steps);
+  const RunIdentity identity{{"stage", "evaluator"},
+                             {"config", config.name},
+                             {"data", dataset.fingerprint()},
+                             {"seed", std::to_string(o.seed)}};
+  if (o.resume) checkResumeCheckpoint(run_dir, steps, identity);
 
   setComputeThreads(o.threads > 0 ? o.threads : defaultTrainThreads());
   const auto set = std::make_shared<const EvaluatorTrainSet>(loadTrainSet(dataset, config));
@@ -192,6 +196,7 @@ void trainEvaluator(const EvaluatorTrainOptions& o,
   lo.checkpoint_every = config.checkpoint_every;
   lo.run_dir = run_dir;
   lo.resume = o.resume;
+  lo.identity = identity;
   TrainLoop loop(lo);
   loop.addModule(kPart, net.ptr());
   if (progress)

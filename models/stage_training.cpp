@@ -19,6 +19,7 @@
 #include "core/dataset.h"
 #include "core/git_commit.h"
 #include "core/median.h"
+#include "core/sha256.h"
 #include "core/species_table.h"
 #include "core/zoo_dataset.h"
 #include "models/bundle.h"
@@ -243,9 +244,22 @@ fs::path stageRunDir(const fs::path& bundle, const std::string& stage) {
 
 void checkStageRequest(const StageRunOptions& options) { check(options); }
 
+RunIdentity stageRunIdentity(const StageRunOptions& o, const ModelConfig& config,
+                             const Dataset& dataset) {
+  // Read, not joined: the rank count is known before any rendezvous.
+  const char* world = std::getenv("WORLD_SIZE");
+  return {{"stage", o.stage},
+          {"config", config.name},
+          {"config_sha256", sha256Hex(modelConfigJson(config))},
+          {"data", dataset.fingerprint()},
+          {"seed", std::to_string(o.seed)},
+          {"ranks", world && *world ? world : "1"}};
+}
+
 void checkResumable(const StageRunOptions& o) {
-  checkResumeCheckpoint(stageRunDir(o.bundle, o.stage),
-                        stepsOf(requestConfig(o), o.stage, o.steps));
+  const ModelConfig config = requestConfig(o);
+  checkResumeCheckpoint(stageRunDir(o.bundle, o.stage), stepsOf(config, o.stage, o.steps),
+                        stageRunIdentity(o, config, Dataset::open(o.data)));
 }
 
 StageRunResult trainStage(const StageRunOptions& o) {
@@ -279,6 +293,7 @@ StageRunResult trainStage(const StageRunOptions& o) {
   TrainLoopOptions lo =
       TrainLoopOptions::fromConfig(r.config.train, r.steps, result.run_dir, o.resume);
   lo.lr.min_fraction = 0.1;  // the last steps still learn (ae_training.h's schedule)
+  lo.identity = stageRunIdentity(o, r.config, r.dataset);
   lo.ema_decay = o.stage == "gen" ? r.config.train.ema_decay : 0.0;
   if (job.tune) job.tune(lo);
   lo.distributed = group;

@@ -45,6 +45,7 @@ void TrainLoop::saveCheckpoint(int completed_steps, double elapsed_s) {
                                           {"step", std::to_string(completed_steps)},
                                           {"elapsed_s", std::to_string(elapsed_s)},
                                           {"total_steps", std::to_string(options_.total_steps)}};
+  for (const auto& [key, value] : options_.identity) meta["run/" + key] = value;
   for (const auto& [name, module] : modules_) {
     for (const auto& [t, v] : moduleTensors(*module)) all["model/" + name + "/" + t] = v;
     const auto e = emas_.find(name);
@@ -77,11 +78,8 @@ int TrainLoop::loadCheckpoint(double* elapsed_s) {
   if (field("format") != kCheckpointFormat)
     throw std::runtime_error(where + ": format '" + field("format") + "', expected '" +
                              kCheckpointFormat + "'");
+  checkResumeMetadata(meta, options_.total_steps, options_.identity, where);
   const int64_t step = checkpointInteger(meta, "step", where);
-  if (step > options_.total_steps)
-    throw std::runtime_error(where + ": checkpoint step " + std::to_string(step) +
-                             " is outside this run's " + std::to_string(options_.total_steps) +
-                             " steps");
   *elapsed_s = checkpointNumber(meta, "elapsed_s", where);
   const TensorMap all = tensorsFromSafetensors(file);
 

@@ -9,17 +9,39 @@
 
 namespace xmogen {
 
-void checkResumeCheckpoint(const std::filesystem::path& run_dir, int total_steps) {
+void checkResumeCheckpoint(const std::filesystem::path& run_dir, int total_steps,
+                           const RunIdentity& identity) {
   const std::filesystem::path checkpoint = run_dir / "checkpoint.safetensors";
   if (!std::filesystem::exists(checkpoint))
     throw std::runtime_error(checkpoint.string() +
                              ": no checkpoint to resume from (run without --resume)");
   const SafetensorsFile file = SafetensorsFile::read(checkpoint);
-  const int64_t step = checkpointInteger(file.metadata(), "step", checkpoint.string());
+  checkResumeMetadata(file.metadata(), total_steps, identity, checkpoint.string());
+}
+
+void checkResumeMetadata(const std::map<std::string, std::string>& metadata, int total_steps,
+                         const RunIdentity& identity, const std::string& where) {
+  const int64_t step = checkpointInteger(metadata, "step", where);
   if (step > total_steps)
-    throw std::runtime_error(checkpoint.string() + ": checkpoint at step " + std::to_string(step) +
+    throw std::runtime_error(where + ": checkpoint at step " + std::to_string(step) +
                              " is past this run's " + std::to_string(total_steps) +
                              " steps (give --steps of at least that)");
+  const int64_t written_for = checkpointInteger(metadata, "total_steps", where);
+  if (written_for != total_steps)
+    throw std::runtime_error(where + ": the checkpoint is of a run of " +
+                             std::to_string(written_for) + " steps, this one has " +
+                             std::to_string(total_steps) + " (resume with --steps " +
+                             std::to_string(written_for) + ", or start again without --resume)");
+  for (const auto& [key, value] : identity) {
+    const auto it = metadata.find("run/" + key);
+    if (it == metadata.end())
+      throw std::runtime_error(where + ": the checkpoint does not record its run's " + key +
+                               " (an older xmogen wrote it): start again without --resume");
+    if (it->second != value)
+      throw std::runtime_error(where + ": the checkpoint's run had " + key + " '" + it->second +
+                               "', this one has '" + value +
+                               "' (resume with the same, or start again without --resume)");
+  }
 }
 
 namespace {

@@ -81,6 +81,8 @@ struct TrainLoopOptions {
   // Holds checkpoint.safetensors (checkpoint.rankR.safetensors for ranks > 0) and log.jsonl.
   std::filesystem::path run_dir;
   bool resume = false;  // continue from run_dir's checkpoint (refused when there is none)
+  // Recorded in every checkpoint and compared on resume (models/train_resume.h).
+  std::map<std::string, std::string> identity;
   DistributedContext* distributed = nullptr;  // not owned; null: one process
 
   static TrainLoopOptions fromConfig(const TrainConfig& train, int total_steps,

@@ -18,6 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/atomic_file.h"
 #include "core/sha256.h"
 #include "models/bundle.h"
 #include "models/mcm.h"
@@ -198,6 +199,34 @@ TEST_CASE("train pipeline: a SIGKILLed `xmogen train ae` resumes to the same wei
   const int killed_at = runUntilCheckpointThenKill(command, checkpoint, 50);
   REQUIRE(killed_at < kSteps);                     // really interrupted
   CHECK_FALSE(fs::exists(out / "manifest.json"));  // the bundle is written at the end only
+
+  // Only the same run continues: another seed, step count or dataset is refused before any
+  // training, naming what differs, and the checkpoint is left for the right resume.
+  const std::string saved = readFile(checkpoint);
+  const auto other_seed =
+      test::runCommand(trainCommand("ae", out, "--steps 150 --seed 5 --resume"));
+  CHECK(other_seed.exit_code == 1);
+  CHECK_THAT(other_seed.output, Catch::Contains("seed '9'") && Catch::Contains("'5'"));
+  const auto other_steps =
+      test::runCommand(trainCommand("ae", out, "--steps 300 --seed 9 --resume"));
+  CHECK(other_steps.exit_code == 1);
+  CHECK_THAT(other_steps.output, Catch::Contains("--steps 150"));
+  const fs::path other_data = freshDir("resume_other_data");
+  fs::copy(test::aeTestZoo().dir(), other_data, fs::copy_options::recursive);
+  {
+    // The same clips and splits, other feature statistics (a last mantissa bit).
+    const std::string mean = readFile(other_data / "stats" / "mean.npy");
+    std::string changed = mean;
+    changed[changed.size() - 1] ^= 0x01;
+    writeFileAtomically(other_data / "stats" / "mean.npy", changed);
+  }
+  const auto other = test::runCommand(std::string(XMOGEN_XMOGEN_EXE) + " train ae --data " +
+                                      other_data.string() + " --config tiny --threads 1 --out " +
+                                      out.string() + " --steps 150 --seed 9 --resume");
+  CHECK(other.exit_code == 1);
+  CHECK_THAT(other.output, Catch::Contains("checkpoint's run had data"));
+  fs::remove_all(other_data);
+  CHECK(readFile(checkpoint) == saved);
 
   const auto resumed = test::runCommand(trainCommand("ae", out, "--steps 150 --seed 9 --resume"));
   INFO(resumed.output);

@@ -61,6 +61,36 @@ TEST_CASE("resume: a checkpoint whose step is not a number is refused before tra
       {{"w", {SafeDtype::F32, {1}, std::string_view(reinterpret_cast<const char*>(&x), 4)}}},
       {{"step", "x"}});
   writeFileAtomically(dir / "checkpoint.safetensors", bytes);
-  CHECK_THAT(refusal([&] { checkResumeCheckpoint(dir, 100); }),
+  CHECK_THAT(refusal([&] { checkResumeCheckpoint(dir, 100, {}); }),
              Catch::Contains("checkpoint.safetensors: metadata 'step' is 'x'"));
+}
+
+TEST_CASE("resume: only the same run continues: steps, and every key of its identity",
+          "[train_resume]") {
+  const RunIdentity run{{"config", "tiny"}, {"data", "ab12"}, {"seed", "0"}};
+  std::map<std::string, std::string> meta{{"step", "50"},
+                                          {"total_steps", "100"},
+                                          {"run/config", "tiny"},
+                                          {"run/data", "ab12"},
+                                          {"run/seed", "0"}};
+  CHECK(refusal([&] { checkResumeMetadata(meta, 100, run, "c.safetensors"); }).empty());
+  // Another --steps is another cosine schedule.
+  CHECK_THAT(refusal([&] { checkResumeMetadata(meta, 200, run, "c.safetensors"); }),
+             Catch::Contains("c.safetensors") && Catch::Contains("run of 100 steps") &&
+                 Catch::Contains("--steps 100"));
+  CHECK_THAT(refusal([&] { checkResumeMetadata(meta, 40, run, "c.safetensors"); }),
+             Catch::Contains("past this run's 40 steps"));
+  // Another dataset or seed: named, with both values.
+  RunIdentity other_data = run;
+  other_data["data"] = "cd34";
+  CHECK_THAT(refusal([&] { checkResumeMetadata(meta, 100, other_data, "c.safetensors"); }),
+             Catch::Contains("data 'ab12'") && Catch::Contains("'cd34'"));
+  RunIdentity other_seed = run;
+  other_seed["seed"] = "5";
+  CHECK_THAT(refusal([&] { checkResumeMetadata(meta, 100, other_seed, "c.safetensors"); }),
+             Catch::Contains("seed '0'") && Catch::Contains("'5'"));
+  // A checkpoint that does not say (an older one) is not taken on trust.
+  meta.erase("run/data");
+  CHECK_THAT(refusal([&] { checkResumeMetadata(meta, 100, run, "c.safetensors"); }),
+             Catch::Contains("does not record its run's data"));
 }
