@@ -10,6 +10,7 @@
 #include "core/import_session.h"
 #include "core/median.h"
 #include "core/npy.h"
+#include "core/utf8_text.h"
 
 namespace xmogen {
 
@@ -66,6 +67,7 @@ AnimoTexts readAnimoTexts(const fs::path& path) {
   int n = 0, species_line = 0;
   while (std::getline(in, line)) {
     ++n;
+    if (n == 1) dropUtf8Bom(&line);
     if (line.empty() || line == "\r") continue;
     const std::string where = path.string() + ":" + std::to_string(n);
     AnimoTextLine a = parseAnimoTextLine(line, where);

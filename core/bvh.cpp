@@ -8,6 +8,7 @@
 
 #include "core/atomic_file.h"
 #include "core/quat.h"
+#include "core/utf8_text.h"
 
 namespace xmogen {
 
@@ -227,7 +228,9 @@ BvhFile parseBvh(std::string_view text, const std::string& source_name) {
 }
 
 BvhFile readBvh(const std::filesystem::path& path) {
-  return parseBvh(readFile(path), path.string());
+  std::string text = readFile(path);
+  dropUtf8Bom(&text);  // an editor on Windows may have saved one
+  return parseBvh(text, path.string());
 }
 
 std::vector<Vec3> bvhGlobalPositions(const BvhFile& bvh, int frame) {

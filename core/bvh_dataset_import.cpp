@@ -45,7 +45,6 @@ DatasetImportSummary importBvhDataset(const fs::path& src, const DatasetImportOp
 
   ImportSession session(opt, "bvh");
   std::vector<Species> used;
-  std::map<std::string, int> seen_ids;
   for (size_t i = 0; i < files.size(); ++i) {
     session.attempt(files[i].string(), [&] {
       BvhImportOptions bo;
@@ -66,8 +65,8 @@ DatasetImportSummary importBvhDataset(const fs::path& src, const DatasetImportOp
         throw std::runtime_error(files[i].string() + ": the rig is a " +
                                  std::string(bodyPlanName(report.plan)) + " but species " +
                                  species->id + " is a " + std::string(bodyPlanName(species->plan)));
-      std::string id = clipIdFor(files[i]);
-      if (int n = seen_ids[id]++; n > 0) id += "_" + std::to_string(n + 1);
+      // Files whose names give the same id ("walk 1.bvh", "walk_1.bvh") get the next free one.
+      const std::string id = session.unusedId(clipIdFor(files[i]));
       std::vector<Caption> caps;
       if (captions)
         if (const std::string* c = captions->find(files[i])) caps.push_back({*c, 0, 0});

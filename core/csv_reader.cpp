@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/utf8_text.h"
+
 namespace xmogen {
 
 namespace {
@@ -72,7 +74,9 @@ CsvTable readCsv(const std::filesystem::path& path) {
   if (!in) throw std::runtime_error(path.string() + ": cannot open for reading");
   std::stringstream ss;
   ss << in.rdbuf();
-  auto records = parseRecords(ss.str(), path.string());
+  std::string text = ss.str();
+  dropUtf8Bom(&text);  // else the first header name starts with it
+  auto records = parseRecords(text, path.string());
   if (records.empty()) throw std::runtime_error(path.string() + ": empty file, expected a header");
   CsvTable table;
   table.header = records[0].second;

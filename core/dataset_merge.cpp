@@ -125,7 +125,8 @@ DatasetMergeSummary mergeDatasets(const DatasetMergeOptions& opt) {
       for (const std::string& id : set.split(kSplitNames[k])) source_split.emplace(id, k);
     auto meta = readMetaLines(set.dir());
     for (const ClipMeta& m : set.clips()) {
-      const std::string id = prefixes[d] + "_" + m.id;
+      // Prefixed ids can meet ("p" + "x_01" and "p_x" + "01"): the next free one.
+      const std::string id = writer.unusedId(prefixes[d] + "_" + m.id);
       SplitIndex split;
       if (unseen.count(m.species)) {
         split = kTestUnseenSplit;

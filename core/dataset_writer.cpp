@@ -87,16 +87,25 @@ void DatasetWriter::writeCaptions(const std::string& id,
 void DatasetWriter::addClip(const std::string& id, const MotionClip& clip,
                             const std::vector<Caption>& captions, const std::string& meta_json,
                             SplitIndex split) {
+  if (clip.frames < 2)
+    throw std::invalid_argument(id + ": " + std::to_string(clip.frames) +
+                                " frame(s) at 20 fps; a clip needs at least 2");
+  if (!ids_.insert(id).second)
+    throw std::invalid_argument("clip id '" + id + "' is used by two clips");
   writeJoints(id, clip);
   writeCaptions(id, captions);
   meta_lines_.push_back(meta_json);
   splits_[split].push_back(id);
-  if (clip.frames >= 2) {
-    FeatureMoments m;
-    m.add(encodeFeatures(clip));
-    if (split == kTrainSplit) train_.merge(m);
-    all_.merge(m);
-  }
+  FeatureMoments m;
+  m.add(encodeFeatures(clip));
+  if (split == kTrainSplit) train_.merge(m);
+  all_.merge(m);
+}
+
+std::string DatasetWriter::unusedId(const std::string& base) const {
+  std::string id = base;
+  for (int n = 2; ids_.count(id); ++n) id = base + "_" + std::to_string(n);
+  return id;
 }
 
 void DatasetWriter::commit(const std::vector<std::string>& meta_lines,

@@ -10,6 +10,7 @@
 
 #include <array>
 #include <filesystem>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -45,8 +46,12 @@ class DatasetWriter {
   // High-level: joints, captions, a meta.jsonl line (`meta_json` is one JSON object; the clip's
   // fields are "id","species","source","frames","fps" plus any extras the caller put in it) and
   // the split; train clips add to the feature statistics. Not thread-safe; lines keep call order.
+  // Throws std::invalid_argument for an id added before (its joints would be overwritten and the
+  // dataset would list it twice) and for a clip of fewer than 2 frames (no motion to learn).
   void addClip(const std::string& id, const MotionClip& clip, const std::vector<Caption>& captions,
                const std::string& meta_json, SplitIndex split);
+  // `base`, or base_2, base_3, ...: the first id no clip has yet.
+  std::string unusedId(const std::string& base) const;
 
   int clipCount() const { return static_cast<int>(meta_lines_.size()); }
   int splitSize(SplitIndex s) const { return static_cast<int>(splits_[s].size()); }
@@ -67,6 +72,7 @@ class DatasetWriter {
   bool committed_ = false;
   std::vector<std::string> meta_lines_;
   std::array<std::vector<std::string>, 4> splits_;
+  std::set<std::string> ids_;  // of the clips addClip() took
   FeatureMoments train_, all_;
 };
 

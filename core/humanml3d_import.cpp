@@ -8,6 +8,7 @@
 #include "core/dataset_import.h"
 #include "core/import_session.h"
 #include "core/npy.h"
+#include "core/utf8_text.h"
 
 namespace xmogen {
 
@@ -49,6 +50,7 @@ std::vector<Caption> readHumanMl3dTexts(const fs::path& path) {
   int n = 0;
   while (std::getline(in, line)) {
     ++n;
+    if (n == 1) dropUtf8Bom(&line);
     if (line.empty() || line == "\r") continue;
     out.push_back(parseHumanMl3dTextLine(line, path.string() + ":" + std::to_string(n)));
   }

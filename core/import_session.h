@@ -42,6 +42,10 @@ class ImportSession {
   void add(const std::string& id, const std::string& species, const MotionClip& clip,
            const std::vector<Caption>& captions, SplitIndex split,
            const nlohmann::json& extra = nlohmann::json::object()) {
+    // Inside attempt(): a clip too short to learn from is skipped like an unreadable file.
+    if (clip.frames < 2)
+      throw std::runtime_error(id + ": " + std::to_string(clip.frames) +
+                               " frame(s) after resampling to 20 fps; a clip needs at least 2");
     nlohmann::json meta{{"id", id},
                         {"species", species},
                         {"source", source_},
@@ -59,6 +63,8 @@ class ImportSession {
     if (options_.progress) options_.progress(done, total);
   }
   DatasetImportSummary& summary() { return summary_; }
+  // `base`, or base_2, base_3, ...: an id no clip of the dataset has yet.
+  std::string unusedId(const std::string& base) const { return writer_.unusedId(base); }
 
   // Commits the dataset with `species` (every species used). Throws, leaving nothing at `out`,
   // when no clip was imported.

@@ -5,13 +5,16 @@
 #include <fstream>
 #include <optional>
 #include <regex>
+#include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "core/atomic_file.h"
 #include "core/csv_reader.h"
 #include "core/dataset_import.h"
 #include "core/gravity.h"
 #include "core/number_text.h"
+#include "core/utf8_text.h"
 
 namespace xmogen {
 
@@ -116,7 +119,8 @@ std::map<std::string, int> readSourceSplits(const std::filesystem::path& src) {
     std::ifstream in(path);
     if (!in) throw std::runtime_error(path.string() + ": cannot open for reading");
     std::string line;
-    while (std::getline(in, line)) {
+    for (bool first = true; std::getline(in, line); first = false) {
+      if (first) dropUtf8Bom(&line);
       line = trim(line);
       // The first listing wins: an id in two split files is a source error we do not amplify.
       if (!line.empty()) out.emplace(line, k);
@@ -172,9 +176,65 @@ Species measuredSpecies(const std::string& name, const BoneLengths& bones) {
   return s;
 }
 
+namespace {
+
+// A CSV field that starts at `at` with a double quote, unquoted ("" is one quote); `*end` is set
+// past the closing quote. Nullopt when the quote is not closed on the line.
+std::optional<std::string> quotedField(const std::string& line, size_t at, size_t* end) {
+  std::string out;
+  for (size_t i = at + 1; i < line.size(); ++i) {
+    if (line[i] != '"') {
+      out += line[i];
+    } else if (i + 1 < line.size() && line[i + 1] == '"') {
+      out += '"';
+      ++i;
+    } else {
+      *end = i + 1;
+      return out;
+    }
+  }
+  return std::nullopt;
+}
+
+// The file and caption cells of a two-column captions line. The file may be quoted as RFC 4180
+// writes it ("01_01.bvh"); a comma file's caption is the rest of the line, unquoted when the
+// whole rest is one quoted field ("a person jumps, then turns"), else as written, so that an
+// unquoted caption may hold commas; a tab file's caption is its second column (wider TSVs, the
+// MANN dog's labels.tsv, work too). Nullopt when there is no second column.
+std::optional<std::pair<std::string, std::string>> splitCaptionLine(const std::string& line,
+                                                                    char separator,
+                                                                    const std::string& where) {
+  std::string file;
+  size_t cut = 0;
+  const size_t lead = line.find_first_not_of(" \t");
+  if (lead != std::string::npos && line[lead] == '"') {
+    size_t end = 0;
+    const std::optional<std::string> f = quotedField(line, lead, &end);
+    if (!f) throw std::runtime_error(where + ": the file name's quote is not closed");
+    file = *f;
+    cut = line.find(separator, end);
+  } else {
+    cut = line.find(separator);
+    if (cut != std::string::npos) file = line.substr(0, cut);
+  }
+  if (cut == std::string::npos) return std::nullopt;
+  std::string caption = line.substr(cut + 1);
+  if (separator == '\t') caption = caption.substr(0, caption.find('\t'));
+  const size_t q = caption.find_first_not_of(" \t");
+  if (q != std::string::npos && caption[q] == '"') {
+    size_t end = 0;
+    const std::optional<std::string> c = quotedField(caption, q, &end);
+    if (c && caption.find_first_not_of(" \t", end) == std::string::npos) caption = *c;
+  }
+  return std::make_pair(file, caption);
+}
+
+}  // namespace
+
 CaptionIndex CaptionIndex::load(const std::filesystem::path& path) {
   CaptionIndex index;
-  const std::string text = readFile(path);
+  std::string text = readFile(path);
+  dropUtf8Bom(&text);
   const size_t eol = text.find('\n');
   const std::string first = text.substr(0, eol);
   const bool tabs = first.find('\t') != std::string::npos;
@@ -218,25 +278,21 @@ CaptionIndex CaptionIndex::load(const std::filesystem::path& path) {
     return index;
   }
   // Two columns: file,caption (comma or tab); a header line naming the columns is skipped.
-  std::ifstream in(path);
+  std::istringstream in(text);
   std::string line;
   int n = 0;
   while (std::getline(in, line)) {
     ++n;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (trim(line).empty()) continue;
-    const size_t cut = line.find(tabs ? '\t' : ',');
-    if (cut == std::string::npos)
-      throw std::runtime_error(path.string() + ":" + std::to_string(n) +
-                               ": expected two columns file" + (tabs ? "<TAB>" : ",") + "caption");
-    const std::string file = trim(line.substr(0, cut));
-    // A comma file's caption is the rest of the line (captions contain commas); a tab file's is
-    // its second column, so wider TSVs (the MANN dog's labels.tsv) work too.
-    std::string caption = line.substr(cut + 1);
-    if (tabs) caption = caption.substr(0, caption.find('\t'));
-    caption = trim(caption);
-    if (caption.size() >= 2 && caption.front() == '"' && caption.back() == '"')
-      caption = caption.substr(1, caption.size() - 2);
+    const std::string where = path.string() + ":" + std::to_string(n);
+    const std::optional<std::pair<std::string, std::string>> cells =
+        splitCaptionLine(line, tabs ? '\t' : ',', where);
+    if (!cells)
+      throw std::runtime_error(where + ": expected two columns file" + (tabs ? "<TAB>" : ",") +
+                               "caption");
+    const std::string file = trim(cells->first);
+    std::string caption = trim(cells->second);
     if (n == 1 &&
         (foldName(file) == "file" || foldName(file) == "filename" || foldName(file) == "clip"))
       continue;

@@ -39,6 +39,12 @@ size_t invalidUtf8Offset(std::string_view s) {
   return std::string_view::npos;
 }
 
+bool dropUtf8Bom(std::string* first_line) {
+  if (first_line->compare(0, 3, "\xEF\xBB\xBF") != 0) return false;
+  first_line->erase(0, 3);
+  return true;
+}
+
 std::string utf8Prefix(std::string_view s, size_t max_chars) {
   size_t end = 0;
   for (size_t chars = 0; chars < max_chars && end < s.size(); ++chars) {

@@ -17,6 +17,11 @@ size_t decodeUtf8(std::string_view s, size_t i, uint32_t* code);
 // Byte offset of the first malformed sequence, or std::string_view::npos when `s` is valid.
 size_t invalidUtf8Offset(std::string_view s);
 
+// Removes a leading UTF-8 byte-order mark ("\xEF\xBB\xBF", which Windows editors write at the
+// start of a text file) from the first line of a file, so that it is not read as part of the
+// first file name, caption or header. Returns whether there was one.
+bool dropUtf8Bom(std::string* first_line);
+
 // The first `max_chars` characters (code points) of `s`, cut between characters; it stops
 // before a malformed sequence, so the result is always valid UTF-8.
 std::string utf8Prefix(std::string_view s, size_t max_chars);

@@ -50,7 +50,12 @@ MotionData MotionData::load(const Dataset& dataset, const std::string& split,
     auto it = meta.find(id);
     if (it == meta.end())
       throw std::runtime_error(d.where_ + ": clip '" + id + "' is listed but not in meta.jsonl");
-    MotionFeatures f = encodeFeatures(dataset.readClip(id));
+    MotionFeatures f;
+    try {
+      f = encodeFeatures(dataset.readClip(id));
+    } catch (const std::invalid_argument& e) {  // a clip too short (datasets of older imports)
+      throw std::runtime_error(d.where_ + ": clip '" + id + "': " + e.what());
+    }
     stats.normalize(f);
     MotionItem item;
     item.id = id;

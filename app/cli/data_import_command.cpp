@@ -5,6 +5,7 @@
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
 #include "app/cli/progress_bar.h"
+#include "core/clip_normalize.h"
 #include "core/dataset_import.h"
 
 namespace xmogen::cli {
@@ -55,6 +56,8 @@ int run(const std::vector<std::string>& argv) {
   opt.captions = args.get("captions", "");
   opt.mapping = args.get("mapping", "");
   opt.units = args.get("units", "auto");
+  if (double metres = 0; opt.units != "auto" && !parseLengthUnit(opt.units, &metres))
+    throw UsageError("--units expects auto, m, cm, mm, in or cmu, got '" + opt.units + "'");
   opt.source_fps = args.getDouble("fps", 0);
   opt.strict = args.has("strict");
   opt.force = args.has("force");

@@ -254,6 +254,13 @@ int run(const std::vector<std::string>& argv) {
                                " clips skipped: no caption long enough")
                                   .c_str()
                             : "");
+  // R-precision draws its texts from batches of 32: fewer texts make the batch smaller and the
+  // figures easier (with 3 texts Top-3 is always 1), so they are not the paper's.
+  if (table.items > 0 && table.items < o.rprecision_batch)
+    std::printf(
+        "note: %d texts, fewer than the R-precision batch of %d: Top-1/2/3 are over batches of %d "
+        "and read higher than they would on %d\n",
+        table.items, o.rprecision_batch, table.items, o.rprecision_batch);
   if (!json_out.empty()) {
     writeFileAtomically(json_out, evalTableJson(table).dump(1) + "\n");
     std::printf("wrote %s\n", json_out.string().c_str());

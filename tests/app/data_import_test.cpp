@@ -111,6 +111,46 @@ TEST_CASE("data import reports files it cannot import and skips them", "[import]
             .exit_code == 2);
   CHECK(runCommand(xmogenExe() + " data merge --out " + none.string() + " --unseen 1").exit_code ==
         2);
+  const auto units = runCommand(xmogenExe() + " data import --format bvh " + src.string() +
+                                " --out " + none.string() + " --units furlong");
+  CHECK(units.exit_code == 2);
+  CHECK(units.output.find("--units expects") != std::string::npos);
+}
+
+TEST_CASE("data import: file names that give one id get distinct ids; a one-frame clip is skipped",
+          "[import]") {
+  const fs::path cmu = xmogen::test::sharedPath("realdata/human/cmu_bvh_cgspeed/01_01.bvh");
+  if (cmu.empty()) return;
+  const fs::path src = scratch("ids_src"), out = scratch("ids_out");
+  fs::create_directories(src);
+  for (const char* name : {"walk 1.bvh", "walk_1.bvh", "walk_1_2.bvh"})
+    fs::copy_file(cmu, src / name);
+  // The same rig with its first frame only: one frame at 20 fps, nothing to learn from.
+  const std::string text = xmogen::readFile(cmu);
+  const size_t frames = text.find("Frames:");
+  const size_t time = text.find("Frame Time:");
+  REQUIRE(frames != std::string::npos);
+  REQUIRE(time != std::string::npos);
+  const size_t first = text.find('\n', time) + 1;
+  const size_t second = text.find('\n', first) + 1;
+  std::string one = text.substr(0, frames) + "Frames: 1\n" + text.substr(time, first - time) +
+                    text.substr(first, second - first);
+  xmogen::writeFileAtomically(src / "still.bvh", one);
+  const auto r = runCommand(xmogenExe() + " data import --format bvh " + src.string() + " --out " +
+                            out.string());
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.output.find("skipped " + (src / "still.bvh").string()) != std::string::npos);
+  CHECK(r.output.find("at least 2") != std::string::npos);
+  const xmogen::Dataset d = xmogen::Dataset::open(out);
+  std::set<std::string> ids;
+  for (const xmogen::ClipMeta& m : d.clips()) ids.insert(m.id);
+  CHECK(d.clips().size() == 3);
+  CHECK(ids.size() == 3);  // three clips, three ids, three joint files
+  size_t listed = 0;
+  for (const char* split : {"train", "val", "test"}) listed += d.split(split).size();
+  CHECK(listed == 3);
+  for (const std::string& id : ids) CHECK(fs::exists(out / "joints" / (id + ".npy")));
 }
 
 TEST_CASE("data import humanml3d on the real folder uses its split files", "[import]") {

@@ -80,6 +80,9 @@ TEST_CASE("eval cli: the generation table has a Real row and every metric over t
   CHECK(r.output.find("Top-1") != std::string::npos);
   CHECK(r.output.find("Real") != std::string::npos);
   CHECK(r.output.find("x 2 repeats in") != std::string::npos);
+  // Fewer than 32 texts (the tiny split has 8) make R-precision batches of 8, not 32: said, so
+  // that the figures are not taken for those of 32.
+  CHECK(r.output.find("texts, fewer than the R-precision batch of 32") != std::string::npos);
   const nlohmann::json j = readJson(json);
   REQUIRE(j["rows"].size() == 2);
   CHECK(j["rows"][0]["name"] == "Real");

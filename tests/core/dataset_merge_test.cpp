@@ -21,7 +21,7 @@ namespace {
 // A small dataset of zoo clips of the given species (ids c0, c1, ...), every clip in `split`
 // except the first, which is always train.
 fs::path makeDataset(const std::string& name, const std::vector<std::string>& species,
-                     int clips_per_species, SplitIndex split) {
+                     int clips_per_species, SplitIndex split, const std::string& id_prefix = "c") {
   const fs::path dir = fs::temp_directory_path() / "xmogen_merge_test" / name;
   fs::remove_all(dir);
   DatasetWriter w(dir, true);
@@ -32,7 +32,7 @@ fs::path makeDataset(const std::string& name, const std::vector<std::string>& sp
     used.push_back(s);
     for (int k = 0; k < clips_per_species; ++k, ++n) {
       const ZooClip z = makeZooClip(s, 7, static_cast<uint64_t>(n));
-      const std::string cid = "c" + std::to_string(n);
+      const std::string cid = id_prefix + std::to_string(n);
       w.addClip(cid, z.motion, {{z.captions.at(0), 0, 0}},
                 "{\"id\":\"" + cid + "\",\"species\":\"" + id +
                     "\",\"source\":\"zoo\",\"frames\":" + std::to_string(z.motion.frames) +
@@ -178,6 +178,70 @@ TEST_CASE("import: BVH caption indexes (CMU and two-column)", "[import]") {
   writeFileAtomically(dir / "bad.csv", "walk.bvh\n");
   CHECK_THROWS_WITH(CaptionIndex::load(dir / "bad.csv"),
                     Catch::Contains("bad.csv:1") && Catch::Contains("two columns"));
+  // As a spreadsheet saves it: a byte-order mark, RFC 4180 quotes with "" for a quote, CRLF.
+  writeFileAtomically(dir / "excel.csv",
+                      "\xEF\xBB\xBF"
+                      "01_01.bvh,a person jumps\r\n"
+                      "\"01_02.bvh\",\"a person jumps, then turns\"\r\n"
+                      "01_03.bvh,\"she says \"\"go\"\" and runs\"\r\n"
+                      "\"01_04.bvh\",a dog walks, then sits\r\n");
+  const CaptionIndex excel = CaptionIndex::load(dir / "excel.csv");
+  REQUIRE(excel.find("01_01.bvh"));
+  CHECK(*excel.find("01_01.bvh") == "a person jumps");
+  REQUIRE(excel.find("01_02.bvh"));
+  CHECK(*excel.find("01_02.bvh") == "a person jumps, then turns");
+  REQUIRE(excel.find("01_03.bvh"));
+  CHECK(*excel.find("01_03.bvh") == "she says \"go\" and runs");
+  REQUIRE(excel.find("01_04.bvh"));
+  CHECK(*excel.find("01_04.bvh") == "a dog walks, then sits");
+  // A CMU index saved with a byte-order mark is still one.
+  writeFileAtomically(dir / "cmu_bom.csv", "\xEF\xBB\xBFSubject,Trial,Description\n2,1,walk\n");
+  REQUIRE(CaptionIndex::load(dir / "cmu_bom.csv").find("02_01.bvh"));
+  writeFileAtomically(dir / "open.csv", "\"walk.bvh,a dog walks\n");
+  CHECK_THROWS_WITH(CaptionIndex::load(dir / "open.csv"),
+                    Catch::Contains("open.csv:1") && Catch::Contains("not closed"));
+}
+
+TEST_CASE("dataset writer: an id is one clip, and a clip has at least 2 frames", "[dataset]") {
+  const fs::path out = fs::temp_directory_path() / "xmogen_merge_test" / "writer_ids";
+  fs::remove_all(out);
+  const Species& tiger = builtinSpecies().at("tiger");
+  const ZooClip z = makeZooClip(tiger, 1, 0);
+  const auto meta = [&](const std::string& id) {
+    return "{\"id\":\"" + id + "\",\"species\":\"tiger\",\"source\":\"zoo\",\"frames\":" +
+           std::to_string(z.motion.frames) + ",\"fps\":20}";
+  };
+  DatasetWriter w(out, false);
+  CHECK(w.unusedId("walk_1") == "walk_1");
+  w.addClip("walk_1", z.motion, {}, meta("walk_1"), kTrainSplit);
+  CHECK(w.unusedId("walk_1") == "walk_1_2");
+  CHECK_THROWS_WITH(w.addClip("walk_1", z.motion, {}, meta("walk_1"), kTestSplit),
+                    Catch::Contains("'walk_1' is used by two clips"));
+  w.addClip("walk_1_2", z.motion, {}, meta("walk_1_2"), kTrainSplit);
+  CHECK(w.unusedId("walk_1") == "walk_1_3");
+  CHECK(w.unusedId("walk_1_2") == "walk_1_2_2");
+  CHECK_THROWS_WITH(w.addClip("one", MotionClip(1), {}, meta("one"), kTrainSplit),
+                    Catch::Contains("one: 1 frame(s)") && Catch::Contains("at least 2"));
+  CHECK(w.clipCount() == 2);
+}
+
+TEST_CASE("merge: prefixed ids that meet get the next free id, not one file for two clips",
+          "[merge]") {
+  // Folder "p" with clips x_c0, x_c1 and folder "p_x" with c0, c1: both give "p_x_c0".
+  const fs::path a = makeDataset("p", {"tiger"}, 2, kTrainSplit, "x_c");
+  const fs::path b = makeDataset("p_x", {"tiger"}, 2, kTestSplit, "c");
+  DatasetMergeOptions opt;
+  opt.inputs = {a, b};
+  opt.out = fs::temp_directory_path() / "xmogen_merge_test" / "p_merged";
+  opt.force = true;
+  const DatasetMergeSummary s = mergeDatasets(opt);
+  CHECK(s.clips == 4);
+  const Dataset d = Dataset::open(opt.out);
+  std::set<std::string> ids;
+  for (const ClipMeta& m : d.clips()) ids.insert(m.id);
+  CHECK(ids == std::set<std::string>{"p_x_c0", "p_x_c1", "p_x_c0_2", "p_x_c1_2"});
+  // b's second clip (its first is train, makeDataset's rule) keeps its split under its new id.
+  CHECK(d.split("test") == std::vector<std::string>{"p_x_c1_2"});
 }
 
 TEST_CASE("dataset writer: nothing half-written, old dataset replaced only on commit",
