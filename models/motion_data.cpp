@@ -1,11 +1,13 @@
 #include "models/motion_data.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 #include <stdexcept>
 
 #include "core/motion_features.h"
+#include "core/motion_metrics.h"
 
 namespace xmogen {
 
@@ -35,6 +37,19 @@ void checkWindow(int window_rows, const std::string& where) {
 
 torch::Generator makeGenerator(uint64_t seed) { return at::detail::createCPUGenerator(seed); }
 
+namespace {
+
+// The clip's skeleton for training: its species' reference bones when its own agree with them
+// (kOwnBonesTolerance), else its own.
+BoneLengths skeletonOf(const MotionClip& clip, const BoneLengths& reference) {
+  const BoneLengths own = meanBoneLengths(clip);
+  for (int b = 0; b < kNumBones; ++b)
+    if (std::abs(own[b] - reference[b]) > kOwnBonesTolerance) return own;
+  return reference;
+}
+
+}  // namespace
+
 MotionData MotionData::load(const Dataset& dataset, const std::string& split,
                             const FeatureStats& stats) {
   MotionData d;
@@ -50,9 +65,10 @@ MotionData MotionData::load(const Dataset& dataset, const std::string& split,
     auto it = meta.find(id);
     if (it == meta.end())
       throw std::runtime_error(d.where_ + ": clip '" + id + "' is listed but not in meta.jsonl");
+    const MotionClip clip = dataset.readClip(id);
     MotionFeatures f;
     try {
-      f = encodeFeatures(dataset.readClip(id));
+      f = encodeFeatures(clip);
     } catch (const std::invalid_argument& e) {  // a clip too short (datasets of older imports)
       throw std::runtime_error(d.where_ + ": clip '" + id + "': " + e.what());
     }
@@ -61,7 +77,7 @@ MotionData MotionData::load(const Dataset& dataset, const std::string& split,
     item.id = id;
     item.species = it->second->species;
     item.features = featuresTensor(f);
-    item.bones = bonesTensor(dataset.species().at(item.species).bones);
+    item.bones = bonesTensor(skeletonOf(clip, dataset.species().at(item.species).bones));
     item.captions = dataset.readCaptions(id);
     species.insert(item.species);
     d.items_.push_back(std::move(item));

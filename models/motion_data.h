@@ -22,12 +22,21 @@
 namespace xmogen {
 
 // One clip of a split.
+// Largest difference (metres) of any bone between a clip and its species' reference bones for
+// which the reference is used as the clip's skeleton.
+constexpr double kOwnBonesTolerance = 1e-3;
+
 struct MotionItem {
   std::string id;
   std::string species;     // species id
   int species_index = 0;   // index into MotionData::speciesIds()
   torch::Tensor features;  // (rows, 76) float32, normalised; rows = frames - 1
-  torch::Tensor bones;     // (24,) float32, metres: the species' reference bone lengths
+  // (24,) float32, metres: the skeleton the clip moves on. The species' reference bones when the
+  // clip's own agree with them within kOwnBonesTolerance (the zoo's clips are made on them), else
+  // the clip's own, measured (mean over frames): an imported subject or animal is not the
+  // table's typical member, and the T-pose token and the MCM target must be the body the latents
+  // encode.
+  torch::Tensor bones;
   std::vector<Caption> captions;
   int rows() const { return static_cast<int>(features.size(0)); }
 };

@@ -1,11 +1,17 @@
 #include "models/motion_data.h"
 
+#include <filesystem>
+
 #include <catch2/catch.hpp>
 
+#include "core/dataset_writer.h"
 #include "core/motion_features.h"
+#include "core/zoo.h"
 #include "models/ae_test_zoo.h"
+#include "tests/test_paths.h"
 
 using namespace xmogen;
+namespace fs = std::filesystem;
 
 TEST_CASE("motion_data: clips load as normalised features with their species' bones",
           "[motion_data]") {
@@ -67,4 +73,40 @@ TEST_CASE("motion_data: refuses bad crop lengths and empty splits", "[motion_dat
   const Batch whole = val.wholeClip(0);
   CHECK(whole.features.size(1) % 4 == 0);
   CHECK(whole.features.size(1) > val.item(0).rows() - 4);
+}
+
+TEST_CASE("motion_data: a clip on other bones than its species' trains on its own skeleton",
+          "[motion_data]") {
+  // An imported subject is not the table's typical member: the T-pose token and the MCM target
+  // are the bones the clip moves on. A zoo clip (made on the table's bones) keeps the table's.
+  const Species& tiger = builtinSpecies().at("tiger");
+  const fs::path dir = test::freshTempPath("motion_data_own_bones");
+  DatasetWriter w(dir, true);
+  for (int k = 0; k < 2; ++k) {
+    MotionClip clip = makeZooClip(tiger, 3, static_cast<uint64_t>(k)).motion;
+    if (k == 1)
+      for (float& v : clip.xyz) v *= 1.2f;  // a bigger tiger: every bone 1.2 x
+    const std::string id = "t" + std::to_string(k);
+    w.addClip(id, clip, {{"a tiger walks", 0, 0}},
+              "{\"id\":\"" + id + "\",\"species\":\"tiger\",\"source\":\"test\",\"frames\":" +
+                  std::to_string(clip.frames) + ",\"fps\":20}",
+              kTrainSplit);
+  }
+  w.commit(SpeciesTable({tiger}));
+  const Dataset d = Dataset::open(dir);
+  const MotionData data = MotionData::load(d, "train", d.readStats());
+  REQUIRE(data.size() == 2);
+  for (size_t i = 0; i < data.size(); ++i) {
+    const MotionItem& item = data.item(i);
+    const double scale = item.id == "t1" ? 1.2 : 1.0;
+    for (int b = 0; b < kNumBones; ++b) {
+      INFO(item.id << " bone " << b);
+      CHECK(item.bones[b].item<float>() == Approx(scale * tiger.bones[b]).margin(1e-4));
+    }
+  }
+  // The table's own, bit for bit, for the zoo clip (training of the shipped model unchanged).
+  const MotionItem& zoo = data.item(0).id == "t0" ? data.item(0) : data.item(1);
+  for (int b = 0; b < kNumBones; ++b)
+    CHECK(zoo.bones[b].item<float>() == static_cast<float>(tiger.bones[b]));
+  fs::remove_all(dir);
 }
