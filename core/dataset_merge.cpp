@@ -125,6 +125,13 @@ DatasetMergeSummary mergeDatasets(const DatasetMergeOptions& opt) {
       for (const std::string& id : set.split(kSplitNames[k])) source_split.emplace(id, k);
     auto meta = readMetaLines(set.dir());
     for (const ClipMeta& m : set.clips()) {
+      if (m.frames < 2) {  // a dataset an older import wrote: nothing to learn from it
+        summary.warnings.push_back(set.dir().string() + ": clip '" + m.id + "' has " +
+                                   std::to_string(m.frames) +
+                                   " frame(s), fewer than 2: left out of the merge");
+        if (opt.progress) opt.progress(++done, total);
+        continue;
+      }
       // Prefixed ids can meet ("p" + "x_01" and "p_x" + "01"): the next free one.
       const std::string id = writer.unusedId(prefixes[d] + "_" + m.id);
       SplitIndex split;

@@ -19,6 +19,18 @@ void discardAutosave(const fs::path& project) {
   fs::remove(autosavePathFor(project), ec);
 }
 
+std::optional<fs::path> unansweredAutosave(const fs::path& project) {
+  const fs::path autosave = autosavePathFor(project);
+  std::error_code ec;
+  if (!fs::exists(autosave, ec)) return std::nullopt;
+  if (fs::exists(project, ec)) {
+    const auto saved = fs::last_write_time(project, ec);
+    const auto autosaved = fs::last_write_time(autosave, ec);
+    if (!ec && autosaved <= saved) return std::nullopt;
+  }
+  return autosave;
+}
+
 std::optional<fs::path> recoveryFor(const fs::path& project, std::string* why) {
   const fs::path autosave = autosavePathFor(project);
   std::error_code ec;

@@ -26,4 +26,10 @@ void discardAutosave(const std::filesystem::path& project);
 std::optional<std::filesystem::path> recoveryFor(const std::filesystem::path& project,
                                                  std::string* why = nullptr);
 
+// The autosave beside `project` when it exists and is newer than the project file (or the
+// project file does not exist), whether it loads or not: work of an earlier session that nobody
+// answered for, which no write may replace or remove (a damaged one too: it may be mended by
+// hand).
+std::optional<std::filesystem::path> unansweredAutosave(const std::filesystem::path& project);
+
 }  // namespace xmogen

@@ -22,16 +22,15 @@ void checkResumeCheckpoint(const std::filesystem::path& run_dir, int total_steps
 void checkResumeMetadata(const std::map<std::string, std::string>& metadata, int total_steps,
                          const RunIdentity& identity, const std::string& where) {
   const int64_t step = checkpointInteger(metadata, "step", where);
-  if (step > total_steps)
-    throw std::runtime_error(where + ": checkpoint at step " + std::to_string(step) +
-                             " is past this run's " + std::to_string(total_steps) +
-                             " steps (give --steps of at least that)");
   const int64_t written_for = checkpointInteger(metadata, "total_steps", where);
   if (written_for != total_steps)
     throw std::runtime_error(where + ": the checkpoint is of a run of " +
                              std::to_string(written_for) + " steps, this one has " +
                              std::to_string(total_steps) + " (resume with --steps " +
                              std::to_string(written_for) + ", or start again without --resume)");
+  if (step > total_steps)  // a damaged checkpoint: its own run was shorter than its step
+    throw std::runtime_error(where + ": checkpoint at step " + std::to_string(step) +
+                             " is past its run's " + std::to_string(total_steps) + " steps");
   for (const auto& [key, value] : identity) {
     const auto it = metadata.find("run/" + key);
     if (it == metadata.end())

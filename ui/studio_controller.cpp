@@ -505,12 +505,14 @@ void StudioController::saveAs(const std::filesystem::path& path) {
   // The writer removes the autosave beside `path` and, saving elsewhere, the one beside the
   // current path, once the file is written (rule 2 of ui/project_writer.h): neither may be one
   // an earlier session left for recovery that nobody answered for.
-  keepUnansweredAutosave(project_path_);
+  if (!keepUnansweredAutosave(project_path_))
+    return sayError("save: not saved: the autosave an earlier session left beside " +
+                    project_path_.string() + " could not be kept aside (said above)");
   std::vector<std::filesystem::path> discard;
   if (path != project_path_) {
     discard.push_back(project_path_);
     writer_.waitIdle();
-    if (const auto other = recoveryFor(path)) keepAside(*other);
+    if (const auto other = unansweredAutosave(path)) keepAside(*other);
   }
   save_path_ = path;
   writer_.save(path, snapshot(), stamp(), std::move(discard));
@@ -613,12 +615,13 @@ void StudioController::recover(const std::filesystem::path& autosave) {
 }
 
 void StudioController::declineRecovery(const std::filesystem::path& autosave) {
-  recovery_answered_ = true;
   writer_.waitIdle();  // no autosave of this session half-way to the file being moved (rare)
-  keepAside(autosave);
+  // Answered once it is out of the way; a failed rename leaves it to be asked for again before
+  // any write that would replace it.
+  recovery_answered_ = keepAside(autosave);
 }
 
-void StudioController::keepAside(const std::filesystem::path& autosave) {
+bool StudioController::keepAside(const std::filesystem::path& autosave) {
   std::filesystem::path kept = autosave;
   kept += ".declined";
   std::error_code ec;
@@ -628,25 +631,35 @@ void StudioController::keepAside(const std::filesystem::path& autosave) {
     kept += ".declined." + std::to_string(n);
   }
   std::filesystem::rename(autosave, kept, ec);
-  if (ec)
+  if (ec) {
     sayError("autosave not recovered, and could not be kept aside: " + ec.message());
-  else
-    say("autosave not recovered; kept as " + kept.string());
+    return false;
+  }
+  say("autosave not recovered; kept as " + kept.string());
+  return true;
 }
 
 void StudioController::autosaveNow() {
   since_autosave_s_ = 0;
   if (!unsaved()) return;
-  keepUnansweredAutosave(project_path_);
+  if (!keepUnansweredAutosave(project_path_)) {
+    // The earlier session's autosave is still in the way: not written over, and this session's
+    // changes are not kept either (said; quitting reports them lost).
+    last_autosave_failed_ = true;
+    return;
+  }
   writer_.autosave(project_path_, snapshot(), stamp());
 }
 
-void StudioController::keepUnansweredAutosave(const std::filesystem::path& project) {
-  // Once per opened project; it waits for writes on their way, if any, not to race them.
-  if (recovery_answered_) return;
-  recovery_answered_ = true;
+bool StudioController::keepUnansweredAutosave(const std::filesystem::path& project) {
+  // Once per opened project; it waits for writes on their way, if any, not to race them. Until
+  // one is kept aside (a failed rename), every write that would replace it asks again.
+  if (recovery_answered_) return true;
   writer_.waitIdle();
-  if (const auto offer = recoveryFor(project)) keepAside(*offer);
+  const auto unanswered = unansweredAutosave(project);
+  if (unanswered && !keepAside(*unanswered)) return false;
+  recovery_answered_ = true;
+  return true;
 }
 
 void StudioController::tick(double dt_s) {

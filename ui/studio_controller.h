@@ -133,6 +133,9 @@ class StudioController {
   // Whether the recovery offer was answered already (by --recover or the prompt).
   bool recoveryAnswered() const { return recovery_answered_; }
   void autosaveNow();
+  // Whether the latest autosave of the open project failed (or was not written, to spare an
+  // earlier session's): what quitting reports as changes not kept.
+  bool lastAutosaveFailed() const { return last_autosave_failed_; }
   double autosaveInterval() const { return 60.0; }
 
   // ---- per frame (UI thread): playback, finished jobs, the autosave timer.
@@ -153,9 +156,11 @@ class StudioController {
   // Before the first write of this session that would replace or remove the autosave beside
   // `project` (an autosave, a save, a Save As over it): one left by an earlier session that
   // nobody answered for is kept aside (declineRecovery).
-  void keepUnansweredAutosave(const std::filesystem::path& project);
-  // Renames an autosave to the first free FILE.autosave.declined[.N], and says so.
-  void keepAside(const std::filesystem::path& autosave);
+  // False (said) when it is there and could not be moved: then nothing may be written over it.
+  bool keepUnansweredAutosave(const std::filesystem::path& project);
+  // Renames an autosave to the first free FILE.autosave.declined[.N], and says so; false (said
+  // as an error) when the rename fails.
+  bool keepAside(const std::filesystem::path& autosave);
   // Adds finished takes as one undoable edit, unless the document changed since `epoch`.
   void addMotions(const std::string& label, std::vector<Take> takes,
                   const std::vector<BodyPlan>& plans, uint64_t epoch);

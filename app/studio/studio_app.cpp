@@ -120,9 +120,8 @@ class AutosaveOnExit {
     if (!controller_.unsaved()) return true;
     controller_.autosaveNow();
     controller_.flushWrites();
-    const std::vector<StudioMessage> messages = printMessages(cursor_, controller_);
-    const bool failed = std::any_of(messages.begin(), messages.end(),
-                                    [](const StudioMessage& m) { return m.error; });
+    printMessages(cursor_, controller_);
+    const bool failed = controller_.lastAutosaveFailed();
     const std::string autosave = autosavePathFor(controller_.projectPath()).string();
     if (failed) {
       std::cerr << "xmogen-studio: unsaved changes were NOT kept: the autosave to " << autosave

@@ -11,6 +11,7 @@
 
 #include "app/studio/studio_messages.h"
 #include "core/number_text.h"
+#include "core/utf8_text.h"
 #include "ui/key_codes.h"
 
 namespace xmogen::studio {
@@ -388,6 +389,11 @@ StudioScript StudioScript::parse(const std::string& text, const std::string& sou
     const size_t hash = raw.find('#');
     const std::string body = trim(hash == std::string::npos ? raw : raw.substr(0, hash));
     if (body.empty()) continue;
+    // A prompt or a name typed into the panels is UTF-8 (the project file holds nothing else):
+    // a script saved in another encoding is refused here, not at the first save.
+    if (const size_t bad = invalidUtf8Offset(body); bad != std::string_view::npos)
+      fail("not valid UTF-8 (byte " + std::to_string(bad) + " of the line; save the script as " +
+           "UTF-8)");
     ScriptCommand c;
     c.line = line;
     const size_t space = body.find_first_of(" \t");

@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include "core/atomic_file.h"
+#include "core/clip_io.h"
 #include "core/dataset.h"
 #include "core/dataset_import.h"
 #include "core/dataset_merge.h"
@@ -223,6 +224,28 @@ TEST_CASE("dataset writer: an id is one clip, and a clip has at least 2 frames",
   CHECK_THROWS_WITH(w.addClip("one", MotionClip(1), {}, meta("one"), kTrainSplit),
                     Catch::Contains("one: 1 frame(s)") && Catch::Contains("at least 2"));
   CHECK(w.clipCount() == 2);
+}
+
+TEST_CASE("merge: a one-frame clip of an older dataset is left out with a warning naming it",
+          "[merge]") {
+  const fs::path a = makeDataset("short", {"tiger"}, 3, kTrainSplit);
+  // As an older import could write it: clip c2 cut to one frame, its meta line saying so.
+  writeClipNpy(a / "joints" / "c2.npy", MotionClip(1));
+  std::string meta = readFile(a / "meta.jsonl");
+  const size_t at = meta.find("\"id\":\"c2\"");
+  REQUIRE(at != std::string::npos);
+  const size_t frames = meta.find("\"frames\":", at);
+  meta.replace(frames, meta.find_first_of(",}", frames) - frames, "\"frames\":1");
+  writeFileAtomically(a / "meta.jsonl", meta);
+  DatasetMergeOptions opt;
+  opt.inputs = {a};
+  opt.out = fs::temp_directory_path() / "xmogen_merge_test" / "short_merged";
+  opt.force = true;
+  const DatasetMergeSummary s = mergeDatasets(opt);
+  CHECK(s.clips == 2);
+  REQUIRE(s.warnings.size() == 1);
+  CHECK_THAT(s.warnings[0], Catch::Contains(a.string()) && Catch::Contains("'c2'") &&
+                                Catch::Contains("fewer than 2"));
 }
 
 TEST_CASE("merge: prefixed ids that meet get the next free id, not one file for two clips",

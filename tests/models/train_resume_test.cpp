@@ -79,7 +79,11 @@ TEST_CASE("resume: only the same run continues: steps, and every key of its iden
              Catch::Contains("c.safetensors") && Catch::Contains("run of 100 steps") &&
                  Catch::Contains("--steps 100"));
   CHECK_THAT(refusal([&] { checkResumeMetadata(meta, 40, run, "c.safetensors"); }),
-             Catch::Contains("past this run's 40 steps"));
+             Catch::Contains("--steps 100"));  // the advice is the one steps count it takes
+  std::map<std::string, std::string> damaged = meta;
+  damaged["step"] = "150";
+  CHECK_THAT(refusal([&] { checkResumeMetadata(damaged, 100, run, "c.safetensors"); }),
+             Catch::Contains("past its run's 100 steps"));
   // Another dataset or seed: named, with both values.
   RunIdentity other_data = run;
   other_data["data"] = "cd34";

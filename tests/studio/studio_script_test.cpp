@@ -125,6 +125,10 @@ TEST_CASE("studio script: parsing keeps lines, strips comments, checks every com
         "t.script:1: transition: expected an integer, got 'two'");
   CHECK(errorOf("key HYPER+Q\n").find("t.script:1: key: unknown key 'HYPER+Q'") == 0);
   CHECK(errorOf("save \"a.json\n") == "t.script:1: save: unclosed \" quote");
+  // A script saved as Latin-1: refused at its line, not at the first save of the project.
+  CHECK(errorOf("wait\nprompt caf\xe9\n").find("t.script:2: not valid UTF-8 (byte 10") == 0);
+  CHECK(StudioScript::parse("prompt caf\xc3\xa9\n", "t.script").commands()[0].rest ==
+        "caf\xc3\xa9");
 
   const fs::path absent = test::freshTempPath("studio_absent_script") / "x.script";
   try {

@@ -2,11 +2,15 @@
 # what Blender puts where, so that the export tests can compare it with the exported clip:
 #   blender -b --factory-startup --python blender_pose.py -- FILE FPS OUT.json
 # OUT.json: {"armatures", "bones", "meshes": [{"name", "armature"}], "frames": [{"frame",
-# "joints": {name: [x, y, z]}, "mesh_gap": {name: metres}}]}: at every frame of the action
-# (the scene at FPS, so frame k is the file's key k) the head of every pose bone in world space,
-# turned back from Blender's Z-up to the file's Y-up (x, z, -y), and for a skinned mesh, how far
-# each joint is from the nearest vertex of the deformed mesh (the bone mesh has a vertex on every
-# joint it draws). Exit 1 when the import fails.
+# "joints": {name: [x, y, z]}, "mesh_gap": {name: metres}, "skin_error": metres}]}: at every
+# frame of the action (the scene at FPS, so frame k is the file's key k) the head of every pose
+# bone in world space, turned back from Blender's Z-up to the file's Y-up (x, z, -y); for a
+# skinned mesh, how far each joint is from the nearest vertex of the deformed mesh (the bone mesh
+# has a vertex on every joint it draws), the largest distance of a deformed vertex from where
+# its vertex group's bone carries its rest position (0 when every vertex moves rigidly with the
+# bone it is bound to), and "apexes" / "apex_error": how many vertices lie on a joint at rest and
+# how far the farthest of them is from that joint now (a bone bound to the wrong joint moves its
+# head or tip off its joint). Exit 1 when the import fails.
 #
 # Two workarounds for Debian 12's Blender 3.4.1 (not for our files): its glTF importer's default
 # shading mode calls numpy's np.bool, which Debian's numpy 1.24 removed, so meshes are imported
@@ -66,16 +70,40 @@ if armatures:
             p = armature.matrix_world @ bone.head
             joints[bone.name] = [p.x, p.z, -p.y]
         gaps = {}
+        skin_error = 0.0
         graph = bpy.context.evaluated_depsgraph_get()
+        to_armature = armature.matrix_world.inverted()
+        rest_heads = [(b.name, armature.matrix_world @ b.bone.head_local)
+                      for b in armature.pose.bones]
+        apexes, apex_error = 0, 0.0
         for m in meshes:
             evaluated = m.evaluated_get(graph)
             mesh = evaluated.to_mesh()
             vertices = [evaluated.matrix_world @ v.co for v in mesh.vertices]
+            groups = {g.index: g.name for g in m.vertex_groups}
+            for rest, moved in zip(m.data.vertices, vertices):
+                bound = [g for g in rest.groups if g.weight > 0]
+                if len(bound) != 1:  # the bone mesh binds each vertex to one joint, wholly
+                    skin_error = 1e9
+                    continue
+                bone = armature.pose.bones[groups[bound[0].group]]
+                carry = bone.matrix @ bone.bone.matrix_local.inverted()
+                expected = armature.matrix_world @ carry @ to_armature @ m.matrix_world @ rest.co
+                skin_error = max(skin_error, (moved - expected).length)
+                at_rest = m.matrix_world @ rest.co
+                for name, head in rest_heads:
+                    if (at_rest - head).length < 1e-5:
+                        apexes += 1
+                        posed = armature.matrix_world @ armature.pose.bones[name].head
+                        apex_error = max(apex_error, (moved - posed).length)
+                        break
             for bone in armature.pose.bones:
                 head = armature.matrix_world @ bone.head
                 gap = min((v - head).length for v in vertices)
                 gaps[bone.name] = min(gap, gaps.get(bone.name, gap))
             evaluated.to_mesh_clear()
-        report["frames"].append({"frame": frame, "joints": joints, "mesh_gap": gaps})
+        report["frames"].append({"frame": frame, "joints": joints, "mesh_gap": gaps,
+                                 "skin_error": skin_error if meshes else None,
+                                 "apexes": apexes, "apex_error": apex_error})
 with _open(out, "w") as f:
     json.dump(report, f)

@@ -5,15 +5,16 @@
 // prints JSON {bones, skinned_meshes, animations: [{name, duration, frames: [{t, joints: {name:
 // [x, y, z]}, apexes: [[name, x, y, z], ...]}]}]}: at every t = k / FPS within the animation the
 // world position of every bone, and the skinned position of every mesh vertex that lies on a
-// joint in the rest pose (a bone's head or tip), named by that joint. Exits 2 when the file or
-// three cannot be loaded (the CTest test treats 2 as "skip"), 1 when three.js cannot parse it.
+// joint in the rest pose (a bone's head or tip), named by that joint. Exits 2 only when the three
+// package is not installed (the CTest test treats 2 as "skip"); 1 for bad arguments, a file that
+// cannot be read and one three.js cannot parse.
 import { readFileSync } from "node:fs";
 
 const [file, fpsText] = process.argv.slice(2);
 const fps = Number(fpsText);
 if (!file || !(fps > 0)) {
   console.error("usage: node threejs_pose.mjs FILE.glb FPS");
-  process.exit(2);
+  process.exit(1);
 }
 let THREE, GLTFLoader;
 try {
@@ -29,7 +30,7 @@ try {
   bytes = readFileSync(file);
 } catch (e) {
   console.error(`threejs_pose: cannot read ${file}: ${e.message}`);
-  process.exit(2);
+  process.exit(1);
 }
 const buffer = bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength);
 const gltf = await new Promise((resolve) => {

@@ -59,6 +59,26 @@ TEST_CASE("a save keeps an earlier session's unanswered autosave aside instead o
   fs::remove_all(dir);
 }
 
+TEST_CASE("a damaged autosave newer than the project is kept aside too, not deleted",
+          "[studio][controller]") {
+  const auto dir = test::freshTempPath("studio_keeps_damaged");
+  const fs::path project = test::writeProjectOf(dir, 1);
+  const fs::path autosave = autosavePathFor(project);
+  writeFileAtomically(autosave, "{\"format\": \"xmogen-project\", \"takes\": [");  // cut short
+  REQUIRE_FALSE(recoveryFor(project).has_value());  // not offered: it does not load
+  StudioController c(nullptr, project);
+  c.open(project);
+  c.setStatus(1, TakeStatus::kAccepted);
+  c.save();
+  c.flushWrites();
+  CHECK(loadProject(project).takes[0].status == TakeStatus::kAccepted);
+  fs::path kept = autosave;
+  kept += ".declined";
+  REQUIRE(fs::exists(kept));  // mendable by hand, not gone
+  CHECK(readFile(kept) == "{\"format\": \"xmogen-project\", \"takes\": [");
+  fs::remove_all(dir);
+}
+
 TEST_CASE("an autosave kept aside never replaces one kept by an earlier session",
           "[studio][controller]") {
   const auto dir = test::freshTempPath("studio_keeps_declined");
@@ -88,7 +108,9 @@ TEST_CASE("open refuses to close a project whose unsaved changes could not be au
   const auto dir = test::freshTempPath("studio_keeps_open");
   const fs::path a = test::writeProjectOf(dir / "a", 1), b = test::writeProjectOf(dir / "b", 2);
   // A folder where a's autosave would go: the autosave cannot be written (as on a full disk).
+  // Older than the project, so that it is not an earlier session's work to keep aside.
   fs::create_directories(autosavePathFor(a));
+  fs::last_write_time(autosavePathFor(a), fs::last_write_time(a) - std::chrono::hours(1));
   StudioController c(nullptr, a);
   c.open(a);
   c.setStatus(1, TakeStatus::kAccepted);
