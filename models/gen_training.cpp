@@ -131,6 +131,15 @@ std::pair<torch::Tensor, torch::Tensor> latentStatistics(MotionAe& ae, const Mot
   return latentStatistics(clipLatents(ae, data));
 }
 
+std::pair<int, int> captionTokens(const Caption& caption, int tokens) {
+  if (!(caption.end_s > caption.start_s)) return {0, tokens};
+  // Latent token i covers feature rows 4i..4i+3, row r describes frame r + 1 (20 fps).
+  const auto token = [](double seconds) { return seconds * kFps / 4.0; };
+  const int first = std::clamp(static_cast<int>(std::floor(token(caption.start_s))), 0, tokens - 1);
+  const int end = std::clamp(static_cast<int>(std::ceil(token(caption.end_s))), first + 1, tokens);
+  return {first, end};
+}
+
 ClipBatch sampleClipBatch(const std::vector<torch::Tensor>& latents, const MotionData& data,
                           const XMoGenGenerator& generator, int batch, int max_tokens,
                           torch::Generator& rng) {
@@ -157,15 +166,21 @@ ClipBatch sampleClipBatch(const std::vector<torch::Tensor>& latents, const Motio
     const int clip = eligible[std::min(n - 1, static_cast<int>(ua[k][0] * n))];
     const MotionItem& item = data.item(clip);
     const int tokens = static_cast<int>(latents[clip].size(0));
-    const int length = std::min(tokens, max_tokens);
-    const int starts = tokens - length + 1;
-    const int start = std::min(starts - 1, static_cast<int>(ua[k][1] * starts));
     const int captions = static_cast<int>(item.captions.size());
+    const int caption =
+        captions == 0 ? -1 : std::min(captions - 1, static_cast<int>(ua[k][2] * captions));
+    // A caption of a time span (HumanML3D's "#1.5#3.0") describes those frames only: the window
+    // is drawn inside them. Every zoo caption is of the whole clip.
+    const auto [first, end] = caption < 0 ? std::pair<int, int>{0, tokens}
+                                          : captionTokens(item.captions[caption], tokens);
+    const int span = end - first;
+    const int length = std::min(span, max_tokens);
+    const int starts = span - length + 1;
+    const int start = first + std::min(starts - 1, static_cast<int>(ua[k][1] * starts));
     b.clips.push_back(clip);
     b.starts.push_back(start);
     b.lengths.push_back(length);
-    b.captions.push_back(
-        captions == 0 ? -1 : std::min(captions - 1, static_cast<int>(ua[k][2] * captions)));
+    b.captions.push_back(caption);
     rows.push_back(latents[clip].narrow(0, start, length));
     bones.push_back(item.bones);
     longest = std::max(longest, length);

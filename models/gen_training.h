@@ -87,10 +87,15 @@ struct ClipBatch {
   int size() const { return static_cast<int>(clips.size()); }
 };
 
+// The latent tokens [first, end) a caption describes among a clip's `tokens`: all of them for a
+// whole-clip caption (0#0), those of its time span otherwise (at least one).
+std::pair<int, int> captionTokens(const Caption& caption, int tokens);
+
 // `batch` rows drawn with `rng`: per row (in one (batch, 3) draw) a clip uniformly among those of
-// at least one token, a window start and a caption. A clip of more than max_tokens tokens gives
-// a random window of max_tokens of its cached latents (the tokens of the whole clip, so they
-// keep the context across the window's edges); L = the longest row. `latents` is clipLatents'
+// at least one token, a window start and a caption. The row is the caption's tokens
+// (captionTokens); more than max_tokens of them give a random window of max_tokens of the cached
+// latents (the tokens of the whole clip, so they keep the context across the window's edges);
+// L = the longest row. `latents` is clipLatents'
 // output for `data`, normalised by `generator`. Throws std::runtime_error when no clip has a
 // token or max_tokens < 1.
 ClipBatch sampleClipBatch(const std::vector<torch::Tensor>& latents, const MotionData& data,

@@ -150,7 +150,12 @@ LengthTrainingSet lengthTrainingSet(const Dataset& dataset, const std::string& s
   for (const std::string& id : dataset.split(split))
     for (const Caption& c : dataset.readCaptions(id)) {
       set.captions.push_back(c.text);
-      lengths.push_back(frames.at(id));
+      // A caption of a time span asks for that span's length, not the whole clip's.
+      const int whole = frames.at(id);
+      lengths.push_back(
+          c.end_s > c.start_s
+              ? std::clamp(static_cast<int>(std::lround((c.end_s - c.start_s) * kFps)), 1, whole)
+              : whole);
     }
   if (set.captions.empty())
     throw std::runtime_error("lengthTrainingSet: split '" + split + "' of " +

@@ -130,8 +130,8 @@ MotionTextSet loadMotionTextSet(const Dataset& dataset, const std::string& split
     set.ids.push_back(id);
     set.features.push_back(featuresTensor(f));
     std::vector<std::string> texts;
-    // Every zoo and HumanML3D caption describes the whole clip; a caption of a time span is
-    // still a description of part of this clip, so it is kept as a (noisier) positive.
+    // Every zoo caption describes the whole clip; HumanML3D has captions of time spans too, which
+    // still describe part of this clip, so they are kept as (noisier) positives.
     for (const Caption& c : captions) texts.push_back(c.text);
     set.captions.push_back(std::move(texts));
   }

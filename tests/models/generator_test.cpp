@@ -10,11 +10,15 @@
 #include <fstream>
 #include <memory>
 
+#include "core/dataset_writer.h"
+#include "core/zoo.h"
 #include "models/ae_test_helpers.h"
 #include "models/ae_test_zoo.h"
 #include "models/gen_training.h"
+#include "models/length_estimator.h"
 #include "models/text_encoder.h"
 #include "models/tokenizer.h"
+#include "tests/test_paths.h"
 
 using namespace xmogen;
 
@@ -282,6 +286,53 @@ TEST_CASE("generator training: the ablations (no word features, no T-pose token)
   c.mtrans.use_tpose = false;
   h = trainTiny(c, 3, 1);
   CHECK(std::isfinite(h.loss.back()));
+}
+
+TEST_CASE("generator training: a caption of a time span trains on its span's tokens",
+          "[generator][training]") {
+  // captionTokens: 20 fps, 4 feature rows a token; a whole-clip caption (0#0) is every token.
+  CHECK(captionTokens({"walks", 0, 0}, 30) == std::pair<int, int>{0, 30});
+  CHECK(captionTokens({"turns", 1.0, 3.0}, 30) == std::pair<int, int>{5, 15});
+  CHECK(captionTokens({"late", 9.0, 99.0}, 30) == std::pair<int, int>{29, 30});  // at least one
+  CHECK(captionTokens({"odd", 2.0, 1.0}, 30) == std::pair<int, int>{0, 30});     // no span: whole
+
+  // A clip whose only caption is of 1.0 - 2.0 s: every row is a window of tokens 5 .. 10.
+  const GenFixture& f = genFixture();
+  const Species& tiger = builtinSpecies().at("tiger");
+  const std::filesystem::path dir = test::freshTempPath("gen_span_captions");
+  {
+    DatasetWriter w(dir, true);
+    const MotionClip clip = makeZooClip(tiger, 5, 0).motion;
+    REQUIRE(clip.frames > 60);
+    w.addClip("t", clip, {{"the tiger turns", 1.0, 2.0}},
+              "{\"id\":\"t\",\"species\":\"tiger\",\"source\":\"test\",\"frames\":" +
+                  std::to_string(clip.frames) + ",\"fps\":20}",
+              kTrainSplit);
+    w.commit(SpeciesTable({tiger}));
+  }
+  const Dataset d = Dataset::open(dir);
+  const MotionData data = MotionData::load(d, "train", test::aeTestZoo().readStats());
+  MotionAe ae = f.ae;
+  const std::vector<torch::Tensor> latents = clipLatents(ae, data);
+  torch::manual_seed(6);
+  XMoGenGenerator g(f.config, f.tower->width());
+  g->setLatentStatistics(torch::zeros({f.config.ae.latent}), torch::ones({f.config.ae.latent}));
+  torch::Generator rng = makeGenerator(4);
+  for (const int cap : {64, 3}) {
+    INFO("cap " << cap);
+    const ClipBatch b = sampleClipBatch(latents, data, g, 8, cap, rng);
+    for (int k = 0; k < b.size(); ++k) {
+      CHECK(b.captions[k] == 0);
+      CHECK(b.starts[k] >= 5);
+      CHECK(b.starts[k] + b.lengths[k] <= 10);
+      CHECK(b.lengths[k] == std::min(5, cap));
+    }
+  }
+  // The length estimator learns the span's length (1 s: 20 frames), not the clip's.
+  const LengthTrainingSet lengths = lengthTrainingSet(d, "train", *f.tower);
+  REQUIRE(lengths.frames.size(0) == 1);
+  CHECK(lengths.frames[0].item<int64_t>() == 20);
+  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("generator training: batches are whole clips, capped ones a window of their latents",
