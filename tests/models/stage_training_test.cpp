@@ -138,11 +138,12 @@ TEST_CASE("train pipeline: ae then mcm through the CLI give a bundle with both p
   const auto no_checkpoint = test::runCommand(trainCommand("cgae", out, "--steps 2 --resume"));
   CHECK(no_checkpoint.exit_code == 1);
   CHECK_THAT(no_checkpoint.output, Catch::Contains("no checkpoint to resume from"));
-  // The mcm checkpoint is at step 40: a resume with fewer steps cannot continue it.
+  // The mcm checkpoint is of a 40-step run: a resume with other steps cannot continue it.
   const auto shorter = test::runCommand(trainCommand("mcm", out, "--steps 2 --resume"));
   CHECK(shorter.exit_code == 1);
-  CHECK_THAT(shorter.output, Catch::Contains("mcm/checkpoint.safetensors: checkpoint at step 40 "
-                                             "is past this run's 2 steps"));
+  CHECK_THAT(shorter.output, Catch::Contains("mcm/checkpoint.safetensors: the checkpoint is of a "
+                                             "run of 40 steps, this one has 2") &&
+                                 Catch::Contains("--steps 40"));
   CHECK(folderHashes(out) == before);
   CHECK_FALSE(fs::exists(out.string() + ".runs/cgae"));
   test::removeBundle(out);
