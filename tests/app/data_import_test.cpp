@@ -117,7 +117,7 @@ TEST_CASE("data import reports files it cannot import and skips them", "[import]
   CHECK(units.output.find("--units expects") != std::string::npos);
 }
 
-TEST_CASE("data import: file names that give one id get distinct ids; a one-frame clip is skipped",
+TEST_CASE("data import: file names that give one id get distinct ids, a one-frame clip is skipped",
           "[import]") {
   const fs::path cmu = xmogen::test::sharedPath("realdata/human/cmu_bvh_cgspeed/01_01.bvh");
   if (cmu.empty()) return;

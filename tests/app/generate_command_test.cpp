@@ -71,7 +71,7 @@ std::string quoted(const std::string& s) { return "'" + s + "'"; }
 
 }  // namespace
 
-TEST_CASE("generate cli: the same seed writes the same bytes; formats by extension",
+TEST_CASE("generate cli: the same seed writes the same bytes, formats by extension",
           "[cli][generate]") {
   const TinyBundle& b = tinyBundle();
   const fs::path dir = scratch("same_seed");
@@ -184,7 +184,7 @@ TEST_CASE("generate cli: bad prompts, species, frames and bundles exit 1 and wri
 }
 
 TEST_CASE(
-    "generate cli: --bones generates on the file's skeleton; a bad file exits 1 naming "
+    "generate cli: --bones generates on the file's skeleton, a bad file exits 1 naming "
     "the field, and writes nothing",
     "[cli][generate]") {
   const TinyBundle& b = tinyBundle();

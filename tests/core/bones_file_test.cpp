@@ -28,7 +28,7 @@ std::string problemWith(int bone, double length) {
 
 }  // namespace
 
-TEST_CASE("bones file: every species of the table is a skeleton; broken bones are named",
+TEST_CASE("bones file: every species of the table is a skeleton, broken bones are named",
           "[bones]") {
   for (const Species& s : builtinSpecies().all()) {
     INFO(s.id);
@@ -45,7 +45,7 @@ TEST_CASE("bones file: every species of the table is a skeleton; broken bones ar
 }
 
 TEST_CASE(
-    "bones file: {\"bones\": [...]} and tpose's samples read back; bad files name the "
+    "bones file: {\"bones\": [...]} and tpose's samples read back, bad files name the "
     "field",
     "[bones]") {
   const fs::path dir = test::freshTempPath("bones_file");
@@ -85,7 +85,7 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "bones file: writeBonesFile reads back exactly, with its species; a wrong bone order "
+    "bones file: writeBonesFile reads back exactly, with its species, a wrong bone order "
     "or bad bones are refused",
     "[bones]") {
   const fs::path dir = test::freshTempPath("bones_file_write");

@@ -97,7 +97,7 @@ TEST_CASE("withBoneLengths grows bones smoothly from one species to another", "[
   CHECK_THROWS_AS(withBoneLengths(clip, {}), std::invalid_argument);
 }
 
-TEST_CASE("alignedTo: a moved copy lands back on the original; frames and concat keep bytes",
+TEST_CASE("alignedTo: a moved copy lands back on the original, frames and concat keep bytes",
           "[edit]") {
   const MotionClip walk = walkClip("horse", 40, 5);
   const MotionClip moved = movedElsewhere(walk, 1.1, Vec3{3.0, 0.0, -2.0});

@@ -144,7 +144,7 @@ TEST_CASE("foot skating: a zoo walk barely skates, the same walk drifting 1 m/s 
   }
 }
 
-TEST_CASE("foot skating refuses bad fps and malformed clips; one frame has no pairs", "[metrics]") {
+TEST_CASE("foot skating refuses bad fps and malformed clips, one frame has no pairs", "[metrics]") {
   const Species& s = builtinSpecies().at("human_adult_man");
   CHECK_THROWS_AS(footSkating(restClip(s, 3), s.plan, 0), std::invalid_argument);
   CHECK_THROWS_AS(footSkating(MotionClip{}, s.plan), std::invalid_argument);

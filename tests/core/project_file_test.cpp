@@ -230,7 +230,7 @@ TEST_CASE("project file: an invalid project is not saved and the old file is kep
   fs::remove_all(dir);
 }
 
-TEST_CASE("project file: the panels' draft round-trips exactly; a file without one loads with none",
+TEST_CASE("project file: the panels' draft round-trips exactly, a file without one loads with none",
           "[project]") {
   const fs::path dir = freshDir("draft");
   Project p = sampleProject();
@@ -271,7 +271,7 @@ TEST_CASE("project file: the panels' draft round-trips exactly; a file without o
   fs::remove_all(dir);
 }
 
-TEST_CASE("project file: a broken draft is refused naming the field; an invalid one is not saved",
+TEST_CASE("project file: a broken draft is refused naming the field, an invalid one is not saved",
           "[project]") {
   const fs::path dir = freshDir("draft_bad");
   const fs::path path = dir / "p.json";

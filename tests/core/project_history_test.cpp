@@ -17,7 +17,7 @@ Take takeOf(const std::string& name, int frames) {
 
 }  // namespace
 
-TEST_CASE("project history: undo and redo every edit; a new edit drops the redo list",
+TEST_CASE("project history: undo and redo every edit, a new edit drops the redo list",
           "[project]") {
   ProjectHistory h;
   CHECK_FALSE(h.canUndo());
@@ -54,7 +54,7 @@ TEST_CASE("project history: undo and redo every edit; a new edit drops the redo 
   CHECK(h.current().takes.empty());
 }
 
-TEST_CASE("project history: snapshots share motion; past max_undo the oldest goes; dirty",
+TEST_CASE("project history: snapshots share motion, past max_undo the oldest goes, dirty",
           "[project]") {
   ProjectHistory h(Project{}, 3);
   Project p;

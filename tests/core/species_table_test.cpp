@@ -82,7 +82,7 @@ TEST_CASE("shipped species.json is exactly what the measurements CSV builds", "[
   CHECK(readFile(path) == readFile(resourceDir() / "species.json"));
 }
 
-TEST_CASE("species build: a CSV row the table's rules refuse names its line; nothing is written",
+TEST_CASE("species build: a CSV row the table's rules refuse names its line, nothing is written",
           "[species]") {
   const auto csv = test::sharedPath("species/measurements.csv");
   if (csv.empty()) return;

@@ -4,7 +4,7 @@
 
 using namespace xmogen;
 
-TEST_CASE("timeline view: zoom keeps the frame under the mouse; Ctrl finer, Shift faster",
+TEST_CASE("timeline view: zoom keeps the frame under the mouse, Ctrl finer, Shift faster",
           "[timeline]") {
   TimelineView v;
   v.setWidth(1000);

@@ -68,7 +68,7 @@ TEST_CASE("zoo: action kinds per body plan (>= 20 biped, >= 15 quadruped)", "[zo
     CHECK(std::find(elephant.begin(), elephant.end(), k) == elephant.end());
 }
 
-TEST_CASE("zoo: same seed and index give identical clips; other indices differ", "[zoo]") {
+TEST_CASE("zoo: same seed and index give identical clips, other indices differ", "[zoo]") {
   const Species& tiger = builtinSpecies().at("tiger");
   const ZooClip a = makeZooClip(tiger, 5, 17), b = makeZooClip(tiger, 5, 17);
   CHECK(a.motion.xyz == b.motion.xyz);

@@ -61,7 +61,7 @@ std::string openError(const fs::path& dir) {
 
 }  // namespace
 
-TEST_CASE("bundle: write, reopen, load back bit-identical; manifest holds the metadata",
+TEST_CASE("bundle: write, reopen, load back bit-identical, manifest holds the metadata",
           "[bundle]") {
   torch::manual_seed(1);
   SmallNet net;
@@ -171,7 +171,7 @@ TEST_CASE(
   fs::remove_all(dir);
 }
 
-TEST_CASE("bundle: a module round-trips through one safetensors file; bad dtypes are refused",
+TEST_CASE("bundle: a module round-trips through one safetensors file, bad dtypes are refused",
           "[bundle]") {
   torch::manual_seed(4);
   SmallNet net, other;

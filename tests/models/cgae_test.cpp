@@ -83,7 +83,7 @@ TEST_CASE("cgae: skeleton graph is the normalised joint tree with self loops", "
   CHECK(torch::equal(nodesToBones(nodes), bones));
 }
 
-TEST_CASE("cgae: training halves the loss; the same seed gives the same model", "[cgae]") {
+TEST_CASE("cgae: training halves the loss, the same seed gives the same model", "[cgae]") {
   Trained t = trainTiny(3, 300);
   const auto& loss = t.history.loss;
   REQUIRE(loss.size() == 300);
@@ -315,7 +315,7 @@ TEST_CASE("cgae: tpose of the never-trained okapi stands on four feet at the flo
   CHECK(human[kLeftWrist].x > 0.5);
 }
 
-TEST_CASE("cgae: names are resolved or refused with suggestions; bad inputs say what is expected",
+TEST_CASE("cgae: names are resolved or refused with suggestions, bad inputs say what is expected",
           "[cgae]") {
   const ResolvedSpecies lynx = resolveSpecies("Eurasian Lynx");
   REQUIRE(lynx.table_entry != nullptr);

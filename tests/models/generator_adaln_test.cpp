@@ -63,7 +63,7 @@ bool sameBytes(const torch::Tensor& a, const torch::Tensor& b) {
 
 }  // namespace
 
-TEST_CASE("generator adaln: the shipped configs stay cross; each mode builds only its modules",
+TEST_CASE("generator adaln: the shipped configs stay cross, each mode builds only its modules",
           "[generator][adaln]") {
   for (const char* name : {"tiny", "default", "paper"})
     CHECK(builtinModelConfig(name).mtrans.text_mode == "cross");
@@ -183,7 +183,7 @@ const AdalnFixture& fixture() {
 
 }  // namespace
 
-TEST_CASE("generator adaln: the MARDM-like generator's flow loss falls by half; sampling repeats",
+TEST_CASE("generator adaln: the MARDM-like generator's flow loss falls by half, sampling repeats",
           "[generator][adaln][training]") {
   const AdalnFixture& f = fixture();
   torch::manual_seed(11);

@@ -487,7 +487,7 @@ TEST_CASE("generator loss: the MCM guidance alone sends gradient into the genera
 }
 
 TEST_CASE(
-    "generator config: mtrans.use_words and use_tpose are booleans, on by default; gen_max_frames",
+    "generator config: mtrans.use_words and use_tpose are booleans, on by default, gen_max_frames",
     "[generator]") {
   const ModelConfig c = builtinModelConfig("default");
   CHECK(c.mtrans.use_words);

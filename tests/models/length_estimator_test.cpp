@@ -133,7 +133,7 @@ TEST_CASE("length estimator: seeded sampling, determinism, range round trip, bad
   CHECK(tokensOfFrames(199) == 49);
 }
 
-TEST_CASE("length estimator: the step plugs into TrainLoop; the same seed, the same weights",
+TEST_CASE("length estimator: the step plugs into TrainLoop, the same seed, the same weights",
           "[length]") {
   // A synthetic text->length relation: the first feature's sign decides short (12 tokens) or
   // long (40 tokens) clips.

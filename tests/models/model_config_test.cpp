@@ -23,7 +23,7 @@ std::string loadError(const std::string& text) {
 
 }  // namespace
 
-TEST_CASE("model configs: the three shipped sizes load; paper matches MARDM's widths", "[config]") {
+TEST_CASE("model configs: the three shipped sizes load, paper matches MARDM's widths", "[config]") {
   const ModelConfig tiny = builtinModelConfig("tiny");
   CHECK(tiny.name == "tiny");
   CHECK(tiny.train.window_frames % 4 == 0);

@@ -124,7 +124,7 @@ double distance(const std::vector<double>& a, const std::vector<double>& b) {
 
 }  // namespace
 
-TEST_CASE("model: same seed same bytes; frames and bone lengths as asked, seen and unseen species",
+TEST_CASE("model: same seed same bytes, frames and bone lengths as asked, seen and unseen species",
           "[model]") {
   const XMoGenModel& model = *tinyModel().model;
   const GenerationSettings settings = model.defaultSettings();
@@ -243,7 +243,7 @@ TEST_CASE("model: bad requests and bundles are refused with what was expected", 
   fs::remove_all(copy);
 }
 
-TEST_CASE("model: edit regenerates the mask only; frames outside it are bit-identical", "[model]") {
+TEST_CASE("model: edit regenerates the mask only, frames outside it are bit-identical", "[model]") {
   const XMoGenModel& model = *tinyModel().model;
   const Dataset& zoo = test::aeTestZoo();
   const std::string id = zoo.split("train").front();

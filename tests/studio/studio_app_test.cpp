@@ -191,7 +191,7 @@ TEST_CASE("studio: script errors name the file and the line, and exit 1", "[stud
   fs::remove_all(dir);
 }
 
-TEST_CASE("studio: usage errors exit 2 naming the option; --help exits 0", "[studio]") {
+TEST_CASE("studio: usage errors exit 2 naming the option, --help exits 0", "[studio]") {
   auto r = test::runCommand(studioExe() + " --help");
   CHECK(r.exit_code == 0);
   CHECK_THAT(r.output, Catch::Contains("usage: xmogen-studio"));
@@ -213,7 +213,7 @@ TEST_CASE("studio: usage errors exit 2 naming the option; --help exits 0", "[stu
   CHECK_THAT(r.output, Catch::Contains("--script needs a value"));
 }
 
-TEST_CASE("studio: a project that does not load is left alone; --bench needs a model", "[studio]") {
+TEST_CASE("studio: a project that does not load is left alone, --bench needs a model", "[studio]") {
   const fs::path dir = scratch("bad_project");
   const std::string bad = "{\"format\": \"something else\"}";
   writeText(dir / "p.xmogen.json", bad);

@@ -162,7 +162,7 @@ TEST_CASE("project writer: a failed write is reported with the file, the old fil
 
 // ---- the controller over its writer
 
-TEST_CASE("an edit made while a save is on its way stays unsaved; the file holds the snapshot",
+TEST_CASE("an edit made while a save is on its way stays unsaved, the file holds the snapshot",
           "[studio][ui]") {
   const auto dir = test::freshTempPath("studio_save_snapshot");
   const fs::path project = test::writeProjectOf(dir, 2);
@@ -185,7 +185,7 @@ TEST_CASE("an edit made while a save is on its way stays unsaved; the file holds
   fs::remove_all(dir);
 }
 
-TEST_CASE("a save that cannot be written says why, naming the file; the project stays dirty",
+TEST_CASE("a save that cannot be written says why, naming the file, the project stays dirty",
           "[studio][ui]") {
   const auto dir = test::freshTempPath("studio_save_unwritable");
   const fs::path project = test::writeProjectOf(dir, 1);
@@ -247,7 +247,7 @@ TEST_CASE("save as: the path moves when the save is back, and so does the autosa
   fs::remove_all(dir);
 }
 
-TEST_CASE("Ctrl+S right after a Save As saves where the Save As went; a failed one goes back",
+TEST_CASE("Ctrl+S right after a Save As saves where the Save As went, a failed one goes back",
           "[studio][ui]") {
   const auto dir = test::freshTempPath("studio_save_as_then_save");
   const fs::path project = test::writeProjectOf(dir, 2);

@@ -188,7 +188,7 @@ TEST_CASE("another take's picture is spread over frames and ends as the picture 
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("dragging on the timeline sets the mask; a click on the ruler scrubs", "[studio][ui]") {
+TEST_CASE("dragging on the timeline sets the mask, a click on the ruler scrubs", "[studio][ui]") {
   const auto dir = test::freshTempPath("studio_ui_mask");
   StudioController controller(nullptr, test::writeProjectOf(dir, 1, 80));
   controller.open(dir / "project.json");
