@@ -13,31 +13,14 @@ BodyPart bodyPartOf(int joint) {
 }
 
 Rgb bodyPartRgb(BodyPart part) {
-  switch (part) {
-    case BodyPart::kTrunk:
-      return {72, 82, 100};
-    case BodyPart::kLeft:
-      return {40, 112, 220};
-    case BodyPart::kRight:
-      return {222, 84, 48};
-    case BodyPart::kTail:
-      return {150, 92, 200};
-  }
-  return {0, 0, 0};
+  static constexpr Rgb kColours[kNumBodyParts] = {
+      {72, 82, 100}, {40, 112, 220}, {222, 84, 48}, {150, 92, 200}};  // trunk, left, right, tail
+  return kColours[static_cast<int>(part)];
 }
 
 const char* bodyPartName(BodyPart part) {
-  switch (part) {
-    case BodyPart::kTrunk:
-      return "trunk";
-    case BodyPart::kLeft:
-      return "left";
-    case BodyPart::kRight:
-      return "right";
-    case BodyPart::kTail:
-      return "tail";
-  }
-  return "";
+  static constexpr const char* kNames[kNumBodyParts] = {"trunk", "left", "right", "tail"};
+  return kNames[static_cast<int>(part)];
 }
 
 }  // namespace xmogen

@@ -42,10 +42,8 @@ class ImportSession {
   void add(const std::string& id, const std::string& species, const MotionClip& clip,
            const std::vector<Caption>& captions, SplitIndex split,
            const nlohmann::json& extra = nlohmann::json::object()) {
-    // Inside attempt(): a clip too short to learn from is skipped like an unreadable file.
-    if (clip.frames < 2)
-      throw std::runtime_error(id + ": " + std::to_string(clip.frames) +
-                               " frame(s) after resampling to 20 fps; a clip needs at least 2");
+    // Called inside attempt(): the writer's refusals (a clip under 2 frames, an id used twice)
+    // skip the clip like an unreadable file.
     nlohmann::json meta{{"id", id},
                         {"species", species},
                         {"source", source_},

@@ -38,13 +38,9 @@ std::optional<fs::path> recoveryFor(const fs::path& project, std::string* why) {
   const auto set = [&](const std::string& text) {
     if (why) *why = text;
   };
-  if (fs::exists(project, ec)) {
-    const auto saved = fs::last_write_time(project, ec);
-    const auto autosaved = fs::last_write_time(autosave, ec);
-    if (!ec && autosaved <= saved) {
-      set(autosave.string() + " is not newer than the project");
-      return std::nullopt;
-    }
+  if (!unansweredAutosave(project)) {
+    set(autosave.string() + " is not newer than the project");
+    return std::nullopt;
   }
   try {
     loadProject(autosave);

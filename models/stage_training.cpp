@@ -92,11 +92,24 @@ void checkStats(const Bundle& bundle, const Dataset& dataset) {
                                dataset.dir().string() + ": use the same dataset or another --out");
 }
 
+RunIdentity stageRunIdentity(const StageRunOptions& o, const ModelConfig& config,
+                             const Dataset& dataset) {
+  // Read, not joined: the rank count is known before any rendezvous.
+  const char* world = std::getenv("WORLD_SIZE");
+  return {{"stage", o.stage},
+          {"config", config.name},
+          {"config_sha256", sha256Hex(modelConfigJson(config))},
+          {"data", dataset.fingerprint()},
+          {"seed", std::to_string(o.seed)},
+          {"ranks", world && *world ? world : "1"}};
+}
+
 struct CheckedRequest {
   ModelConfig config;
   Dataset dataset;
   std::optional<Bundle> bundle;
   int steps = 0;
+  RunIdentity identity;  // what a checkpoint of this run records (models/train_resume.h)
 };
 
 CheckedRequest check(const StageRunOptions& o) {
@@ -120,8 +133,9 @@ CheckedRequest check(const StageRunOptions& o) {
                                "' part, which stage " + o.stage + " needs: run `xmogen train " +
                                part + " --out " + o.bundle.string() + "` first");
   const int steps = stepsOf(config, o.stage, o.steps);
-  if (o.resume) checkResumable(o);
-  return {std::move(config), std::move(dataset), std::move(bundle), steps};
+  RunIdentity identity = stageRunIdentity(o, config, dataset);
+  if (o.resume) checkResumeCheckpoint(stageRunDir(o.bundle, o.stage), steps, identity);
+  return {std::move(config), std::move(dataset), std::move(bundle), steps, std::move(identity)};
 }
 
 // An exclusive flock on BUNDLE.lock (a file beside the bundle, left in place as lock files are)
@@ -244,18 +258,6 @@ fs::path stageRunDir(const fs::path& bundle, const std::string& stage) {
 
 void checkStageRequest(const StageRunOptions& options) { check(options); }
 
-RunIdentity stageRunIdentity(const StageRunOptions& o, const ModelConfig& config,
-                             const Dataset& dataset) {
-  // Read, not joined: the rank count is known before any rendezvous.
-  const char* world = std::getenv("WORLD_SIZE");
-  return {{"stage", o.stage},
-          {"config", config.name},
-          {"config_sha256", sha256Hex(modelConfigJson(config))},
-          {"data", dataset.fingerprint()},
-          {"seed", std::to_string(o.seed)},
-          {"ranks", world && *world ? world : "1"}};
-}
-
 void checkResumable(const StageRunOptions& o) {
   const ModelConfig config = requestConfig(o);
   checkResumeCheckpoint(stageRunDir(o.bundle, o.stage), stepsOf(config, o.stage, o.steps),
@@ -293,7 +295,7 @@ StageRunResult trainStage(const StageRunOptions& o) {
   TrainLoopOptions lo =
       TrainLoopOptions::fromConfig(r.config.train, r.steps, result.run_dir, o.resume);
   lo.lr.min_fraction = 0.1;  // the last steps still learn (ae_training.h's schedule)
-  lo.identity = stageRunIdentity(o, r.config, r.dataset);
+  lo.identity = r.identity;
   lo.ema_decay = o.stage == "gen" ? r.config.train.ema_decay : 0.0;
   if (job.tune) job.tune(lo);
   lo.distributed = group;

@@ -511,7 +511,8 @@ void StudioController::saveAs(const std::filesystem::path& path) {
   std::vector<std::filesystem::path> discard;
   if (path != project_path_) {
     discard.push_back(project_path_);
-    writer_.waitIdle();
+    // This session's writer writes no autosave beside `path` (only beside projectPath()), so
+    // what is there is another session's: no need to wait for the writes on their way.
     if (const auto other = unansweredAutosave(path)) keepAside(*other);
   }
   save_path_ = path;

@@ -24,6 +24,11 @@ void leaveAutosave(const fs::path& project, TakeStatus status) {
   REQUIRE(recoveryFor(project).has_value());
 }
 
+// Where the studio keeps an autosave aside: FILE.autosave.declined, then .declined.2, ...
+fs::path declined(const fs::path& autosave, const std::string& suffix = "") {
+  return autosave.string() + ".declined" + suffix;
+}
+
 }  // namespace
 
 TEST_CASE("a save keeps an earlier session's unanswered autosave aside instead of deleting it",
@@ -39,8 +44,7 @@ TEST_CASE("a save keeps an earlier session's unanswered autosave aside instead o
   c.flushWrites();
   CHECK(loadProject(project).takes[0].status == TakeStatus::kAccepted);
   CHECK_FALSE(fs::exists(autosave));  // the save removed its own project's autosave ...
-  fs::path kept = autosave;
-  kept += ".declined";
+  const fs::path kept = declined(autosave);
   REQUIRE(fs::exists(kept));  // ... after keeping the earlier session's aside
   CHECK(loadProject(kept).takes[0].status == TakeStatus::kRejected);
 
@@ -52,8 +56,7 @@ TEST_CASE("a save keeps an earlier session's unanswered autosave aside instead o
   c.flushWrites();
   CHECK(c.projectPath() == other);
   CHECK(loadProject(other).takes[0].status == TakeStatus::kNew);
-  fs::path other_kept = autosavePathFor(other);
-  other_kept += ".declined";
+  const fs::path other_kept = declined(autosavePathFor(other));
   REQUIRE(fs::exists(other_kept));
   CHECK(loadProject(other_kept).takes[0].status == TakeStatus::kRejected);
   fs::remove_all(dir);
@@ -72,8 +75,7 @@ TEST_CASE("a damaged autosave newer than the project is kept aside too, not dele
   c.save();
   c.flushWrites();
   CHECK(loadProject(project).takes[0].status == TakeStatus::kAccepted);
-  fs::path kept = autosave;
-  kept += ".declined";
+  const fs::path kept = declined(autosave);
   REQUIRE(fs::exists(kept));  // mendable by hand, not gone
   CHECK(readFile(kept) == "{\"format\": \"xmogen-project\", \"takes\": [");
   fs::remove_all(dir);
@@ -93,9 +95,7 @@ TEST_CASE("an autosave kept aside never replaces one kept by an earlier session"
     // Project and autosave times must differ for the next round's autosave to be offered.
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  fs::path first = autosave, second = autosave;
-  first += ".declined";
-  second += ".declined.2";
+  const fs::path first = declined(autosave), second = declined(autosave, ".2");
   REQUIRE(fs::exists(first));
   REQUIRE(fs::exists(second));
   CHECK(loadProject(first).takes[0].status == TakeStatus::kRejected);
