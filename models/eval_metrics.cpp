@@ -107,6 +107,15 @@ double matchingDistance(const torch::Tensor& text, const torch::Tensor& motion) 
 }
 
 double frechetDistance(const torch::Tensor& a, const torch::Tensor& b) {
+  return frechetParts(a, b).total();
+}
+
+double frechetDistance(const torch::Tensor& mu1, const torch::Tensor& cov1,
+                       const torch::Tensor& mu2, const torch::Tensor& cov2) {
+  return frechetParts(mu1, cov1, mu2, cov2).total();
+}
+
+FrechetParts frechetParts(const torch::Tensor& a, const torch::Tensor& b) {
   constexpr const char* fn = "frechetDistance";
   const torch::Tensor x = asFloat64(a, 2, fn, "a", "(N, D)");
   const torch::Tensor y = asFloat64(b, 2, fn, "b", "(N, D)");
@@ -123,11 +132,11 @@ double frechetDistance(const torch::Tensor& a, const torch::Tensor& b) {
   };
   const auto [mu1, cov1] = stats(x);
   const auto [mu2, cov2] = stats(y);
-  return frechetDistance(mu1, cov1, mu2, cov2);
+  return frechetParts(mu1, cov1, mu2, cov2);
 }
 
-double frechetDistance(const torch::Tensor& mu1, const torch::Tensor& cov1,
-                       const torch::Tensor& mu2, const torch::Tensor& cov2) {
+FrechetParts frechetParts(const torch::Tensor& mu1, const torch::Tensor& cov1,
+                          const torch::Tensor& mu2, const torch::Tensor& cov2) {
   constexpr const char* fn = "frechetDistance";
   const torch::Tensor m1 = asFloat64(mu1, 1, fn, "mu1", "(D)");
   const torch::Tensor m2 = asFloat64(mu2, 1, fn, "mu2", "(D)");
@@ -144,10 +153,13 @@ double frechetDistance(const torch::Tensor& mu1, const torch::Tensor& cov1,
   // sum to tr sqrtm(S1 S2) without a general (possibly complex) matrix square root.
   const torch::Tensor inner = symmetrised(torch::matmul(torch::matmul(root1, c2), root1));
   const double cross = torch::linalg::eigvalsh(inner, "L").clamp_min(0).sqrt().sum().item<double>();
-  const double fid = (m1 - m2).pow(2).sum().item<double>() + c1.trace().item<double>() +
-                     c2.trace().item<double>() - 2 * cross;
-  // A squared distance: rounding can leave -1e-15 for identical statistics.
-  return std::max(0.0, fid);
+  // Both parts are squared distances (the second between covariances, in the Bures metric):
+  // rounding can leave -1e-15 for identical statistics.
+  FrechetParts parts;
+  parts.mean_term = (m1 - m2).pow(2).sum().item<double>();
+  parts.covariance_term =
+      std::max(0.0, c1.trace().item<double>() + c2.trace().item<double>() - 2 * cross);
+  return parts;
 }
 
 double diversity(const torch::Tensor& x, int pairs, uint64_t seed) {

@@ -36,6 +36,16 @@ double frechetDistance(const torch::Tensor& a, const torch::Tensor& b);
 // The same from given statistics: means (D,), covariances (D, D) (symmetrised before use).
 double frechetDistance(const torch::Tensor& mu1, const torch::Tensor& cov1,
                        const torch::Tensor& mu2, const torch::Tensor& cov2);
+// FID's two parts: the means' squared distance and the covariances' term (tr S1 + tr S2 - 2 tr
+// sqrt(...)). Their sum is frechetDistance. They tell a shifted distribution (every motion off the
+// same way) from one of the wrong spread (too alike, too varied, or varied the wrong way).
+struct FrechetParts {
+  double mean_term = 0, covariance_term = 0;
+  double total() const { return mean_term + covariance_term; }
+};
+FrechetParts frechetParts(const torch::Tensor& a, const torch::Tensor& b);
+FrechetParts frechetParts(const torch::Tensor& mu1, const torch::Tensor& cov1,
+                          const torch::Tensor& mu2, const torch::Tensor& cov2);
 
 // Mean Euclidean distance of `pairs` random pairs of rows of x (N, D): two independent draws of
 // `pairs` distinct indices each (as T2M's np.random.choice(N, pairs, replace=False)), paired in

@@ -50,7 +50,9 @@ void addEmbeddingMetrics(Samples& s, const torch::Tensor& text, const torch::Ten
   s["top1"].push_back(r.top1);
   s["top2"].push_back(r.top2);
   s["top3"].push_back(r.top3);
-  s["fid"].push_back(frechetDistance(motion, reference));
+  const FrechetParts fid = frechetParts(motion, reference);
+  s["fid"].push_back(fid.total());
+  s["fid_mean"].push_back(fid.mean_term);
   s["mm_dist"].push_back(matchingDistance(text, motion));
   // diversity() draws pairs without replacement: at most N pairs from N motions.
   if (with_diversity)
@@ -144,6 +146,7 @@ std::vector<EvalColumn> generationColumns(bool multimodality) {
                             {"top2", "Top-2", 3, true, false},
                             {"top3", "Top-3", 3, true, false},
                             {"fid", "FID", 3, false, false},
+                            {"fid_mean", "FID:mean", 3, false, false},
                             {"mm_dist", "MM-Dist", 3, false, false},
                             {"diversity", "Diversity", 3, false, true},
                             {"mme", "MME(m)", 4, false, false},
@@ -157,6 +160,7 @@ std::vector<EvalColumn> generationColumns(bool multimodality) {
 std::vector<EvalColumn> compressorColumns() {
   return {{"top1", "Top-1", 3, true, false},
           {"fid", "FID", 3, false, false},
+          {"fid_mean", "FID:mean", 3, false, false},
           {"mm_dist", "MM-Dist", 3, false, false},
           {"mme", "MME(m)", 4, false, false}};
 }

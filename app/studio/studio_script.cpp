@@ -20,6 +20,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// `export PATH no-mesh`: the Export panel's "bone mesh" box unticked (a .glb of the armature
+// alone).
+constexpr const char* kNoMeshWord = "no-mesh";
+
 // What each command takes: a count of arguments, or free text (a prompt, a species name).
 struct Spec {
   int min_args = 0, max_args = 0;
@@ -51,7 +55,7 @@ const std::map<std::string, Spec>& specs() {
       {"reject", {0, 0, false, "reject"}},
       {"undo", {0, 0, false, "undo"}},
       {"redo", {0, 0, false, "redo"}},
-      {"export", {1, 2, false, "export PATH [FPS]"}},
+      {"export", {1, 3, false, "export PATH [FPS] [no-mesh]"}},
       {"save", {0, 1, false, "save [PATH]"}},
       {"open", {1, 1, false, "open PATH"}},
       {"invent", {0, 1000, true, "invent NAME"}},
@@ -255,11 +259,16 @@ class Runner {
     } else if (n == "export") {
       const Take& t = selected(c);
       double fps = 30;
-      if (c.args.size() > 1) parseDouble(c.args[1], &fps);  // checked at load
+      bool bone_mesh = true;
+      for (size_t i = 1; i < c.args.size(); ++i)  // checked at load
+        if (c.args[i] == kNoMeshWord)
+          bone_mesh = false;
+        else
+          parseDouble(c.args[i], &fps);
       const fs::path path = c.args[0];
       std::error_code ec;
       if (path.has_parent_path()) fs::create_directories(path.parent_path(), ec);
-      ctl().exportTake(t.id, path, fps);
+      ctl().exportTake(t.id, path, fps, std::nullopt, bone_mesh);
     } else if (n == "save") {
       if (c.args.empty())
         ctl().save();
@@ -418,9 +427,22 @@ StudioScript StudioScript::parse(const std::string& text, const std::string& sou
       fail("quality: expected draft or final, got '" + c.args[0] + "'");
     if (c.name == "guidance" && !parseDouble(c.args[0], &d))
       fail("guidance: expected a finite number, got '" + c.args[0] + "'");
-    if (c.name == "export" && c.args.size() > 1 &&
-        !(parseDouble(c.args[1], &d) && d > 0 && d <= 1000))
-      fail("export: FPS must be a number in (0, 1000], got '" + c.args[1] + "'");
+    if (c.name == "export") {
+      // After the path: at most one FPS and at most one "no-mesh", in either order.
+      int fps_given = 0, no_mesh_given = 0;
+      for (size_t i = 1; i < c.args.size(); ++i) {
+        if (c.args[i] == kNoMeshWord) {
+          ++no_mesh_given;
+        } else if (!(parseDouble(c.args[i], &d) && d > 0 && d <= 1000)) {
+          fail("export: expected FPS, a number in (0, 1000], or no-mesh, got '" + c.args[i] + "'");
+        } else {
+          ++fps_given;
+        }
+      }
+      if (fps_given > 1 || no_mesh_given > 1)
+        fail("export: FPS and no-mesh may each be given once (usage: " + std::string(s.usage) +
+             ")");
+    }
     if (c.name == "key") {
       int key = 0;
       bool ctrl = false, shift = false;

@@ -90,14 +90,16 @@ TEST_CASE("eval cli: the generation table has a Real row and every metric over t
   CHECK(j["repeats"] == 2);
   for (const auto& row : j["rows"]) {
     const auto& m = row["metrics"];
-    for (const char* key : {"top1", "top2", "top3", "fid", "mm_dist", "diversity", "mme",
-                            "skate_speed", "skate_share", "penetration"}) {
+    for (const char* key : {"top1", "top2", "top3", "fid", "fid_mean", "mm_dist", "diversity",
+                            "mme", "skate_speed", "skate_share", "penetration"}) {
       INFO(row["name"] << " " << key);
       REQUIRE(m.contains(key));
       CHECK(m[key]["n"] == 2);
       CHECK(m[key]["mean"].get<double>() >= 0);
       CHECK(m[key]["half_width"].get<double>() >= 0);
     }
+    // The means' part of FID is a part of it.
+    CHECK(m["fid_mean"]["mean"].get<double>() <= m["fid"]["mean"].get<double>() + 1e-12);
     CHECK(m["top1"]["mean"].get<double>() <= m["top2"]["mean"].get<double>());
     CHECK(m["top2"]["mean"].get<double>() <= m["top3"]["mean"].get<double>());
     CHECK(m["top3"]["mean"].get<double>() <= 1.0);

@@ -77,6 +77,28 @@ TEST_CASE("FID is stable for rank-deficient covariances", "[eval_metrics]") {
   CHECK(frechetDistance(c, c + 0.5) == Approx(4 * 0.25).epsilon(1e-6));
 }
 
+TEST_CASE("FID's mean and covariance parts add up and each sees its own difference",
+          "[eval_metrics]") {
+  const torch::Tensor a = gaussian(400, 8, 12);
+  // A shift alone: the covariance part is 0 and the mean part is the shift's squared length.
+  const FrechetParts shifted = frechetParts(a, a + 0.25);
+  CHECK(shifted.mean_term == Approx(8 * 0.0625).epsilon(1e-9));
+  CHECK(shifted.covariance_term == Approx(0).margin(1e-6));
+  // A spread alone (scaled about the same mean): the mean part is 0, the covariance part
+  // tr S (1 - s)^2 for a scale s.
+  const torch::Tensor centred = a - a.mean(0);
+  const FrechetParts spread = frechetParts(centred, centred * 0.5);
+  CHECK(spread.mean_term == Approx(0).margin(1e-12));
+  const double trace = (centred.pow(2).sum() / (a.size(0) - 1)).item<double>();
+  CHECK(spread.covariance_term == Approx(trace * 0.25).epsilon(1e-6));
+  // The sum is the distance.
+  const torch::Tensor b = gaussian(300, 8, 13) * 1.5 + 0.3;
+  const FrechetParts both = frechetParts(a, b);
+  CHECK(both.total() == Approx(frechetDistance(a, b)).epsilon(1e-12));
+  CHECK(both.mean_term > 0);
+  CHECK(both.covariance_term > 0);
+}
+
 TEST_CASE("FID refuses too few rows and mismatched dimensions", "[eval_metrics]") {
   CHECK_THROWS_AS(frechetDistance(gaussian(1, 4, 1), gaussian(5, 4, 2)), std::invalid_argument);
   CHECK_THROWS_WITH(frechetDistance(gaussian(5, 4, 1), gaussian(5, 3, 2)),

@@ -100,6 +100,9 @@ TEST_CASE("studio: a headless script generates, masks, exports and saves", "[stu
                 "export " +
                 (out / "walk.gif").string() +
                 "\n"
+                "export " +
+                (out / "bare.glb").string() +
+                " no-mesh\n"
                 "wait\n"
                 "expect-file " +
                 (out / "walk.glb").string() +
@@ -120,6 +123,11 @@ TEST_CASE("studio: a headless script generates, masks, exports and saves", "[stu
     CHECK(fs::file_size(out / name) > 0);
   }
   test::validateWithKhronos(out / "walk.glb");
+  // The bone mesh unless the line says no-mesh (the Export panel's checkbox).
+  CHECK(readFile(out / "walk.glb").find("\"xmogen_bones\"") != std::string::npos);
+  REQUIRE(fs::exists(out / "bare.glb"));
+  CHECK(readFile(out / "bare.glb").find("\"xmogen_bones\"") == std::string::npos);
+  test::validateWithKhronos(out / "bare.glb");
   CHECK(readFile(out / "walk.bvh").rfind("HIERARCHY", 0) == 0);
   const test::DecodedGif gif = test::decodeGif(readFile(out / "walk.gif"));
   REQUIRE(gif.ok);

@@ -119,7 +119,13 @@ TEST_CASE("studio script: parsing keeps lines, strips comments, checks every com
   CHECK(errorOf("prompt   # nothing\n") == "t.script:1: prompt: missing text (usage: prompt TEXT)");
   CHECK(errorOf("frames ten\n") == "t.script:1: frames: expected an integer, got 'ten'");
   CHECK(errorOf("quality best\n") == "t.script:1: quality: expected draft or final, got 'best'");
-  CHECK(errorOf("export a.glb 0\n").find("t.script:1: export: FPS must be") == 0);
+  CHECK(errorOf("export a.glb 0\n") ==
+        "t.script:1: export: expected FPS, a number in (0, 1000], or no-mesh, got '0'");
+  CHECK(errorOf("export a.glb 24 30\n").find("t.script:1: export: FPS and no-mesh may each") == 0);
+  CHECK(errorOf("export a.glb no-mesh no-mesh\n").find("t.script:1: export: FPS and no-mesh") == 0);
+  for (const char* ok :
+       {"export a.glb no-mesh\n", "export a.glb 24 no-mesh\n", "export a.glb no-mesh 24\n"})
+    CHECK(StudioScript::parse(ok, "t.script").commands().size() == 1);
   CHECK(errorOf("guidance inf\n") == "t.script:1: guidance: expected a finite number, got 'inf'");
   CHECK(errorOf("transition 1 two 10\n") ==
         "t.script:1: transition: expected an integer, got 'two'");
