@@ -38,12 +38,21 @@ void syncFolderOf(const std::filesystem::path& file) {
   ::close(fd);
 }
 
+// NAME.tmp.PID beside the target. A name near the file system's 255-byte limit would not take
+// the suffix ("File name too long" for a name that is itself fine): its temporary file is named
+// from its first 100 bytes instead; the rename still gives the full name.
+std::filesystem::path temporaryFor(const std::filesystem::path& target) {
+  const std::string suffix = ".tmp." + std::to_string(static_cast<long>(::getpid()));
+  std::string name = target.filename().string();
+  if (name.size() + suffix.size() > 255) name = name.substr(0, 100);
+  return target.parent_path() / (name + suffix);
+}
+
 }  // namespace
 
 void writeFileAtomically(const std::filesystem::path& path, std::string_view bytes) {
   const std::filesystem::path target = writeTarget(path);
-  const std::filesystem::path tmp =
-      target.string() + ".tmp." + std::to_string(static_cast<long>(::getpid()));
+  const std::filesystem::path tmp = temporaryFor(target);
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
   if (fd < 0)
     throw std::runtime_error(path.string() +

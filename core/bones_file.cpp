@@ -32,6 +32,12 @@ std::string skeletonBonesProblem(const BoneLengths& bones, const std::string& fi
     const bool tail = i + 1 >= kTail1;
     if (!std::isfinite(b))
       return boneName(field, i) + " is " + number(b) + "; expected a finite length";
+    // A bone that exists is between a rat's toe and twice a giraffe's neck: beyond, the
+    // generator's T-pose input and the rotation solver work with numbers no body gives (1e-30
+    // and 1e300 metres decoded to NaN).
+    if (b > 0 && (b < kMinBoneM || b > kMaxBoneM))
+      return boneName(field, i) + " is " + number(b) + " m; expected " + number(kMinBoneM) +
+             " to " + number(kMaxBoneM) + " m" + (i + 1 >= kTail1 ? " (or 0: no tail)" : "");
     if (tail) {
       if (b < 0) return boneName(field, i) + " is " + number(b) + "; expected >= 0 (0: no tail)";
       tail_bones_set += b > 0;
@@ -48,12 +54,16 @@ std::string skeletonBonesProblem(const BoneLengths& bones, const std::string& fi
 
 SkeletonFile readSkeletonFile(const std::filesystem::path& path) {
   const std::string where = path.string();
+  std::error_code ec;
+  // A folder opens as a stream on Linux and fails at the first read with the library's words.
+  if (std::filesystem::is_directory(path, ec))
+    throw std::runtime_error(where + ": is a folder; expected a bones file (JSON)");
   std::ifstream in(path);
   if (!in) throw std::runtime_error(where + ": cannot open the bones file");
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // syntax, and numbers beyond a double
     throw std::runtime_error(where + ": not JSON (" + e.what() + ")");
   }
   if (!j.is_object())

@@ -11,8 +11,12 @@
 
 namespace xmogen {
 
+// The lengths a bone that exists may have, metres (the species table's run 0.007 to 2.0).
+constexpr double kMinBoneM = 0.001, kMaxBoneM = 20.0;
+
 // Why `bones` cannot be a skeleton, or "" when it can: every length finite, each of the body's
-// bones (joints 1-21) > 0, and the tail's three either all 0 (no tail) or all > 0. The species
+// bones (joints 1-21) in [kMinBoneM, kMaxBoneM], and the tail's three either all 0 (no tail) or
+// all in that range. The species
 // table checks its rows with it too. The message names the bone as FIELD[i]:
 // "bones[6] (left_ankle) is -0.1; expected > 0".
 std::string skeletonBonesProblem(const BoneLengths& bones, const std::string& field = "bones");

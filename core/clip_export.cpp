@@ -9,6 +9,7 @@
 #include "core/gltf_export.h"
 #include "core/resample.h"
 #include "core/stick_figure_render.h"
+#include "core/utf8_text.h"
 
 namespace xmogen {
 
@@ -50,7 +51,11 @@ void exportClip(const std::filesystem::path& path, BodyPlan plan, const MotionCl
     GltfExportOptions o;
     o.fps = fps;
     o.bone_mesh = options.gltf_bone_mesh;
-    const std::string name = options.take_name.empty() ? path.stem().string() : options.take_name;
+    std::string name = options.take_name.empty() ? path.stem().string() : options.take_name;
+    // glTF's JSON is UTF-8; a file name need not be (Linux names are bytes). Keep the valid
+    // part rather than fail after the motion was made.
+    if (invalidUtf8Offset(name) != std::string::npos) name = utf8Prefix(name, name.size());
+    if (name.empty()) name = "take";
     exportGltf(path, plan, {{name, clip, clip_fps}}, o);
   } else if (e == ".bvh") {
     BvhExportOptions o;

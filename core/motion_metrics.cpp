@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace xmogen {
 
@@ -26,6 +27,35 @@ BoneLengths meanBoneLengths(const MotionClip& clip) {
     for (int i = 0; i < kNumBones; ++i) mean[i] += b[i] / clip.frames;
   }
   return mean;
+}
+
+double rootRelativeJointError(const MotionClip& estimate, const MotionClip& truth, int offset,
+                              const BoneLengths& reference) {
+  checkClipShape(estimate, "rootRelativeJointError (estimate)");
+  checkClipShape(truth, "rootRelativeJointError (truth)");
+  const int frames = std::min(estimate.frames, truth.frames - offset);
+  if (offset < 0 || frames < 1)
+    throw std::invalid_argument("rootRelativeJointError: offset " + std::to_string(offset) +
+                                " leaves no frame in common (estimate " +
+                                std::to_string(estimate.frames) + " frames, truth " +
+                                std::to_string(truth.frames) + ")");
+  std::vector<int> joints;
+  for (int i = 0; i < kNumBones; ++i)
+    if (std::isfinite(reference[i]) && reference[i] > 0) joints.push_back(i + 1);
+  if (joints.empty())
+    throw std::invalid_argument("rootRelativeJointError: the reference has no bone longer than 0");
+  double sum = 0;
+  for (int t = 0; t < frames; ++t) {
+    const Vec3 root_e = estimate.joint(t, kPelvis), root_t = truth.joint(t + offset, kPelvis);
+    for (int j : joints) {
+      const Vec3 e = estimate.joint(t, j), g = truth.joint(t + offset, j);
+      const double dx = (e.x - root_e.x) - (g.x - root_t.x);
+      const double dy = (e.y - root_e.y) - (g.y - root_t.y);
+      const double dz = (e.z - root_e.z) - (g.z - root_t.z);
+      sum += std::sqrt(dx * dx + dy * dy + dz * dz);
+    }
+  }
+  return sum / (static_cast<double>(frames) * static_cast<double>(joints.size()));
 }
 
 double meanBoneLengthError(const MotionClip& clip, const BoneLengths& reference) {

@@ -20,6 +20,16 @@ BoneLengths meanBoneLengths(const MotionClip& clip);
 // non-finite reference, or a reference with no bone > 0.
 double meanBoneLengthError(const MotionClip& clip, const BoneLengths& reference);
 
+// MPJPE of a reconstruction, root-relative: the mean over frames and joints of the distance
+// between frame t of `estimate` and frame t + `offset` of `truth`, each frame's joints taken
+// relative to its own pelvis, so that a drift of the whole body (root velocities integrated
+// over a clip) does not count, only the pose. The joints are those the species has (the bone
+// ending there is > 0 in `reference`; the pelvis, 0 by construction, is left out). Over the
+// frames both clips have. Metres. Throws std::invalid_argument for malformed clips, a negative
+// offset, no frame in common, or a reference with no bone > 0.
+double rootRelativeJointError(const MotionClip& estimate, const MotionClip& truth, int offset,
+                              const BoneLengths& reference);
+
 // Foot-skating thresholds, the literature's human values (GMD/MDM: toe below 5 cm in both frames of
 // a pair, sliding faster than 2.5 cm/frame at 20 fps = 0.5 m/s). The zoo spans rats to elephants,
 // so both are scaled geometrically by the body's size: pelvis height / 1 m, the pelvis height being

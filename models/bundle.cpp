@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <stdio.h>
 #include <unistd.h>
+#include <cmath>
 
 #include <cerrno>
 #include <chrono>
@@ -250,7 +251,14 @@ FeatureStats Bundle::stats() const {
       throw std::runtime_error(where + "." + key + ": expected " + std::to_string(out.mean.size()) +
                                " numbers");
     auto& dst = std::string(key) == "mean" ? out.mean : out.std;
-    for (size_t i = 0; i < dst.size(); ++i) dst[i] = a[i].get<float>();
+    for (size_t i = 0; i < dst.size(); ++i) {
+      const double v = a[i].is_number() ? a[i].get<double>() : NAN;
+      if (!std::isfinite(v) || std::abs(v) > 1e30 || (dst.data() == out.std.data() && v <= 0))
+        throw std::runtime_error(where + "." + key + "[" + std::to_string(i) + "]: " + a[i].dump() +
+                                 ", expected a finite number" +
+                                 (dst.data() == out.std.data() ? " > 0" : ""));
+      dst[i] = static_cast<float>(v);
+    }
   }
   return out;
 }

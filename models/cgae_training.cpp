@@ -172,6 +172,15 @@ CgaeTrainingSet prepareCgaeTraining(Cgae& model, const SpeciesTable& table,
     set.ids.push_back(s.id);
   }
   if (set.species.empty()) throw std::invalid_argument("trainCgae: no species left to train on");
+  // The prior of a species it never saw blends the species it trained on, with a kernel chosen
+  // by leaving one of them out at a time: that needs two at least.
+  if (set.species.size() < 2)
+    throw std::invalid_argument(
+        "trainCgae: the species prior needs at least 2 species to train on, the dataset's table "
+        "has " +
+        std::to_string(set.species.size()) + " (" + set.ids.front() +
+        ") outside test_unseen: train cgae on the zoo (xmogen data synth) or a merge with it, "
+        "or fine-tune from the shipped model (train ae|mcm|gen --init, which keeps its cgae)");
 
   // Bone statistics from a fixed pool of individuals (8 per species), bones that exist only.
   {

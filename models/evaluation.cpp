@@ -80,6 +80,16 @@ void addPhysicalMetrics(Samples& s, const std::vector<MotionClip>& clips,
   s["skate_share"].push_back(contacts ? skating / contacts : 0.0);
 }
 
+// MPJPE (root-relative) of reconstructions against the items' real clips, frame t of a
+// reconstruction being frame t + offset of its clip.
+void addReconstructionError(Samples& s, const std::vector<MotionClip>& clips,
+                            const std::vector<EvalItem>& items, int offset) {
+  double sum = 0;
+  for (size_t i = 0; i < clips.size(); ++i)
+    sum += rootRelativeJointError(clips[i], items[i].real, offset, items[i].reference);
+  s["mpjpe"].push_back(sum / static_cast<double>(std::max<size_t>(clips.size(), 1)));
+}
+
 // addPhysicalMetrics for each species' clips on their own, into by_species[species].
 void addPhysicalMetricsBySpecies(std::map<std::string, Samples>& by_species,
                                  const std::vector<MotionClip>& clips,
@@ -158,11 +168,9 @@ std::vector<EvalColumn> generationColumns(bool multimodality) {
 }
 
 std::vector<EvalColumn> compressorColumns() {
-  return {{"top1", "Top-1", 3, true, false},
-          {"fid", "FID", 3, false, false},
-          {"fid_mean", "FID:mean", 3, false, false},
-          {"mm_dist", "MM-Dist", 3, false, false},
-          {"mme", "MME(m)", 4, false, false}};
+  return {{"top1", "Top-1", 3, true, false},         {"fid", "FID", 3, false, false},
+          {"fid_mean", "FID:mean", 3, false, false}, {"mm_dist", "MM-Dist", 3, false, false},
+          {"mme", "MME(m)", 4, false, false},        {"mpjpe", "MPJPE(m)", 4, false, false}};
 }
 
 EvalTable evaluateGeneration(const Dataset& data, const Evaluator& evaluator,
@@ -280,6 +288,7 @@ EvalTable evaluateCompressors(const Dataset& data, const Evaluator& evaluator,
     addEmbeddingMetrics(real, text, evaluator.embedMotions(realClipsOf(items)), reference, o, r,
                         false);
     addPhysicalMetrics(real, realClipsOf(items), items);
+    addReconstructionError(real, realClipsOf(items), items, 0);
     for (size_t c = 0; c < codecs.size(); ++c) {
       if (!codecs[c].codec) {
         ++done;
@@ -312,6 +321,7 @@ EvalTable evaluateCompressors(const Dataset& data, const Evaluator& evaluator,
       }
       addEmbeddingMetrics(rows[c], text, evaluator.embedMotions(clips), reference, o, r, false);
       addPhysicalMetrics(rows[c], clips, items);
+      addReconstructionError(rows[c], clips, items, 1);  // decoded frame t is the clip's t + 1
       ++done;
     }
   }

@@ -1,6 +1,7 @@
 #include "models/sampler.h"
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -10,6 +11,13 @@
 
 namespace xmogen {
 namespace {
+
+// A setting as the user typed it ("3", "1e+10"), not std::to_string's "3.000000".
+std::string number(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
 
 // Restores the module's training flag on scope exit: sampling must not leave a generator that
 // is being trained in eval mode.
@@ -127,10 +135,12 @@ void SamplerOptions::validate() const {
     throw std::invalid_argument("sampler: ode_steps must be >= 1, got " +
                                 std::to_string(ode_steps));
   }
-  if (!std::isfinite(guidance)) throw std::invalid_argument("sampler: guidance must be finite");
-  if (!std::isfinite(temperature) || temperature < 0) {
-    throw std::invalid_argument("sampler: temperature must be finite and >= 0");
-  }
+  if (!(guidance >= 0 && guidance <= kMaxGuidance))
+    throw std::invalid_argument("sampler: guidance must be in [0, " + number(kMaxGuidance) +
+                                "], got " + number(guidance));
+  if (!(temperature >= 0 && temperature <= kMaxTemperature))
+    throw std::invalid_argument("sampler: temperature must be in [0, " + number(kMaxTemperature) +
+                                "], got " + number(temperature));
 }
 
 torch::Tensor integrateFlow(const VelocityField& velocity, const torch::Tensor& z0, int steps,

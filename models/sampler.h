@@ -64,11 +64,14 @@ const char* guidanceScheduleName(GuidanceSchedule schedule);
 double scheduledGuidance(double omega, GuidanceSchedule schedule, int64_t known, int64_t length);
 
 // Validity rules (validate() throws std::invalid_argument naming the field):
-//  1. iterations >= 1, ode_steps >= 1;  2. guidance and temperature finite, temperature >= 0.
+//  1. iterations >= 1, ode_steps >= 1;  2. guidance in [0, kMaxGuidance], temperature in
+//  [0, kMaxTemperature]. Beyond those the head's velocities grow without bound and the decoded
+//  motion overflows to NaN (guidance 1e10, temperature 1e8 did), where no setting of use lies.
 struct SamplerOptions {
   int iterations = 10;  // R
   int ode_steps = 8;    // N: head ODE steps per token
   OdeSolver solver = OdeSolver::kHeun;
+  static constexpr double kMaxGuidance = 100, kMaxTemperature = 10;
   double guidance = 3.0;  // omega; 1 = conditional only (no unconditional pass), 0 = unconditional
   double temperature = 1.0;  // scale of the initial noise at tau = 0
   GuidanceSchedule guidance_schedule = GuidanceSchedule::kConstant;

@@ -27,6 +27,7 @@
 #include "models/config_variants.h"
 #include "models/distributed.h"
 #include "models/model_config.h"
+#include "models/stage_init.h"
 #include "models/train_resume.h"
 #include "models/train_stage_jobs.h"
 #include "models/trainer.h"
@@ -81,19 +82,42 @@ std::optional<Bundle> existingBundle(const fs::path& dir, const ModelConfig& con
   return b;
 }
 
-void checkStats(const Bundle& bundle, const Dataset& dataset) {
+// The bundle's feature statistics are `stats` (those of `source`: the dataset, or the --init
+// bundle when fine-tuning), or it has none yet.
+void checkStats(const Bundle& bundle, const FeatureStats& stats, const std::string& source) {
   const json& s = bundle.manifest().at("stats");
   if (s.is_null()) return;
-  const FeatureStats a = bundle.stats(), b = dataset.readStats();
-  for (size_t i = 0; i < a.mean.size(); ++i)
-    if (std::abs(a.mean[i] - b.mean[i]) > 1e-5f || std::abs(a.std[i] - b.std[i]) > 1e-5f)
-      throw std::runtime_error("bundle " + bundle.dir().string() +
-                               " was trained on data with other feature statistics than " +
-                               dataset.dir().string() + ": use the same dataset or another --out");
+  const FeatureStats a = bundle.stats();
+  bool same = a.mean.size() == stats.mean.size() && a.std.size() == stats.std.size();
+  for (size_t i = 0; same && i < a.mean.size(); ++i)
+    same =
+        std::abs(a.mean[i] - stats.mean[i]) <= 1e-5f && std::abs(a.std[i] - stats.std[i]) <= 1e-5f;
+  if (!same)
+    throw std::runtime_error(
+        "bundle " + bundle.dir().string() +
+        " was trained on data with other feature statistics than " + source + ": use the same " +
+        (source.rfind("--init", 0) == 0 ? "--init" : "dataset") + " or another --out");
+}
+
+// What normalises the data of a run: the --init bundle's statistics when fine-tuning (checked
+// against the dataset's feature layout), else the dataset's.
+FeatureStats runStats(const Dataset& dataset, const Bundle* init) {
+  FeatureStats own = dataset.readStats();
+  if (!init) return own;
+  FeatureStats s = init->stats();
+  if (s.mean.size() != own.mean.size())
+    throw std::runtime_error("--init " + init->dir().string() + " normalises " +
+                             std::to_string(s.mean.size()) + " features, dataset " +
+                             dataset.dir().string() + " has " + std::to_string(own.mean.size()));
+  return s;
+}
+
+std::string statsSource(const StageRunOptions& o) {
+  return o.init.empty() ? o.data.string() : "--init " + o.init.string();
 }
 
 RunIdentity stageRunIdentity(const StageRunOptions& o, const ModelConfig& config,
-                             const Dataset& dataset) {
+                             const Dataset& dataset, const Bundle* init) {
   // Read, not joined: the rank count is known before any rendezvous.
   const char* world = std::getenv("WORLD_SIZE");
   return {{"stage", o.stage},
@@ -101,13 +125,18 @@ RunIdentity stageRunIdentity(const StageRunOptions& o, const ModelConfig& config
           {"config_sha256", sha256Hex(modelConfigJson(config))},
           {"data", dataset.fingerprint()},
           {"seed", std::to_string(o.seed)},
-          {"ranks", world && *world ? world : "1"}};
+          {"ranks", world && *world ? world : "1"},
+          {"init", initIdentity(init, o.stage)}};
 }
 
 struct CheckedRequest {
   ModelConfig config;
   Dataset dataset;
+  // The bundle the stage reads its upstream parts from: --out as it is, or, for a new --out
+  // when fine-tuning, the --init bundle it will start as a copy of.
   std::optional<Bundle> bundle;
+  std::optional<Bundle> init;  // --init
+  FeatureStats stats;          // what normalises the data (runStats)
   int steps = 0;
   RunIdentity identity;  // what a checkpoint of this run records (models/train_resume.h)
 };
@@ -125,17 +154,27 @@ CheckedRequest check(const StageRunOptions& o) {
   if (!fs::is_directory(o.data))
     throw std::runtime_error("dataset " + o.data.string() + ": no such folder");
   Dataset dataset = Dataset::open(o.data);
+  std::optional<Bundle> init;
+  if (!o.init.empty()) {
+    if (!o.variant.empty())
+      throw std::invalid_argument("--init fine-tunes the config itself, not a --variant");
+    init = openInitBundle(o.init, config, o.stage);
+  }
+  FeatureStats stats = runStats(dataset, init ? &*init : nullptr);
   std::optional<Bundle> bundle = existingBundle(o.bundle, config);
-  if (bundle) checkStats(*bundle, dataset);
+  if (bundle) checkStats(*bundle, stats, statsSource(o));
+  if (!bundle && init) bundle = init;  // a new --out starts as a copy of the init
   for (const std::string& part : stagePrerequisites(o.stage))
     if (!bundle || !bundle->hasPart(part))
       throw std::runtime_error("bundle " + o.bundle.string() + " has no '" + part +
                                "' part, which stage " + o.stage + " needs: run `xmogen train " +
                                part + " --out " + o.bundle.string() + "` first");
   const int steps = stepsOf(config, o.stage, o.steps);
-  RunIdentity identity = stageRunIdentity(o, config, dataset);
+  RunIdentity identity = stageRunIdentity(o, config, dataset, init ? &*init : nullptr);
   if (o.resume) checkResumeCheckpoint(stageRunDir(o.bundle, o.stage), steps, identity);
-  return {std::move(config), std::move(dataset), std::move(bundle), steps, std::move(identity)};
+  return {std::move(config),  std::move(dataset), std::move(bundle),
+          std::move(init),    std::move(stats),   steps,
+          std::move(identity)};
 }
 
 // An exclusive flock on BUNDLE.lock (a file beside the bundle, left in place as lock files are)
@@ -174,10 +213,13 @@ DistributedContext* processGroup() {
   return group;
 }
 
-void writeBundle(const StageRunOptions& o, const CheckedRequest& r, const StageJob& job) {
+void writeBundle(const StageRunOptions& o, const CheckedRequest& r, const StageJob& job,
+                 const json& init_record) {
   BundleLock lock(o.bundle);
-  const std::optional<Bundle> current = existingBundle(o.bundle, r.config);
-  if (current) checkStats(*current, r.dataset);
+  std::optional<Bundle> current = existingBundle(o.bundle, r.config);
+  if (current) checkStats(*current, r.stats, statsSource(o));
+  // A new --out when fine-tuning: everything of the init, this stage's parts replaced.
+  if (!current && r.init) current = Bundle::open(r.init->dir());
   BundleWriter w(o.bundle);
   w.setConfig(r.config);
   json stages = json::object();
@@ -197,8 +239,9 @@ void writeBundle(const StageRunOptions& o, const CheckedRequest& r, const StageJ
     }
     for (const std::string& part : current->parts()) w.addPart(part, current->tensors(part));
   }
-  w.setSpecies(json::parse(readFile(r.dataset.dir() / "species.json")));
-  w.setStats(r.dataset.readStats());
+  const json dataset_species = json::parse(readFile(r.dataset.dir() / "species.json"));
+  w.setSpecies(r.init ? mergedSpeciesTable(r.init->species(), dataset_species) : dataset_species);
+  w.setStats(r.stats);
   job.write(w);
   const std::string commit = gitCommit();
   stages[o.stage] = {{"command_line", o.command_line},
@@ -208,6 +251,7 @@ void writeBundle(const StageRunOptions& o, const CheckedRequest& r, const StageJ
                      {"ranks", dataParallelRank().world},    // and the same number of ranks
                      {"data", fs::absolute(o.data).lexically_normal().string()},
                      {"git_commit", commit.empty() ? json(nullptr) : json(commit)}};
+  if (!init_record.is_null()) stages[o.stage]["initialised_from"] = init_record;
   w.setExtra("stages", stages);
   w.setCreatedBy(o.command_line, o.seed, commit);
   w.commit();
@@ -260,8 +304,11 @@ void checkStageRequest(const StageRunOptions& options) { check(options); }
 
 void checkResumable(const StageRunOptions& o) {
   const ModelConfig config = requestConfig(o);
-  checkResumeCheckpoint(stageRunDir(o.bundle, o.stage), stepsOf(config, o.stage, o.steps),
-                        stageRunIdentity(o, config, Dataset::open(o.data)));
+  std::optional<Bundle> init;
+  if (!o.init.empty()) init = openInitBundle(o.init, config, o.stage);
+  checkResumeCheckpoint(
+      stageRunDir(o.bundle, o.stage), stepsOf(config, o.stage, o.steps),
+      stageRunIdentity(o, config, Dataset::open(o.data), init ? &*init : nullptr));
 }
 
 StageRunResult trainStage(const StageRunOptions& o) {
@@ -281,17 +328,27 @@ StageRunResult trainStage(const StageRunOptions& o) {
   }
   StageInputs in;
   in.dataset = &r.dataset;
+  in.stats = &r.stats;
   in.config = &rank_config;
   in.seed = o.seed;
   in.steps = r.steps;
   in.bundle = r.bundle ? &*r.bundle : nullptr;
   in.rank = place.rank;
   StageJob job = makeStageJob(o.stage, in);
+  // Fine-tuning: the modules start from the init's weights (before the loop copies them into
+  // its EMA; a --resume then restores the checkpoint's over them, as without --init).
+  const json init_record = r.init ? initialiseFromBundle(*r.init, job.modules) : json();
 
   StageRunResult result;
   result.stage = o.stage;
   result.steps = r.steps;
   result.run_dir = stageRunDir(o.bundle, o.stage);
+  if (r.init) {
+    for (const auto& [name, sha] : init_record.at("loaded").items())
+      result.initialised.push_back(name);
+    for (const auto& [name, why] : init_record.at("fresh").items())
+      result.fresh[name] = why.get<std::string>();
+  }
   TrainLoopOptions lo =
       TrainLoopOptions::fromConfig(r.config.train, r.steps, result.run_dir, o.resume);
   lo.lr.min_fraction = 0.1;  // the last steps still learn (ae_training.h's schedule)
@@ -326,7 +383,7 @@ StageRunResult trainStage(const StageRunOptions& o) {
     if (const Ema* ema = loop.ema(name)) ema->copyTo(*module);
   // The ranks hold the same weights (trainer.h); rank 0 writes them, and the others wait for it,
   // so that a next stage on any rank finds this one's part in the bundle.
-  if (place.rank == 0) writeBundle(o, r, job);
+  if (place.rank == 0) writeBundle(o, r, job, init_record);
   dataParallelBarrier();
   return result;
 }

@@ -25,6 +25,10 @@
 // variant) (models/config_variants.h), a config named "BASE+VARIANT"; the stages a variant leaves
 // alone can be copied from a trained bundle (models/variant_training.h).
 //
+// Fine-tuning (models/stage_init.h): with StageRunOptions::init, ae, mcm and gen start from
+// that trained bundle's weights, normalise the data with its feature statistics and write its
+// species table (with the dataset's new species added); a new --out starts as a copy of it.
+//
 // Data parallel (DESIGN §8): started as several processes with torchrun's variables (RANK,
 // WORLD_SIZE, MASTER_ADDR, MASTER_PORT), the ae, mcm and gen stages split each step's batch
 // evenly over the ranks, each drawing its share from its own stream (rank 0's is the one-process
@@ -75,6 +79,7 @@ struct StageRunOptions {
   std::string config = "default";  // built-in config name
   std::string variant;             // config_variants.h name; empty: the config itself
   std::filesystem::path from;      // --from: trained bundle of `config` (models/variant_training.h)
+  std::filesystem::path init;      // --init: fine-tune from this bundle (models/stage_init.h)
   std::filesystem::path bundle;    // output bundle folder (created or updated)
   int steps = 0;                   // 0: config.train.STAGE_steps
   bool resume = false;
@@ -107,6 +112,10 @@ struct StageRunResult {
   int steps = 0, start_step = 0;
   std::map<std::string, double> final_losses;  // running averages at the last step
   std::filesystem::path run_dir;
+  // --init: the modules that started from the init's weights, and those that did not fit it
+  // (name -> why), which trained from scratch.
+  std::vector<std::string> initialised;
+  std::map<std::string, std::string> fresh;
 };
 
 // Checks everything that can be checked without training (stage, config, dataset, steps, the

@@ -41,14 +41,14 @@ StageJob genStageJob(const StageInputs& in) {
   const ModelConfig& config = *in.config;
   auto state = std::make_shared<GenState>();
   state->data =
-      std::make_unique<MotionData>(MotionData::load(*in.dataset, "train", in.dataset->readStats()));
+      std::make_unique<MotionData>(MotionData::load(*in.dataset, "train", featureStatsOf(in)));
 
   // Frozen upstream parts: the bundle's, or random ones for benchmarks.
   Vocabulary vocabulary = in.random_upstream
                               ? buildVocabulary(*in.dataset, config.text.min_word_count)
                               : Vocabulary::fromJson(need(in, "textenc").vocabulary().dump());
   TextEncoder encoder(config.text, vocabulary.size());
-  MotionAe ae(config.ae, in.dataset->readStats());
+  MotionAe ae(config.ae, featureStatsOf(in));
   Mcm mcm(config.mcm, config.ae.latent);
   if (!in.random_upstream) {
     need(in, "textenc").loadInto("textenc", *encoder);

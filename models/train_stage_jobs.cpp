@@ -44,7 +44,7 @@ struct CropSource {
 
 std::shared_ptr<CropSource> cropSource(const StageInputs& in, const std::string& stage) {
   auto source = std::make_shared<CropSource>(
-      CropSource{MotionData::load(*in.dataset, "train", in.dataset->readStats()), nullptr});
+      CropSource{MotionData::load(*in.dataset, "train", featureStatsOf(in)), nullptr});
   const int window = in.config->train.window_frames;
   if (source->data.clipsWithRows(window) == 0)
     throw std::runtime_error("dataset " + in.dataset->dir().string() + ": no train clip has the " +
@@ -138,7 +138,7 @@ StageJob cgaeJob(const StageInputs& in) {
 StageJob aeJob(const StageInputs& in) {
   auto source = cropSource(in, "ae");
   torch::manual_seed(rankStream(in.seed, in.rank));  // dropout differs by rank
-  MotionAe ae(in.config->ae, in.dataset->readStats());
+  MotionAe ae(in.config->ae, featureStatsOf(in));
   StageJob job;
   job.modules = {{"ae", ae.ptr()}};
   job.samples_per_step = in.config->train.batch;
@@ -161,7 +161,7 @@ StageJob aeJob(const StageInputs& in) {
 
 // The frozen AE of the bundle (random weights when benchmarking without one).
 MotionAe frozenAe(const StageInputs& in, const std::string& stage) {
-  MotionAe ae(in.config->ae, in.dataset->readStats());
+  MotionAe ae(in.config->ae, featureStatsOf(in));
   if (!in.random_upstream) upstream(in, stage, "ae").loadInto("ae", *ae);
   ae->eval();
   for (torch::Tensor& p : ae->parameters()) p.set_requires_grad(false);
@@ -203,6 +203,10 @@ uint64_t stageSeed(uint64_t seed, const std::string& stage) {
 
 uint64_t rankStream(uint64_t stream, int rank) {
   return rank == 0 ? stream : stageSeed(stream, "rank " + std::to_string(rank));
+}
+
+FeatureStats featureStatsOf(const StageInputs& in) {
+  return in.stats ? *in.stats : in.dataset->readStats();
 }
 
 StageJob makeStageJob(const std::string& stage, const StageInputs& inputs) {

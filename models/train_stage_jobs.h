@@ -22,6 +22,9 @@ namespace xmogen {
 
 struct StageInputs {
   const Dataset* dataset = nullptr;
+  // What normalises the dataset's features: its own statistics unless fine-tuning, where they
+  // are the init bundle's (models/stage_init.h). Null: the dataset's.
+  const FeatureStats* stats = nullptr;
   const ModelConfig* config = nullptr;
   uint64_t seed = 0;
   int steps = 1;
@@ -50,6 +53,8 @@ struct StageJob {
 };
 
 StageJob makeStageJob(const std::string& stage, const StageInputs& inputs);
+// inputs.stats, or the dataset's own statistics.
+FeatureStats featureStatsOf(const StageInputs& inputs);
 // models/train_stage_gen.cpp
 StageJob genStageJob(const StageInputs& inputs);
 

@@ -61,6 +61,17 @@ std::string requestName(size_t i, size_t n) {
   return n == 1 ? std::string("request") : "request " + std::to_string(i + 1);
 }
 
+// The last check before a motion leaves the model: settings inside their ranges can still meet
+// weights that overflow (a bundle trained on other data, an extreme skeleton), and a clip with
+// NaN must never reach an exporter, which would write "nan" into a file exit 0.
+void requireFinite(const MotionClip& clip, const std::string& who) {
+  for (size_t i = 0; i < clip.xyz.size(); ++i)
+    if (!std::isfinite(clip.xyz[i]))
+      throw std::runtime_error(who + ": the generated motion has a non-finite joint position " +
+                               "(frame " + std::to_string(i / (kNumJoints * 3)) +
+                               "): try a lower guidance or temperature, or another skeleton");
+}
+
 }  // namespace
 
 MotionClip decodeAsGenerated(MotionCodec& codec, const torch::Tensor& latents,
@@ -78,6 +89,9 @@ XMoGenModel::~XMoGenModel() = default;
 
 std::shared_ptr<XMoGenModel> XMoGenModel::open(const std::filesystem::path& dir,
                                                const std::string& expected_config) {
+  if (std::filesystem::exists(dir) && !std::filesystem::is_directory(dir))
+    throw std::runtime_error("model bundle " + dir.string() +
+                             " is a file; a bundle is the folder that holds manifest.json");
   if (!std::filesystem::is_directory(dir))
     throw std::runtime_error("model bundle " + dir.string() +
                              " does not exist (train one with `xmogen train all` or pass --model)");
@@ -174,8 +188,11 @@ std::vector<GeneratedMotion> XMoGenModel::generate(const std::vector<MotionReque
                                   " is outside the range this model was trained on [" +
                                   std::to_string(minFrames()) + ", " + std::to_string(maxFrames()) +
                                   "]");
-    if (!(r.individual_temperature >= 0) || !std::isfinite(r.individual_temperature))
-      throw std::invalid_argument(who + ": individual_temperature must be finite and >= 0");
+    if (!(r.individual_temperature >= 0 &&
+          r.individual_temperature <= MotionRequest::kMaxIndividualTemperature))
+      throw std::invalid_argument(
+          who + ": individual_temperature must be in [0, " +
+          std::to_string(static_cast<int>(MotionRequest::kMaxIndividualTemperature)) + "]");
     if (r.bones && r.individual_temperature > 0)
       throw std::invalid_argument(who +
                                   ": bones and individual_temperature > 0 both choose the "
@@ -231,6 +248,7 @@ std::vector<GeneratedMotion> XMoGenModel::generate(const std::vector<MotionReque
         result.latents[static_cast<int64_t>(i)].slice(0, 0, batch.tokens[i]);
     g.clip =
         decodeAsGenerated(*s.codec, latents, g.bones, g.plan, settings, frames[i], {}, &g.cleanup);
+    requireFinite(g.clip, requestName(i, requests.size()));
   }
   return out;
 }
@@ -287,6 +305,7 @@ GeneratedMotion XMoGenModel::edit(const MotionClip& clip, const std::string& spe
     generated =
         cleanFootContacts(generated, out.plan, inPlaceCleanup(settings.cleanup), &out.cleanup);
   out.clip = pasteIntoMask(clip, generated, m);
+  requireFinite(out.clip, "edit");
   return out;
 }
 
@@ -357,6 +376,7 @@ GeneratedMotion XMoGenModel::transition(const MotionClip& a, const std::string& 
   const MotionClip original = concatClips(
       concatClips(clipFrames(a, {0, fa}), clipFrames(generated, {fa + 1, fa + fk})), b_part);
   out.clip = pasteIntoMask(original, generated, {fa + 1, fa + fk});
+  requireFinite(out.clip, "transition");
   return out;
 }
 

@@ -36,11 +36,15 @@
 namespace xmogen {
 
 struct MotionRequest {
-  std::string prompt;                 // checked with core/prompt_check.h
-  std::string species = "human";      // table id or any animal/person name WordNet knows
-  int frames = 0;                     // 0: predicted by the length estimator
-  uint64_t seed = 0;                  // noise, unmasking order and (if sampled) the individual
-  double individual_temperature = 0;  // 0: the species' typical member; > 0: z ~ N(0, t^2 I)
+  std::string prompt;             // checked with core/prompt_check.h
+  std::string species = "human";  // table id or any animal/person name WordNet knows
+  int frames = 0;                 // 0: predicted by the length estimator
+  uint64_t seed = 0;              // noise, unmasking order and (if sampled) the individual
+  // 0: the species' typical member; > 0: z ~ N(0, t^2 I), at most kMaxIndividualTemperature
+  // (the CGAE's latent is a unit Gaussian: ten of its sigmas are no individual of any species,
+  // and 1e5 decoded to NaN bones).
+  double individual_temperature = 0;
+  static constexpr double kMaxIndividualTemperature = 10;
   // The skeleton to generate on (metres, core/bones_file.h), instead of the CGAE's prediction for
   // the species: an animator's own rig, or the species' measured bones. The species still gives
   // the body plan. Unset: the CGAE's member above. Not together with individual_temperature > 0.

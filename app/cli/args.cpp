@@ -43,15 +43,33 @@ bool Args::has(const std::string& option) const {
   return values_.count(option) > 0 || flags_.count(option) > 0;
 }
 
+namespace {
+
+// An option read as one value must be given once: `export --out a.glb --out b.bvh` wrote only
+// b.bvh, and `--seed 1 --seed 2` would be one of them silently.
+const std::string& single(const std::string& option, const std::vector<std::string>& values) {
+  if (values.size() > 1)
+    throw UsageError("--" + option + " is given " + std::to_string(values.size()) +
+                     " times; expected once");
+  return values.back();
+}
+
+}  // namespace
+
 std::string Args::get(const std::string& option) const {
   auto it = values_.find(option);
   if (it == values_.end()) throw UsageError("missing required option --" + option);
-  return it->second.back();
+  return single(option, it->second);
 }
 
 std::string Args::get(const std::string& option, const std::string& fallback) const {
   auto it = values_.find(option);
-  return it == values_.end() ? fallback : it->second.back();
+  return it == values_.end() ? fallback : single(option, it->second);
+}
+
+std::vector<std::string> Args::getRepeated(const std::string& option) const {
+  auto it = values_.find(option);
+  return it == values_.end() ? std::vector<std::string>{} : it->second;
 }
 
 std::vector<std::string> Args::getAll(const std::string& option) const {

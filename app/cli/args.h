@@ -27,6 +27,8 @@ class Args {
   std::string get(const std::string& option) const;  // throws UsageError when absent
   std::string get(const std::string& option, const std::string& fallback) const;
   std::vector<std::string> getAll(const std::string& option) const;  // repeated or comma-separated
+  // Every value of a repeated option as given (file names: a comma is part of the name).
+  std::vector<std::string> getRepeated(const std::string& option) const;
   long getInt(const std::string& option, long fallback, long min_value, long max_value) const;
   double getDouble(const std::string& option, double fallback) const;
   const std::vector<std::string>& positionals() const { return positionals_; }

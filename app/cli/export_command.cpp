@@ -29,7 +29,8 @@ const char kUsage[] =
     "  --species NAME        species id from the species table; gives the body plan\n"
     "  --out FILE            .glb or .bvh (.npy: a resampled copy; .gif: a preview, drawn with\n"
     "                        GL, or the stick figure where no GL context comes up)\n"
-    "  --fps N               export frame rate in (0, 1000], e.g. 20, 24, 30, 60 (default 30;\n"
+    "  --fps N               export frame rate in (0, 1000], e.g. 20, 24, 30, 60 (default 30\n"
+    "                        for .glb/.bvh, 20 for .npy/.gif: every .npy reader takes 20 fps;\n"
     "                        a .gif plays at most 50)\n"
     "  --name TAKE           glTF animation name (default: the output file's stem)\n"
     "  --rotation-order XYZ  BVH channel order for every joint (default ZYX)\n"
@@ -45,7 +46,8 @@ int runExport(const std::vector<std::string>& argv) {
     throw UsageError(std::string("--out must end in ") + exportableExtensionsText() + ", got '" +
                      out.string() + "'");
   ClipExportOptions o;
-  o.fps = exportFpsOption(args, {out}, 30);
+  // 0: each format's own default (core/clip_export.h exportFps), as generate and convert have.
+  o.fps = exportFps(out, exportFpsOption(args, {out}, 0), kFps);
   o.take_name = args.get("name", "");
   o.gltf_bone_mesh = !args.has("no-mesh");
   o.gif_preview = gifPreview();

@@ -63,9 +63,12 @@ int run(const std::vector<std::string>& argv) {
   [[maybe_unused]] const int frames = static_cast<int>(args.getInt("frames", 0, 1, 100000));
   [[maybe_unused]] const uint64_t seed = static_cast<uint64_t>(args.getInt("seed", 0, 0, 1L << 62));
   [[maybe_unused]] const double individual = args.getDouble("individual", 0);
-  if (individual < 0)
-    throw UsageError("--individual expects a temperature >= 0, got '" + args.get("individual") +
-                     "'");
+  // MotionRequest::kMaxIndividualTemperature (models/xmogen_model.h; this file also builds
+  // without LibTorch).
+  constexpr double kMaxIndividual = 10;
+  if (individual < 0 || individual > kMaxIndividual)
+    throw UsageError("--individual expects a temperature in [0, 10], got '" +
+                     args.get("individual") + "'");
   if (args.has("bones") && individual != 0)
     throw UsageError("--bones and --individual both choose the skeleton; give one of them");
   // Read before the model opens, so that a bad file fails fast and nothing is written.

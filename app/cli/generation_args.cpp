@@ -54,7 +54,7 @@ const char kExportOptionsHelp[] =
     "                       bones skinned to it, which viewers such as three.js draw)\n";
 
 std::vector<std::filesystem::path> outputPaths(const Args& args) {
-  const std::vector<std::string> given = args.getAll("out");
+  const std::vector<std::string> given = args.getRepeated("out");
   if (given.empty()) throw UsageError("missing --out FILE");
   std::vector<std::filesystem::path> outs;
   for (const std::string& g : given) {
@@ -65,6 +65,15 @@ std::vector<std::filesystem::path> outputPaths(const Args& args) {
     for (const std::filesystem::path& earlier : outs)
       if (earlier.lexically_normal() == out.lexically_normal())
         throw UsageError("--out " + out.string() + " is given twice");
+    // Checked for every output before anything is made or written: with several --out, a
+    // late failure would leave the earlier ones already replaced.
+    const std::filesystem::path folder = out.has_parent_path() ? out.parent_path() : ".";
+    std::error_code ec;
+    if (!std::filesystem::is_directory(folder, ec))
+      throw std::runtime_error("--out " + out.string() + ": folder " + folder.string() +
+                               " does not exist");
+    if (std::filesystem::is_directory(out, ec))
+      throw std::runtime_error("--out " + out.string() + " is a folder; expected a file name");
     outs.push_back(out);
   }
   exportFpsOption(args, outs, 0);

@@ -23,6 +23,7 @@ constexpr char kUsage[] =
     "usage: xmogen train textenc|cgae|ae|mcm|gen|all --data DIR --out BUNDLE [--config NAME]\n"
     "                    [--steps N] [--resume] [--threads T] [--seed S]\n"
     "                    [--variant NAME [--from BUNDLE]]\n"
+    "       xmogen train ae|mcm|gen --init BUNDLE --data DIR --out NEW [--steps N] ...\n"
     "       xmogen train evaluator --data DIR --out EVAL_BUNDLE [--config tiny|default]\n"
     "                    [--steps N] [--resume] [--threads T] [--seed S]\n"
     "\n"
@@ -50,7 +51,11 @@ constexpr char kUsage[] =
     "                  no_cgae, no_morph, no_mcm, mardm_like, ae_vq, ae_fsq, ae_rvq, ae8k,\n"
     "                  ae32k, plain_ae), a config named CONFIG+NAME\n"
     "  --from BUNDLE   with --variant: copy the stages the variant does not change from this\n"
-    "                  bundle of CONFIG and train only the others (`all`: only those)\n";
+    "                  bundle of CONFIG and train only the others (`all`: only those)\n"
+    "  --init BUNDLE   fine-tune: ae, mcm or gen starts from BUNDLE's weights (a bundle of\n"
+    "                  CONFIG, e.g. resources/models/default) and reads DIR through BUNDLE's\n"
+    "                  feature statistics; a new --out starts as a copy of BUNDLE, its species\n"
+    "                  table plus DIR's new species (README, \"Fine-tuning\")\n";
 
 std::string joinCommandLine(const std::vector<std::string>& argv) {
   std::string out = "xmogen train";
@@ -111,12 +116,17 @@ int runEvaluator(const Args& args, const std::vector<std::string>& argv) {
 }
 
 int run(const std::vector<std::string>& argv) {
-  const Args args(argv, {"data", "out", "config", "steps", "threads", "seed", "variant", "from"},
+  const Args args(argv,
+                  {"data", "out", "config", "steps", "threads", "seed", "variant", "from", "init"},
                   {"resume"});
   if (args.positionals().size() != 1)
     throw UsageError("expected one stage (textenc, cgae, ae, mcm, gen, all or evaluator)");
   const std::string stage = args.positionals()[0];
-  if (stage == "evaluator") return runEvaluator(args, argv);
+  if (stage == "evaluator") {
+    if (args.has("init"))
+      throw UsageError("--init fine-tunes ae, mcm or gen; the evaluator trains from scratch");
+    return runEvaluator(args, argv);
+  }
   std::vector<std::string> stages;
   if (stage == "all") {
     stages = trainStages();
@@ -140,6 +150,14 @@ int run(const std::vector<std::string>& argv) {
   o.variant = args.get("variant", "");
   o.from = args.get("from", "");
   if (!o.from.empty() && o.variant.empty()) throw UsageError("--from needs --variant NAME");
+  o.init = args.get("init", "");
+  if (!o.init.empty()) {
+    if (stage != "ae" && stage != "mcm" && stage != "gen")
+      throw UsageError(
+          "--init fine-tunes one stage, ae, mcm or gen, not " + stage +
+          (stage == "all" ? " (fine-tune ae, then mcm, then gen, into one --out)" : ""));
+    if (!o.variant.empty()) throw UsageError("--init and --variant do not go together");
+  }
   const bool resume = args.has("resume");
 
 #ifdef XMOGEN_HAVE_TORCH
@@ -185,6 +203,15 @@ int run(const std::vector<std::string>& argv) {
     for (const auto& [name, value] : r.final_losses) {
       std::snprintf(buf, sizeof buf, "%.4g", value);
       losses += "  " + name + " " + buf;
+    }
+    if (!o.init.empty()) {
+      std::string from;
+      for (const std::string& name : r.initialised) from += (from.empty() ? "" : ", ") + name;
+      std::printf("train %s: fine-tuned from %s (%s)\n", s.c_str(), o.init.string().c_str(),
+                  from.empty() ? "no part fitted" : from.c_str());
+      for (const auto& [name, why] : r.fresh)
+        std::printf("train %s: %s trained from scratch: %s\n", s.c_str(), name.c_str(),
+                    why.c_str());
     }
     std::printf(
         "train %s: %d steps%s;%s -> %s (log %s)\n", s.c_str(), r.steps,

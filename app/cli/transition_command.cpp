@@ -7,6 +7,9 @@
 #include "app/cli/commands.h"
 #include "app/cli/generation_args.h"
 #include "core/clip_io.h"
+#if XMOGEN_HAVE_TORCH
+#include "models/motion_codec.h"
+#endif
 
 namespace xmogen::cli {
 
@@ -18,10 +21,11 @@ std::string usage() {
              "                         [--species-b NAME] [--prompt TEXT] [--seed S] [options]\n"
              "\n"
              "Joins two clips of joint positions with a generated bridge of K frames (rounded up\n"
-             "to a multiple of 4). A is kept as it is; B is turned and moved to continue where "
-             "the\n"
-             "bridge ends. A and B may be different species: bone lengths ease from A's to B's\n"
-             "over the bridge.\n"
+             "to a multiple of 4). A's frames are kept as they are and B is turned and moved to\n"
+             "continue where the bridge ends. The model reads whole tokens of 4 frames, so A ends\n"
+             "on its last frame 4n (frames 0-76 of an 80-frame A) and B keeps its frames 1-4m\n"
+             "(1-56 of a 60-frame B); the line printed says which. A and B may be different\n"
+             "species: bone lengths ease from A's to B's over the bridge.\n"
              "\n"
              "  --bridge K           bridge length in frames (20 fps)\n"
              "  --species-a NAME     who performs A (default human)\n"
@@ -50,8 +54,14 @@ int run(const std::vector<std::string>& argv) {
   const GeneratedMotion m = opened.model->transition(a, species_a, b, species_b, bridge,
                                                      args.get("prompt", ""), seed, opened.settings);
   writeMotion(out, m, args);
-  std::printf("%s + %s: %d frames with a generated bridge -> %s\n", args.positionals()[0].c_str(),
-              args.positionals()[1].c_str(), m.clip.frames, out.string().c_str());
+  // What XMoGenModel::transition keeps of each clip (whole tokens, models/motion_codec.h).
+  const int a_last = 4 * static_cast<int>(MotionCodec::tokensForFrames(a.frames));
+  const int b_last = 4 * static_cast<int>(MotionCodec::tokensForFrames(b.frames));
+  std::printf(
+      "%s (frames 0-%d of %d) + a generated bridge + %s (frames 1-%d of %d): %d frames -> "
+      "%s\n",
+      args.positionals()[0].c_str(), a_last, a.frames, args.positionals()[1].c_str(), b_last,
+      b.frames, m.clip.frames, out.string().c_str());
   return 0;
 #else
   throwNoModels();

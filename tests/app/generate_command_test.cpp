@@ -131,6 +131,15 @@ TEST_CASE("generate cli: the same seed writes the same bytes, formats by extensi
   INFO(bridge.output);
   CHECK(bridge.exit_code == 0);
   CHECK(fs::exists(dir / "t.glb"));
+  // It says which frames of A and B it kept (whole tokens of 4 frames): the counts add up.
+  const int a_frames = xmogen::readClipNpy(dir / "a.npy").frames;
+  const int e_frames = xmogen::readClipNpy(dir / "e.npy").frames;
+  const int a_last = (a_frames - 1) / 4 * 4, e_last = (e_frames - 1) / 4 * 4;
+  CHECK(bridge.output.find("(frames 0-" + std::to_string(a_last) + " of " +
+                           std::to_string(a_frames) + ")") != std::string::npos);
+  CHECK(bridge.output.find(
+            "(frames 1-" + std::to_string(e_last) + " of " + std::to_string(e_frames) +
+            "): " + std::to_string(a_last + 1 + 16 + e_last) + " frames") != std::string::npos);
   fs::remove_all(dir);
 }
 
@@ -178,7 +187,40 @@ TEST_CASE("generate cli: bad prompts, species, frames and bundles exit 1 and wri
   CHECK(run("'walks'", "--species human --fps 0" + b.model()).exit_code == 2);
   const auto cold = run("'walks'", "--species human --individual -1" + b.model());
   CHECK(cold.exit_code == 2);
-  CHECK(cold.output.find("--individual expects a temperature >= 0, got '-1'") != std::string::npos);
+  CHECK(cold.output.find("--individual expects a temperature in [0, 10], got '-1'") !=
+        std::string::npos);
+  // Settings beyond any use overflowed to NaN motion written exit 0: refused before the model.
+  const Case beyond[] = {
+      {"'walks'", "--guidance 1e10", "guidance must be in [0, 100], got 1e+10"},
+      {"'walks'", "--guidance -5", "guidance must be in [0, 100], got -5"},
+      {"'walks'", "--temperature 1e30", "temperature must be in [0, 10], got 1e+30"},
+      {"'walks'", "--individual 1e5", "in [0, 10], got '1e5'"},
+      {"'walks'", "--seed 1 --seed 2", "--seed is given 2 times; expected once"},
+  };
+  for (const Case& c : beyond) {
+    const auto r = run(c.prompt, "--species human " + c.rest + b.model());
+    INFO(c.rest << "\n" << r.output.substr(0, 400));
+    CHECK(r.exit_code == 2);
+    CHECK(r.output.find(c.expect) != std::string::npos);
+    CHECK_FALSE(fs::exists(out));
+  }
+  // Several --out: one that cannot be written is refused before any is, so an existing file
+  // among them keeps its bytes.
+  const fs::path keep = dir / "keep.npy";
+  xmogen::writeFileAtomically(keep, "the user's file");
+  const auto late =
+      runCommand(xmogenExe() + " generate 'walks' --species human" + b.model() + " --out " +
+                 keep.string() + " --out " + (dir / "no/such/folder/x.glb").string());
+  CHECK(late.exit_code == 1);
+  CHECK(late.output.find("does not exist") != std::string::npos);
+  CHECK(xmogen::readFile(keep) == "the user's file");
+  // A comma is part of a file name, not a list.
+  const fs::path comma = dir / "a,b.npy";
+  const auto with_comma = runCommand(xmogenExe() + " generate 'walks' --species human --frames 48" +
+                                     b.model() + " --out '" + comma.string() + "'");
+  INFO(with_comma.output);
+  CHECK(with_comma.exit_code == 0);
+  CHECK(fs::exists(comma));
   CHECK(runCommand(xmogenExe() + " edit in.npy --mask 3-9 --prompt hi --out x.npy").exit_code == 2);
   fs::remove_all(dir);
 }
@@ -235,6 +277,12 @@ TEST_CASE(
        "bones[6] (left_ankle) is -0.1; expected > 0"},
       {"tail.json", nlohmann::json{{"bones", part_tail}}.dump(), "partly 0"},
       {"cm.json", nlohmann::json{{"bones", bones}, {"units", "cm"}}.dump(), "expected \"metres\""},
+      // Finite, and no body: they decoded to NaN before the bounds.
+      {"huge.json", nlohmann::json{{"bones", std::vector<double>(24, 1e300)}}.dump(),
+       "bones[0] (left_hip) is 1e+300 m; expected 0.001 to 20 m"},
+      {"tiny.json", nlohmann::json{{"bones", std::vector<double>(24, 1e-30)}}.dump(),
+       "bones[0] (left_hip) is 1e-30 m; expected 0.001 to 20 m"},
+      {"bigint.json", "{\"bones\": [" + std::string(400, '9') + "]}", "not JSON"},
   };
   const fs::path out = dir / "x.npy";
   for (const Case& c : cases) {
@@ -246,6 +294,10 @@ TEST_CASE(
     CHECK(r.output.find(c.expect) != std::string::npos);
     CHECK_FALSE(fs::exists(out));
   }
+  fs::create_directories(dir / "folder.json");
+  const auto folder = runCommand(base + (dir / "folder.json").string() + " --out " + out.string());
+  CHECK(folder.exit_code == 1);
+  CHECK(folder.output.find("is a folder; expected a bones file") != std::string::npos);
   CHECK(runCommand(base + (dir / "rig.json").string() + " --individual 0.5 --out " + out.string())
             .exit_code == 2);
   CHECK_FALSE(fs::exists(out));

@@ -72,6 +72,30 @@ TEST_CASE("train cli: a missing dataset or an unknown config exits 1 and writes 
   CHECK_FALSE(fs::exists(runs));
 }
 
+// A dataset of one species (an import of CMU, HumanML3D) cannot teach the species prior, whose
+// kernel is chosen by leaving one species out: a refusal that says why and what to do, not the
+// library's assertion with a stack trace.
+TEST_CASE("train cli: cgae on a one-species dataset exits 1 and says what to do", "[cli][train]") {
+  const fs::path dir = scratch("one_species");
+  fs::create_directories(dir);
+  const std::string zoo = (dir / "zoo").string(), bundle = (dir / "model").string();
+  REQUIRE(runCommand(xmogenExe() + " data synth --out " + zoo +
+                     " --clips 20 --seed 3 --species human_adult_man")
+              .exit_code == 0);
+  for (const std::string& verb :
+       {" train cgae --out " + bundle, std::string(" bench train --stage cgae")}) {
+    const auto r = runCommand(xmogenExe() + verb + " --data " + zoo + " --config tiny --threads 1");
+    INFO(verb << "\n" << r.output);
+    CHECK(r.exit_code == 1);
+    CHECK(r.output.find("needs at least 2 species") != std::string::npos);
+    CHECK(r.output.find("human_adult_man") != std::string::npos);
+    CHECK(r.output.find("--init") != std::string::npos);
+    CHECK(r.output.find("TORCH_CHECK") == std::string::npos);
+  }
+  CHECK_FALSE(fs::exists(bundle));
+  fs::remove_all(dir);
+}
+
 // Stages that need none of each other's parts may train at once into one bundle (the recipe of
 // the shipped model runs textenc beside ae): each re-reads the bundle under a lock when it writes,
 // so the one that finishes last keeps the other's part instead of writing back the empty bundle

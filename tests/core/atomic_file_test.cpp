@@ -66,3 +66,17 @@ TEST_CASE("atomic write: a replaced file keeps its permissions", "[atomic_file]"
   CHECK(modeOf(p) == 0740);
   fs::remove_all(dir);
 }
+
+TEST_CASE("atomic write: a name of 250 bytes, too long for NAME.tmp.PID, is written",
+          "[atomic_file]") {
+  const fs::path dir = test::freshTempPath("atomic_file_long");
+  fs::create_directories(dir);
+  const fs::path p = dir / (std::string(246, 'n') + ".glb");
+  writeFileAtomically(p, "one");
+  writeFileAtomically(p, "two");  // replaced, through a temporary of a shorter name
+  CHECK(readFile(p) == "two");
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(dir)) files += e.is_regular_file();
+  CHECK(files == 1);  // no temporary left beside it
+  fs::remove_all(dir);
+}

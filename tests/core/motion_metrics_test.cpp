@@ -168,3 +168,39 @@ TEST_CASE("floor penetration of a clip lowered by 3 cm is 3 cm", "[metrics]") {
   CHECK(floorPenetration(half) == Approx(0.015).epsilon(1e-5));
   CHECK_THROWS_AS(floorPenetration(MotionClip{}), std::invalid_argument);
 }
+
+TEST_CASE("MPJPE: a body sliding as a whole has no pose error, a moved joint has its distance",
+          "[metrics]") {
+  const Species& s = builtinSpecies().at("domestic_cat");
+  const MotionClip still = restClip(s, 10), sliding = restClip(s, 10, {0.05, 0, 0.02});
+  // Root-relative: the slide of the whole body is not a pose error.
+  CHECK(rootRelativeJointError(sliding, still, 0, s.bones) == Approx(0).margin(1e-6));
+  // One of the species' joints moved 4 cm in every frame: 4 cm over that joint's share.
+  int joints = 0;
+  for (double b : s.bones) joints += b > 0;
+  MotionClip moved = still;
+  const int head = kHead;  // the bone ending at the head exists for every species
+  REQUIRE(s.bones[head - 1] > 0);
+  for (int t = 0; t < moved.frames; ++t)
+    moved.setJoint(t, head, moved.joint(t, head) + Vec3{0, 0.04, 0});
+  CHECK(rootRelativeJointError(moved, still, 0, s.bones) == Approx(0.04 / joints).epsilon(1e-5));
+  // The offset pairs frame t with frame t + offset: a clip one frame behind itself.
+  MotionClip walking(10);
+  for (int t = 0; t < walking.frames; ++t)
+    for (int j = 0; j < kNumJoints; ++j)
+      walking.setJoint(t, j, still.joint(t, j) + Vec3{0, 0, 0.01 * t * (j == head)});
+  MotionClip behind(9);
+  for (int t = 0; t < 9; ++t) behind.setFrame(t, walking.frame(t + 1));
+  CHECK(rootRelativeJointError(behind, walking, 1, s.bones) == Approx(0).margin(1e-6));
+  CHECK(rootRelativeJointError(behind, walking, 0, s.bones) > 0.001 / joints);
+  // Joints the species lacks (a capybara's tail sits on its pelvis) are not counted.
+  const Species& capybara = builtinSpecies().at("capybara");
+  MotionClip tail = restClip(capybara, 4), tail_moved = tail;
+  for (int t = 0; t < 4; ++t)
+    for (int j = kTail1; j < kNumJoints; ++j)
+      tail_moved.setJoint(t, j, tail.joint(t, j) + Vec3{0.5, 0, 0});
+  CHECK(rootRelativeJointError(tail_moved, tail, 0, capybara.bones) == Approx(0).margin(1e-9));
+  CHECK_THROWS_AS(rootRelativeJointError(still, still, 10, s.bones), std::invalid_argument);
+  CHECK_THROWS_AS(rootRelativeJointError(still, still, -1, s.bones), std::invalid_argument);
+  CHECK_THROWS_AS(rootRelativeJointError(still, still, 0, BoneLengths{}), std::invalid_argument);
+}

@@ -20,6 +20,14 @@ TEST_CASE("prompt check: refuses empty, long, malformed and control-character pr
           "[prompt]") {
   CHECK_THROWS_WITH(checkPrompt(""), Catch::Contains("empty or whitespace-only"));
   CHECK_THROWS_WITH(checkPrompt(" \t\n "), Catch::Contains("empty or whitespace-only"));
+  // Unicode's spaces and invisible characters: no-break, ideographic, zero-width, a BOM.
+  for (const char* blank : {"\xc2\xa0", "\xe3\x80\x80 ", "\xe2\x80\x8b\xe2\x80\x8b", "\xef\xbb\xbf",
+                            " \xe2\x80\xaf\t"}) {
+    INFO(blank);
+    CHECK_THROWS_WITH(checkPrompt(blank), Catch::Contains("empty or whitespace-only"));
+  }
+  // One of them inside a real prompt is text like any other.
+  CHECK(checkPrompt("a cat\xc2\xa0walks") == "a cat\xc2\xa0walks");
   CHECK_THROWS_WITH(checkPrompt(std::string(10000, 'a')),
                     Catch::Contains("10000 characters given, the limit is 1000"));
   CHECK_THROWS_WITH(checkPrompt(std::string(1001, 'a')), Catch::Contains("1001 characters"));

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <set>
 
 #include "core/rng.h"
@@ -630,5 +631,28 @@ TEST_CASE("sampler bench: one 196-frame generation", "[.bench]") {
               << torch::get_num_threads() << ": " << seconds[2] / batch
               << " s per motion (median; min " << seconds[0] / batch << "), " << flops / 1e9
               << " GFLOP per motion, " << flops * batch / seconds[2] / 1e9 << " GFLOP/s");
+  }
+}
+
+TEST_CASE("sampler options: guidance and temperature have a range, and its ends are accepted",
+          "[sampler]") {
+  SamplerOptions o;
+  for (double g : {0.0, 1.0, SamplerOptions::kMaxGuidance}) {
+    o.guidance = g;
+    CHECK_NOTHROW(o.validate());
+  }
+  for (double g : {-0.5, SamplerOptions::kMaxGuidance * 1.01, 1e10,
+                   std::numeric_limits<double>::quiet_NaN()}) {
+    o.guidance = g;
+    CHECK_THROWS_WITH(o.validate(), Catch::Contains("guidance must be in [0, 100]"));
+  }
+  o.guidance = 3;
+  for (double t : {0.0, 0.5, SamplerOptions::kMaxTemperature}) {
+    o.temperature = t;
+    CHECK_NOTHROW(o.validate());
+  }
+  for (double t : {-1.0, 10.5, 1e30, std::numeric_limits<double>::infinity()}) {
+    o.temperature = t;
+    CHECK_THROWS_WITH(o.validate(), Catch::Contains("temperature must be in [0, 10]"));
   }
 }
