@@ -115,6 +115,11 @@ std::string bvhText(BodyPlan plan, const MotionClip& clip, double clip_fps,
   return out;
 }
 
+bool isBvhRotationOrder(const std::string& order) {
+  int axes[3];
+  return parseOrder(order, axes);
+}
+
 void exportBvh(const std::filesystem::path& path, BodyPlan plan, const MotionClip& clip,
                double clip_fps, const BvhExportOptions& options) {
   writeFileAtomically(path, bvhText(plan, clip, clip_fps, options));

@@ -29,6 +29,8 @@ struct BvhExportOptions {
 
 // Parses "m"/"metres"/"cm"/"centimetres"; false for anything else.
 bool parseBvhLengthUnit(const std::string& name, BvhLengthUnit* unit);
+// Whether `order` is a rotation order exportBvh takes: a permutation of X, Y, Z ("ZYX", "xzy").
+bool isBvhRotationOrder(const std::string& order);
 
 // The BVH text of `clip` (sampled at `clip_fps`). Throws std::invalid_argument for an empty
 // clip, fps <= 0, or a rotation order that is not a permutation of X, Y and Z.

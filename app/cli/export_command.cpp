@@ -9,6 +9,7 @@
 #include "app/cli/commands.h"
 #include "app/cli/fps_option.h"
 #include "app/cli/preview_renderer.h"
+#include "core/bvh_export.h"
 #include "core/clip_export.h"
 #include "core/clip_io.h"
 #include "core/species_table.h"
@@ -52,6 +53,9 @@ int runExport(const std::vector<std::string>& argv) {
   o.gltf_bone_mesh = !args.has("no-mesh");
   o.gif_preview = gifPreview();
   o.rotation_order = args.get("rotation-order", "ZYX");
+  if (!isBvhRotationOrder(o.rotation_order))
+    throw UsageError("--rotation-order expects a permutation of XYZ (e.g. ZYX, ZXY), got '" +
+                     o.rotation_order + "'");
   if (args.has("units") && !parseBvhLengthUnit(args.get("units"), &o.bvh_unit))
     throw UsageError("--units expects m or cm, got '" + args.get("units") + "'");
   // Unknown species: at() throws with near-miss suggestions -> exit 1.

@@ -74,6 +74,22 @@ TEST_CASE("export cli writes glb and bvh from a joints npy", "[export][cli]") {
   CHECK(r.exit_code == 2);
   CHECK_THAT(r.output, Catch::Contains("at most 50 fps"));
   CHECK(!fs::exists(dir / "x.gif"));
+  // A rotation order that is none is a usage error; a second --out, which used to win silently
+  // over the first, is refused.
+  r = test::runCommand(exe + " --species tiger --rotation-order ABC --out " +
+                       (dir / "x.bvh").string());
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Catch::Contains("permutation of XYZ"));
+  r = test::runCommand(exe + " --species tiger --out " + (dir / "x.glb").string() + " --out " +
+                       (dir / "x.bvh").string());
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Catch::Contains("--out is given 2 times"));
+  CHECK(!fs::exists(dir / "x.glb"));
+  CHECK(!fs::exists(dir / "x.bvh"));
+  // .npy keeps the clip's 20 fps unless --fps says otherwise: every .npy reader takes 20.
+  r = test::runCommand(exe + " --species tiger --out " + (dir / "copy.npy").string());
+  CHECK(r.exit_code == 0);
+  CHECK(readClipNpy(dir / "copy.npy").frames == 40);
 }
 
 TEST_CASE("export cli convert goes from bvh to glb, bvh and npy and back", "[export][cli]") {
