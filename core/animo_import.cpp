@@ -2,6 +2,7 @@
 // text lines. The joint table is AniMo's data_generation/json2npy/utils/config.yaml (0-based).
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <limits>
 
@@ -212,6 +213,13 @@ DatasetImportSummary importAnimoDataset(const fs::path& src, const DatasetImport
   const auto files = listFiles(joints_dir, ".npy");
   const auto splits = readSourceSplits(src);
   const std::optional<double> units = unitsOption(opt.units, std::nullopt);
+  if (opt.source_fps != 0 &&
+      !(opt.source_fps >= kMinSourceFps && opt.source_fps <= kMaxSourceFps)) {
+    char fps_text[32];
+    std::snprintf(fps_text, sizeof fps_text, "%g", opt.source_fps);
+    throw std::runtime_error(std::string("source fps ") + fps_text +
+                             ": expected 1 to 1000 frames per second (or 0 for AniMo4D's 30)");
+  }
   const double fps = opt.source_fps > 0 ? opt.source_fps : 30;
   const SpeciesTable& table = builtinSpecies();
   const Species* forced = nullptr;
@@ -220,7 +228,7 @@ DatasetImportSummary importAnimoDataset(const fs::path& src, const DatasetImport
     if (!forced) forced = &table.at(opt.species);
   }
 
-  ImportSession session(opt, "animo4d");
+  ImportSession session(src, opt, "animo4d");
   std::vector<std::string> order;                            // species ids in first-use order
   std::map<std::string, std::string> new_names;              // new species id -> name as written
   std::map<std::string, std::vector<BoneLengths>> measured;  // new species id -> clips' bones

@@ -78,6 +78,11 @@ void writeFileAtomically(const std::filesystem::path& path, std::string_view byt
 }
 
 std::string readFile(const std::filesystem::path& path) {
+  // A folder opens like a file on Linux and reads as empty: a `--captions DIR` was taken as a
+  // captions file without a line.
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw std::runtime_error(path.string() + ": not a file (it is a folder)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path.string() + ": cannot open for reading");
   std::ostringstream ss;

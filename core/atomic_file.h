@@ -13,7 +13,8 @@ namespace xmogen {
 // Throws std::runtime_error naming the path on any failure; the target is then untouched.
 void writeFileAtomically(const std::filesystem::path& path, std::string_view bytes);
 
-// Reads a whole file; throws std::runtime_error naming the path when it cannot.
+// Reads a whole file; throws std::runtime_error naming the path when it cannot or when the path
+// is a folder ("not a file").
 std::string readFile(const std::filesystem::path& path);
 
 }  // namespace xmogen

@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <set>
 #include <stdexcept>
 
@@ -83,11 +84,13 @@ class Parser {
     }
     bvh_.values.reserve(expected);
     while (pos_ < tokens_.size()) {
+      const size_t k = bvh_.values.size();
       const Token& t = tokens_[pos_++];
-      const double v = number(t);
-      if (!std::isfinite(v))
-        fail(t.line, "motion value '" + std::string(t.text) + "' is not finite");
-      bvh_.values.push_back(v);
+      bvh_.values.push_back(storableNumber(t, [&] {
+        return "motion value '" + std::string(t.text) + "' (frame " +
+               std::to_string(k / channel_count_) + ", " + channel_labels_[k % channel_count_] +
+               ")";
+      }));
     }
     return std::move(bvh_);
   }
@@ -121,14 +124,24 @@ class Parser {
       fail(t.line, "expected a number, found '" + s + "'");
     return v;
   }
-  Vec3 offset() {
+  // A number that ends up in a clip: joint positions are stored as float32, so a value that is
+  // finite as a double but beyond float range (1e300) would become inf or NaN after the import.
+  // `field` names the value for the message; it is only built on failure (a file holds millions).
+  template <class Field>
+  double storableNumber(const Token& t, const Field& field) const {
+    const double v = number(t);
+    if (!std::isfinite(v)) fail(t.line, field() + " is not finite");
+    if (std::abs(v) > std::numeric_limits<float>::max())
+      fail(t.line, field() + " is outside the float32 range (|v| <= 3.4e38)");
+    return v;
+  }
+  Vec3 offset(const std::string& joint_name) {
     expect("OFFSET");
     Vec3 v;
     for (double* c : {&v.x, &v.y, &v.z}) {
       const Token& t = next("three OFFSET values");
-      *c = number(t);
-      if (!std::isfinite(*c))
-        fail(t.line, "OFFSET value '" + std::string(t.text) + "' is not finite");
+      *c = storableNumber(
+          t, [&] { return "OFFSET value '" + std::string(t.text) + "' of '" + joint_name + "'"; });
     }
     return v;
   }
@@ -154,7 +167,7 @@ class Parser {
         fail(line, "joint name '" + joint.name + "' appears twice");
     }
     expect("{");
-    joint.offset = offset();
+    joint.offset = offset(joint.name);
     joint.first_channel = channel_count_;
     if (!end_site && peekIs("CHANNELS")) {
       const Token& kw = next("CHANNELS");
@@ -185,6 +198,7 @@ class Parser {
         if (!seen.insert(ch).second)
           fail(c.line, "channel " + std::string(c.text) + " appears twice in '" + joint.name + "'");
         joint.channels.push_back(ch);
+        channel_labels_.push_back(joint.name + " " + std::string(c.text));
       }
       (void)kw;
       channel_count_ += static_cast<int>(n);
@@ -213,6 +227,7 @@ class Parser {
   BvhFile bvh_;
   std::set<std::string> names_;
   int channel_count_ = 0;
+  std::vector<std::string> channel_labels_;  // "Hips Xposition", one per channel of a frame
 };
 
 }  // namespace

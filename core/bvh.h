@@ -6,7 +6,9 @@
 //  1. exactly one ROOT; joint names unique and non-empty; nesting depth <= 256;
 //  2. CHANNELS lists 0-6 distinct channels among X/Y/Zposition and X/Y/Zrotation;
 //  3. 1 <= Frames <= 10,000,000 and Frame Time > 0;
-//  4. exactly Frames x (total channels) finite numbers follow Frame Time.
+//  4. exactly Frames x (total channels) finite numbers follow Frame Time;
+//  5. OFFSET and motion values lie within float32 range (|v| <= 3.4e38): clips store float32,
+//     and a larger value would turn into inf or NaN there.
 #pragma once
 
 #include <filesystem>

@@ -43,7 +43,7 @@ DatasetImportSummary importBvhDataset(const fs::path& src, const DatasetImportOp
   if (!opt.mapping.empty()) mapping = loadRigMapping(opt.mapping);
   const std::optional<double> units = unitsOption(opt.units, std::nullopt);
 
-  ImportSession session(opt, "bvh");
+  ImportSession session(src, opt, "bvh");
   std::vector<Species> used;
   for (size_t i = 0; i < files.size(); ++i) {
     session.attempt(files[i].string(), [&] {

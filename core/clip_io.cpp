@@ -22,10 +22,13 @@ MotionClip clipFromNpy(const NpyArray& a, const std::filesystem::path& source) {
     for (int j = 0; j < joints; ++j) {
       const size_t i = (static_cast<size_t>(t) * joints + j) * 3;
       const Vec3 p{a.data[i], a.data[i + 1], a.data[i + 2]};
-      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-        throw std::runtime_error(source.string() + ": frame " + std::to_string(t) + " joint " +
-                                 std::to_string(j) + " is not finite");
       clip.setJoint(t, j, p);
+      // Checked after narrowing to the clip's float32: a float64 1e300 is finite until then.
+      const Vec3 stored = clip.joint(t, j);
+      if (!std::isfinite(stored.x) || !std::isfinite(stored.y) || !std::isfinite(stored.z))
+        throw std::runtime_error(source.string() + ": frame " + std::to_string(t) + " joint " +
+                                 std::to_string(j) +
+                                 " is not finite (or beyond float32 range, |v| <= 3.4e38)");
     }
     for (int j = joints; j < kNumJoints; ++j) clip.setJoint(t, j, clip.joint(t, kPelvis));
   }

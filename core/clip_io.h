@@ -11,7 +11,7 @@
 namespace xmogen {
 
 // Throws std::runtime_error naming the file when the shape is not (T, 25, 3) or (T, 22, 3),
-// T < 1, or a value is not finite.
+// T < 1, or a value is not finite once stored as float32 (a float64 1e300 is refused too).
 MotionClip clipFromNpy(const NpyArray& array, const std::filesystem::path& source);
 MotionClip readClipNpy(const std::filesystem::path& path);
 void writeClipNpy(const std::filesystem::path& path, const MotionClip& clip);

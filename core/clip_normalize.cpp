@@ -213,6 +213,14 @@ MotionClip normalizeClip(JointFrames frames, const ClipNormalizeOptions& opt,
       Vec3 v = rotateY(clip.joint(t, j) - origin, -heading);
       v.y -= floor_y;
       clip.setJoint(t, j, v);
+      // Every source value fits float32 (the readers check), but FK sums and unit scaling of
+      // huge ones can still leave it: such a clip must not reach a dataset or an export.
+      const Vec3 stored = clip.joint(t, j);
+      if (!std::isfinite(stored.x) || !std::isfinite(stored.y) || !std::isfinite(stored.z))
+        throw std::runtime_error(source + ": frame " + std::to_string(t) + " joint " +
+                                 std::string(jointName(j)) +
+                                 " is not finite in metres as float32; the source's coordinates "
+                                 "are too large");
     }
   }
   if (report) {

@@ -62,7 +62,7 @@ struct ClipNormalizeReport {
 
 // Units, up axis, 20 fps, rigid bones, facing +Z at frame 0, root over the origin, floor at the
 // lowest foot joint (footJoints(plan)) of the clip. Throws std::runtime_error naming `source`
-// when the clip is empty or its legs have zero length.
+// when the clip is empty, its legs have zero length or a result is not finite as float32.
 MotionClip normalizeClip(JointFrames frames, const ClipNormalizeOptions& options,
                          const std::string& source, ClipNormalizeReport* report = nullptr);
 

@@ -34,6 +34,12 @@
 
 namespace xmogen {
 
+// Range of a source frame rate given by the user (capture runs at 1 fps or more; resampling a
+// clip from 0.001 fps to 20 made it 20,000 times longer, and 1e-300 fps overflowed the frame
+// count).
+constexpr double kMinSourceFps = 1;
+constexpr double kMaxSourceFps = 1000;
+
 struct DatasetImportOptions {
   std::filesystem::path out;
   bool force = false;   // replace an existing dataset at `out`
@@ -46,7 +52,8 @@ struct DatasetImportOptions {
   // Source units: "auto" (format default: HumanML3D m, KIT mm, AniMo4D m or cm by size, BVH by
   // leg length) or m, cm, mm, in, cmu.
   std::string units = "auto";
-  double source_fps = 0;  // AniMo4D only: source frame rate; 0 = 30
+  // AniMo4D only: source frame rate, kMinSourceFps to kMaxSourceFps; 0 = AniMo4D's 30.
+  double source_fps = 0;
   std::function<void(int done, int total)> progress;
 };
 

@@ -68,7 +68,9 @@ DatasetMergeSummary mergeDatasets(const DatasetMergeOptions& opt) {
   if (opt.unseen < 0) throw std::runtime_error("--unseen must be >= 0");
   DatasetMergeSummary summary;
 
-  // Open everything first: a bad input fails before anything is written.
+  // Open everything first: a bad input fails before anything is written. An --out that is an
+  // input (or holds one) would be replaced by the merge's commit, losing that input.
+  for (const fs::path& in : opt.inputs) refuseOutputOverlapping(in, opt.out, "input dataset");
   std::vector<Dataset> sets;
   std::vector<std::string> prefixes;
   std::map<std::string, int> prefix_count;

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <stdexcept>
 
@@ -37,7 +38,40 @@ std::string joinLines(const std::vector<std::string>& lines) {
   return out;
 }
 
+// Absolute, symlinks resolved where the path exists, without a trailing separator.
+fs::path comparable(const fs::path& p) {
+  fs::path c = fs::weakly_canonical(fs::absolute(p)).lexically_normal();
+  if (c.filename().empty() && c.has_parent_path() && c != c.root_path()) c = c.parent_path();
+  return c;
+}
+
+// Whether `inner` is `outer` or lies below it, element by element ("/a/bc" is not inside "/a/b").
+bool isWithin(const fs::path& inner, const fs::path& outer) {
+  auto i = inner.begin();
+  for (auto o = outer.begin(); o != outer.end(); ++o, ++i)
+    if (i == inner.end() || *i != *o) return false;
+  return true;
+}
+
 }  // namespace
+
+void refuseOutputOverlapping(const fs::path& input, const fs::path& out, const std::string& role) {
+  if (input.empty() || out.empty()) return;
+  const fs::path in_c = comparable(input), out_c = comparable(out);
+  const char* how = nullptr;
+  if (in_c == out_c)
+    how = "is";
+  else if (isWithin(out_c, in_c))
+    how = "is inside";
+  else if (isWithin(in_c, out_c))
+    how = "contains";
+  if (!how) return;
+  throw std::runtime_error("--out " + out.string() + " " + how + " the " + role + " " +
+                           input.string() +
+                           "; choose an --out apart from it (the dataset replaces --out as a "
+                           "whole, which would delete or mix with the " +
+                           role + "'s files)");
+}
 
 SplitIndex hashSplit(const std::string& id) {
   uint64_t h = 14695981039346656037ull;
@@ -90,6 +124,21 @@ void DatasetWriter::addClip(const std::string& id, const MotionClip& clip,
   if (clip.frames < 2)
     throw std::invalid_argument(id + ": " + std::to_string(clip.frames) +
                                 " frame(s) at 20 fps; a clip needs at least 2");
+  // Importers check their sources, but one NaN would poison stats/ and every training step, so
+  // the writer refuses it whatever the caller: nothing non-finite enters a dataset.
+  for (size_t i = 0; i < clip.xyz.size(); ++i)
+    if (!std::isfinite(clip.xyz[i]))
+      throw std::invalid_argument(id + ": joint positions are not all finite (frame " +
+                                  std::to_string(i / (kNumJoints * 3)) + ", joint " +
+                                  std::string(jointName(static_cast<int>(i / 3 % kNumJoints))) +
+                                  ")");
+  // Finite positions near float32's limit still give infinite velocities, and stats/ with them.
+  const MotionFeatures features = encodeFeatures(clip);
+  for (float v : features.values)
+    if (!std::isfinite(v))
+      throw std::invalid_argument(id +
+                                  ": its motion features are not finite (joint positions too "
+                                  "large for float32 velocities)");
   if (!ids_.insert(id).second)
     throw std::invalid_argument("clip id '" + id + "' is used by two clips");
   writeJoints(id, clip);
@@ -97,7 +146,7 @@ void DatasetWriter::addClip(const std::string& id, const MotionClip& clip,
   meta_lines_.push_back(meta_json);
   splits_[split].push_back(id);
   FeatureMoments m;
-  m.add(encodeFeatures(clip));
+  m.add(features);
   if (split == kTrainSplit) train_.merge(m);
   all_.merge(m);
 }

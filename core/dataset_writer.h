@@ -27,6 +27,14 @@ enum SplitIndex : int { kTrainSplit = 0, kValSplit = 1, kTestSplit = 2, kTestUns
 // sources that bring no split files. Stable across runs, machines and clip order.
 SplitIndex hashSplit(const std::string& id);
 
+// Throws std::runtime_error when `out` is `input`, lies inside it or contains it (compared as
+// weakly_canonical paths, so "src/.", a symlink or a relative spelling are caught too): commit()
+// replaces `out` as a whole, which would delete the input (the user's .bvh files, a dataset
+// being merged). `role` names the input in the message ("source", "input dataset"). Callers run
+// it before the writer exists, so nothing is written or deleted when it throws.
+void refuseOutputOverlapping(const std::filesystem::path& input, const std::filesystem::path& out,
+                             const std::string& role);
+
 class DatasetWriter {
  public:
   // Throws std::runtime_error when `out` exists and !force, or the staging folder cannot be made.
@@ -47,7 +55,8 @@ class DatasetWriter {
   // fields are "id","species","source","frames","fps" plus any extras the caller put in it) and
   // the split; train clips add to the feature statistics. Not thread-safe; lines keep call order.
   // Throws std::invalid_argument for an id added before (its joints would be overwritten and the
-  // dataset would list it twice) and for a clip of fewer than 2 frames (no motion to learn).
+  // dataset would list it twice), for a clip of fewer than 2 frames (no motion to learn) and for
+  // a clip with a non-finite position (naming the id, the frame and the joint) or feature.
   void addClip(const std::string& id, const MotionClip& clip, const std::vector<Caption>& captions,
                const std::string& meta_json, SplitIndex split);
   // `base`, or base_2, base_3, ...: the first id no clip has yet.

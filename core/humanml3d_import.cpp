@@ -78,7 +78,7 @@ DatasetImportSummary importJointsAndTexts(const fs::path& src, const DatasetImpo
   const auto splits = readSourceSplits(src);
   const bool kit = layout == Layout::kKit;
   const std::optional<double> units = unitsOption(opt.units, kit ? 0.001 : 1.0);
-  ImportSession session(opt, kit ? "kit" : "humanml3d");
+  ImportSession session(src, opt, kit ? "kit" : "humanml3d");
   for (size_t i = 0; i < files.size(); ++i) {
     const std::string id = files[i].stem().string();
     session.attempt(files[i].string(), [&] {

@@ -20,8 +20,13 @@ namespace xmogen {
 
 class ImportSession {
  public:
-  ImportSession(const DatasetImportOptions& options, std::string source_name)
-      : options_(options), source_(std::move(source_name)), writer_(options.out, options.force) {}
+  // `src` is the folder or file being imported: an --out that is it, inside it or around it is
+  // refused before the writer exists (its commit would replace the user's source files).
+  ImportSession(const std::filesystem::path& src, const DatasetImportOptions& options,
+                std::string source_name)
+      : options_(options),
+        source_(std::move(source_name)),
+        writer_(checkedOut(src, options), options.force) {}
 
   // Runs `fn` for one source item named `what`; a failure is recorded as skipped, or rethrown
   // under options.strict. Returns whether it succeeded.
@@ -88,6 +93,12 @@ class ImportSession {
   }
 
  private:
+  static const std::filesystem::path& checkedOut(const std::filesystem::path& src,
+                                                 const DatasetImportOptions& options) {
+    refuseOutputOverlapping(src, options.out, "source");
+    return options.out;
+  }
+
   const DatasetImportOptions& options_;
   std::string source_;
   DatasetWriter writer_;

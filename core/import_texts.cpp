@@ -64,6 +64,17 @@ Caption captionFromFields(const std::vector<std::string>& f, size_t lead, const 
   return c;
 }
 
+// Captions become training text and JSON; bytes that are not UTF-8 (a Latin-1 export) would
+// reach the model as garbage or fail later far from the file, so they are refused here.
+[[noreturn]] void failUtf8(const std::string& where, size_t byte_in_line) {
+  throw std::runtime_error(where + ": not valid UTF-8 (byte " + std::to_string(byte_in_line + 1) +
+                           " of the line); expected UTF-8 text");
+}
+
+void requireUtf8(const std::string& line, const std::string& where) {
+  if (const size_t bad = invalidUtf8Offset(line); bad != std::string::npos) failUtf8(where, bad);
+}
+
 std::string foldName(const std::string& s) {
   std::string out;
   for (char ch : trim(s)) {
@@ -85,6 +96,7 @@ std::string idKey(const std::string& s) {
 
 Caption parseHumanMl3dTextLine(const std::string& raw, const std::string& where) {
   const char* format = "expected caption#tokens#start#end";
+  requireUtf8(raw, where);
   std::string line = raw;
   if (!line.empty() && line.back() == '\r') line.pop_back();
   const auto f = splitOn(line, '#');
@@ -96,6 +108,7 @@ Caption parseHumanMl3dTextLine(const std::string& raw, const std::string& where)
 
 AnimoTextLine parseAnimoTextLine(const std::string& raw, const std::string& where) {
   const char* format = "expected species#gender#caption#tokens#start#end";
+  requireUtf8(raw, where);
   std::string line = raw;
   if (!line.empty() && line.back() == '\r') line.pop_back();
   const auto f = splitOn(line, '#');
@@ -235,6 +248,13 @@ CaptionIndex CaptionIndex::load(const std::filesystem::path& path) {
   CaptionIndex index;
   std::string text = readFile(path);
   dropUtf8Bom(&text);
+  // The whole text at once, before either format is parsed, so every caption is covered.
+  if (const size_t bad = invalidUtf8Offset(text); bad != std::string::npos) {
+    const size_t newline = text.rfind('\n', bad);
+    const size_t line_start = newline == std::string::npos ? 0 : newline + 1;
+    const auto line = 1 + std::count(text.begin(), text.begin() + line_start, '\n');
+    failUtf8(path.string() + ":" + std::to_string(line), bad - line_start);
+  }
   const size_t eol = text.find('\n');
   const std::string first = text.substr(0, eol);
   const bool tabs = first.find('\t') != std::string::npos;

@@ -1,6 +1,8 @@
 #include "core/npy.h"
 
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
@@ -59,6 +61,24 @@ std::vector<int64_t> parseShape(const std::string& v, const std::filesystem::pat
     }
   }
   return shape;
+}
+
+// "(t, j, k)": the C-order index of flat element `i` in `shape`, as numpy prints it.
+std::string indexText(const std::vector<int64_t>& shape, size_t i) {
+  std::vector<int64_t> index(shape.size());
+  for (size_t d = shape.size(); d-- > 0;) {
+    index[d] = static_cast<int64_t>(i % static_cast<size_t>(shape[d]));
+    i /= static_cast<size_t>(shape[d]);
+  }
+  std::string out = "(";
+  for (size_t d = 0; d < index.size(); ++d) out += (d ? ", " : "") + std::to_string(index[d]);
+  return out + (index.size() == 1 ? ",)" : ")");
+}
+
+std::string formatValue(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
 }
 
 }  // namespace
@@ -137,6 +157,13 @@ NpyArray readNpy(const std::filesystem::path& path) {
     } else {
       double d;
       std::memcpy(&d, p + i * 8, 8);
+      // Every array of ours is used as float32; a finite double beyond its range would turn
+      // into inf (or NaN further on) once narrowed, so it is refused here, where it can be named.
+      // NaN and inf stay for the callers, which say what the value was meant to be.
+      if (std::isfinite(d) && std::abs(d) > std::numeric_limits<float>::max())
+        fail(path, "value " + formatValue(d) + " at index " + indexText(out.shape, i) +
+                       " (element " + std::to_string(i) +
+                       ") is outside the float32 range (|v| <= 3.4e38)");
       out.data[i] = d;
     }
   }

@@ -18,7 +18,9 @@ struct NpyArray {
   int64_t size() const;
 };
 
-// Throws std::runtime_error "<path>: <problem>" on any format violation.
+// Throws std::runtime_error "<path>: <problem>" on any format violation, and for a float64 value
+// beyond float32 range (every array of ours is used as float32), naming its index. NaN and inf
+// are returned as they are: callers say what their values must be.
 NpyArray readNpy(const std::filesystem::path& path);
 
 // Writes float32 ('<f4') atomically. data.size() must equal the product of shape.

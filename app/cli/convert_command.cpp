@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,7 +25,8 @@ namespace {
 
 const char kUsage[] =
     "usage: xmogen convert IN OUT [--fps N] [--species NAME] [--name TAKE]\n"
-    "                      [--rotation-order ZYX] [--units m|cm] [--no-mesh]\n"
+    "                      [--mapping FILE.json] [--rotation-order ZYX] [--units m|cm]\n"
+    "                      [--no-mesh]\n"
     "\n"
     "Converts motion between file types. IN: .bvh (any rig with a known joint-name table,\n"
     "including files written by xmogen) or .npy joint positions (T, 25|22, 3) at 20 fps.\n"
@@ -36,6 +38,8 @@ const char kUsage[] =
     "  --fps N               output frame rate in (0, 1000] (default 30 for .glb/.bvh, 20 for\n"
     "                        .npy/.gif; a .gif plays at most 50)\n"
     "  --name TAKE           glTF animation name (default: OUT's stem)\n"
+    "  --mapping FILE.json   .bvh input: joint-name mapping for a rig the built-in tables miss\n"
+    "                        ({\"joints\": {\"pelvis\": \"Hips\", ...}}; core/bvh_mapping.h)\n"
     "  --rotation-order XYZ  BVH channel order (default ZYX)\n"
     "  --units m|cm          BVH output length unit (default m)\n"
     "  --no-mesh             .glb: the armature only, without the bone mesh\n";
@@ -58,7 +62,8 @@ bool usesOurJointNames(const BvhFile& bvh, BodyPlan* plan) {
 }
 
 int runConvert(const std::vector<std::string>& argv) {
-  const Args args(argv, {"species", "fps", "name", "rotation-order", "units"}, {"no-mesh"});
+  const Args args(argv, {"species", "fps", "name", "mapping", "rotation-order", "units"},
+                  {"no-mesh"});
   if (args.positionals().size() != 2) throw UsageError("expected IN and OUT files");
   const std::filesystem::path in = args.positionals()[0], out = args.positionals()[1];
   if (!isExportableExtension(out))
@@ -78,13 +83,20 @@ int runConvert(const std::vector<std::string>& argv) {
   MotionClip clip;
   BodyPlan plan = species ? species->plan : BodyPlan::kBiped;
   const std::string in_ext = lowerExtension(in);
+  if (args.has("mapping") && in_ext != ".bvh")
+    throw UsageError("--mapping applies to .bvh input only, got '" + in.string() + "'");
   if (in_ext == ".bvh") {
+    // The mapping is read first: a bad one is named before the BVH's own errors.
+    std::optional<RigMapping> given;
+    if (args.has("mapping")) given = loadRigMapping(args.get("mapping"));
     const BvhFile bvh = readBvh(in);
     BvhImportOptions io;
     if (species) io.expected_leg_m = species->hip_height_m;
     RigMapping own;
     BodyPlan file_plan;
-    if (usesOurJointNames(bvh, &file_plan)) {
+    if (given) {
+      io.mapping = &*given;  // the user's word wins over any table, ours included
+    } else if (usesOurJointNames(bvh, &file_plan)) {
       own = xmogenRigMapping(file_plan);
       io.mapping = &own;
     }

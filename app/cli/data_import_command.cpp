@@ -32,7 +32,7 @@ constexpr char kUsage[] =
     "                     two-column file,caption CSV/TSV\n"
     "  --mapping FILE     bvh: joint-name mapping JSON for a rig the built-in tables miss\n"
     "  --units U          source units (default auto: by format, or detected from the legs)\n"
-    "  --fps F            animo4d: source frame rate (default 30)\n"
+    "  --fps F            animo4d: source frame rate, 1 to 1000 (default 30)\n"
     "  --strict           stop at the first file that cannot be imported\n"
     "  --force            replace DIR if it exists\n"
     "\n"
@@ -61,8 +61,9 @@ int run(const std::vector<std::string>& argv) {
   opt.source_fps = args.getDouble("fps", 0);
   opt.strict = args.has("strict");
   opt.force = args.has("force");
-  if (args.has("fps") && !(opt.source_fps > 0))
-    throw UsageError("--fps must be positive, got '" + args.get("fps") + "'");
+  if (args.has("fps") && !(opt.source_fps >= kMinSourceFps && opt.source_fps <= kMaxSourceFps))
+    throw UsageError("--fps must be a source frame rate from 1 to 1000, got '" + args.get("fps") +
+                     "'");
   if ((!opt.captions.empty() || !opt.mapping.empty()) && format != "bvh")
     throw UsageError("--captions and --mapping apply to --format bvh only");
   if (args.has("fps") && format != "animo4d")

@@ -46,8 +46,8 @@ TEST_CASE("cli: usage errors exit 2 and say what is wrong", "[cli]") {
     const auto r = runCommand(xmogenExe() + " data import /tmp/x --format animo4d --fps " + value +
                               " --out /tmp/xmogen_cli_y");
     CHECK(r.exit_code == 2);
-    CHECK(r.output.find("--fps must be positive, got '" + std::string(value) + "'") !=
-          std::string::npos);
+    CHECK(r.output.find("--fps must be a source frame rate from 1 to 1000, got '" +
+                        std::string(value) + "'") != std::string::npos);
   }
   const auto missing = runCommand(xmogenExe() + " data synth --clips 3");
   CHECK(missing.exit_code == 2);

@@ -187,6 +187,28 @@ TEST_CASE("import: AniMo4D units and fps options", "[import]") {
                     Catch::Contains("missing.npy"));
 }
 
+TEST_CASE("import: an AniMo4D source fps outside 1 to 1000 is refused before anything is written",
+          "[import]") {
+  // 1e-3 fps made a 1.18M-frame clip, 1e-300 a vector beyond max_size().
+  const fs::path src = fs::temp_directory_path() / "xmogen_import_test_animo_fps";
+  const fs::path out = fs::temp_directory_path() / "xmogen_import_test_animo_fps_out";
+  fs::remove_all(src);
+  fs::remove_all(out);
+  writeAnimoClip(src / "new_joints" / "a001.npy", 31, false);
+  writeText(src / "texts" / "a001.txt", "Tiger#male#a tiger walks#a/DET#0#0\n");
+  DatasetImportOptions opt;
+  opt.out = out;
+  for (double fps : {1e-3, 1e-300, 0.5, 1000.5, -30.0}) {
+    INFO(fps);
+    opt.source_fps = fps;
+    CHECK_THROWS_WITH(importAnimoDataset(src, opt),
+                      Catch::Contains("source fps") && Catch::Contains("1 to 1000"));
+    CHECK_FALSE(fs::exists(out));
+  }
+  opt.source_fps = 1;  // the slowest rate taken: 31 frames become 30 s at 20 fps
+  CHECK(importAnimoDataset(src, opt).frames == 601);
+}
+
 TEST_CASE("import: AniMo4D hind foot length comes from the standing frames", "[import]") {
   // Standing, then lying: the body drops 30 cm and the hocks rest on the ground.
   std::vector<std::vector<Vec3>> frames;

@@ -123,6 +123,25 @@ TEST_CASE("bvh: bad files are refused with file, line and problem", "[bvh]") {
   CHECK_THAT(errorOf(deep), Catch::Contains("nested deeper than 256"));
 }
 
+TEST_CASE("bvh: values beyond float32 range are refused naming the line and the field", "[bvh]") {
+  // Finite as doubles, but clips store float32: 1e300 became inf (a position) or NaN (an OFFSET,
+  // through the unit detection) in the imported clip, with exit 0.
+  std::string s = smallBvh();
+  s.replace(s.find("OFFSET 0 -1 0"), 13, "OFFSET 0 1e300 0");
+  CHECK_THAT(errorOf(s), Catch::StartsWith("rig.bvh:8: ") &&
+                             Catch::Contains("OFFSET value '1e300' of 'Leg'") &&
+                             Catch::Contains("float32"));
+  s = smallBvh("Zrotation Xrotation Yrotation", "1 2 3 0 0 0 0 0 0\n-1e300 5 6 0 0 0 0 0 0\n");
+  CHECK_THAT(errorOf(s), Catch::StartsWith("rig.bvh:20: ") &&
+                             Catch::Contains("'-1e300' (frame 1, Hips Xposition)") &&
+                             Catch::Contains("float32"));
+  s = smallBvh("Zrotation Xrotation Yrotation", "1 2 3 0 0 0 0 0 0\n4 5 6 0 0 0 0 0 3.5e38\n");
+  CHECK_THAT(errorOf(s), Catch::Contains("(frame 1, Leg Yrotation)"));
+  // The largest float32 values still read.
+  s = smallBvh("Zrotation Xrotation Yrotation", "1 2 3 0 0 0 0 0 0\n3.4e38 5 6 0 0 0 0 0 0\n");
+  CHECK(parseBvh(s, "rig.bvh").values[9] == 3.4e38);
+}
+
 TEST_CASE("bvh: every truncation of a valid file is refused cleanly", "[bvh]") {
   const std::string good = smallBvh();
   for (size_t n = 0; n + 1 < good.size(); n += 3) {

@@ -1,7 +1,9 @@
 // data merge: prefixed ids, merged species tables, species-level held-out split, fresh stats;
 // BVH caption indexes; the shared dataset writer's hash split.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <set>
 
 #include <catch2/catch.hpp>
@@ -319,4 +321,93 @@ TEST_CASE("merge: a source's held-out clips return to test when not held out her
   CHECK(d.split("test_unseen").empty());
   CHECK(d.split("test") == std::vector<std::string>{"gamma_c1", "gamma_c2"});
   CHECK(d.split("train") == std::vector<std::string>{"gamma_c0"});
+}
+
+TEST_CASE("dataset writer: a clip with a non-finite position is refused naming its id",
+          "[dataset]") {
+  // The last line of defence: FK of huge but float-range offsets can still overflow, and one
+  // NaN in joints/ poisons stats/mean.npy and every training step.
+  const fs::path out = fs::temp_directory_path() / "xmogen_merge_test" / "writer_nan";
+  fs::remove_all(out);
+  const Species& tiger = builtinSpecies().at("tiger");
+  const ZooClip z = makeZooClip(tiger, 1, 0);
+  const std::string meta = "{\"id\":\"a\",\"species\":\"tiger\",\"source\":\"zoo\",\"frames\":" +
+                           std::to_string(z.motion.frames) + ",\"fps\":20}";
+  DatasetWriter w(out, false);
+  for (float bad : {std::nanf(""), std::numeric_limits<float>::infinity()}) {
+    MotionClip clip = z.motion;
+    clip.xyz[(static_cast<size_t>(3) * kNumJoints + kHead) * 3 + 1] = bad;
+    CHECK_THROWS_WITH(w.addClip("walk_7", clip, {}, meta, kTrainSplit),
+                      Catch::Contains("walk_7") && Catch::Contains("not all finite") &&
+                          Catch::Contains("frame 3") && Catch::Contains(jointName(kHead)));
+  }
+  // Finite, but a root jumping by 6e38 m in a frame has no float32 velocity.
+  MotionClip jumpy = z.motion;
+  for (int t = 0; t < jumpy.frames; ++t)
+    jumpy.xyz[static_cast<size_t>(t) * kNumJoints * 3] = t % 2 ? 3e38f : -3e38f;
+  CHECK_THROWS_WITH(w.addClip("walk_7", jumpy, {}, meta, kTrainSplit),
+                    Catch::Contains("walk_7: its motion features are not finite"));
+  CHECK_FALSE(fs::exists(w.stagingDir() / "joints" / "walk_7.npy"));
+  CHECK(w.clipCount() == 0);
+  CHECK(w.unusedId("walk_7") == "walk_7");  // the refused clip took no id
+  w.addClip("walk_7", z.motion, {}, meta, kTrainSplit);
+  CHECK(w.clipCount() == 1);
+}
+
+TEST_CASE("dataset writer: an output that is, holds or lies inside an input is refused",
+          "[dataset]") {
+  const fs::path root = fs::temp_directory_path() / "xmogen_merge_test" / "overlap";
+  fs::create_directories(root / "src" / "sub");
+  const fs::path src = root / "src";
+  for (const fs::path& out :
+       {src, src / "", src / "sub", src / "new" / "ds", root, root / "src" / ".." / "src"}) {
+    INFO(out.string());
+    CHECK_THROWS_WITH(
+        refuseOutputOverlapping(src, out, "source"),
+        Catch::Contains("--out " + out.string()) && Catch::Contains("the source " + src.string()));
+  }
+  CHECK_NOTHROW(refuseOutputOverlapping(src, root / "src_ds", "source"));
+  CHECK_NOTHROW(refuseOutputOverlapping(src, root / "sr", "source"));
+  // A single file: the folder holding it is refused too.
+  CHECK_THROWS(refuseOutputOverlapping(src / "a.bvh", src, "source"));
+  // A symlink to the source is the source.
+  fs::remove(root / "link");
+  fs::create_directory_symlink(src, root / "link");
+  CHECK_THROWS_WITH(refuseOutputOverlapping(src, root / "link", "source"),
+                    Catch::Contains(" is the source"));
+}
+
+TEST_CASE("merge: an --out that is one of the inputs is refused and the input kept", "[merge]") {
+  const fs::path a = makeDataset("self_a", {"tiger"}, 3, kTrainSplit);
+  const fs::path b = makeDataset("self_b", {"okapi"}, 2, kTrainSplit);
+  DatasetMergeOptions opt;
+  opt.inputs = {a, b};
+  opt.force = true;
+  for (const fs::path& out : {b, a.parent_path()}) {
+    opt.out = out;
+    CHECK_THROWS_WITH(mergeDatasets(opt),
+                      Catch::Contains("--out " + out.string()) && Catch::Contains("input dataset"));
+    CHECK(Dataset::open(a).clips().size() == 3);
+    CHECK(Dataset::open(b).clips().size() == 2);
+  }
+}
+
+TEST_CASE("import: BVH captions that are not UTF-8, or a folder, are refused", "[import]") {
+  const fs::path dir = fs::temp_directory_path() / "xmogen_merge_test" / "captions_utf8";
+  fs::create_directories(dir);
+  // Latin-1 bytes from a spreadsheet saved in the wrong encoding.
+  writeFileAtomically(dir / "latin1.csv", "file,caption\nwalk.bvh,walks\nrun.bvh,na\xefve run\n");
+  CHECK_THROWS_WITH(CaptionIndex::load(dir / "latin1.csv"),
+                    Catch::Contains("latin1.csv:3") && Catch::Contains("not valid UTF-8") &&
+                        Catch::Contains("byte 11"));
+  writeFileAtomically(dir / "cmu_latin1.csv", "Subject,Trial,Description\n1,1,\xe9\xe9\n");
+  CHECK_THROWS_WITH(CaptionIndex::load(dir / "cmu_latin1.csv"),
+                    Catch::Contains("cmu_latin1.csv:2") && Catch::Contains("byte 5"));
+  // A folder read as a file was an empty captions list.
+  fs::create_directories(dir / "folder");
+  CHECK_THROWS_WITH(CaptionIndex::load(dir / "folder"),
+                    Catch::Contains((dir / "folder").string()) && Catch::Contains("not a file"));
+  // Valid UTF-8 beyond ASCII still reads.
+  writeFileAtomically(dir / "utf8.csv", "run.bvh,na\xc3\xafve run\n");
+  CHECK(*CaptionIndex::load(dir / "utf8.csv").find("run.bvh") == "na\xc3\xafve run");
 }

@@ -182,3 +182,66 @@ TEST_CASE("import: a folder with nothing importable is an error and writes nothi
   CHECK_THROWS_WITH(importHumanMl3dDataset(scratch("hml_empty"), opt),
                     Catch::Contains("new_joints"));
 }
+
+TEST_CASE("import: HumanML3D captions that are not UTF-8 are refused naming file and line",
+          "[import]") {
+  const fs::path src = scratch("hml_latin1"), out = scratch("hml_latin1_out") / "ds";
+  writeNpy(src / "new_joints" / "000001.npy", syntheticHumanMl3d(20));
+  writeNpy(src / "new_joints" / "000002.npy", syntheticHumanMl3d(20));
+  writeText(src / "texts" / "000001.txt", "a man walks#a/DET#0#0\n");
+  // Latin-1 "caf\xe9", as a non-UTF-8 export writes it.
+  writeText(src / "texts" / "000002.txt", "a man walks#a/DET#0#0\na man in a caf\xe9#x#0#0\n");
+  DatasetImportOptions opt;
+  opt.out = out;
+  const DatasetImportSummary s = importHumanMl3dDataset(src, opt);
+  CHECK(s.imported == 1);
+  REQUIRE(s.skipped.size() == 1);
+  CHECK_THAT(s.skipped[0], Catch::Contains("000002.txt:2") && Catch::Contains("UTF-8") &&
+                               Catch::Contains("byte 15"));
+  CHECK_THROWS_WITH(parseAnimoTextLine("cat#f#caf\xe9#x#0#0", "a.txt:3"),
+                    Catch::Contains("a.txt:3: not valid UTF-8"));
+}
+
+TEST_CASE("import: a float64 clip value beyond float32 range is skipped, never written as inf",
+          "[import]") {
+  const fs::path src = scratch("hml_f8"), out = scratch("hml_f8_out") / "ds";
+  writeNpy(src / "new_joints" / "000001.npy", syntheticHumanMl3d(20));
+  NpyArray big = syntheticHumanMl3d(20);
+  big.data[5] = 1e300;
+  fs::create_directories(src / "new_joints");
+  writeNpyFloat64(src / "new_joints" / "000002.npy", big.shape, big.data.data());
+  DatasetImportOptions opt;
+  opt.out = out;
+  const DatasetImportSummary s = importHumanMl3dDataset(src, opt);
+  CHECK(s.imported == 1);
+  REQUIRE(s.skipped.size() == 1);
+  CHECK_THAT(s.skipped[0], Catch::Contains("000002.npy") && Catch::Contains("(0, 1, 2)") &&
+                               Catch::Contains("float32"));
+  CHECK_FALSE(fs::exists(out / "joints" / "000002.npy"));
+  for (float v : readNpy(out / "stats" / "mean.npy").data) CHECK(std::isfinite(v));
+}
+
+TEST_CASE("import: an --out that is, holds or lies inside SRC is refused and deletes nothing",
+          "[import]") {
+  // `data import SRC --out SRC --force` replaced the source folder by the dataset.
+  const fs::path root = scratch("hml_self"), src = root / "src";
+  writeNpy(src / "new_joints" / "000001.npy", syntheticHumanMl3d(20));
+  writeText(src / "texts" / "000001.txt", "a man walks#a/DET#0#0\n");
+  DatasetImportOptions opt;
+  opt.force = true;
+  for (const fs::path& out :
+       {src, fs::path(src.string() + "/"), src / ".", src / "ds", root, src / ".." / "src"}) {
+    INFO(out.string());
+    opt.out = out;
+    CHECK_THROWS_WITH(importHumanMl3dDataset(src, opt),
+                      Catch::Contains("--out " + out.string()) && Catch::Contains(src.string()));
+    CHECK(fs::exists(src / "new_joints" / "000001.npy"));
+    CHECK(fs::exists(src / "texts" / "000001.txt"));
+    CHECK_FALSE(fs::exists(src / "ds"));
+  }
+  for (const auto& e : fs::directory_iterator(root))
+    CHECK(e.path().filename().string().find(".partial-") == std::string::npos);
+  // A sibling whose name starts with the source's is apart from it.
+  opt.out = root / "src_ds";
+  CHECK(importHumanMl3dDataset(src, opt).imported == 1);
+}

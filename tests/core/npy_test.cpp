@@ -1,10 +1,12 @@
 #include "core/npy.h"
 
+#include <cmath>
 #include <filesystem>
 
 #include <catch2/catch.hpp>
 
 #include "core/atomic_file.h"
+#include "core/clip_io.h"
 #include "test_paths.h"
 
 using namespace xmogen;
@@ -104,4 +106,35 @@ TEST_CASE("npy refuses a shape whose byte count overflows, even when it wraps to
   digits.replace(digits.find("(2, 3)"), 6, "(123456789012345678901, 3)");
   digits.erase(digits.find("   \n"), 20);
   CHECK_THAT(readError(digits), Catch::Contains("too large"));
+}
+
+TEST_CASE("npy refuses float64 values beyond float32 range, naming their index", "[npy]") {
+  // Every array of ours is used as float32: a float64 1e300 passed the finite checks as a double
+  // and became inf (or -nan in a converted BVH) once narrowed.
+  std::vector<double> d(2 * 25 * 3, 0.5);
+  d[(1 * 25 + 4) * 3 + 2] = -1e300;
+  const std::string bytes = encodeNpy({2, 25, 3}, d.data(), true);
+  CHECK_THAT(readError(bytes), Catch::Contains("bad.npy") && Catch::Contains("(1, 4, 2)") &&
+                                   Catch::Contains("element 89") && Catch::Contains("float32"));
+  // The largest float32 magnitude is kept; NaN is left to the callers, which name what it is.
+  d[(1 * 25 + 4) * 3 + 2] = 3.4e38;
+  d[0] = std::nan("");
+  writeFileAtomically(tmp("edge.npy"), encodeNpy({2, 25, 3}, d.data(), true));
+  const NpyArray a = readNpy(tmp("edge.npy"));
+  CHECK(a.data[89] == 3.4e38);
+  CHECK_THROWS_WITH(clipFromNpy(a, "edge.npy"),
+                    Catch::Contains("edge.npy: frame 0 joint 0 is not finite"));
+}
+
+TEST_CASE("clip npy: a value that is not finite once stored as float32 is refused", "[npy]") {
+  // clipFromNpy takes arrays that never went through readNpy too (tests, tools).
+  NpyArray a;
+  a.shape = {2, 22, 3};
+  a.data.assign(2 * 22 * 3, 0.25);
+  a.data[(1 * 22 + 7) * 3] = 1e300;
+  a.was_float64 = true;
+  CHECK_THROWS_WITH(clipFromNpy(a, "mem.npy"),
+                    Catch::Contains("mem.npy: frame 1 joint 7 is not finite"));
+  a.data[(1 * 22 + 7) * 3] = 1e30;
+  CHECK(clipFromNpy(a, "mem.npy").joint(1, 7).x == Approx(1e30));
 }
