@@ -159,7 +159,10 @@ LengthTrainingSet lengthTrainingSet(const Dataset& dataset, const std::string& s
     }
   if (set.captions.empty())
     throw std::runtime_error("lengthTrainingSet: split '" + split + "' of " +
-                             dataset.dir().string() + " has no captioned clips");
+                             dataset.dir().string() +
+                             " has no captioned clips: the generator and the length estimator "
+                             "learn from captions (texts/ID.txt); import with --captions FILE, or "
+                             "train only ae and mcm on it");
   std::vector<torch::Tensor> rows;
   for (size_t i = 0; i < set.captions.size(); i += encode_batch) {
     const size_t end = std::min(set.captions.size(), i + encode_batch);

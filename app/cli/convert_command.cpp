@@ -75,6 +75,9 @@ int runConvert(const std::vector<std::string>& argv) {
   o.gltf_bone_mesh = !args.has("no-mesh");
   o.gif_preview = gifPreview();
   o.rotation_order = args.get("rotation-order", "ZYX");
+  if (!isBvhRotationOrder(o.rotation_order))
+    throw UsageError("--rotation-order expects a permutation of XYZ (e.g. ZYX, ZXY), got '" +
+                     o.rotation_order + "'");
   if (args.has("units") && !parseBvhLengthUnit(args.get("units"), &o.bvh_unit))
     throw UsageError("--units expects m or cm, got '" + args.get("units") + "'");
   const Species* species =
