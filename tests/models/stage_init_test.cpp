@@ -248,6 +248,20 @@ TEST_CASE("fine-tuning: what --init refuses, before anything is written",
   other_init.init = ae_only;
   CHECK_THROWS_WITH(checkStageRequest(other_init), Catch::Contains("has no 'mcm' part"));
 
+  // gen learns from captions: data without any (a BVH import without --captions) says how to
+  // give it some, and nothing is written.
+  const fs::path uncaptioned = test::freshTempPath("init_uncaptioned_zoo");
+  fs::copy(otherZoo(), uncaptioned, fs::copy_options::recursive);
+  for (const auto& e : fs::directory_iterator(uncaptioned / "texts"))
+    std::ofstream(e.path(), std::ios::trunc);  // every caption file empty
+  const fs::path no_text_out = test::freshBundlePath("init_uncaptioned");
+  StageRunOptions no_text = fineTune("gen", no_text_out, 2);
+  no_text.data = uncaptioned;
+  CHECK_THROWS_WITH(trainStage(no_text),
+                    Catch::Contains("no captioned clips") && Catch::Contains("--captions"));
+  CHECK_FALSE(fs::exists(no_text_out));
+  fs::remove_all(uncaptioned);
+
   // The CLI: usage errors (exit 2) for what no bundle could make right.
   const std::string base = std::string(XMOGEN_XMOGEN_EXE) + " train ";
   const std::string rest = " --data " + otherZoo().string() + " --config tiny --out " +
