@@ -250,13 +250,13 @@ FeatureStats Bundle::stats() const {
     if (!a.is_array() || a.size() != out.mean.size())
       throw std::runtime_error(where + "." + key + ": expected " + std::to_string(out.mean.size()) +
                                " numbers");
-    auto& dst = std::string(key) == "mean" ? out.mean : out.std;
+    const bool is_std = std::string(key) == "std";
+    auto& dst = is_std ? out.std : out.mean;
     for (size_t i = 0; i < dst.size(); ++i) {
       const double v = a[i].is_number() ? a[i].get<double>() : NAN;
-      if (!std::isfinite(v) || std::abs(v) > 1e30 || (dst.data() == out.std.data() && v <= 0))
+      if (!std::isfinite(v) || std::abs(v) > 1e30 || (is_std && v <= 0))
         throw std::runtime_error(where + "." + key + "[" + std::to_string(i) + "]: " + a[i].dump() +
-                                 ", expected a finite number" +
-                                 (dst.data() == out.std.data() ? " > 0" : ""));
+                                 ", expected a finite number" + (is_std ? " > 0" : ""));
       dst[i] = static_cast<float>(v);
     }
   }

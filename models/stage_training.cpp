@@ -93,10 +93,9 @@ void checkStats(const Bundle& bundle, const FeatureStats& stats, const std::stri
     same =
         std::abs(a.mean[i] - stats.mean[i]) <= 1e-5f && std::abs(a.std[i] - stats.std[i]) <= 1e-5f;
   if (!same)
-    throw std::runtime_error(
-        "bundle " + bundle.dir().string() +
-        " was trained on data with other feature statistics than " + source + ": use the same " +
-        (source.rfind("--init", 0) == 0 ? "--init" : "dataset") + " or another --out");
+    throw std::runtime_error("bundle " + bundle.dir().string() +
+                             " was trained on data with other feature statistics than " + source +
+                             ": use the same one or another --out");
 }
 
 // What normalises the data of a run: the --init bundle's statistics when fine-tuning (checked
@@ -219,7 +218,7 @@ void writeBundle(const StageRunOptions& o, const CheckedRequest& r, const StageJ
   std::optional<Bundle> current = existingBundle(o.bundle, r.config);
   if (current) checkStats(*current, r.stats, statsSource(o));
   // A new --out when fine-tuning: everything of the init, this stage's parts replaced.
-  if (!current && r.init) current = Bundle::open(r.init->dir());
+  if (!current && r.init) current = r.init;
   BundleWriter w(o.bundle);
   w.setConfig(r.config);
   json stages = json::object();

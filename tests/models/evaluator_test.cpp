@@ -31,6 +31,7 @@
 #include "models/tensor_file.h"
 #include "tests/models/checkpoint_kill.h"
 #include "tests/models/child_process.h"
+#include "tests/models/run_log.h"
 #include "tests/run_command.h"
 #include "tests/test_paths.h"
 
@@ -98,15 +99,6 @@ const EvaluatorFixture& fixture() {
 }
 
 fs::path freshDir(const std::string& name) { return test::freshBundlePath("evaluator_" + name); }
-
-std::vector<json> readLog(const fs::path& path) {
-  std::vector<json> lines;
-  std::ifstream in(path);
-  std::string line;
-  while (std::getline(in, line))
-    if (!line.empty()) lines.push_back(json::parse(line));
-  return lines;
-}
 
 std::string readText(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -209,7 +201,7 @@ TEST_CASE("evaluator: the shipped configs load, bad fields are refused naming th
 }
 
 TEST_CASE("evaluator: the InfoNCE loss falls by at least half", "[evaluator][train]") {
-  const auto log = readLog(evaluatorRunDir(fixture().bundle) / "log.jsonl");
+  const auto log = test::readRunLog(evaluatorRunDir(fixture().bundle) / "log.jsonl");
   REQUIRE(log.size() >= 2);
   // Each line is the mean over log_every steps: the first is close to chance, ln(32) = 3.47.
   const double first = log.front().at("loss").get<double>();

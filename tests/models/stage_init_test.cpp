@@ -23,6 +23,7 @@
 #include "models/tensor_file.h"
 #include "models/xmogen_model.h"
 #include "tests/models/ae_test_zoo.h"
+#include "tests/models/run_log.h"
 #include "tests/models/tiny_stage_run.h"
 #include "tests/run_command.h"
 #include "tests/test_paths.h"
@@ -33,23 +34,14 @@ using nlohmann::json;
 namespace xmogen {
 namespace {
 
-std::vector<json> readLog(const fs::path& path) {
-  std::vector<json> lines;
-  std::ifstream in(path);
-  std::string line;
-  while (std::getline(in, line))
-    if (!line.empty()) lines.push_back(json::parse(line));
-  return lines;
-}
-
 double firstLogged(const fs::path& run_dir, const std::string& key) {
-  const auto lines = readLog(run_dir / "log.jsonl");
+  const auto lines = test::readRunLog(run_dir / "log.jsonl");
   REQUIRE_FALSE(lines.empty());
   return lines.front().at(key).get<double>();
 }
 
 double lastLogged(const fs::path& run_dir, const std::string& key) {
-  const auto lines = readLog(run_dir / "log.jsonl");
+  const auto lines = test::readRunLog(run_dir / "log.jsonl");
   REQUIRE_FALSE(lines.empty());
   return lines.back().at(key).get<double>();
 }

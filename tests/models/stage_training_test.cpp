@@ -29,6 +29,7 @@
 #include "tests/models/ae_test_zoo.h"
 #include "tests/models/checkpoint_kill.h"
 #include "tests/models/child_process.h"
+#include "tests/models/run_log.h"
 #include "tests/models/tiny_stage_run.h"
 #include "tests/run_command.h"
 #include "tests/test_paths.h"
@@ -50,15 +51,6 @@ std::string trainCommand(const std::string& stage, const fs::path& out, const st
          " " + extra;
 }
 
-std::vector<json> readLog(const fs::path& path) {
-  std::vector<json> lines;
-  std::ifstream in(path);
-  std::string line;
-  while (std::getline(in, line))
-    if (!line.empty()) lines.push_back(json::parse(line));
-  return lines;
-}
-
 // sha256 of every file under `dir`, by relative path: "byte-identical" in one comparison.
 std::map<std::string, std::string> folderHashes(const fs::path& dir) {
   std::map<std::string, std::string> out;
@@ -78,7 +70,7 @@ double maxDifference(const TensorMap& a, const TensorMap& b) {
 
 // First and last logged losses (each line is a mean over log_every steps).
 std::pair<double, double> firstAndLastLoss(const fs::path& log) {
-  const auto lines = readLog(log);
+  const auto lines = test::readRunLog(log);
   REQUIRE(lines.size() >= 2);
   return {lines.front().at("loss").get<double>(), lines.back().at("loss").get<double>()};
 }
@@ -237,7 +229,7 @@ TEST_CASE("train pipeline: a SIGKILLed `xmogen train ae` resumes to the same wei
       maxDifference(Bundle::open(ref).tensors("ae"), Bundle::open(out).tensors("ae"));
   WARN("CLI resume after SIGKILL at step " << killed_at << ": max weight difference " << diff);
   CHECK(diff <= 1e-6);
-  const auto log = readLog(stageRunDir(out, "ae") / "log.jsonl");
+  const auto log = test::readRunLog(stageRunDir(out, "ae") / "log.jsonl");
   REQUIRE(log.size() == kSteps / 10);
   for (size_t i = 0; i < log.size(); ++i) CHECK(log[i].at("step") == int(10 * (i + 1)));
   test::removeBundle(ref);
@@ -285,7 +277,7 @@ TEST_CASE("train pipeline: the generator's flow loss falls by half", "[stage_tra
   trainStage(test::tinyStageRun("ae", out, 60));
   trainStage(test::tinyStageRun("mcm", out, 20));
   const StageRunResult gen = trainStage(test::tinyStageRun("gen", out, 150));
-  const auto lines = readLog(gen.run_dir / "log.jsonl");
+  const auto lines = test::readRunLog(gen.run_dir / "log.jsonl");
   REQUIRE(lines.size() == 15);
   const double first = lines.front().at("flow").get<double>();
   const double last = lines.back().at("flow").get<double>();
@@ -320,7 +312,8 @@ TEST_CASE("train pipeline: `train all` runs every stage in order into one bundle
     INFO(stage);
     CHECK(bundle.hasPart(stage));
     CHECK(bundle.manifest().at("stages").at(stage).at("steps") == 20);
-    CHECK(readLog(stageRunDir(out, stage) / "log.jsonl").size() == 2);  // tiny logs every 10
+    CHECK(test::readRunLog(stageRunDir(out, stage) / "log.jsonl").size() ==
+          2);  // tiny logs every 10
   }
   CHECK(bundle.hasPart("length"));  // the length estimator trains with gen
   CHECK(bundle.manifest().at("length_range").at("min_tokens").get<int>() >= 1);

@@ -16,6 +16,7 @@
 #include "models/tensor_file.h"
 #include "tests/models/checkpoint_kill.h"
 #include "tests/models/child_process.h"
+#include "tests/models/run_log.h"
 
 using xmogen::test::checkpointStep;
 
@@ -98,14 +99,6 @@ double maxDifference(const TensorMap& a, const TensorMap& b) {
   return m;
 }
 
-std::vector<nlohmann::json> readLog(const fs::path& path) {
-  std::vector<nlohmann::json> lines;
-  std::ifstream in(path);
-  std::string line;
-  while (std::getline(in, line)) lines.push_back(nlohmann::json::parse(line));
-  return lines;
-}
-
 }  // namespace
 
 TEST_CASE("trainer: warm-up is linear, then cosine decays to the floor", "[trainer]") {
@@ -140,7 +133,7 @@ TEST_CASE("trainer: the loop lowers the loss, logs every N steps and reports pro
   const fs::path dir = freshDir("loop");
   std::vector<TrainProgress> progress;
   trainTiny(dir, false, 0, &progress);
-  const auto log = readLog(dir / "log.jsonl");
+  const auto log = test::readRunLog(dir / "log.jsonl");
   REQUIRE(log.size() == kSteps / 10);
   for (size_t i = 0; i < log.size(); ++i) {
     CHECK(log[i]["step"] == int(10 * (i + 1)));
@@ -234,7 +227,7 @@ TEST_CASE("trainer: a run killed with SIGKILL and resumed ends with the same wei
                                        << ", EMA " << ema_diff);
   CHECK(diff <= 1e-6);
   CHECK(ema_diff <= 1e-6);
-  const auto log = readLog(dir / "log.jsonl");
+  const auto log = test::readRunLog(dir / "log.jsonl");
   REQUIRE(log.size() == kSteps / 10);
   for (size_t i = 0; i < log.size(); ++i) CHECK(log[i]["step"] == int(10 * (i + 1)));
   fs::remove_all(ref_dir);
