@@ -41,9 +41,13 @@ enum Kit : int {
 };
 
 // Captions of one clip from texts/ID.txt in HumanML3D format; an absent file gives none.
+// A folder in its place is refused: read as a file it gives no lines, and the clip would be
+// imported silently without its captions.
 std::vector<Caption> readHumanMl3dTexts(const fs::path& path) {
   std::vector<Caption> out;
   if (!fs::exists(path)) return out;
+  if (fs::is_directory(path))
+    throw std::runtime_error(path.string() + ": is a folder; expected the clip's captions file");
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path.string() + ": cannot open for reading");
   std::string line;

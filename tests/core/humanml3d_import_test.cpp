@@ -202,6 +202,22 @@ TEST_CASE("import: HumanML3D captions that are not UTF-8 are refused naming file
                     Catch::Contains("a.txt:3: not valid UTF-8"));
 }
 
+TEST_CASE("import: a HumanML3D texts entry that is a folder skips its clip, naming it",
+          "[import]") {
+  const fs::path src = scratch("hml_textdir"), out = scratch("hml_textdir_out") / "ds";
+  writeNpy(src / "new_joints" / "000001.npy", syntheticHumanMl3d(20));
+  writeNpy(src / "new_joints" / "000002.npy", syntheticHumanMl3d(20));
+  writeText(src / "texts" / "000001.txt", "a man walks#a/DET#0#0\n");
+  // Read as a file, a folder gives no lines: the clip would have come in without captions.
+  fs::create_directories(src / "texts" / "000002.txt");
+  DatasetImportOptions opt;
+  opt.out = out;
+  const DatasetImportSummary s = importHumanMl3dDataset(src, opt);
+  CHECK(s.imported == 1);
+  REQUIRE(s.skipped.size() == 1);
+  CHECK_THAT(s.skipped[0], Catch::Contains("000002.txt") && Catch::Contains("is a folder"));
+}
+
 TEST_CASE("import: a float64 clip value beyond float32 range is skipped, never written as inf",
           "[import]") {
   const fs::path src = scratch("hml_f8"), out = scratch("hml_f8_out") / "ds";
