@@ -17,12 +17,16 @@
 #include <string>
 #include <vector>
 
+#include "core/atomic_file.h"
 #include "core/clip_edit.h"
 #include "core/feature_stats.h"
 #include "core/motion_features.h"
+#include "core/sha256.h"
 #include "core/skeleton.h"
 #include "core/species_condition.h"
+#include "models/bundle.h"
 #include "models/stage_training.h"
+#include "models/tensor_file.h"
 #include "models/xmogen_model.h"
 #include "tests/models/ae_test_zoo.h"
 
@@ -240,6 +244,41 @@ TEST_CASE("model: bad requests and bundles are refused with what was expected", 
     f.put('\x7f');
   }
   CHECK_THROWS_WITH(XMoGenModel::open(copy), Contains("gen.safetensors"));
+  fs::remove_all(copy);
+}
+
+// The last line of defence (requireFinite in models/xmogen_model.cpp): settings in their ranges
+// can still meet weights that overflow. A decoder whose output bias is NaN (the hashes made to
+// match, as a bundle trained into overflow would have them) must give an error naming what to
+// try, never a motion of NaN for an exporter to write.
+TEST_CASE("model: a decoder that overflows is refused, never returned as a motion of NaN",
+          "[model]") {
+  const TinyModel& tiny = tinyModel();
+  const fs::path copy = tiny.bundle.string() + "-overflowing";
+  fs::remove_all(copy);
+  fs::copy(tiny.bundle, copy);
+  TensorMap ae = Bundle::open(tiny.bundle).tensors("ae");
+  bool poisoned = false;
+  for (auto& [name, t] : ae)
+    if (name.rfind("decoder.", 0) == 0 && name.size() > 5 &&
+        name.compare(name.size() - 5, 5, ".bias") == 0) {
+      t = torch::full_like(t, std::nan(""));
+      poisoned = true;
+    }
+  REQUIRE(poisoned);
+  saveTensors(copy / "ae.safetensors", ae);
+  {
+    nlohmann::json manifest = nlohmann::json::parse(readFile(copy / "manifest.json"));
+    const std::string bytes = readFile(copy / "ae.safetensors");
+    manifest["files"]["ae.safetensors"]["sha256"] = sha256Hex(bytes);
+    manifest["files"]["ae.safetensors"]["bytes"] = bytes.size();
+    writeFileAtomically(copy / "manifest.json", manifest.dump(2));
+  }
+  const auto model = XMoGenModel::open(copy, "tiny");
+  const GenerationSettings settings = model->defaultSettings();
+  using Catch::Matchers::Contains;
+  CHECK_THROWS_WITH(model->generate({{"a person walks", "human", 40, 0, 0}}, settings),
+                    Contains("non-finite joint position") && Contains("guidance"));
   fs::remove_all(copy);
 }
 
