@@ -2,13 +2,18 @@
 
 #include <system_error>
 
+#include "core/file_names.h"
 #include "core/project_file.h"
 
 namespace xmogen {
 
 namespace fs = std::filesystem;
 
-fs::path autosavePathFor(const fs::path& project) { return project.string() + ".autosave"; }
+// FILE.autosave, or a shortened FILE~HASH.autosave where FILE leaves no room for the suffix
+// (core/file_names.h): the same project always finds the same autosave.
+fs::path autosavePathFor(const fs::path& project) {
+  return project.parent_path() / fileNameWithSuffix(project.filename().string(), ".autosave");
+}
 
 void writeAutosave(const fs::path& project, const Project& state) {
   saveProject(autosavePathFor(project), state);

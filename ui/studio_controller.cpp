@@ -6,6 +6,7 @@
 
 #include "core/bones_file.h"
 #include "core/clip_export.h"
+#include "core/file_names.h"
 #include "core/png_writer.h"
 #include "core/project_autosave.h"
 #include "core/project_file.h"
@@ -623,14 +624,14 @@ void StudioController::declineRecovery(const std::filesystem::path& autosave) {
 }
 
 bool StudioController::keepAside(const std::filesystem::path& autosave) {
-  std::filesystem::path kept = autosave;
-  kept += ".declined";
+  // The suffix is added so that the name still fits (core/file_names.h): an autosave of a
+  // project with a long name could otherwise never be kept aside, and every save would refuse.
+  const std::string name = autosave.filename().string();
+  std::filesystem::path kept = autosave.parent_path() / fileNameWithSuffix(name, ".declined");
   std::error_code ec;
   // One kept by an earlier session stays: the first free name, .declined.2, .declined.3, ...
-  for (int n = 2; std::filesystem::exists(std::filesystem::symlink_status(kept, ec)); ++n) {
-    kept = autosave;
-    kept += ".declined." + std::to_string(n);
-  }
+  for (int n = 2; std::filesystem::exists(std::filesystem::symlink_status(kept, ec)); ++n)
+    kept = autosave.parent_path() / fileNameWithSuffix(name, ".declined." + std::to_string(n));
   std::filesystem::rename(autosave, kept, ec);
   if (ec) {
     sayError("autosave not recovered, and could not be kept aside: " + ec.message());

@@ -103,6 +103,48 @@ TEST_CASE("an autosave kept aside never replaces one kept by an earlier session"
   fs::remove_all(dir);
 }
 
+// A file name may be 255 bytes; FILE.autosave and FILE.autosave.declined add 9 and 18 to it. A
+// project whose name fits but leaves no room for them must still be autosaved, recovered and
+// saved: before, its autosave could not be written at all, or an earlier session's could not be
+// kept aside and every save (Save As too) was refused.
+TEST_CASE("a project whose name is near the 255-byte limit is autosaved, kept aside and saved",
+          "[studio][controller]") {
+  const auto dir = test::freshTempPath("studio_keeps_long");
+  for (const size_t length : {size_t{240}, size_t{250}, size_t{255}}) {
+    const std::string stem(length - 5, 'p');
+    const fs::path project = dir / (stem + ".json");
+    fs::rename(test::writeProjectOf(dir / "src", 1), project);
+    REQUIRE(project.filename().string().size() == length);
+    const fs::path autosave = autosavePathFor(project);
+    CHECK(autosave.parent_path() == project.parent_path());
+    CHECK(autosave.filename().string().size() <= 255);
+    leaveAutosave(project, TakeStatus::kRejected);  // written, and offered at the next start
+    REQUIRE(fs::exists(autosave));
+    StudioController c(nullptr, project);
+    c.open(project);
+    c.setStatus(1, TakeStatus::kAccepted);
+    c.save();
+    c.flushWrites();
+    INFO("a name of " << length << " bytes");
+    CHECK_FALSE(c.unsaved());
+    CHECK(loadProject(project).takes[0].status == TakeStatus::kAccepted);
+    CHECK_FALSE(fs::exists(autosave));
+    // The earlier session's autosave is kept aside under a name that fits, and says where.
+    std::vector<fs::path> kept;
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.path().filename().string().find("declined") != std::string::npos)
+        kept.push_back(e.path());
+    REQUIRE(kept.size() == 1);
+    CHECK(loadProject(kept[0]).takes[0].status == TakeStatus::kRejected);
+    bool said = false;
+    for (const std::string& m : c.messages()) said = said || m.find(kept[0].string()) != m.npos;
+    CHECK(said);
+    fs::remove(kept[0]);
+    fs::remove(project);
+  }
+  fs::remove_all(dir);
+}
+
 TEST_CASE("open refuses to close a project whose unsaved changes could not be autosaved",
           "[studio][controller]") {
   const auto dir = test::freshTempPath("studio_keeps_open");
