@@ -21,13 +21,16 @@ void StudioUi::historyPanel() {
   ImGui::SameLine();
   if (ImGui::Button("Open")) controller_.open(project_path_field_);
   const ProjectHistory& history = controller_.history();
-  if (!history.canUndo()) ImGui::BeginDisabled();
+  // Greyed while a generation runs: its takes land on the state it finds (takeJobPending()).
+  const bool waiting = !controller_.takeJobPending().empty();
+  const bool can_undo = history.canUndo() && !waiting, can_redo = history.canRedo() && !waiting;
+  if (!can_undo) ImGui::BeginDisabled();
   if (ImGui::Button("Undo")) controller_.undo();
-  if (!history.canUndo()) ImGui::EndDisabled();
+  if (!can_undo) ImGui::EndDisabled();
   ImGui::SameLine();
-  if (!history.canRedo()) ImGui::BeginDisabled();
+  if (!can_redo) ImGui::BeginDisabled();
   if (ImGui::Button("Redo")) controller_.redo();
-  if (!history.canRedo()) ImGui::EndDisabled();
+  if (!can_redo) ImGui::EndDisabled();
   ImGui::SameLine();
   ImGui::TextDisabled("%s", history.canUndo() ? history.undoLabel().c_str() : "");
   ImGui::Separator();

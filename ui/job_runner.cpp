@@ -68,6 +68,16 @@ std::string JobRunner::currentLabel() const {
   return running_ ? current_label_ : std::string();
 }
 
+bool JobRunner::holds(const std::string& label) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (running_ && current_label_ == label) return true;
+  for (const auto& queued : queue_)
+    if (queued.first == label) return true;
+  for (const auto& done : finished_)
+    if (done.first == label) return true;
+  return false;
+}
+
 float JobRunner::progress() const {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!current_ || current_->total <= 0) return 0;

@@ -51,8 +51,10 @@ class JobRunner {
 
   bool busy() const;                 // a job runs or waits
   std::string currentLabel() const;  // "" when idle
-  float progress() const;            // 0..1 of the running job, 0 when idle
-  void cancelCurrent();              // the running job's cancel flag (it stops at a checkpoint)
+  // A job named `label` runs, waits, or has finished with a UI part poll() has not run yet.
+  bool holds(const std::string& label) const;
+  float progress() const;  // 0..1 of the running job, 0 when idle
+  void cancelCurrent();    // the running job's cancel flag (it stops at a checkpoint)
   // Blocks until every queued job has run and poll() has something to apply (tests, scripts).
   void waitIdle() const;
 

@@ -123,13 +123,29 @@ void StudioController::clearMask() {
   commit("clear mask", std::move(next));
 }
 
+std::string StudioController::takeJobPending() const {
+  for (const char* job : {"generate", "regenerate", "transition"})
+    if (jobs_.holds(job)) return job;
+  return "";
+}
+
 bool StudioController::undo() {
+  // A job's takes are committed on top of the state it finds: after an undo that drops the
+  // redo step, which the user never asked to lose. So undo and redo wait for the job.
+  if (const std::string job = takeJobPending(); !job.empty()) {
+    sayError("undo: a " + job + " job is running; wait for it or cancel it first");
+    return false;
+  }
   const bool done = history_.undo();
   if (done) fitPlaybackToSelection();
   return done;
 }
 
 bool StudioController::redo() {
+  if (const std::string job = takeJobPending(); !job.empty()) {
+    sayError("redo: a " + job + " job is running; wait for it or cancel it first");
+    return false;
+  }
   const bool done = history_.redo();
   if (done) fitPlaybackToSelection();
   return done;

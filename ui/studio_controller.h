@@ -39,8 +39,13 @@ class StudioController {
   void setStatus(int id, TakeStatus status);  // accept / reject
   void setMask(int take, FrameSpan range);    // empty range: clears the mask
   void clearMask();
+  // Both refuse (said, false) while a job that makes takes runs or waits: see takeJobPending().
   bool undo();
   bool redo();
+  // "generate", "regenerate" or "transition" while such a job runs, waits or has a result not yet
+  // added; "" otherwise. Its takes are added on top of the state they find, so an undo in the
+  // meantime would lose its redo step.
+  std::string takeJobPending() const;
 
   // ---- generation (background; each result is a new take, selected, and autosaved)
   bool hasModel() const { return service_ != nullptr; }

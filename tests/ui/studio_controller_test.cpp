@@ -94,6 +94,23 @@ TEST_CASE("generation, regeneration of a mask and a transition each add a take",
   CHECK(c.project().takes.size() == 3);
   CHECK(c.redo());
   CHECK(c.project().takes.size() == 4);
+
+  // While a generation is on its way, undo and redo wait for it: its takes would land on the
+  // undone state and drop the redo step (the transition), which nobody asked to lose.
+  c.generate(quickRequest("a tiger jumps", "tiger", 1));
+  CHECK(c.takeJobPending() == "generate");
+  CHECK_FALSE(c.undo());
+  CHECK_THAT(c.messages().back(), Catch::Contains("undo: a generate job is running"));
+  CHECK(c.project().takes.size() == 4);
+  c.waitForJobs();
+  CHECK(c.takeJobPending().empty());
+  REQUIRE(c.project().takes.size() == 5);
+  CHECK(c.undo());
+  CHECK(c.undo());
+  CHECK(c.project().takes.size() == 3);
+  CHECK(c.redo());
+  CHECK(c.redo());
+  CHECK(c.project().takes.size() == 5);  // the transition and the new take, both still there
   fs::remove_all(dir);
 }
 
