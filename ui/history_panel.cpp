@@ -17,9 +17,28 @@ void StudioUi::historyPanel() {
   ImGui::SetNextItemWidth(-110);
   ImGui::InputText("##project", &project_path_field_);
   ImGui::SameLine();
-  if (ImGui::Button("Save")) controller_.saveAs(project_path_field_);
+  if (ImGui::Button("Save")) {
+    // The field is also where a project to open is typed: saving over another file asks first.
+    if (controller_.replacesOtherFile(project_path_field_)) {
+      replace_target_ = project_path_field_;
+      ImGui::OpenPopup("Replace the file?");
+    } else {
+      controller_.saveAs(project_path_field_);
+    }
+  }
   ImGui::SameLine();
   if (ImGui::Button("Open")) controller_.open(project_path_field_);
+  if (ImGui::BeginPopupModal("Replace the file?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::Text("%s exists and is not this project.", replace_target_.c_str());
+    ImGui::Text("Saving replaces what it holds.");
+    if (ImGui::Button("Replace")) {
+      controller_.saveAs(replace_target_, /*replace_other=*/true);
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel")) ImGui::CloseCurrentPopup();
+    ImGui::EndPopup();
+  }
   const ProjectHistory& history = controller_.history();
   // Greyed while a generation runs: its takes land on the state it finds (takeJobPending()).
   const bool waiting = !controller_.takeJobPending().empty();

@@ -518,7 +518,21 @@ void StudioController::waitForJobs() {
 // Ctrl+S right after a Save As goes where the Save As went, even before its result is back.
 void StudioController::save() { saveAs(save_path_); }
 
-void StudioController::saveAs(const std::filesystem::path& path) {
+bool StudioController::replacesOtherFile(const std::filesystem::path& path) const {
+  std::error_code ec;
+  if (!std::filesystem::exists(std::filesystem::symlink_status(path, ec))) return false;
+  for (const std::filesystem::path& own : {project_path_, save_path_}) {
+    if (path == own) return false;
+    if (std::filesystem::equivalent(path, own, ec) && !ec) return false;
+  }
+  return true;
+}
+
+void StudioController::saveAs(const std::filesystem::path& path, bool replace_other) {
+  if (!replace_other && replacesOtherFile(path))
+    return sayError("save: not saved: " + path.string() +
+                    " exists and is not this project; choose Replace to write over it, or "
+                    "another name");
   // The writer removes the autosave beside `path` and, saving elsewhere, the one beside the
   // current path, once the file is written (rule 2 of ui/project_writer.h): neither may be one
   // an earlier session left for recovery that nobody answered for.

@@ -117,7 +117,12 @@ class StudioController {
   // it wrote: edits made meanwhile stay dirty) and saveAs() change projectPath().
   const std::filesystem::path& projectPath() const { return project_path_; }
   void save();  // to projectPath(); discards the autosave
-  void saveAs(const std::filesystem::path& path);
+  // A Save As onto a file that is another project (it exists, and is neither the open project
+  // nor where the last Save As went) replaces it only with `replace_other`; without, it is
+  // refused and said, so that a path typed to open a project does not overwrite it (the panel
+  // asks first, see replacesOtherFile()).
+  void saveAs(const std::filesystem::path& path, bool replace_other = false);
+  bool replacesOtherFile(const std::filesystem::path& path) const;
   // Blocks until every save and autosave asked for is written, then applies their outcomes
   // (tests, scripts, quitting). The destructor writes what is queued too, without applying.
   void flushWrites();

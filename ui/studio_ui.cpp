@@ -86,8 +86,11 @@ void StudioUi::showDraftOfDocument() {
 }
 
 void StudioUi::recoveryPrompt() {
-  if (!recovery_checked_) {
+  // Asked at the first frame, and again for each project opened since: a project opened later
+  // may have its own autosave from a crash, which the first autosave would keep aside unasked.
+  if (!recovery_checked_ || recovery_checked_for_ != controller_.projectPath()) {
     recovery_checked_ = true;
+    recovery_checked_for_ = controller_.projectPath();
     std::string why;
     // Answered already (--recover at start): not asked again.
     if (!controller_.recoveryAnswered()) recovery_offer_ = controller_.recoveryOffer(&why);

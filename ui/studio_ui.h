@@ -122,9 +122,12 @@ class StudioUi {
   bool export_bone_mesh_ = true;  // .glb: the skinned bone mesh beside the armature
   std::string export_path_ = "out/take.glb";
   std::string project_path_field_;
-  // Crash recovery: asked once, at the first frame, when an autosave is newer than the project.
+  // Crash recovery: asked at the first frame, and after each open, when an autosave is newer than
+  // the project.
   bool recovery_checked_ = false;
+  std::filesystem::path recovery_checked_for_;  // the project it was asked for
   std::optional<std::filesystem::path> recovery_offer_;
+  std::string replace_target_;  // the file the "Replace the file?" prompt is about
   void recoveryPrompt();
   render::OrbitCamera camera_;
   bool camera_framed_ = false;

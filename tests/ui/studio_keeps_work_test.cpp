@@ -52,7 +52,7 @@ TEST_CASE("a save keeps an earlier session's unanswered autosave aside instead o
   const fs::path other = test::writeProjectOf(dir / "other", 1);
   leaveAutosave(other, TakeStatus::kRejected);
   c.setStatus(1, TakeStatus::kNew);
-  c.saveAs(other);
+  c.saveAs(other, /*replace_other=*/true);  // the user chose Replace
   c.flushWrites();
   CHECK(c.projectPath() == other);
   CHECK(loadProject(other).takes[0].status == TakeStatus::kNew);
@@ -142,6 +142,37 @@ TEST_CASE("a project whose name is near the 255-byte limit is autosaved, kept as
     fs::remove(kept[0]);
     fs::remove(project);
   }
+  fs::remove_all(dir);
+}
+
+TEST_CASE("Save As onto another existing project is refused unless asked to replace it",
+          "[studio][controller]") {
+  const auto dir = test::freshTempPath("studio_keeps_replace");
+  const fs::path mine = test::writeProjectOf(dir / "mine", 1);
+  const fs::path other = test::writeProjectOf(dir / "other", 4);
+  const std::string other_bytes = readFile(other);
+  StudioController c(nullptr, mine);
+  c.open(mine);
+  c.setStatus(1, TakeStatus::kAccepted);
+  // The History panel's one path field is also where a project to open is typed.
+  CHECK(c.replacesOtherFile(other));
+  c.saveAs(other);
+  c.flushWrites();
+  CHECK(readFile(other) == other_bytes);  // the other project's four takes are still there
+  CHECK(c.projectPath() == mine);
+  CHECK(c.unsaved());
+  CHECK_THAT(c.messages().back(),
+             Catch::Contains(other.string()) && Catch::Contains("exists and is not this project"));
+  // Its own file, a spelling of it, a new name and where the last Save As went do not ask.
+  CHECK_FALSE(c.replacesOtherFile(mine));
+  CHECK_FALSE(c.replacesOtherFile(dir / "mine" / "." / mine.filename()));
+  CHECK_FALSE(c.replacesOtherFile(dir / "new.json"));
+  c.saveAs(other, /*replace_other=*/true);
+  c.flushWrites();
+  CHECK(c.projectPath() == other);
+  CHECK(loadProject(other).takes.size() == 1);
+  CHECK(loadProject(other).takes[0].status == TakeStatus::kAccepted);
+  CHECK_FALSE(c.replacesOtherFile(other));
   fs::remove_all(dir);
 }
 

@@ -281,6 +281,27 @@ TEST_CASE("declining the recovery keeps the autosave aside, never overwritten", 
   std::filesystem::remove_all(dir);
 }
 
+TEST_CASE("a project opened later offers its own crash autosave before anything keeps it aside",
+          "[studio][ui]") {
+  const auto dir = test::freshTempPath("studio_ui_recover_after_open");
+  const auto a = test::writeProjectOf(dir / "a", 1), b = test::writeProjectOf(dir / "b", 2);
+  test::crashWithAutosave(b, TakeStatus::kRejected);
+  StudioController controller(nullptr, a);
+  controller.open(a);
+  HeadlessStudio studio(controller);
+  studio.frames(2);
+  CHECK_FALSE(studio.ui().recoveryOffer().has_value());  // a has none
+  controller.open(b);
+  studio.frames(2);
+  // Before, only the first frame asked: b's autosave went to .declined at its first autosave.
+  REQUIRE(studio.ui().recoveryOffer().has_value());
+  CHECK(*studio.ui().recoveryOffer() == autosavePathFor(b));
+  studio.ui().answerRecovery(true);
+  studio.frames(2);
+  CHECK(controller.project().takes[0].status == TakeStatus::kRejected);
+  std::filesystem::remove_all(dir);
+}
+
 TEST_CASE("an unanswered autosave of an earlier session is kept aside by the first autosave",
           "[studio][controller]") {
   const auto dir = test::freshTempPath("studio_ui_unanswered");
