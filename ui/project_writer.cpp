@@ -22,8 +22,8 @@ ProjectWriter::~ProjectWriter() {
 }
 
 void ProjectWriter::save(const std::filesystem::path& project, Project state, Stamp stamp,
-                         std::vector<std::filesystem::path> also_discard) {
-  push({Kind::kSave, project, std::move(state), stamp, std::move(also_discard)});
+                         std::vector<std::filesystem::path> also_discard, bool keep_own_autosave) {
+  push({Kind::kSave, project, std::move(state), stamp, std::move(also_discard), keep_own_autosave});
 }
 
 void ProjectWriter::autosave(const std::filesystem::path& project, Project state, Stamp stamp) {
@@ -74,8 +74,10 @@ bool ProjectWriter::run(const Task& task, Result* result) {
         saveProject(task.project, task.state);
         // Rule 2: here, not when the result is polled, so no autosave queued behind this save
         // can be removed by it, and none queued before it can outlive it.
-        xmogen::discardAutosave(task.project);
-        saved_without_autosave_[task.project] = task.stamp;
+        if (!task.keep_own_autosave) {
+          xmogen::discardAutosave(task.project);
+          saved_without_autosave_[task.project] = task.stamp;
+        }
         for (const auto& other : task.discard) {
           xmogen::discardAutosave(other);
           saved_without_autosave_[other] = task.stamp;

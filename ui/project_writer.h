@@ -67,9 +67,11 @@ class ProjectWriter {
   ProjectWriter(const ProjectWriter&) = delete;
   ProjectWriter& operator=(const ProjectWriter&) = delete;
 
-  // Writes `state` to `project`, then removes the autosaves of `project` and of `also_discard`.
+  // Writes `state` to `project`, then removes the autosaves of `project` and of `also_discard`;
+  // with `keep_own_autosave` the one of `project` stays (an earlier session's that could not be
+  // kept aside: the save must not be refused for it, nor remove it).
   void save(const std::filesystem::path& project, Project state, Stamp stamp,
-            std::vector<std::filesystem::path> also_discard = {});
+            std::vector<std::filesystem::path> also_discard = {}, bool keep_own_autosave = false);
   // Writes `state` as the autosave of `project` (FILE.autosave).
   void autosave(const std::filesystem::path& project, Project state, Stamp stamp);
   // Removes the autosave of `project`, after whatever was asked for before.
@@ -88,6 +90,7 @@ class ProjectWriter {
     Project state;
     Stamp stamp;
     std::vector<std::filesystem::path> discard;
+    bool keep_own_autosave = false;
   };
   void push(Task task);
   void loop();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "core/bones_file.h"
 #include "core/clip_export.h"
@@ -48,7 +49,41 @@ StudioController::StudioController(std::unique_ptr<MotionService> service,
                                    std::filesystem::path project_path)
     : service_(std::move(service)),
       project_path_(std::move(project_path)),
-      save_path_(project_path_) {}
+      save_path_(project_path_) {
+  std::string holder;
+  lock_ = ProjectLock::acquire(project_path_, &holder);
+  if (!lock_)
+    lock_conflict_ = project_path_.string() + " is open in another studio (" + holder +
+                     "); close it there first, or open a copy";
+}
+
+namespace {
+
+bool isSameFile(const std::filesystem::path& a, const std::filesystem::path& b) {
+  std::error_code ec;
+  return a == b || std::filesystem::equivalent(a, b, ec);
+}
+
+bool isLockOf(const std::optional<ProjectLock>& lock, const std::filesystem::path& path) {
+  return lock && isSameFile(lock->project(), path);
+}
+
+}  // namespace
+
+std::optional<ProjectLock> StudioController::lockFor(const std::filesystem::path& path,
+                                                     const std::string& verb, bool* refused) {
+  *refused = false;
+  if (isLockOf(lock_, path)) return std::nullopt;  // held already, as the open project's
+  if (isLockOf(save_as_lock_, path)) return std::exchange(save_as_lock_, std::nullopt);
+  std::string holder;
+  std::optional<ProjectLock> lock = ProjectLock::acquire(path, &holder);
+  if (!lock) {
+    *refused = true;
+    sayError(verb + ": " + path.string() + " is open in another studio (" + holder +
+             "); close it there first, or choose another file");
+  }
+  return lock;
+}
 
 StudioController::~StudioController() = default;
 
@@ -529,25 +564,42 @@ bool StudioController::replacesOtherFile(const std::filesystem::path& path) cons
 }
 
 void StudioController::saveAs(const std::filesystem::path& path, bool replace_other) {
+  // First: a studio without its project's lock must not even keep aside the autosave beside
+  // that file, which is the other studio's live one. Another name it may save to.
+  if (!lock_ && isSameFile(path, project_path_))
+    return sayError("save: not saved: " + lock_conflict_ + "; Save As another name");
   if (!replace_other && replacesOtherFile(path))
     return sayError("save: not saved: " + path.string() +
                     " exists and is not this project; choose Replace to write over it, or "
                     "another name");
   // The writer removes the autosave beside `path` and, saving elsewhere, the one beside the
   // current path, once the file is written (rule 2 of ui/project_writer.h): neither may be one
-  // an earlier session left for recovery that nobody answered for.
-  if (!keepUnansweredAutosave(project_path_))
-    return sayError("save: not saved: the autosave an earlier session left beside " +
-                    project_path_.string() + " could not be kept aside (said above)");
+  // an earlier session left for recovery that nobody answered for. One that cannot be kept
+  // aside (a folder that lets this user write files but not move another's) stays where it is:
+  // the save goes ahead without removing it, since refusing would leave the work of this
+  // session nowhere at all.
+  const bool own_free = lock_ && keepUnansweredAutosave(project_path_);
+  if (lock_ && !own_free) {
+    stuck_autosave_ = autosavePathFor(project_path_);
+    say("save: the autosave an earlier session left, " + stuck_autosave_->string() +
+        ", stays where it is (it could not be kept aside, said above)");
+  }
+  if (!isLockOf(lock_, path)) {
+    bool refused = false;
+    std::optional<ProjectLock> lock = lockFor(path, "save", &refused);
+    if (refused) return;
+    save_as_lock_ = std::move(lock);  // the open project's once the save lands (applyWrites)
+  }
   std::vector<std::filesystem::path> discard;
-  if (path != project_path_) {
-    discard.push_back(project_path_);
+  bool keep_target_autosave = isSameFile(path, project_path_) && !own_free;
+  if (!isSameFile(path, project_path_)) {
+    if (own_free) discard.push_back(project_path_);
     // This session's writer writes no autosave beside `path` (only beside projectPath()), so
     // what is there is another session's: no need to wait for the writes on their way.
-    if (const auto other = unansweredAutosave(path)) keepAside(*other);
+    if (const auto other = unansweredAutosave(path)) keep_target_autosave = !keepAside(*other);
   }
   save_path_ = path;
-  writer_.save(path, snapshot(), stamp(), std::move(discard));
+  writer_.save(path, snapshot(), stamp(), std::move(discard), keep_target_autosave);
 }
 
 void StudioController::flushWrites() {
@@ -566,7 +618,10 @@ void StudioController::applyWrites() {
     if (!r.error.empty()) {
       sayError((autosave ? "autosave: " : "save: ") + r.error);  // a failed save leaves it dirty
       // A failed Save As: Ctrl+S saves where the project lives again.
-      if (!autosave && current && r.project == save_path_) save_path_ = project_path_;
+      if (!autosave && current && r.project == save_path_) {
+        save_path_ = project_path_;
+        if (isLockOf(save_as_lock_, r.project)) save_as_lock_.reset();
+      }
       continue;
     }
     if (autosave) continue;
@@ -579,11 +634,13 @@ void StudioController::applyWrites() {
       if (r.project == save_path_ && r.project != project_path_) {
         const std::filesystem::path old = project_path_;
         project_path_ = r.project;
+        // The old file's lock goes with it (its autosave is removed just below).
+        if (isLockOf(save_as_lock_, r.project)) lock_ = std::exchange(save_as_lock_, std::nullopt);
         // Edits made while the save was on its way are autosaved where the project now lives,
         // and only then is the old path's autosave (which may hold them) removed again: an
         // autosave of it asked for meanwhile may have landed after the save removed it.
         if (unsaved()) autosaveNow();
-        writer_.discardAutosave(old);
+        if (stuck_autosave_ != autosavePathFor(old)) writer_.discardAutosave(old);
       }
     }
     say("saved " + r.project.string());
@@ -596,6 +653,9 @@ void StudioController::open(const std::filesystem::path& path) {
                     " job is running; wait for it or cancel it");
   // A save still on its way may be of the very file being opened: read it once written.
   flushWrites();
+  bool refused = false;
+  std::optional<ProjectLock> lock = lockFor(path, "open", &refused);
+  if (refused) return;  // the open project stays as it was
   Project loaded;
   try {
     loaded = loadProject(path);
@@ -613,6 +673,8 @@ void StudioController::open(const std::filesystem::path& path) {
                       project_path_.string() +
                       " could not be autosaved (said above); save them elsewhere first");
   }
+  if (lock) lock_ = std::move(lock);  // the closed project's lock goes (nullopt: it was this one)
+  lock_conflict_.clear();
   takeDraftFrom(loaded, /*saved=*/true);
   history_ = ProjectHistory(std::move(loaded));
   history_.markSaved();
@@ -622,6 +684,7 @@ void StudioController::open(const std::filesystem::path& path) {
   highest_take_id_ = 0;
   project_path_ = save_path_ = path;
   recovery_answered_ = false;
+  stuck_autosave_.reset();
   fitPlaybackToSelection();
   say("opened " + path.string());
 }
@@ -674,6 +737,18 @@ bool StudioController::keepAside(const std::filesystem::path& autosave) {
 void StudioController::autosaveNow() {
   since_autosave_s_ = 0;
   if (!unsaved()) return;
+  if (!lock_) {
+    // Its autosave is the other studio's: neither replaced nor removed (said; see lockConflict).
+    last_autosave_failed_ = true;
+    return sayError("autosave: not written: " + lock_conflict_);
+  }
+  if (stuck_autosave_ == autosavePathFor(project_path_)) {
+    // Writing there would replace the earlier session's work it could not keep aside.
+    last_autosave_failed_ = true;
+    return sayError("autosave: not written: " + stuck_autosave_->string() +
+                    " holds an earlier session's work that could not be kept aside; save to keep "
+                    "this session's changes");
+  }
   if (!keepUnansweredAutosave(project_path_)) {
     // The earlier session's autosave is still in the way: not written over, and this session's
     // changes are not kept either (said; quitting reports them lost).
@@ -687,6 +762,7 @@ bool StudioController::keepUnansweredAutosave(const std::filesystem::path& proje
   // Once per opened project; it waits for writes on their way, if any, not to race them. Until
   // one is kept aside (a failed rename), every write that would replace it asks again.
   if (recovery_answered_) return true;
+  if (!lock_) return false;  // beside a project another studio has open: its autosave is live
   writer_.waitIdle();
   const auto unanswered = unansweredAutosave(project);
   if (unanswered && !keepAside(*unanswered)) return false;

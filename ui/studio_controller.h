@@ -16,6 +16,7 @@
 
 #include "core/playback_controller.h"
 #include "core/project_history.h"
+#include "core/project_lock.h"
 #include "core/timeline_view.h"
 #include "ui/job_runner.h"
 #include "ui/motion_service.h"
@@ -116,6 +117,10 @@ class StudioController {
   // tick() or flushWrites() sees it, and only then does a save mark the project clean (the state
   // it wrote: edits made meanwhile stay dirty) and saveAs() change projectPath().
   const std::filesystem::path& projectPath() const { return project_path_; }
+  // Non-empty when another studio had projectPath() open when this one was made ("... is open
+  // in another studio (pid 1234)"): the app refuses to start, and saves and autosaves to it are
+  // refused. open() and saveAs() refuse a path another studio has open the same way.
+  const std::string& lockConflict() const { return lock_conflict_; }
   void save();  // to projectPath(); discards the autosave
   // A Save As onto a file that is another project (it exists, and is neither the open project
   // nor where the last Save As went) replaces it only with `replace_other`; without, it is
@@ -196,6 +201,11 @@ class StudioController {
   // Whether a job's result still belongs to the document it was started on: open() and
   // recover() start a new one, whose takes have other ids.
   bool sameDocument(uint64_t epoch) const { return epoch == document_epoch_; }
+  // The lock of `path`: taken now, or the pending Save As's; nullopt when it is lock_ already,
+  // or when another studio holds it (said as "VERB: PATH is open in another studio (pid N)").
+  // `refused` says which; nullopt without a refusal is the open project's own lock_.
+  std::optional<ProjectLock> lockFor(const std::filesystem::path& path, const std::string& verb,
+                                     bool* refused);
 
   std::unique_ptr<MotionService> service_;
   ProjectHistory history_;
@@ -219,6 +229,13 @@ class StudioController {
   int highest_take_id_ = 0;  // ids are never reused in a session, even after an undo
   bool recovery_answered_ = false;
   bool last_autosave_failed_ = false;  // the latest autosave of the open project's (for open())
+  // One studio per project file (core/project_lock.h): the open project's, and the one a Save As
+  // on its way will move to. Destroyed after the writer, which finishes their writes first.
+  std::optional<ProjectLock> lock_, save_as_lock_;
+  std::string lock_conflict_;
+  // An earlier session's autosave that could not be kept aside: saves go ahead without it, and
+  // nothing of this session removes it.
+  std::optional<std::filesystem::path> stuck_autosave_;
   // Writes only its own copies; destroyed after the jobs (which never reach it from their
   // thread), finishing the queued writes first.
   ProjectWriter writer_;

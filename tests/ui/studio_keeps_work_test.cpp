@@ -1,6 +1,11 @@
 // The studio never loses work through its own files: an autosave an earlier session left is not
 // deleted by a save nor replaced by a second one, a project is not closed while its changes
 // could not be autosaved, and a take named after a prompt with any characters saves.
+#include <fcntl.h>
+#include <linux/fs.h>
+#include <sys/ioctl.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <thread>
 
@@ -8,6 +13,7 @@
 
 #include "core/atomic_file.h"
 #include "core/project_autosave.h"
+#include "core/project_lock.h"
 #include "core/utf8_text.h"
 #include "studio_fixtures.h"
 #include "ui/studio_controller.h"
@@ -173,6 +179,119 @@ TEST_CASE("Save As onto another existing project is refused unless asked to repl
   CHECK(loadProject(other).takes.size() == 1);
   CHECK(loadProject(other).takes[0].status == TakeStatus::kAccepted);
   CHECK_FALSE(c.replacesOtherFile(other));
+  fs::remove_all(dir);
+}
+
+// Found by review: two studios on one project each saved over the other's takes, and a save of
+// one removed the other's autosave, all with exit 0. One studio per project file now.
+TEST_CASE("a second studio on a project another has open is refused and writes nothing to it",
+          "[studio][controller]") {
+  const auto dir = test::freshTempPath("studio_keeps_locked");
+  const fs::path project = test::writeProjectOf(dir, 1);
+  const fs::path other = test::writeProjectOf(dir / "other", 2);
+  StudioController first(nullptr, project);
+  first.open(project);
+  first.setStatus(1, TakeStatus::kAccepted);
+  first.autosaveNow();
+  first.flushWrites();
+  const std::string project_bytes = readFile(project);
+  const std::string autosave_bytes = readFile(autosavePathFor(project));
+
+  StudioController second(nullptr, project);
+  CHECK_THAT(second.lockConflict(), Catch::Contains(project.string()) &&
+                                        Catch::Contains("open in another studio") &&
+                                        Catch::Contains("pid "));
+  second.open(project);
+  CHECK_THAT(second.messages().back(),
+             Catch::Contains("open: ") && Catch::Contains("open in another studio"));
+  second.setStatus(1, TakeStatus::kRejected);  // its own document: the empty one
+  second.autosaveNow();
+  second.save();
+  second.flushWrites();
+  CHECK(readFile(project) == project_bytes);
+  CHECK(readFile(autosavePathFor(project)) == autosave_bytes);  // the first's, untouched
+
+  // A studio on another project can neither open this one nor Save As onto it.
+  StudioController third(nullptr, other);
+  third.open(other);
+  third.open(project);
+  CHECK(third.projectPath() == other);
+  CHECK(third.project().takes.size() == 2);
+  third.saveAs(project, /*replace_other=*/true);
+  third.flushWrites();
+  CHECK(readFile(project) == project_bytes);
+  CHECK(third.projectPath() == other);
+  // Where it saves to a new name, the lock moves with it: the old name is free again.
+  third.saveAs(dir / "renamed.json");
+  third.flushWrites();
+  CHECK(third.projectPath() == dir / "renamed.json");
+  CHECK(ProjectLock::acquire(other).has_value());
+  CHECK_FALSE(ProjectLock::acquire(dir / "renamed.json").has_value());
+  fs::remove_all(dir);
+}
+
+namespace {
+
+// Sets or clears the file's immutable flag (chattr +i): a rename of it then fails even for root,
+// which is how an autosave that cannot be kept aside is made here. False where the file system
+// or the user's capabilities do not allow it.
+bool setImmutable(const fs::path& file, bool on) {
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  int flags = 0;
+  bool ok = ::ioctl(fd, FS_IOC_GETFLAGS, &flags) == 0;
+  if (ok) {
+    flags = on ? (flags | FS_IMMUTABLE_FL) : (flags & ~FS_IMMUTABLE_FL);
+    ok = ::ioctl(fd, FS_IOC_SETFLAGS, &flags) == 0;
+  }
+  ::close(fd);
+  return ok;
+}
+
+}  // namespace
+
+// Found by review: when an earlier session's autosave could not be moved aside, every save was
+// refused, Save As to another folder too, and this session's work could be kept nowhere.
+TEST_CASE("an earlier autosave that cannot be kept aside stays, and saves still go ahead",
+          "[studio][controller]") {
+  const auto dir = test::freshTempPath("studio_keeps_stuck");
+  const fs::path project = test::writeProjectOf(dir, 1);
+  leaveAutosave(project, TakeStatus::kRejected);
+  const fs::path autosave = autosavePathFor(project);
+  if (!setImmutable(autosave, true)) {
+    WARN(
+        "skipped: cannot set the immutable flag here (needs CAP_LINUX_IMMUTABLE and ext4-like "
+        "file systems), which this test uses to make a rename fail");
+    fs::remove_all(dir);
+    return;
+  }
+  const std::string earlier = readFile(autosave);
+  {
+    StudioController c(nullptr, project);
+    c.open(project);
+    c.setStatus(1, TakeStatus::kAccepted);
+    c.autosaveNow();  // refused: it would replace the earlier work
+    c.flushWrites();
+    c.save();
+    c.flushWrites();
+    CHECK(loadProject(project).takes[0].status == TakeStatus::kAccepted);
+    CHECK_FALSE(c.unsaved());
+    c.setStatus(1, TakeStatus::kNew);
+    c.autosaveNow();
+    c.flushWrites();
+    const fs::path elsewhere = dir / "elsewhere" / "p.json";
+    fs::create_directories(elsewhere.parent_path());
+    c.saveAs(elsewhere);
+    c.flushWrites();
+    CHECK(c.projectPath() == elsewhere);
+    CHECK(loadProject(elsewhere).takes[0].status == TakeStatus::kNew);
+    bool said = false;
+    for (const std::string& m : c.messages())
+      said = said || m.find(autosave.string() + ", stays where it is") != m.npos;
+    CHECK(said);
+  }
+  CHECK(readFile(autosave) == earlier);  // neither replaced nor removed
+  setImmutable(autosave, false);
   fs::remove_all(dir);
 }
 

@@ -164,9 +164,11 @@ TEST_CASE("another take's picture is spread over frames and ends as the picture 
   studio.frames(300);
   const RgbImage tiger = studio.screenshot();
 
-  // A studio that opens with take 2 selected draws it whole in its first frame.
-  StudioController direct_controller(nullptr, dir / "project.json");
-  direct_controller.open(dir / "project.json");
+  // A studio that opens with take 2 selected draws it whole in its first frame (a copy: one
+  // studio per project file, and the first still has it open).
+  std::filesystem::copy_file(dir / "project.json", dir / "copy.json");
+  StudioController direct_controller(nullptr, dir / "copy.json");
+  direct_controller.open(dir / "copy.json");
   direct_controller.selectTake(2);
   HeadlessStudio direct(direct_controller);
   direct.frames(3);
