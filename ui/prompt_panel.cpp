@@ -3,6 +3,7 @@
 #include <imgui_stdlib.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "ui/panel_layout.h"
@@ -35,7 +36,7 @@ void StudioUi::promptPanel() {
   ImGui::SameLine();
   if (predicted) ImGui::BeginDisabled();
   int frames = predicted ? std::clamp(80, lo, hi) : request_.frames;
-  if (ImGui::SliderInt("frames", &frames, lo, hi))
+  if (ImGui::SliderInt("frames", &frames, lo, hi, "%d", ImGuiSliderFlags_AlwaysClamp))
     request_.frames = std::clamp(frames - frames % 4, lo, hi);  // whole tokens
   if (predicted) ImGui::EndDisabled();
   ImGui::SameLine();
@@ -48,11 +49,15 @@ void StudioUi::promptPanel() {
   ImGui::SameLine();
   if (ImGui::Button("Reroll")) request_.seed = (request_.seed * 2654435761u + 97) % 100000;
   float guidance = static_cast<float>(request_.guidance);
-  if (ImGui::SliderFloat("guidance", &guidance, 1.0f, 6.0f, "%.1f")) request_.guidance = guidance;
+  // Ctrl+click types a value: clamped to the slider's range (a typed "nan" is refused), since a
+  // draft the project file refuses would stop every save and autosave.
+  if (ImGui::SliderFloat("guidance", &guidance, 1.0f, 6.0f, "%.1f", ImGuiSliderFlags_AlwaysClamp) &&
+      std::isfinite(guidance))
+    request_.guidance = guidance;
   int quality = request_.quality == QualityPreset::kDraft ? 0 : 1;
   ImGui::Combo("quality", &quality, "Draft (fast)\0Final\0");
   request_.quality = quality == 0 ? QualityPreset::kDraft : QualityPreset::kFinal;
-  ImGui::SliderInt("variants", &request_.variants, 1, 4);
+  ImGui::SliderInt("variants", &request_.variants, 1, 4, "%d", ImGuiSliderFlags_AlwaysClamp);
   const Take* take = controller_.selectedTake();
   const bool has_skeleton = take && !take->species.empty();
   if (!has_skeleton) ImGui::BeginDisabled();

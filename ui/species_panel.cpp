@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cctype>
 
+#include "core/bones_file.h"
 #include "core/motion_metrics.h"
 #include "core/species_table.h"
 #include "ui/studio_ui.h"
@@ -53,8 +54,15 @@ bool StudioUi::useTakeSkeleton() {
   if (!take || !take->motion || take->species.empty()) return false;
   // Generation fits the decoded positions to the bones it is given (rigid, to 1e-4 m), so the
   // take's mean lengths are those bones; an imported take's are its capture's.
+  // A take can hold any finite positions (an imported file's): bones generation cannot use are
+  // refused here, not carried into the draft, which the project file would then refuse to save.
+  const BoneLengths bones = meanBoneLengths(*take->motion);
+  if (const std::string why = skeletonBonesProblem(bones, "take's bones"); !why.empty()) {
+    controller_.sayError("take's skeleton: take " + std::to_string(take->id) + ": " + why);
+    return false;
+  }
   request_.species = take->species;
-  request_.bones = meanBoneLengths(*take->motion);
+  request_.bones = bones;
   bones_source_ = "take " + std::to_string(take->id) + "'s bones";
   return true;
 }
@@ -162,7 +170,9 @@ void StudioUi::inventTab() {
     for (size_t g = 0; g < groups.size(); ++g) {
       float scale = invent_scales_[g];
       ImGui::SetNextItemWidth(-120);
-      if (ImGui::SliderFloat(groups[g].name, &scale, 0.5f, 2.0f, "x%.2f") && scale > 0) {
+      if (ImGui::SliderFloat(groups[g].name, &scale, 0.5f, 2.0f, "x%.2f",
+                             ImGuiSliderFlags_AlwaysClamp) &&
+          scale > 0) {
         for (int j : groups[g].joints)
           controller_.scalePreviewBone(j - 1, scale / invent_scales_[g]);
         invent_scales_[g] = scale;

@@ -372,7 +372,11 @@ void StudioController::previewSpecies(const std::string& name, uint64_t seed, do
 
 void StudioController::scalePreviewBone(int bone, double scale) {
   if (!species_preview_ || bone < 0 || bone >= kNumBones || !(scale > 0)) return;
-  species_preview_->bones[bone] *= scale;
+  BoneLengths bones = species_preview_->bones;
+  bones[bone] *= scale;
+  if (const std::string why = skeletonBonesProblem(bones, "preview bones"); !why.empty())
+    return sayError("Invent: not scaled: " + why);  // the preview keeps its lengths
+  species_preview_->bones = bones;
   species_preview_->pose = restPose(species_preview_->plan, species_preview_->bones);
   notePreview();
 }
@@ -397,6 +401,17 @@ void StudioController::setRequestDraft(const ProjectDraft& fields) {
   ProjectDraft next = fields;
   next.preview_species = draft_.preview_species;
   next.preview_bones = draft_.preview_bones;
+  // A draft the project file refuses (rule 7: a NaN guidance, bones outside 0.001-20 m) would
+  // stop every save and autosave of the takes with it: refused here, said once, and the draft
+  // keeps what it had.
+  Project probe;
+  probe.draft = next;
+  if (const std::string why = validateProject(probe); !why.empty()) {
+    if (why != draft_refusal_) sayError("prompt: not kept in the project: " + why);
+    draft_refusal_ = why;
+    return;
+  }
+  draft_refusal_.clear();
   changeDraft(next);
   if (adopt_next_draft_) draft_saved_revision_ = draft_revision_;
   adopt_next_draft_ = false;

@@ -233,6 +233,7 @@ class StudioController {
   // on its way will move to. Destroyed after the writer, which finishes their writes first.
   std::optional<ProjectLock> lock_, save_as_lock_;
   std::string lock_conflict_;
+  std::string draft_refusal_;  // the last draft setRequestDraft refused, said once
   // An earlier session's autosave that could not be kept aside: saves go ahead without it, and
   // nothing of this session removes it.
   std::optional<std::filesystem::path> stuck_autosave_;

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <thread>
 
 #include <catch2/catch.hpp>
@@ -292,6 +293,43 @@ TEST_CASE("an earlier autosave that cannot be kept aside stays, and saves still 
   }
   CHECK(readFile(autosave) == earlier);  // neither replaced nor removed
   setImmutable(autosave, false);
+  fs::remove_all(dir);
+}
+
+// Found by review: one bad value typed into a panel (Ctrl+click on a slider types any number)
+// put a draft in the project that the file refuses (rule 7), and from then on every save and
+// autosave failed, the takes with it.
+TEST_CASE("a panel value the project file would refuse is not kept, and the takes still save",
+          "[studio][controller]") {
+  const auto dir = test::freshTempPath("studio_keeps_bad_draft");
+  const fs::path project = test::writeProjectOf(dir, 1);
+  StudioController c(nullptr, project);
+  c.open(project);
+  ProjectDraft good;
+  good.prompt = "a tiger walks";
+  good.guidance = 4.0;
+  c.setRequestDraft(good);
+  ProjectDraft bad = good;
+  bad.guidance = std::nan("");
+  c.setRequestDraft(bad);
+  CHECK_THAT(c.messages().back(), Catch::Contains("not kept") && Catch::Contains("guidance"));
+  const size_t said = c.messages().size();
+  c.setRequestDraft(bad);  // the panel sends it every frame: said once
+  CHECK(c.messages().size() == said);
+  ProjectDraft huge = good;
+  huge.bones = BoneLengths{};
+  huge.bones->fill(1000.0);
+  c.setRequestDraft(huge);
+  CHECK_THAT(c.messages().back(), Catch::Contains("draft.bones"));
+  c.setStatus(1, TakeStatus::kAccepted);
+  c.save();
+  c.flushWrites();
+  CHECK_FALSE(c.unsaved());
+  const Project saved = loadProject(project);
+  CHECK(saved.takes[0].status == TakeStatus::kAccepted);
+  REQUIRE(saved.draft);
+  CHECK(saved.draft->guidance == 4.0);  // what it had before the bad values
+  CHECK_FALSE(saved.draft->bones);
   fs::remove_all(dir);
 }
 

@@ -321,6 +321,34 @@ TEST_CASE("an unanswered autosave of an earlier session is kept aside by the fir
   std::filesystem::remove_all(dir);
 }
 
+// A take may hold any finite positions (an imported file's, scaled 1e6 here): its bones are far
+// outside 0.001-20 m, and the draft the project file would refuse must not get them.
+TEST_CASE("take's skeleton refuses bones generation cannot use, naming the take", "[studio][ui]") {
+  const auto dir = test::freshTempPath("studio_ui_take_bones");
+  Project project;
+  Take giant = test::restTake("giant", 20);
+  auto clip = std::make_shared<MotionClip>(*giant.motion);
+  for (float& v : clip->xyz) v *= 1e6f;
+  giant.motion = clip;
+  project.add(giant);
+  project.selected_take = 1;
+  std::filesystem::create_directories(dir);
+  saveProject(dir / "p.json", project);
+  StudioController controller(nullptr, dir / "p.json");
+  controller.open(dir / "p.json");
+  HeadlessStudio studio(controller);
+  studio.frames(2);
+  CHECK_FALSE(studio.ui().useTakeSkeleton());
+  CHECK_THAT(controller.messages().back(),
+             Catch::Contains("take's skeleton: take 1") && Catch::Contains("expected"));
+  studio.frames(2);
+  controller.setStatus(1, TakeStatus::kAccepted);
+  controller.save();
+  controller.flushWrites();
+  CHECK_FALSE(controller.unsaved());
+  std::filesystem::remove_all(dir);
+}
+
 TEST_CASE("Invent shows an unknown name's near matches, a known one's T-pose", "[studio][ui]") {
   const auto dir = test::freshTempPath("studio_ui_invent");
   StudioController controller(test::openShippedModel(), dir / "p.json");
