@@ -366,6 +366,11 @@ TEST_CASE("Invent shows an unknown name's near matches, a known one's T-pose", "
   studio.frames(2);
   REQUIRE(controller.speciesPreview().has_value());
   CHECK(controller.speciesPreview()->plan == BodyPlan::kQuadruped);
+  // A scale that would take a bone beyond 20 m is refused; the preview keeps its lengths.
+  const BoneLengths unscaled = controller.speciesPreview()->bones;
+  controller.scalePreviewBone(0, 1e6);
+  CHECK(controller.speciesPreview()->bones == unscaled);
+  CHECK_THAT(controller.messages().back(), Catch::Contains("Invent: not scaled"));
   // The viewport draws it: pixels in the viewport differ from its empty background.
   const RgbImage shot = studio.screenshot();
   const UiRect v = studio.ui().viewportRect();
