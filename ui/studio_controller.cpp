@@ -528,9 +528,16 @@ void StudioController::exportTake(int take_id, const std::filesystem::path& path
   const int playhead =
       std::clamp(playback.frame() - (range ? range->begin : 0), 0, std::max(0, clip.frames - 1));
   const std::string name = take->name;
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+  // Checked here, with the studio's own list: the exporters' message leaves out .png, which only
+  // the studio writes (a frame of the viewport).
+  if (ext != ".glb" && ext != ".bvh" && ext != ".npy" && ext != ".gif" && ext != ".png")
+    return sayError("export: " + path.string() +
+                    ": expected a file name ending in .glb, .bvh, .npy, .gif or .png");
   jobs_.submit("export", [=](JobContext&) -> std::function<void()> {
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+    // The Export panel's default (out/take.glb) names a folder that a fresh checkout lacks.
+    if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
     // GL previews need a context of the job thread's own: one kept for the thread's life
     // (render/offscreen_context.h, ofThisThread), not one made and destroyed per export while
     // the UI thread draws.

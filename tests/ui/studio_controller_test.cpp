@@ -132,7 +132,11 @@ TEST_CASE("export writes each format in the background, the range when asked",
   // A file it cannot write is a message, not a crash.
   c.exportTake(1, dir / "t.xyz", 30);
   c.waitForJobs();
-  CHECK_THAT(c.messages().back(), Catch::Contains("t.xyz"));
+  CHECK_THAT(c.messages().back(), Catch::Contains("t.xyz") && Catch::Contains(".png"));
+  // A folder that does not exist yet (the panel's default out/take.glb on a fresh checkout).
+  c.exportTake(1, dir / "out" / "take.glb", 30);
+  c.waitForJobs();
+  CHECK(fs::file_size(dir / "out" / "take.glb") > 100);
   fs::remove_all(dir);
 }
 
