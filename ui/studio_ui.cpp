@@ -42,6 +42,7 @@ void StudioUi::frame() {
   exportPanel();
   statusBar();
   recoveryPrompt();
+  quitPrompt();
   shortcuts();
   reportFieldsToDraft();
 }
@@ -108,6 +109,38 @@ void StudioUi::recoveryPrompt() {
     ImGui::SameLine();
     if (ImGui::Button("Keep the saved project")) answerRecovery(false);
     if (!recovery_offer_) ImGui::CloseCurrentPopup();
+    ImGui::EndPopup();
+  }
+}
+
+bool StudioUi::confirmQuit() {
+  if (quit_confirmed_) return true;
+  controller_.flushWrites();
+  if (!controller_.unsaved()) return true;
+  controller_.autosaveNow();
+  controller_.flushWrites();
+  if (!controller_.lastAutosaveFailed()) return true;
+  quit_prompt_ = true;  // opened by the next frame's quitPrompt()
+  return false;
+}
+
+void StudioUi::quitPrompt() {
+  const char* title = "Quit without your changes?";
+  if (quit_prompt_ && !ImGui::IsPopupOpen(title)) ImGui::OpenPopup(title);
+  if (ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::Text("The unsaved changes of %s could not be autosaved (see the status bar).",
+                controller_.projectPath().string().c_str());
+    ImGui::Text("Save them under another name in the History panel first, or quit without them.");
+    if (ImGui::Button("Cancel")) {
+      quit_prompt_ = false;
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Quit without them")) {
+      quit_prompt_ = false;
+      quit_confirmed_ = true;
+      ImGui::CloseCurrentPopup();
+    }
     ImGui::EndPopup();
   }
 }

@@ -48,6 +48,13 @@ class StudioUi {
             float framebuffer_scale = 1);
 
   StudioController& controller() { return controller_; }
+  // The window asks to close: true when quitting loses nothing (no unsaved changes, or they
+  // are in the autosave now). Otherwise false, and the "Quit without your changes?" prompt
+  // opens; the host keeps the window and asks again once quitConfirmed() (the prompt's "Quit
+  // without them") or on the next close.
+  bool confirmQuit();
+  bool quitConfirmed() const { return quit_confirmed_; }
+  bool quitPromptOpen() const { return quit_prompt_; }
   // The prompt panel's fields (tests and scripts set them as a user would by typing).
   GenerateRequest& request() { return request_; }
   std::string& inventName() { return invent_name_; }
@@ -128,6 +135,8 @@ class StudioUi {
   std::filesystem::path recovery_checked_for_;  // the project it was asked for
   std::optional<std::filesystem::path> recovery_offer_;
   std::string replace_target_;  // the file the "Replace the file?" prompt is about
+  bool quit_prompt_ = false, quit_confirmed_ = false;
+  void quitPrompt();
   void recoveryPrompt();
   render::OrbitCamera camera_;
   bool camera_framed_ = false;

@@ -349,6 +349,33 @@ TEST_CASE("take's skeleton refuses bones generation cannot use, naming the take"
   std::filesystem::remove_all(dir);
 }
 
+// Found by review: closing the window quit at once, and changes that could not be autosaved (a
+// folder the studio cannot write, a full disk) were lost with only a status-bar line.
+TEST_CASE("closing the window with changes that could not be autosaved asks first",
+          "[studio][ui]") {
+  const auto dir = test::freshTempPath("studio_ui_quit");
+  const auto project = test::writeProjectOf(dir, 1);
+  StudioController controller(nullptr, project);
+  controller.open(project);
+  HeadlessStudio studio(controller);
+  studio.frames(2);
+  CHECK(studio.ui().confirmQuit());  // nothing unsaved: quits
+  // A folder where the autosave would go (older than the project: not an earlier session's).
+  std::filesystem::create_directories(autosavePathFor(project));
+  std::filesystem::last_write_time(
+      autosavePathFor(project), std::filesystem::last_write_time(project) - std::chrono::hours(1));
+  controller.setStatus(1, TakeStatus::kAccepted);
+  CHECK_FALSE(studio.ui().confirmQuit());
+  studio.frames(2);
+  CHECK(studio.ui().quitPromptOpen());
+  CHECK_FALSE(studio.ui().quitConfirmed());
+  // Once the changes can go somewhere, closing quits (and they are in the autosave).
+  std::filesystem::remove(autosavePathFor(project));
+  CHECK(studio.ui().confirmQuit());
+  CHECK(loadProject(autosavePathFor(project)).takes[0].status == TakeStatus::kAccepted);
+  std::filesystem::remove_all(dir);
+}
+
 TEST_CASE("Invent shows an unknown name's near matches, a known one's T-pose", "[studio][ui]") {
   const auto dir = test::freshTempPath("studio_ui_invent");
   StudioController controller(test::openShippedModel(), dir / "p.json");
