@@ -1,12 +1,15 @@
 #include "app/studio/studio_app.h"
 
 #include <algorithm>
+#include <chrono>
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <thread>
 
 #include "app/studio/glfw_host.h"
 #include "app/studio/offscreen_host.h"
+#include "app/studio/quit_signals.h"
 #include "app/studio/studio_bench.h"
 #include "app/studio/studio_messages.h"
 #include "app/studio/studio_script.h"
@@ -82,11 +85,14 @@ void offerRecovery(ui::StudioController& controller, bool recover, bool headless
 // Renders what is left of --frames (the whole of it counts the script's frames; at least one
 // after the script), or until the window closes when --frames was not given; the screenshot is
 // the last frame.
+// A quit signal (quit_signals.h) ends the loop at once, with no screenshot (the run did not
+// finish); runStudio then quits.
 void runFrames(StudioHost& host, const StudioOptions& o, bool until_closed,
                const ui::StudioController& controller, MessageCursor& cursor) {
   int remaining = o.frames > 0 ? std::max(1, o.frames - host.framesRendered()) : 1;
   bool shot = false;
   while (until_closed || remaining > 0) {
+    if (quitSignal()) return;
     if (!until_closed && remaining == 1 && !o.screenshot.empty()) {
       host.screenshotNextFrame(o.screenshot);
       shot = true;
@@ -139,6 +145,30 @@ class AutosaveOnExit {
   bool done_ = false;
 };
 
+// After a quit signal: the job in flight is cancelled (a generation stops at its next sampler
+// iteration; the variants it finished still become takes, and so go into the autosave), as is
+// each job queued behind it when it starts; then the unsaved changes are autosaved. Returns the
+// exit code, 128 + the signal, the shell's convention for a process a signal ended.
+int quitOnSignal(int signal, ui::StudioController& controller, MessageCursor& cursor,
+                 AutosaveOnExit& autosave) {
+  const char* name = quitSignalName(signal);
+  std::cout << "studio: " << name << " received: quitting as closing the window does (another "
+            << name << " ends the studio at once, without the autosave)\n";
+  if (controller.busy())
+    std::cout << "studio: cancelling " << controller.jobLabel() << " (what it finished is kept)\n";
+  std::cout.flush();
+  while (controller.busy()) {
+    controller.cancelJob();
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  controller.waitForJobs();  // applies what the jobs finished, writes its autosave
+  printMessages(cursor, controller);
+  autosave.keep();
+  const int code = 128 + signal;
+  std::cerr << "xmogen-studio: quit on " << name << " (exit " << code << ")\n";
+  return code;
+}
+
 }  // namespace
 
 int runStudio(const StudioOptions& o) {
@@ -157,9 +187,15 @@ int runStudio(const StudioOptions& o) {
   else
     host = std::make_unique<GlfwHost>(controller, o.width, o.height);
   AutosaveOnExit autosave(controller, cursor);
+  // From here on SIGINT, SIGTERM and SIGHUP quit the way closing the window does. (Before, while
+  // the model loads, they end the studio at once: nothing has changed yet.)
+  installQuitSignalHandlers();
   if (script) {
     try {
       script->run(*host);  // prints the messages it causes
+    } catch (const QuitSignalled& q) {
+      cursor.next(controller);  // printed already
+      return quitOnSignal(q.signal, controller, cursor, autosave);
     } catch (...) {
       cursor.next(controller);  // printed already: the exit's autosave must not print them again
       throw;
@@ -168,6 +204,7 @@ int runStudio(const StudioOptions& o) {
   }
   const bool until_closed = !o.headless && o.frames == 0;
   runFrames(*host, o, until_closed, controller, cursor);
+  if (const int signal = quitSignal()) return quitOnSignal(signal, controller, cursor, autosave);
   return autosave.keep() ? 0 : 1;
 }
 

@@ -88,7 +88,9 @@ std::string studioUsage() {
          "  --bench              headless frame times while idle and while generating\n"
          "  --help               this text\n"
          "\n"
-         "Exit codes: 0 success, 1 runtime or script error, 2 usage error.\n";
+         "Exit codes: 0 success, 1 runtime or script error, 2 usage error; 128 + N after\n"
+         "signal N (SIGINT 130, SIGTERM 143, SIGHUP 129), which quits as closing the window\n"
+         "does: unsaved changes go to FILE.autosave (a second signal ends it at once).\n";
 }
 
 }  // namespace xmogen::studio

@@ -9,6 +9,7 @@
 #include <optional>
 #include <sstream>
 
+#include "app/studio/quit_signals.h"
 #include "app/studio/studio_messages.h"
 #include "core/number_text.h"
 #include "core/utf8_text.h"
@@ -178,7 +179,18 @@ class Runner {
     std::cout.flush();
   }
 
+  // Every frame the script renders (frames-run, wait, the implicit wait at the end) first looks
+  // for a quit signal (app/studio/quit_signals.h): then the script stops there, with what the
+  // controller said so far printed, and the studio quits as closing the window does.
   void frame(const ScriptCommand& c) {
+    if (const int signal = quitSignal()) {
+      for (const StudioMessage& m : messages_.next(ctl()))
+        std::cout << "studio: " << m.text << "\n";
+      std::cout << "studio: " << script_.source() << ":" << c.line << ": " << c.name
+                << ": stopped by " << quitSignalName(signal) << "\n";
+      std::cout.flush();
+      throw QuitSignalled{signal};
+    }
     if (!host_.frame()) fail(c, c.name + ": the window was closed");
   }
 
