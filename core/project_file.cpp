@@ -214,11 +214,12 @@ Project projectFromJson(const nlohmann::json& j, const std::string& source) {
                           " (a project of another xmogen version)");
   if (f.integer("fps", 1, 1000) != kFps) f.fail("fps", "expected " + std::to_string(kFps));
   Project p;
-  p.next_take_id = static_cast<int>(f.integer("next_take_id", 1, kMaxInt));
-  p.selected_take = static_cast<int>(f.integer("selected_take", 0, kMaxInt));
+  // Take ids stop at kMaxTakeId (rule 1): the studio counts on next_take_id + 1 not overflowing.
+  p.next_take_id = static_cast<int>(f.integer("next_take_id", 1, kMaxTakeId));
+  p.selected_take = static_cast<int>(f.integer("selected_take", 0, kMaxTakeId));
   if (const auto& m = f.at("mask"); !m.is_null()) {
     const Fields mf(m, source, "mask");
-    p.mask = Mask{static_cast<int>(mf.integer("take", 1, kMaxInt)),
+    p.mask = Mask{static_cast<int>(mf.integer("take", 1, kMaxTakeId)),
                   static_cast<int>(mf.integer("begin", 0, kMaxInt)),
                   static_cast<int>(mf.integer("end", 0, kMaxInt))};
   }
@@ -227,14 +228,14 @@ Project projectFromJson(const nlohmann::json& j, const std::string& source) {
   for (size_t i = 0; i < takes.size(); ++i) {
     const Fields t(takes[i], source, "takes[" + std::to_string(i) + "]");
     Take take;
-    take.id = static_cast<int>(t.integer("id", 1, kMaxInt));
+    take.id = static_cast<int>(t.integer("id", 1, kMaxTakeId));
     take.name = t.text("name");
     if (!parseTakeOrigin(t.text("origin"), &take.origin))
       t.fail("origin", "expected generated, edited, transition or imported");
     const auto& sources = t.at("sources");
     if (!sources.is_array()) t.fail("sources", "expected an array of take ids");
     for (const auto& s : sources) {
-      if (!s.is_number_integer() || s.get<int64_t>() < 1 || s.get<int64_t>() > kMaxInt)
+      if (!s.is_number_integer() || s.get<int64_t>() < 1 || s.get<int64_t>() > kMaxTakeId)
         t.fail("sources", "expected an array of take ids (integers >= 1)");
       take.sources.push_back(static_cast<int>(s.get<int64_t>()));
     }

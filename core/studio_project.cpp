@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <set>
+#include <stdexcept>
 #include <utility>
 
 #include "core/bones_file.h"
@@ -67,6 +68,10 @@ Take* Project::find(int id) {
 }
 
 int Project::add(Take take) {
+  if (next_take_id >= kMaxTakeId)
+    throw std::length_error("the project has used every take id (the last is " +
+                            std::to_string(kMaxTakeId - 1) +
+                            "); save it and start a new project to add more");
   take.id = next_take_id++;
   takes.push_back(std::move(take));
   return takes.back().id;
@@ -111,7 +116,9 @@ std::string textProblem(const Project& project) {
 }  // namespace
 
 std::string validateProject(const Project& project) {
-  if (project.next_take_id < 1) return "rule 1: next_take_id must be >= 1";
+  if (project.next_take_id < 1 || project.next_take_id > kMaxTakeId)
+    return "rule 1: next_take_id " + std::to_string(project.next_take_id) + " must be 1 .. " +
+           std::to_string(kMaxTakeId);
   std::set<int> ids;
   for (const Take& t : project.takes) {
     const std::string which = "take " + std::to_string(t.id);

@@ -6,7 +6,8 @@
 //
 // Validity rules of a Project (validateProject checks them; the project file refuses a project
 // that breaks one):
-//  1. take ids are unique and >= 1, and next_take_id is >= 1 and greater than every one;
+//  1. take ids are unique and >= 1, and next_take_id is 1 .. kMaxTakeId and greater than every
+//     one;
 //  2. every take has motion of >= 1 frame, finite, frames * 25 * 3 floats (metres, 20 fps);
 //  3. a take's sources are ids of other takes in the project;
 //  4. track >= 0 and start_frame >= 0 (where the take sits on the timeline, frames), steps >= 0,
@@ -28,6 +29,11 @@
 #include "core/skeleton.h"
 
 namespace xmogen {
+
+// The highest next_take_id a project may hold (rule 1), so take ids stop below it: more takes
+// than a studio ever makes (one a second for 31 years), and far enough below INT_MAX that
+// next_take_id never overflows. A file that holds more was not written by the studio.
+constexpr int kMaxTakeId = 1000000000;
 
 enum class TakeStatus { kNew, kAccepted, kRejected };
 // "new", "accepted", "rejected".
@@ -103,7 +109,8 @@ struct Project {
 
   const Take* find(int id) const;
   Take* find(int id);
-  // Appends `take` with the next id (its own id is ignored) and returns that id.
+  // Appends `take` with the next id (its own id is ignored) and returns that id. Throws
+  // std::length_error, and changes nothing, when next_take_id has reached kMaxTakeId.
   int add(Take take);
 };
 

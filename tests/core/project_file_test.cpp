@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 
 #include <catch2/catch.hpp>
 
@@ -170,6 +171,57 @@ TEST_CASE("project file: a corrupt or invalid file is refused naming the file an
   // Above int64 the message gives the number the file holds, not its wrapped value.
   CHECK_THAT(withChange([](auto& j) { j["next_take_id"] = 18446744073709551615ull; }),
              Catch::Contains("next_take_id") && Catch::Contains("got 18446744073709551615"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("project file: take ids stop at kMaxTakeId: above it a file is refused, add() refuses",
+          "[project]") {
+  const fs::path dir = freshDir("take_ids");
+  const fs::path path = dir / "p.json";
+  const nlohmann::json good = projectToJson(sampleProject());
+  const auto withChange = [&](auto change) { return loadErrorOfChanged(good, change, path); };
+  REQUIRE(kMaxTakeId == 1000000000);
+  // INT_MAX loaded before, and the next take's next_take_id++ overflowed: every save after it
+  // failed "rule 1: next_take_id must be >= 1".
+  CHECK_THAT(
+      withChange([](auto& j) { j["next_take_id"] = 2147483647; }),
+      Catch::Contains(path.string() + ": next_take_id: expected 1 .. 1000000000, got 2147483647"));
+  CHECK_THAT(withChange([](auto& j) { j["next_take_id"] = 1000000001; }),
+             Catch::Contains("next_take_id: expected 1 .. 1000000000, got 1000000001"));
+  CHECK_THAT(
+      withChange([](auto& j) {
+        j["takes"][1]["id"] = 2000000000;
+        j["next_take_id"] = 3;
+      }),
+      Catch::Contains(path.string() + ": takes[1].id: expected 1 .. 1000000000, got 2000000000"));
+  CHECK_THAT(withChange([](auto& j) { j["selected_take"] = 2147483647; }),
+             Catch::Contains("selected_take: expected 0 .. 1000000000"));
+
+  // At the bound a project loads and saves, and refuses another take, unchanged.
+  REQUIRE(withChange([](auto& j) { j["next_take_id"] = kMaxTakeId; }).empty());
+  Project full = loadProject(path);
+  CHECK(full.next_take_id == kMaxTakeId);
+  const Take more = full.takes[0];
+  CHECK_THROWS_AS(full.add(more), std::length_error);
+  CHECK_THROWS_WITH(full.add(more), Catch::Contains("every take id"));
+  CHECK(full.next_take_id == kMaxTakeId);
+  CHECK(full.takes.size() == 2);
+  saveProject(path, full);
+  CHECK(loadProject(path).next_take_id == kMaxTakeId);
+  // One below it, the last id is given out and the project is still valid.
+  full.next_take_id = kMaxTakeId - 1;
+  CHECK(full.add(more) == kMaxTakeId - 1);
+  CHECK(full.next_take_id == kMaxTakeId);
+  CHECK(validateProject(full).empty());
+
+  // validateProject refuses what the loader refuses, so no save writes such a file.
+  Project over = sampleProject();
+  over.next_take_id = kMaxTakeId + 1;
+  CHECK_THAT(validateProject(over),
+             Catch::Contains("rule 1: next_take_id 1000000001 must be 1 .. 1000000000"));
+  const std::string before = readFile(path);
+  CHECK_THROWS_WITH(saveProject(path, over), Catch::Contains("not saved"));
+  CHECK(readFile(path) == before);
   fs::remove_all(dir);
 }
 
