@@ -1,10 +1,12 @@
 #include "core/project_file.h"
 
 #include <cstring>
+#include <initializer_list>
 #include <limits>
 
 #include "core/atomic_file.h"
 #include "core/base64.h"
+#include "core/utf8_text.h"
 
 namespace xmogen {
 
@@ -154,7 +156,7 @@ ProjectDraft draftFromJson(const nlohmann::json& j, const std::string& source) {
   const std::string quality = f.text("quality");
   if (quality != "draft" && quality != "final") f.fail("quality", "expected draft or final");
   d.final_quality = quality == "final";
-  d.variants = static_cast<int>(f.integer("variants", 1, kMaxInt));
+  d.variants = static_cast<int>(f.integer("variants", 1, kMaxVariants));
   d.bones = bonesFrom(f, "bones");
   d.bones_source = f.text("bones_source");
   d.invent_name = f.text("invent_name");
@@ -169,7 +171,67 @@ ProjectDraft draftFromJson(const nlohmann::json& j, const std::string& source) {
   return d;
 }
 
+// The first bytes of `s`, at most `max_bytes`, cut between UTF-8 characters and before a
+// malformed one (so the result is valid UTF-8 whatever the file held).
+std::string_view utf8BytePrefix(std::string_view s, size_t max_bytes) {
+  size_t end = 0;
+  while (end < s.size()) {
+    uint32_t code = 0;
+    const size_t n = decodeUtf8(s, end, &code);
+    if (n == 0 || end + n > max_bytes) break;
+    end += n;
+  }
+  return s.substr(0, end);
+}
+
 }  // namespace
+
+std::string shortenQuotedJsonText(const std::string& what) {
+  // nlohmann's messages: "...; last read: 'TEXT'" optionally followed by "; expected NAME" (NAME
+  // one of its lexer's token names), and "number overflow parsing 'TEXT'".
+  static const char* const kExpected[] = {"<uninitialized>",
+                                          "true literal",
+                                          "false literal",
+                                          "null literal",
+                                          "string literal",
+                                          "number literal",
+                                          "'['",
+                                          "'{'",
+                                          "']'",
+                                          "'}'",
+                                          "':'",
+                                          "','",
+                                          "<parse error>",
+                                          "end of input",
+                                          "<end of input>",
+                                          "'[', '{', or a literal",
+                                          "unknown token"};
+  size_t begin = std::string::npos;
+  for (const char* marker : {"; last read: '", "number overflow parsing '"})
+    if (const size_t at = what.find(marker); at != std::string::npos) {
+      begin = at + std::strlen(marker);
+      break;
+    }
+  if (begin == std::string::npos) return what;
+  const auto endsWith = [&](const std::string& tail) {
+    return what.size() >= begin + tail.size() &&
+           what.compare(what.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  std::string tail = "'";
+  for (const char* name : kExpected)
+    if (endsWith(std::string("'; expected ") + name)) {
+      tail = std::string("'; expected ") + name;
+      break;
+    }
+  if (!endsWith(tail)) return what;  // not the form above: left as it is
+  const std::string_view quoted =
+      std::string_view(what).substr(begin, what.size() - tail.size() - begin);
+  const std::string_view excerpt = utf8BytePrefix(quoted, kQuotedJsonTextBytes);
+  if (excerpt.size() == quoted.size()) return what;
+  return what.substr(0, begin) + std::string(excerpt) + "...'" + " (" +
+         std::to_string(quoted.size()) + " bytes, the first " + std::to_string(excerpt.size()) +
+         " shown)" + tail.substr(1);
+}
 
 nlohmann::json projectToJson(const Project& project) {
   nlohmann::json takes = nlohmann::json::array();
@@ -276,7 +338,8 @@ Project loadProject(const std::filesystem::path& path) {
   try {
     j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {  // bad syntax, bad UTF-8, a number overflow
-    throw ProjectFileError(path.string() + ": not a project file (JSON: " + e.what() + ")");
+    throw ProjectFileError(path.string() +
+                           ": not a project file (JSON: " + shortenQuotedJsonText(e.what()) + ")");
   }
   return projectFromJson(j, path.string());
 }

@@ -42,6 +42,13 @@ nlohmann::json projectToJson(const Project& project);
 // `source` names the file in errors ("FILE: takes[2].motion.data: ...").
 Project projectFromJson(const nlohmann::json& j, const std::string& source);
 
+// A JSON parse error's text (nlohmann's what()) with the file text it quotes ("last read:
+// '...'", which in a truncated project is the whole cut-off base64 string, ~10 KB) cut to its
+// first kQuotedJsonTextBytes bytes, between UTF-8 characters, and "... (N bytes, the first M
+// shown)"; the line, column and what was expected stay. Other text comes back as it is.
+constexpr size_t kQuotedJsonTextBytes = 60;
+std::string shortenQuotedJsonText(const std::string& what);
+
 // Refuses (ProjectFileError) a project that breaks a rule, before touching the file.
 void saveProject(const std::filesystem::path& path, const Project& project);
 Project loadProject(const std::filesystem::path& path);

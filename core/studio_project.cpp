@@ -152,6 +152,9 @@ std::string validateProject(const Project& project) {
     const ProjectDraft& d = *project.draft;
     if (d.frames < 0 || d.variants < 1 || !std::isfinite(d.guidance))
       return "rule 7: draft: frames must be >= 0, variants >= 1 and guidance finite";
+    if (d.variants > kMaxVariants)
+      return "rule 7: draft: variants " + std::to_string(d.variants) + " is above " +
+             std::to_string(kMaxVariants) + ", the most one generate makes";
     if (d.bones)
       if (const std::string why = skeletonBonesProblem(*d.bones, "draft.bones"); !why.empty())
         return "rule 7: " + why;

@@ -14,8 +14,9 @@
 //     guidance finite;
 //  5. selected_take is 0 (none) or a take's id;
 //  6. a mask names a take and 0 <= begin < end <= that take's frames (frames, end exclusive);
-//  7. a draft has frames >= 0, variants >= 1, a finite guidance, and skeletons for its bones
-//     (core/bones_file.h skeletonBonesProblem), its preview's with the preview's species named;
+//  7. a draft has frames >= 0, variants 1 .. kMaxVariants, a finite guidance, and skeletons
+//     for its bones (core/bones_file.h skeletonBonesProblem), its preview's with the preview's
+//     species named;
 //  8. every text (a take's name, prompt and species; the draft's) is valid UTF-8.
 #pragma once
 
@@ -34,6 +35,11 @@ namespace xmogen {
 // than a studio ever makes (one a second for 31 years), and far enough below INT_MAX that
 // next_take_id never overflows. A file that holds more was not written by the studio.
 constexpr int kMaxTakeId = 1000000000;
+
+// The most variants one generate makes (the draft's `variants`, the Prompt panel's, the script's
+// `variants K`, `xmogen generate --variants K`): the model samples them as one batch, and a
+// batch of thousands takes minutes between the checkpoints where Cancel is seen.
+constexpr int kMaxVariants = 64;
 
 enum class TakeStatus { kNew, kAccepted, kRejected };
 // "new", "accepted", "rejected".
@@ -83,7 +89,7 @@ struct ProjectDraft {
   uint64_t seed = 1;
   double guidance = 3.0;
   bool final_quality = false;  // the quality preset: Draft (false) or Final
-  int variants = 1;
+  int variants = 1;            // 1 .. kMaxVariants
   // The skeleton to generate on, and what it came from ("Invent's bones", "take 3's bones");
   // unset: the species' typical member.
   std::optional<BoneLengths> bones;

@@ -11,6 +11,7 @@
 #include "app/cli/generation_args.h"
 #include "app/cli/progress_bar.h"
 #include "core/bones_file.h"
+#include "core/studio_project.h"  // kMaxVariants, the studio's bound too
 
 namespace xmogen::cli {
 
@@ -57,7 +58,8 @@ int run(const std::vector<std::string>& argv) {
   if (args.positionals().size() != 1)
     throw UsageError("expected one prompt (quote it: xmogen generate \"a dog trots\" ...)");
   const std::vector<std::filesystem::path> outs = outputPaths(args);
-  [[maybe_unused]] const int variants = static_cast<int>(args.getInt("variants", 1, 1, 64));
+  [[maybe_unused]] const int variants =
+      static_cast<int>(args.getInt("variants", 1, 1, kMaxVariants));
   [[maybe_unused]] const std::string prompt = args.positionals()[0];
   [[maybe_unused]] const std::string species = args.get("species", "human");
   [[maybe_unused]] const int frames = static_cast<int>(args.getInt("frames", 0, 1, 100000));

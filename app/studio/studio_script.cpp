@@ -12,6 +12,7 @@
 #include "app/studio/quit_signals.h"
 #include "app/studio/studio_messages.h"
 #include "core/number_text.h"
+#include "core/studio_project.h"
 #include "core/utf8_text.h"
 #include "ui/key_codes.h"
 
@@ -220,7 +221,7 @@ class Runner {
       // Checked at load.
       r.quality = c.args[0] == "final" ? ui::QualityPreset::kFinal : ui::QualityPreset::kDraft;
     } else if (n == "variants") {
-      r.variants = static_cast<int>(integer(c, 0, 1, 64));
+      r.variants = static_cast<int>(integer(c, 0, 1, kMaxVariants));
     } else if (n == "guidance") {
       parseDouble(c.args[0], &r.guidance);  // checked at load
     } else if (n == "generate") {

@@ -9,6 +9,7 @@
 
 #include "core/atomic_file.h"
 #include "core/species_table.h"
+#include "core/utf8_text.h"
 #include "test_paths.h"
 
 using namespace xmogen;
@@ -361,6 +362,103 @@ TEST_CASE("project file: a broken draft is refused naming the field, an invalid 
   bad = p;
   bad.draft->preview_species.clear();
   CHECK_THROWS_WITH(saveProject(path, bad), Catch::Contains("preview_species"));
+  CHECK(readFile(path) == before);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("project file: a truncated file's error quotes 60 bytes of what it read, not 10 KB",
+          "[project]") {
+  const fs::path dir = freshDir("truncated");
+  const fs::path path = dir / "p.json";
+  // Cut inside takes[0]'s base64: the parser's "last read" is the whole string up to the cut.
+  const std::string text = projectToJson(sampleProject()).dump(1);
+  const size_t data = text.find("\"data\": \"");
+  REQUIRE(data != std::string::npos);
+  writeFileAtomically(path, text.substr(0, data + 10000));
+  const std::string error = loadError(path);
+  INFO(error);
+  CHECK_THAT(error, Catch::StartsWith(path.string() + ": not a project file (JSON: "));
+  CHECK_THAT(error, Catch::Contains("parse error at line ") &&
+                        Catch::Contains("missing closing quote; last read: '\""));
+  CHECK_THAT(error, Catch::Contains("...' (9992 bytes, the first 60 shown))"));
+  CHECK(error.size() < 400);
+
+  // Cut between UTF-8 characters: a prompt of 3-byte characters keeps whole ones (59 bytes).
+  Project p = sampleProject();
+  p.draft = ProjectDraft{};
+  std::string prompt = "a";
+  for (int i = 0; i < 40; ++i) prompt += "\xe6\x97\xa5";  // U+65E5
+  p.draft->prompt = prompt;
+  const std::string with_prompt = projectToJson(p).dump();
+  const size_t at = with_prompt.find(prompt);
+  REQUIRE(at != std::string::npos);
+  writeFileAtomically(path, with_prompt.substr(0, at + 100));
+  const std::string cut = loadError(path);
+  INFO(cut);
+  CHECK(invalidUtf8Offset(cut) == std::string::npos);
+  CHECK_THAT(cut, Catch::Contains("last read: '\"a" + prompt.substr(1, 19 * 3) + "...' (101 " +
+                                  "bytes, the first 59 shown)"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("project file: a JSON error keeps what was expected and is cut only where it quotes",
+          "[project]") {
+  const std::string long_text(500, 'A');
+  // What was expected stays after the excerpt.
+  const std::string expected = shortenQuotedJsonText(
+      "[json.exception.parse_error.101] parse error at line 2, column 0: syntax error while "
+      "parsing object key - invalid string: control character U+000A (LF) must be escaped to "
+      "\\u000A or \\n; last read: '\"" +
+      long_text + "<U+000A>'; expected string literal");
+  CHECK_THAT(expected, Catch::EndsWith("last read: '\"" + long_text.substr(0, 59) +
+                                       "...' (509 bytes, the first 60 shown); expected string "
+                                       "literal"));
+  CHECK_THAT(shortenQuotedJsonText("parse error - invalid literal; last read: 'tru" + long_text +
+                                   "'; expected '[', '{', or a literal"),
+             Catch::EndsWith("' (503 bytes, the first 60 shown); expected '[', '{', or a literal"));
+  // A number overflow quotes the number.
+  CHECK(shortenQuotedJsonText("[json.exception.out_of_range.406] number overflow parsing '1e" +
+                              std::string(300, '9') + "'") ==
+        "[json.exception.out_of_range.406] number overflow parsing '1e" + std::string(58, '9') +
+            "...' (302 bytes, the first 60 shown)");
+  // Short quotes and messages that quote nothing are left as they are.
+  for (const std::string& same :
+       {std::string("parse error at line 1, column 10: syntax error while parsing value - "
+                    "invalid literal; last read: '\"a\": truA'"),
+        std::string("parse error at line 1, column 6: syntax error while parsing array - "
+                    "unexpected end of input; expected ']'")})
+    CHECK(shortenQuotedJsonText(same) == same);
+  // An ill-formed byte in the quote is left out (the message stays valid UTF-8).
+  const std::string bad = shortenQuotedJsonText(
+      "invalid string: ill-formed UTF-8 byte; last "
+      "read: '\"x\xff'");
+  CHECK(bad ==
+        "invalid string: ill-formed UTF-8 byte; last read: '\"x...' (3 bytes, the first 2 "
+        "shown)");
+}
+
+TEST_CASE("project file: a draft's variants above kMaxVariants are refused naming the bound",
+          "[project]") {
+  const fs::path dir = freshDir("variants");
+  const fs::path path = dir / "p.json";
+  REQUIRE(kMaxVariants == 64);  // xmogen generate --variants and the script's `variants K`
+  Project p = sampleProject();
+  p.draft = ProjectDraft{};
+  const nlohmann::json good = projectToJson(p);
+  const auto withChange = [&](auto change) { return loadErrorOfChanged(good, change, path); };
+  // 100000 loaded before, and `generate` then sampled a batch of 100000 for minutes.
+  CHECK_THAT(withChange([](auto& j) { j["draft"]["variants"] = 100000; }),
+             Catch::Contains(path.string() + ": draft.variants: expected 1 .. 64, got 100000"));
+  CHECK_THAT(withChange([](auto& j) { j["draft"]["variants"] = 65; }),
+             Catch::Contains("draft.variants: expected 1 .. 64, got 65"));
+  CHECK(withChange([](auto& j) { j["draft"]["variants"] = 64; }).empty());
+  CHECK(loadProject(path).draft->variants == 64);
+  // A save never writes what the loader refuses.
+  const std::string before = readFile(path);
+  p.draft->variants = 65;
+  CHECK_THAT(validateProject(p), Catch::Contains("rule 7: draft: variants 65 is above 64"));
+  CHECK_THROWS_WITH(saveProject(path, p),
+                    Catch::Contains("not saved") && Catch::Contains("variants 65 is above 64"));
   CHECK(readFile(path) == before);
   fs::remove_all(dir);
 }
