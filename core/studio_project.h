@@ -6,15 +6,17 @@
 //
 // Validity rules of a Project (validateProject checks them; the project file refuses a project
 // that breaks one):
-//  1. take ids are unique and >= 1, and next_take_id is >= 1 and greater than every one;
+//  1. take ids are unique and >= 1, and next_take_id is 1 .. kMaxTakeId and greater than every
+//     one;
 //  2. every take has motion of >= 1 frame, finite, frames * 25 * 3 floats (metres, 20 fps);
 //  3. a take's sources are ids of other takes in the project;
 //  4. track >= 0 and start_frame >= 0 (where the take sits on the timeline, frames), steps >= 0,
 //     guidance finite;
 //  5. selected_take is 0 (none) or a take's id;
 //  6. a mask names a take and 0 <= begin < end <= that take's frames (frames, end exclusive);
-//  7. a draft has frames >= 0, variants >= 1, a finite guidance, and skeletons for its bones
-//     (core/bones_file.h skeletonBonesProblem), its preview's with the preview's species named;
+//  7. a draft has frames >= 0, variants 1 .. kMaxVariants, a finite guidance, and skeletons
+//     for its bones (core/bones_file.h skeletonBonesProblem), its preview's with the preview's
+//     species named;
 //  8. every text (a take's name, prompt and species; the draft's) is valid UTF-8.
 #pragma once
 
@@ -28,6 +30,16 @@
 #include "core/skeleton.h"
 
 namespace xmogen {
+
+// The highest next_take_id a project may hold (rule 1), so take ids stop below it: more takes
+// than a studio ever makes (one a second for 31 years), and far enough below INT_MAX that
+// next_take_id never overflows. A file that holds more was not written by the studio.
+constexpr int kMaxTakeId = 1000000000;
+
+// The most variants one generate makes (the draft's `variants`, the Prompt panel's, the script's
+// `variants K`, `xmogen generate --variants K`): the model samples them as one batch, and a
+// batch of thousands takes minutes between the checkpoints where Cancel is seen.
+constexpr int kMaxVariants = 64;
 
 enum class TakeStatus { kNew, kAccepted, kRejected };
 // "new", "accepted", "rejected".
@@ -77,7 +89,7 @@ struct ProjectDraft {
   uint64_t seed = 1;
   double guidance = 3.0;
   bool final_quality = false;  // the quality preset: Draft (false) or Final
-  int variants = 1;
+  int variants = 1;            // 1 .. kMaxVariants
   // The skeleton to generate on, and what it came from ("Invent's bones", "take 3's bones");
   // unset: the species' typical member.
   std::optional<BoneLengths> bones;
@@ -103,7 +115,8 @@ struct Project {
 
   const Take* find(int id) const;
   Take* find(int id);
-  // Appends `take` with the next id (its own id is ignored) and returns that id.
+  // Appends `take` with the next id (its own id is ignored) and returns that id. Throws
+  // std::length_error, and changes nothing, when next_take_id has reached kMaxTakeId.
   int add(Take take);
 };
 

@@ -9,8 +9,10 @@
 #include <optional>
 #include <sstream>
 
+#include "app/studio/quit_signals.h"
 #include "app/studio/studio_messages.h"
 #include "core/number_text.h"
+#include "core/studio_project.h"
 #include "core/utf8_text.h"
 #include "ui/key_codes.h"
 
@@ -178,7 +180,18 @@ class Runner {
     std::cout.flush();
   }
 
+  // Every frame the script renders (frames-run, wait, the implicit wait at the end) first looks
+  // for a quit signal (app/studio/quit_signals.h): then the script stops there, with what the
+  // controller said so far printed, and the studio quits as closing the window does.
   void frame(const ScriptCommand& c) {
+    if (const int signal = quitSignal()) {
+      for (const StudioMessage& m : messages_.next(ctl()))
+        std::cout << "studio: " << m.text << "\n";
+      std::cout << "studio: " << script_.source() << ":" << c.line << ": " << c.name
+                << ": stopped by " << quitSignalName(signal) << "\n";
+      std::cout.flush();
+      throw QuitSignalled{signal};
+    }
     if (!host_.frame()) fail(c, c.name + ": the window was closed");
   }
 
@@ -208,7 +221,7 @@ class Runner {
       // Checked at load.
       r.quality = c.args[0] == "final" ? ui::QualityPreset::kFinal : ui::QualityPreset::kDraft;
     } else if (n == "variants") {
-      r.variants = static_cast<int>(integer(c, 0, 1, 64));
+      r.variants = static_cast<int>(integer(c, 0, 1, kMaxVariants));
     } else if (n == "guidance") {
       parseDouble(c.args[0], &r.guidance);  // checked at load
     } else if (n == "generate") {
