@@ -90,7 +90,12 @@ bool GlfwHost::closeRequested() const { return glfwWindowShouldClose(window_); }
 
 bool GlfwHost::frame() {
   glfwPollEvents();
-  if (closeRequested()) return false;
+  // A close with changes that could not be autosaved asks first (StudioUi::confirmQuit): the
+  // window stays until the prompt's "Quit without them", or a close once they are kept.
+  if (closeRequested() || ui_->quitConfirmed()) {
+    if (ui_->confirmQuit()) return false;
+    glfwSetWindowShouldClose(window_, GLFW_FALSE);
+  }
   render(nullptr);
   return true;
 }

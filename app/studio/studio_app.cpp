@@ -14,6 +14,7 @@
 #include "app/studio/studio_messages.h"
 #include "app/studio/studio_script.h"
 #include "core/project_autosave.h"
+#include "core/project_lock.h"
 
 namespace xmogen::studio {
 
@@ -176,7 +177,15 @@ int runStudio(const StudioOptions& o) {
   std::optional<StudioScript> script;  // read first: a typo fails before the model loads
   if (!o.script.empty()) script = StudioScript::load(o.script);
 
+  // One studio per project (core/project_lock.h): a second would save over the first's takes.
+  // Asked before the model loads, so the refusal is at once, and again by the controller.
+  const auto refuseLocked = [&](const std::string& why) {
+    throw std::runtime_error(why + " (not starting: a second studio would save over its takes)");
+  };
+  if (std::string holder; !ProjectLock::acquire(o.project, &holder))
+    refuseLocked(o.project.string() + " is open in another studio (" + holder + ")");
   ui::StudioController controller(openModel(o), o.project);
+  if (!controller.lockConflict().empty()) refuseLocked(controller.lockConflict());
   MessageCursor cursor;
   openProject(controller, o.project, cursor);
   offerRecovery(controller, o.recover, o.headless || o.bench, cursor);

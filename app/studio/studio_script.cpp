@@ -25,6 +25,7 @@ namespace fs = std::filesystem;
 // `export PATH no-mesh`: the Export panel's "bone mesh" box unticked (a .glb of the armature
 // alone).
 constexpr const char* kNoMeshWord = "no-mesh";
+constexpr const char* kReplaceWord = "replace";  // save PATH replace: over another project
 
 // What each command takes: a count of arguments, or free text (a prompt, a species name).
 struct Spec {
@@ -58,7 +59,7 @@ const std::map<std::string, Spec>& specs() {
       {"undo", {0, 0, false, "undo"}},
       {"redo", {0, 0, false, "redo"}},
       {"export", {1, 3, false, "export PATH [FPS] [no-mesh]"}},
-      {"save", {0, 1, false, "save [PATH]"}},
+      {"save", {0, 2, false, "save [PATH [replace]]"}},
       {"open", {1, 1, false, "open PATH"}},
       {"invent", {0, 1000, true, "invent NAME"}},
       {"save-bones", {1, 1, false, "save-bones PATH"}},
@@ -266,9 +267,17 @@ class Runner {
       ctl().setStatus(selected(c).id,
                       n == "accept" ? TakeStatus::kAccepted : TakeStatus::kRejected);
     } else if (n == "undo") {
-      if (!ctl().undo()) fail(c, "undo: there is nothing to undo");
+      // While a generation is on its way the controller refuses (and says why): the script's
+      // own line is then that refusal, not "nothing to undo".
+      const std::string job = ctl().takeJobPending();
+      if (!ctl().undo())
+        fail(c, job.empty() ? "undo: there is nothing to undo"
+                            : "undo: a " + job + " job is running; wait for it first");
     } else if (n == "redo") {
-      if (!ctl().redo()) fail(c, "redo: there is nothing to redo");
+      const std::string job = ctl().takeJobPending();
+      if (!ctl().redo())
+        fail(c, job.empty() ? "redo: there is nothing to redo"
+                            : "redo: a " + job + " job is running; wait for it first");
     } else if (n == "export") {
       const Take& t = selected(c);
       double fps = 30;
@@ -283,10 +292,12 @@ class Runner {
       if (path.has_parent_path()) fs::create_directories(path.parent_path(), ec);
       ctl().exportTake(t.id, path, fps, std::nullopt, bone_mesh);
     } else if (n == "save") {
+      // Onto another existing project only with "replace" (checked at load), as the window's
+      // "Replace the file?" prompt asks.
       if (c.args.empty())
         ctl().save();
       else
-        ctl().saveAs(c.args[0]);
+        ctl().saveAs(c.args[0], /*replace_other=*/c.args.size() == 2);
       ctl().flushWrites();  // the next command sees the file (and "saved" or why not is said)
     } else if (n == "open") {
       ctl().open(c.args[0]);
@@ -456,6 +467,9 @@ StudioScript StudioScript::parse(const std::string& text, const std::string& sou
         fail("export: FPS and no-mesh may each be given once (usage: " + std::string(s.usage) +
              ")");
     }
+    if (c.name == "save" && c.args.size() == 2 && c.args[1] != kReplaceWord)
+      fail("save: expected 'replace' after the path, got '" + c.args[1] +
+           "' (usage: " + std::string(s.usage) + ")");
     if (c.name == "key") {
       int key = 0;
       bool ctrl = false, shift = false;

@@ -1,6 +1,8 @@
 // xmogen-studio's files as a user's scripts meet them: a file name that holds ": " is a name,
 // not an error; a field a script sets is in the save that follows it and in the autosave if it
 // quits unsaved; opening a project and saving it changes nothing in its draft.
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -10,6 +12,7 @@
 #include "core/atomic_file.h"
 #include "core/project_autosave.h"
 #include "core/project_file.h"
+#include "core/project_lock.h"
 #include "core/species_table.h"
 #include "run_command.h"
 #include "test_paths.h"
@@ -116,5 +119,56 @@ TEST_CASE("studio: opening a project changes nothing in its draft, an auto lengt
     CHECK_THAT(r.output, !Catch::Contains("unsaved changes kept"));
     CHECK(readFile(project) == before);
   }
+  fs::remove_all(dir);
+}
+
+// Found by review: two studios on one project saved over each other's takes with exit 0. The
+// second is refused before it loads anything; a holder that is gone leaves no lock behind.
+TEST_CASE("studio: a project another studio has open is refused at start, and writes nothing",
+          "[studio]") {
+  const fs::path dir = test::freshTempPath("studio_files_locked");
+  fs::create_directories(dir);
+  const fs::path project = dir / "p.json";
+  writeProject(project, std::nullopt);
+  const std::string before = readFile(project);
+  {
+    // As the first studio holds it (core/project_lock.h): this process here.
+    std::optional<ProjectLock> first = ProjectLock::acquire(project);
+    REQUIRE(first);
+    REQUIRE(first->held());
+    const test::CommandResult r = runStudio(project, "accept\nsave\n");
+    INFO(r.output);
+    CHECK(r.exit_code == 1);
+    CHECK_THAT(r.output, Catch::Contains("p.json is open in another studio (pid " +
+                                         std::to_string(::getpid()) + ")") &&
+                             Catch::Contains("not starting"));
+    CHECK(readFile(project) == before);
+    CHECK_FALSE(fs::exists(autosavePathFor(project)));
+  }
+  const test::CommandResult r = runStudio(project, "select 1\naccept\nsave\n");
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  CHECK(loadProject(project).takes[0].status == TakeStatus::kAccepted);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("studio: a script's save onto another existing project needs 'replace'", "[studio]") {
+  const fs::path dir = test::freshTempPath("studio_files_replace");
+  fs::create_directories(dir);
+  const fs::path project = dir / "p.json", other = dir / "other.json";
+  writeProject(project, std::nullopt);
+  writeProject(other, std::nullopt);
+  const std::string other_before = readFile(other);
+  test::CommandResult r = runStudio(project, "select 1\naccept\nsave other.json\n");
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Catch::Contains("exists and is not this project"));
+  CHECK(readFile(other) == other_before);
+  r = runStudio(project, "save other.json maybe\n");
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Catch::Contains("expected 'replace' after the path"));
+  r = runStudio(project, "select 1\naccept\nsave other.json replace\n");
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  CHECK(loadProject(other).takes[0].status == TakeStatus::kAccepted);
   fs::remove_all(dir);
 }
