@@ -15,7 +15,12 @@ namespace xmogen {
 namespace fs = std::filesystem;
 
 fs::path lockPathFor(const fs::path& project) {
-  return project.parent_path() / fileNameWithSuffix(project.filename().string(), ".lock");
+  // Of the file itself: "./p.json", its absolute path and a symbolic link to it are one project,
+  // with one lock.
+  std::error_code ec;
+  fs::path file = fs::weakly_canonical(project, ec);
+  if (ec || file.filename().empty()) file = project;
+  return file.parent_path() / fileNameWithSuffix(file.filename().string(), ".lock");
 }
 
 namespace {
@@ -35,7 +40,9 @@ std::optional<ProjectLock> ProjectLock::acquire(const fs::path& project, std::st
   // A holder removes the file when it lets go, so the file locked here may have been removed
   // (and another made in its place) between open and flock: then try again on the new one.
   for (int attempt = 0; attempt < 8; ++attempt) {
-    const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    // Another user's lock file (0644): flock needs no write access, only the holder's name does.
+    if (fd < 0 && errno == EACCES) fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0) return ProjectLock(project, -1);  // no lock can be made there (see the header)
     if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
       const bool busy = errno == EWOULDBLOCK;
@@ -53,17 +60,18 @@ std::optional<ProjectLock> ProjectLock::acquire(const fs::path& project, std::st
         const ssize_t written = ::pwrite(fd, pid.data(), pid.size(), 0);
         (void)written;  // the holder's name is for the message only
       }
-      return ProjectLock(project, fd);
+      return ProjectLock(project, fd, path);
     }
     ::close(fd);  // the file was replaced meanwhile
   }
   return ProjectLock(project, -1);
 }
 
-ProjectLock::ProjectLock(fs::path project, int fd) : project_(std::move(project)), fd_(fd) {}
+ProjectLock::ProjectLock(fs::path project, int fd, fs::path file)
+    : project_(std::move(project)), file_(std::move(file)), fd_(fd) {}
 
 ProjectLock::ProjectLock(ProjectLock&& other) noexcept
-    : project_(std::move(other.project_)), fd_(other.fd_) {
+    : project_(std::move(other.project_)), file_(std::move(other.file_)), fd_(other.fd_) {
   other.fd_ = -1;
 }
 
@@ -71,6 +79,7 @@ ProjectLock& ProjectLock::operator=(ProjectLock&& other) noexcept {
   if (this != &other) {
     release();
     project_ = std::move(other.project_);
+    file_ = std::move(other.file_);
     fd_ = other.fd_;
     other.fd_ = -1;
   }
@@ -81,9 +90,16 @@ ProjectLock::~ProjectLock() { release(); }
 
 void ProjectLock::release() {
   if (fd_ < 0) return;
-  // Removed while still held, so that no other studio can be holding it when it goes.
-  std::error_code ec;
-  fs::remove(lockPathFor(project_), ec);
+  // Removed while still held, so that no other studio can be holding it when it goes; and only
+  // when the name is still this lock's file (one removed by hand and made again by another
+  // studio is that studio's).
+  struct stat held {
+  }, now{};
+  if (::fstat(fd_, &held) == 0 && ::stat(file_.c_str(), &now) == 0 && held.st_ino == now.st_ino &&
+      held.st_dev == now.st_dev) {
+    std::error_code ec;
+    fs::remove(file_, ec);
+  }
   ::close(fd_);
   fd_ = -1;
 }

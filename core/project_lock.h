@@ -11,6 +11,7 @@
 
 namespace xmogen {
 
+// FILE.lock beside the file `project` names (through symbolic links), shortened to fit.
 std::filesystem::path lockPathFor(const std::filesystem::path& project);
 
 class ProjectLock {
@@ -32,9 +33,10 @@ class ProjectLock {
   bool held() const { return fd_ >= 0; }
 
  private:
-  ProjectLock(std::filesystem::path project, int fd);
+  ProjectLock(std::filesystem::path project, int fd, std::filesystem::path file = {});
   void release();
   std::filesystem::path project_;
+  std::filesystem::path file_;  // the lock file it holds (empty when unheld)
   int fd_ = -1;
 };
 

@@ -8,7 +8,9 @@
 //  1. tasks run one at a time, in the order they were asked for;
 //  2. a save removes the autosave of its project (and of the projects it names) on the worker,
 //     right after its own write succeeded: an autosave asked for before the save never outlives
-//     it, one asked for after it is written after it and stays;
+//     it, one asked for after it is written after it and stays. A save asked with
+//     keep_own_autosave leaves its project's (an earlier session's the studio could not keep
+//     aside);
 //  3. an autosave takes the place of a waiting (not started) autosave of the same project, which
 //     leaves the queue: at most one autosave per project waits, and the newer one runs after
 //     everything asked for before it. Saves are never dropped or merged;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <vector>
 
 #include "core/bones_file.h"
 #include "core/motion_metrics.h"
@@ -173,9 +174,11 @@ void StudioUi::inventTab() {
       if (ImGui::SliderFloat(groups[g].name, &scale, 0.5f, 2.0f, "x%.2f",
                              ImGuiSliderFlags_AlwaysClamp) &&
           scale > 0) {
-        for (int j : groups[g].joints)
-          controller_.scalePreviewBone(j - 1, scale / invent_scales_[g]);
-        invent_scales_[g] = scale;
+        std::vector<int> bones;
+        for (int j : groups[g].joints) bones.push_back(j - 1);
+        // The slider keeps its value only when the preview took it.
+        if (controller_.scalePreviewBones(bones, scale / invent_scales_[g]))
+          invent_scales_[g] = scale;
       }
     }
   }

@@ -1,6 +1,7 @@
 #include "ui/studio_controller.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -59,9 +60,16 @@ StudioController::StudioController(std::unique_ptr<MotionService> service,
 
 namespace {
 
+// Also for files not written yet (a new project: equivalent() needs both to exist), and
+// through symbolic links: "./new.json" and its absolute path are one file.
 bool isSameFile(const std::filesystem::path& a, const std::filesystem::path& b) {
+  if (a == b) return true;
   std::error_code ec;
-  return a == b || std::filesystem::equivalent(a, b, ec);
+  if (std::filesystem::equivalent(a, b, ec)) return true;
+  std::error_code ea, eb;
+  const std::filesystem::path ca = std::filesystem::weakly_canonical(a, ea);
+  const std::filesystem::path cb = std::filesystem::weakly_canonical(b, eb);
+  return !ea && !eb && ca == cb;
 }
 
 bool isLockOf(const std::optional<ProjectLock>& lock, const std::filesystem::path& path) {
@@ -370,15 +378,26 @@ void StudioController::previewSpecies(const std::string& name, uint64_t seed, do
   });
 }
 
-void StudioController::scalePreviewBone(int bone, double scale) {
-  if (!species_preview_ || bone < 0 || bone >= kNumBones || !(scale > 0)) return;
+bool StudioController::scalePreviewBone(int bone, double scale) {
+  return scalePreviewBones({bone}, scale);
+}
+
+bool StudioController::scalePreviewBones(const std::vector<int>& group, double scale) {
+  if (!species_preview_ || !(scale > 0)) return false;
   BoneLengths bones = species_preview_->bones;
-  bones[bone] *= scale;
-  if (const std::string why = skeletonBonesProblem(bones, "preview bones"); !why.empty())
-    return sayError("Invent: not scaled: " + why);  // the preview keeps its lengths
+  for (int bone : group) {
+    if (bone < 0 || bone >= kNumBones) return false;
+    bones[bone] *= scale;
+  }
+  // All of the group or none of it: a group half scaled would no longer match its slider.
+  if (const std::string why = skeletonBonesProblem(bones, "preview bones"); !why.empty()) {
+    sayError("Invent: not scaled: " + why);  // the preview keeps its lengths
+    return false;
+  }
   species_preview_->bones = bones;
   species_preview_->pose = restPose(species_preview_->plan, species_preview_->bones);
   notePreview();
+  return true;
 }
 
 void StudioController::notePreview() {
@@ -402,16 +421,29 @@ void StudioController::setRequestDraft(const ProjectDraft& fields) {
   next.preview_species = draft_.preview_species;
   next.preview_bones = draft_.preview_bones;
   // A draft the project file refuses (rule 7: a NaN guidance, bones outside 0.001-20 m) would
-  // stop every save and autosave of the takes with it: refused here, said once, and the draft
-  // keeps what it had.
-  Project probe;
-  probe.draft = next;
-  if (const std::string why = validateProject(probe); !why.empty()) {
+  // stop every save and autosave of the takes with it. The field at fault keeps the value it
+  // had (said once per reason); the other fields, a prompt typed since, are kept as usual.
+  const auto problem = [](const ProjectDraft& d) {
+    Project probe;
+    probe.draft = d;
+    return validateProject(probe);
+  };
+  if (const std::string why = problem(next); !why.empty()) {
     if (why != draft_refusal_) sayError("prompt: not kept in the project: " + why);
     draft_refusal_ = why;
-    return;
+    ProjectDraft kept = next;
+    if (!std::isfinite(kept.guidance)) kept.guidance = draft_.guidance;
+    if (kept.frames < 0) kept.frames = draft_.frames;
+    if (kept.variants < 1 || kept.variants > kMaxVariants) kept.variants = draft_.variants;
+    if (kept.bones && !skeletonBonesProblem(*kept.bones).empty()) {
+      kept.bones = draft_.bones;
+      kept.bones_source = draft_.bones_source;
+    }
+    if (!problem(kept).empty()) return;  // nothing of it is kept
+    next = kept;
+  } else {
+    draft_refusal_.clear();
   }
-  draft_refusal_.clear();
   changeDraft(next);
   if (adopt_next_draft_) draft_saved_revision_ = draft_revision_;
   adopt_next_draft_ = false;
@@ -529,7 +561,8 @@ void StudioController::exportTake(int take_id, const std::filesystem::path& path
       std::clamp(playback.frame() - (range ? range->begin : 0), 0, std::max(0, clip.frames - 1));
   const std::string name = take->name;
   std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   // Checked here, with the studio's own list: the exporters' message leaves out .png, which only
   // the studio writes (a frame of the viewport).
   if (ext != ".glb" && ext != ".bvh" && ext != ".npy" && ext != ".gif" && ext != ".png")
@@ -601,11 +634,9 @@ void StudioController::saveAs(const std::filesystem::path& path, bool replace_ot
   // the save goes ahead without removing it, since refusing would leave the work of this
   // session nowhere at all.
   const bool own_free = lock_ && keepUnansweredAutosave(project_path_);
-  if (lock_ && !own_free) {
-    stuck_autosave_ = autosavePathFor(project_path_);
-    say("save: the autosave an earlier session left, " + stuck_autosave_->string() +
+  if (lock_ && !own_free)
+    say("save: the autosave an earlier session left, " + autosavePathFor(project_path_).string() +
         ", stays where it is (it could not be kept aside, said above)");
-  }
   if (!isLockOf(lock_, path)) {
     bool refused = false;
     std::optional<ProjectLock> lock = lockFor(path, "save", &refused);
@@ -618,10 +649,27 @@ void StudioController::saveAs(const std::filesystem::path& path, bool replace_ot
     if (own_free) discard.push_back(project_path_);
     // This session's writer writes no autosave beside `path` (only beside projectPath()), so
     // what is there is another session's: no need to wait for the writes on their way.
-    if (const auto other = unansweredAutosave(path)) keep_target_autosave = !keepAside(*other);
+    if (const auto other = unansweredAutosave(path); other && !keepAside(*other))
+      stuck_autosaves_.insert(*other);
+    keep_target_autosave = isStuck(path);
   }
   save_path_ = path;
   writer_.save(path, snapshot(), stamp(), std::move(discard), keep_target_autosave);
+}
+
+bool StudioController::isStuck(const std::filesystem::path& project) const {
+  const std::filesystem::path autosave = autosavePathFor(project);
+  for (const std::filesystem::path& stuck : stuck_autosaves_)
+    if (isSameFile(stuck, autosave)) return true;
+  return false;
+}
+
+void StudioController::dropStaleSaveAsLock(const ProjectWriter::Result& r) {
+  // The lock a Save As took for a file it no longer goes to (a later Save As or Ctrl+S went
+  // elsewhere): let go once that file's own write is back, so no other studio is refused it.
+  if (r.kind == ProjectWriter::Kind::kSave && isLockOf(save_as_lock_, r.project) &&
+      !isSameFile(r.project, save_path_) && !isSameFile(r.project, project_path_))
+    save_as_lock_.reset();
 }
 
 void StudioController::flushWrites() {
@@ -640,10 +688,8 @@ void StudioController::applyWrites() {
     if (!r.error.empty()) {
       sayError((autosave ? "autosave: " : "save: ") + r.error);  // a failed save leaves it dirty
       // A failed Save As: Ctrl+S saves where the project lives again.
-      if (!autosave && current && r.project == save_path_) {
-        save_path_ = project_path_;
-        if (isLockOf(save_as_lock_, r.project)) save_as_lock_.reset();
-      }
+      if (!autosave && current && r.project == save_path_) save_path_ = project_path_;
+      dropStaleSaveAsLock(r);
       continue;
     }
     if (autosave) continue;
@@ -655,6 +701,7 @@ void StudioController::applyWrites() {
       since_autosave_s_ = 0;
       if (r.project == save_path_ && r.project != project_path_) {
         const std::filesystem::path old = project_path_;
+        const bool held_old = static_cast<bool>(lock_);  // else its autosave is another studio's
         project_path_ = r.project;
         // The old file's lock goes with it (its autosave is removed just below).
         if (isLockOf(save_as_lock_, r.project)) lock_ = std::exchange(save_as_lock_, std::nullopt);
@@ -662,9 +709,10 @@ void StudioController::applyWrites() {
         // and only then is the old path's autosave (which may hold them) removed again: an
         // autosave of it asked for meanwhile may have landed after the save removed it.
         if (unsaved()) autosaveNow();
-        if (stuck_autosave_ != autosavePathFor(old)) writer_.discardAutosave(old);
+        if (held_old && !isStuck(old)) writer_.discardAutosave(old);
       }
     }
+    dropStaleSaveAsLock(r);
     say("saved " + r.project.string());
   }
 }
@@ -706,7 +754,6 @@ void StudioController::open(const std::filesystem::path& path) {
   highest_take_id_ = 0;
   project_path_ = save_path_ = path;
   recovery_answered_ = false;
-  stuck_autosave_.reset();
   fitPlaybackToSelection();
   say("opened " + path.string());
 }
@@ -764,10 +811,10 @@ void StudioController::autosaveNow() {
     last_autosave_failed_ = true;
     return sayError("autosave: not written: " + lock_conflict_);
   }
-  if (stuck_autosave_ == autosavePathFor(project_path_)) {
+  if (isStuck(project_path_)) {
     // Writing there would replace the earlier session's work it could not keep aside.
     last_autosave_failed_ = true;
-    return sayError("autosave: not written: " + stuck_autosave_->string() +
+    return sayError("autosave: not written: " + autosavePathFor(project_path_).string() +
                     " holds an earlier session's work that could not be kept aside; save to keep "
                     "this session's changes");
   }
@@ -783,11 +830,17 @@ void StudioController::autosaveNow() {
 bool StudioController::keepUnansweredAutosave(const std::filesystem::path& project) {
   // Once per opened project; it waits for writes on their way, if any, not to race them. Until
   // one is kept aside (a failed rename), every write that would replace it asks again.
+  // Never past one that could not be kept aside: once the project is saved it is no longer
+  // newer than the file, and would read as answered (then written over and removed).
+  if (isStuck(project)) return false;
   if (recovery_answered_) return true;
   if (!lock_) return false;  // beside a project another studio has open: its autosave is live
   writer_.waitIdle();
   const auto unanswered = unansweredAutosave(project);
-  if (unanswered && !keepAside(*unanswered)) return false;
+  if (unanswered && !keepAside(*unanswered)) {
+    stuck_autosaves_.insert(*unanswered);
+    return false;
+  }
   recovery_answered_ = true;
   return true;
 }

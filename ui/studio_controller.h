@@ -11,6 +11,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -62,8 +63,11 @@ class StudioController {
   void previewSpecies(const std::string& name, uint64_t seed, double temperature);
   const std::optional<SkeletonPreview>& speciesPreview() const { return species_preview_; }
   const std::string& speciesPreviewError() const { return species_preview_error_; }
-  // Bone-length overrides of the preview (the Invent sliders): scales bone j-1 of the preview.
-  void scalePreviewBone(int bone, double scale);
+  // Bone-length overrides of the preview (the Invent sliders): scales bone j-1 of the preview,
+  // or every bone of a group; false (said, nothing changed) when a length would leave
+  // [kMinBoneM, kMaxBoneM] (core/bones_file.h).
+  bool scalePreviewBone(int bone, double scale);
+  bool scalePreviewBones(const std::vector<int>& bones, double scale);
   // Invent's bones files (core/bones_file.h, what `xmogen generate --bones` reads), so a skeleton
   // made with the sliders outlives the session and travels to the CLI and back:
   //  - save: the preview's bones as shown, with its species' name, written atomically; false
@@ -82,6 +86,8 @@ class StudioController {
   const ProjectDraft& draft() const { return draft_; }
   // Bumped whenever open() or recover() brings a draft from a file: the panels show it then.
   uint64_t draftEpoch() const { return draft_epoch_; }
+  // Changes with every open() and recover(): a new document (the UI asks about its autosave).
+  uint64_t documentEpoch() const { return document_epoch_; }
   // The Prompt panel's fields and Invent's name (the preview fields of `fields` are ignored).
   // A change is an unsaved change, except the first after start or after opening a file with
   // no draft: that one is what the panels showed, nothing typed yet.
@@ -121,7 +127,9 @@ class StudioController {
   // in another studio (pid 1234)"): the app refuses to start, and saves and autosaves to it are
   // refused. open() and saveAs() refuse a path another studio has open the same way.
   const std::string& lockConflict() const { return lock_conflict_; }
-  void save();  // to projectPath(); discards the autosave
+  // Where the last Save As went (else projectPath()); removes the autosave there unless it is
+  // an earlier session's that could not be kept aside.
+  void save();
   // A Save As onto a file that is another project (it exists, and is neither the open project
   // nor where the last Save As went) replaces it only with `replace_other`; without, it is
   // refused and said, so that a path typed to open a project does not overwrite it (the panel
@@ -234,9 +242,11 @@ class StudioController {
   std::optional<ProjectLock> lock_, save_as_lock_;
   std::string lock_conflict_;
   std::string draft_refusal_;  // the last draft setRequestDraft refused, said once
-  // An earlier session's autosave that could not be kept aside: saves go ahead without it, and
-  // nothing of this session removes it.
-  std::optional<std::filesystem::path> stuck_autosave_;
+  // Earlier sessions' autosaves that could not be kept aside: saves go ahead without them, and
+  // nothing of this session writes over or removes them.
+  std::set<std::filesystem::path> stuck_autosaves_;
+  bool isStuck(const std::filesystem::path& project) const;  // its autosave is one of them
+  void dropStaleSaveAsLock(const ProjectWriter::Result& r);
   // Writes only its own copies; destroyed after the jobs (which never reach it from their
   // thread), finishing the queued writes first.
   ProjectWriter writer_;

@@ -89,9 +89,9 @@ void StudioUi::showDraftOfDocument() {
 void StudioUi::recoveryPrompt() {
   // Asked at the first frame, and again for each project opened since: a project opened later
   // may have its own autosave from a crash, which the first autosave would keep aside unasked.
-  if (!recovery_checked_ || recovery_checked_for_ != controller_.projectPath()) {
+  if (!recovery_checked_ || recovery_checked_for_ != controller_.documentEpoch()) {
     recovery_checked_ = true;
-    recovery_checked_for_ = controller_.projectPath();
+    recovery_checked_for_ = controller_.documentEpoch();
     std::string why;
     // Answered already (--recover at start): not asked again.
     if (!controller_.recoveryAnswered()) recovery_offer_ = controller_.recoveryOffer(&why);
@@ -126,7 +126,11 @@ bool StudioUi::confirmQuit() {
 
 void StudioUi::quitPrompt() {
   const char* title = "Quit without your changes?";
-  if (quit_prompt_ && !ImGui::IsPopupOpen(title)) ImGui::OpenPopup(title);
+  // Not over another prompt: opening a popup at the root closes the one open (the recovery
+  // prompt would be gone, and its autosave kept aside unasked). It opens once that is answered.
+  if (quit_prompt_ && !ImGui::IsPopupOpen(title) &&
+      !ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopupId))
+    ImGui::OpenPopup(title);
   if (ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
     ImGui::Text("The unsaved changes of %s could not be autosaved (see the status bar).",
                 controller_.projectPath().string().c_str());

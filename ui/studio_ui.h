@@ -132,7 +132,7 @@ class StudioUi {
   // Crash recovery: asked at the first frame, and after each open, when an autosave is newer than
   // the project.
   bool recovery_checked_ = false;
-  std::filesystem::path recovery_checked_for_;  // the project it was asked for
+  uint64_t recovery_checked_for_ = 0;  // the document it was asked for (documentEpoch)
   std::optional<std::filesystem::path> recovery_offer_;
   std::string replace_target_;  // the file the "Replace the file?" prompt is about
   bool quit_prompt_ = false, quit_confirmed_ = false;

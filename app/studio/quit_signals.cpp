@@ -18,6 +18,10 @@ extern "C" void onQuitSignal(int signal) { g_quit_signal.store(signal); }
 }  // namespace
 
 void installQuitSignalHandlers() {
+  // Ctrl+C reaches the whole process group: under `xmogen-studio | tee log` the reader is gone
+  // before the studio says it is quitting, and SIGPIPE would end it before the autosave. A
+  // write to a closed pipe then fails (EPIPE), which the studio's output ignores.
+  std::signal(SIGPIPE, SIG_IGN);
   for (int signal : {SIGINT, SIGTERM, SIGHUP}) {
     struct sigaction old = {};
     if (sigaction(signal, nullptr, &old) != 0 || old.sa_handler == SIG_IGN) continue;

@@ -8,6 +8,7 @@
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <thread>
 
 #include "core/project_lock.h"
@@ -95,5 +96,38 @@ TEST_CASE("project lock: a name near the 255-byte limit gets a lock file that fi
   CHECK(lockPathFor(project).filename().string().size() <= 255);
   CHECK_FALSE(ProjectLock::acquire(project));
   lock.reset();
+  fs::remove_all(dir);
+}
+
+TEST_CASE("project lock: a lock file removed by hand and made again is not removed by the first",
+          "[lock]") {
+  const fs::path dir = scratch("replaced");
+  const fs::path project = dir / "p.json";
+  std::optional<ProjectLock> first = ProjectLock::acquire(project);
+  REQUIRE(first);
+  fs::remove(lockPathFor(project));  // e.g. a `git clean` while the studio runs
+  std::optional<ProjectLock> second = ProjectLock::acquire(project);
+  REQUIRE(second);
+  REQUIRE(second->held());
+  first.reset();  // must leave the second's file alone
+  CHECK(fs::exists(lockPathFor(project)));
+  CHECK_FALSE(ProjectLock::acquire(project));
+  second.reset();
+  fs::remove_all(dir);
+}
+
+TEST_CASE("project lock: another spelling or a link to the file is the same project", "[lock]") {
+  const fs::path dir = scratch("spellings");
+  const fs::path project = dir / "p.json";
+  std::ofstream(project) << "{}";
+  fs::create_symlink(project, dir / "link.json");
+  std::optional<ProjectLock> lock = ProjectLock::acquire(project);
+  REQUIRE(lock);
+  CHECK_FALSE(ProjectLock::acquire(dir / "." / "p.json"));
+  CHECK_FALSE(ProjectLock::acquire(dir / "link.json"));
+  // A new project (no file yet) by two spellings too.
+  std::optional<ProjectLock> fresh = ProjectLock::acquire(dir / "new.json");
+  REQUIRE(fresh);
+  CHECK_FALSE(ProjectLock::acquire(dir / "sub" / ".." / "new.json"));
   fs::remove_all(dir);
 }

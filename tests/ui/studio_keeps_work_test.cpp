@@ -222,6 +222,19 @@ TEST_CASE("a second studio on a project another has open is refused and writes n
   third.flushWrites();
   CHECK(readFile(project) == project_bytes);
   CHECK(third.projectPath() == other);
+  // A Save As overtaken by another before its result came back lets go of its lock then.
+  third.saveAs(dir / "abandoned.json");
+  third.saveAs(other);
+  third.flushWrites();
+  CHECK(third.projectPath() == other);
+  CHECK(ProjectLock::acquire(dir / "abandoned.json").has_value());
+  // Another spelling of its own file is its own file, not "open in another studio".
+  const size_t said = third.messages().size();
+  third.saveAs(other.parent_path() / "." / other.filename());
+  third.flushWrites();
+  REQUIRE(third.messages().size() > said);
+  CHECK(third.messages().back() ==
+        "saved " + (other.parent_path() / "." / other.filename()).string());
   // Where it saves to a new name, the lock moves with it: the old name is free again.
   third.saveAs(dir / "renamed.json");
   third.flushWrites();
@@ -277,6 +290,14 @@ TEST_CASE("an earlier autosave that cannot be kept aside stays, and saves still 
     c.flushWrites();
     CHECK(loadProject(project).takes[0].status == TakeStatus::kAccepted);
     CHECK_FALSE(c.unsaved());
+    // From here the file could be written over and removed: nothing of this session may. (The
+    // project is newer than it now, so it no longer reads as unanswered; it is still not ours.)
+    REQUIRE(setImmutable(autosave, false));
+    c.setStatus(1, TakeStatus::kRejected);
+    c.save();
+    c.flushWrites();
+    CHECK(loadProject(project).takes[0].status == TakeStatus::kRejected);
+    CHECK(readFile(autosave) == earlier);
     c.setStatus(1, TakeStatus::kNew);
     c.autosaveNow();
     c.flushWrites();
@@ -292,7 +313,6 @@ TEST_CASE("an earlier autosave that cannot be kept aside stays, and saves still 
     CHECK(said);
   }
   CHECK(readFile(autosave) == earlier);  // neither replaced nor removed
-  setImmutable(autosave, false);
   fs::remove_all(dir);
 }
 
@@ -321,6 +341,12 @@ TEST_CASE("a panel value the project file would refuse is not kept, and the take
   huge.bones->fill(1000.0);
   c.setRequestDraft(huge);
   CHECK_THAT(c.messages().back(), Catch::Contains("draft.bones"));
+  // The panel still holds the bad guidance; a prompt typed meanwhile is kept all the same.
+  ProjectDraft typed = bad;
+  typed.prompt = "a tiger jumps";
+  c.setRequestDraft(typed);
+  CHECK(c.draft().prompt == "a tiger jumps");
+  CHECK(c.draft().guidance == 4.0);
   c.setStatus(1, TakeStatus::kAccepted);
   c.save();
   c.flushWrites();
@@ -329,6 +355,7 @@ TEST_CASE("a panel value the project file would refuse is not kept, and the take
   CHECK(saved.takes[0].status == TakeStatus::kAccepted);
   REQUIRE(saved.draft);
   CHECK(saved.draft->guidance == 4.0);  // what it had before the bad values
+  CHECK(saved.draft->prompt == "a tiger jumps");
   CHECK_FALSE(saved.draft->bones);
   fs::remove_all(dir);
 }

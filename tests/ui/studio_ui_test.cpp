@@ -304,6 +304,25 @@ TEST_CASE("a project opened later offers its own crash autosave before anything 
   std::filesystem::remove_all(dir);
 }
 
+TEST_CASE("opening the open project again asks about the autosave its changes went to",
+          "[studio][ui]") {
+  const auto dir = test::freshTempPath("studio_ui_reopen");
+  const auto project = test::writeProjectOf(dir, 1);
+  StudioController controller(nullptr, project);
+  controller.open(project);
+  HeadlessStudio studio(controller);
+  studio.frames(2);
+  CHECK_FALSE(studio.ui().recoveryOffer().has_value());
+  controller.setStatus(1, TakeStatus::kRejected);
+  controller.open(project);  // the unsaved change goes to the autosave first
+  studio.frames(2);
+  REQUIRE(studio.ui().recoveryOffer().has_value());
+  studio.ui().answerRecovery(true);
+  studio.frames(2);
+  CHECK(controller.project().takes[0].status == TakeStatus::kRejected);
+  std::filesystem::remove_all(dir);
+}
+
 TEST_CASE("an unanswered autosave of an earlier session is kept aside by the first autosave",
           "[studio][controller]") {
   const auto dir = test::freshTempPath("studio_ui_unanswered");
