@@ -72,6 +72,24 @@ void StudioUi::historyPanel() {
       if (ImGui::SmallButton("Accept")) controller_.setStatus(t.id, TakeStatus::kAccepted);
       ImGui::SameLine();
       if (ImGui::SmallButton("Reject")) controller_.setStatus(t.id, TakeStatus::kRejected);
+      ImGui::SameLine();
+      if (ImGui::SmallButton("Rename")) {
+        rename_field_ = t.name;
+        ImGui::OpenPopup("Rename take");
+      }
+      ImGui::SameLine();
+      // Undo brings a deleted take back, so no question is asked.
+      if (ImGui::SmallButton("Delete")) controller_.deleteTake(t.id);
+      if (ImGui::BeginPopup("Rename take")) {
+        ImGui::SetNextItemWidth(240);
+        if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
+        const bool enter =
+            ImGui::InputText("##name", &rename_field_, ImGuiInputTextFlags_EnterReturnsTrue);
+        ImGui::SameLine();
+        if ((ImGui::Button("OK") || enter) && controller_.renameTake(t.id, rename_field_))
+          ImGui::CloseCurrentPopup();
+        ImGui::EndPopup();
+      }
     }
     ImGui::PopID();
   }

@@ -146,6 +146,54 @@ void StudioController::setStatus(int id, TakeStatus status) {
   commit(std::string(takeStatusName(status)) + " " + take->name, std::move(next));
 }
 
+bool StudioController::deleteTake(int id) {
+  const Take* take = project().find(id);
+  if (!take) {
+    sayError("delete: take " + std::to_string(id) + " is not a take of the project");
+    return false;
+  }
+  if (const std::string job = takeJobPending(); !job.empty()) {
+    sayError("delete: a " + job + " job is running; wait for it or cancel it first");
+    return false;
+  }
+  const std::string name = take->name;
+  Project next = project();
+  const auto at =
+      std::find_if(next.takes.begin(), next.takes.end(), [&](const Take& t) { return t.id == id; });
+  const size_t index = static_cast<size_t>(at - next.takes.begin());
+  next.takes.erase(at);
+  for (Take& t : next.takes)
+    t.sources.erase(std::remove(t.sources.begin(), t.sources.end(), id), t.sources.end());
+  if (next.mask && next.mask->take == id) next.mask.reset();
+  if (next.selected_take == id)
+    next.selected_take =
+        next.takes.empty() ? 0 : next.takes[std::min(index, next.takes.size() - 1)].id;
+  commit("delete " + name, std::move(next));
+  fitPlaybackToSelection();
+  return true;
+}
+
+bool StudioController::renameTake(int id, const std::string& name) {
+  if (!project().find(id)) {
+    sayError("rename: take " + std::to_string(id) + " is not a take of the project");
+    return false;
+  }
+  if (name.find_first_not_of(" \t\n") == std::string::npos) {
+    sayError("rename: type a name first");
+    return false;
+  }
+  Project next = project();
+  Take* take = next.find(id);
+  if (take->name == name) return true;
+  take->name = name;
+  if (const std::string why = validateProject(next); !why.empty()) {
+    sayError("rename: not renamed: " + why);
+    return false;
+  }
+  commit("rename take " + std::to_string(id), std::move(next));
+  return true;
+}
+
 void StudioController::setMask(int take_id, FrameSpan range) {
   const Take* take = project().find(take_id);
   if (!take) return;

@@ -39,7 +39,13 @@ class StudioController {
   BodyPlan planOf(const Take& take) const;
   void selectTake(int id);
   void setStatus(int id, TakeStatus status);  // accept / reject
-  void setMask(int take, FrameSpan range);    // empty range: clears the mask
+  // Removes a take, one undo step: takes made from it keep no link to it (a project names only
+  // its own takes as sources), a mask on it goes, and a neighbouring take is selected.
+  // Refused (said, false) while a job that makes takes is on its way: it may name it a source.
+  bool deleteTake(int id);
+  // Renames a take, one undo step; a blank name or one that is not valid UTF-8 is refused.
+  bool renameTake(int id, const std::string& name);
+  void setMask(int take, FrameSpan range);  // empty range: clears the mask
   void clearMask();
   // Both refuse (said, false) while a job that makes takes runs or waits: see takeJobPending().
   bool undo();

@@ -135,6 +135,7 @@ class StudioUi {
   uint64_t recovery_checked_for_ = 0;  // the document it was asked for (documentEpoch)
   std::optional<std::filesystem::path> recovery_offer_;
   std::string replace_target_;  // the file the "Replace the file?" prompt is about
+  std::string rename_field_;    // the History panel's "Rename take" field
   bool quit_prompt_ = false, quit_confirmed_ = false;
   void quitPrompt();
   void recoveryPrompt();

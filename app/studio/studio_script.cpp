@@ -56,6 +56,8 @@ const std::map<std::string, Spec>& specs() {
       {"select", {1, 1, false, "select TAKE_ID"}},
       {"accept", {0, 0, false, "accept"}},
       {"reject", {0, 0, false, "reject"}},
+      {"delete", {0, 0, false, "delete"}},
+      {"rename", {0, 1000, true, "rename NAME"}},
       {"undo", {0, 0, false, "undo"}},
       {"redo", {0, 0, false, "redo"}},
       {"export", {1, 3, false, "export PATH [FPS] [no-mesh]"}},
@@ -266,6 +268,10 @@ class Runner {
     } else if (n == "accept" || n == "reject") {
       ctl().setStatus(selected(c).id,
                       n == "accept" ? TakeStatus::kAccepted : TakeStatus::kRejected);
+    } else if (n == "delete") {
+      if (!ctl().deleteTake(selected(c).id)) fail(c, ctl().messages().back());
+    } else if (n == "rename") {
+      if (!ctl().renameTake(selected(c).id, c.rest)) fail(c, ctl().messages().back());
     } else if (n == "undo") {
       // While a generation is on its way the controller refuses (and says why): the script's
       // own line is then that refusal, not "nothing to undo".

@@ -172,3 +172,20 @@ TEST_CASE("studio: a script's save onto another existing project needs 'replace'
   CHECK(loadProject(other).takes[0].status == TakeStatus::kAccepted);
   fs::remove_all(dir);
 }
+
+TEST_CASE("studio: a script renames and deletes the selected take", "[studio]") {
+  const fs::path dir = test::freshTempPath("studio_files_delete");
+  fs::create_directories(dir);
+  const fs::path project = dir / "p.json";
+  writeProject(project, std::nullopt);
+  test::CommandResult r = runStudio(project, "select 1\nrename the rest pose\nsave\n");
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  CHECK(loadProject(project).takes[0].name == "the rest pose");
+  r = runStudio(project, "select 1\ndelete\nsave\n");
+  CHECK(r.exit_code == 0);
+  CHECK(loadProject(project).takes.empty());
+  r = runStudio(project, "delete\n");  // nothing selected now
+  CHECK(r.exit_code == 1);
+  fs::remove_all(dir);
+}

@@ -360,6 +360,45 @@ TEST_CASE("a panel value the project file would refuse is not kept, and the take
   fs::remove_all(dir);
 }
 
+TEST_CASE("a take is deleted and renamed as one undo step each; links to it go with it",
+          "[studio][controller]") {
+  const auto dir = test::freshTempPath("studio_keeps_delete");
+  Project p;
+  for (int k = 0; k < 3; ++k) p.add(test::restTake("take " + std::to_string(k + 1), 40, k));
+  p.takes[2].origin = TakeOrigin::kEdited;
+  p.takes[2].sources = {2};  // take 3 was made from take 2
+  p.selected_take = 2;
+  p.mask = Mask{2, 5, 20};
+  fs::create_directories(dir);
+  saveProject(dir / "p.json", p);
+  StudioController c(nullptr, dir / "p.json");
+  c.open(dir / "p.json");
+  REQUIRE(c.deleteTake(2));
+  CHECK(c.project().takes.size() == 2);
+  CHECK_FALSE(c.project().find(2));
+  CHECK(c.project().find(3)->sources.empty());  // a project names only its own takes
+  CHECK_FALSE(c.project().mask);
+  CHECK(c.project().selected_take == 3);
+  CHECK(c.history().undoLabel() == "delete take 2");
+  c.save();
+  c.flushWrites();
+  CHECK(loadProject(dir / "p.json").takes.size() == 2);  // and the file is valid
+  CHECK(c.undo());
+  CHECK(c.project().takes.size() == 3);
+  CHECK(c.project().find(3)->sources == std::vector<int>{2});
+  CHECK(c.project().mask.has_value());
+
+  CHECK(c.renameTake(1, "walk, final"));
+  CHECK(c.project().find(1)->name == "walk, final");
+  CHECK_FALSE(c.renameTake(1, "   "));
+  CHECK_FALSE(c.renameTake(1, "caf\xe9"));
+  CHECK_THAT(c.messages().back(), Catch::Contains("UTF-8"));
+  CHECK_FALSE(c.deleteTake(99));
+  CHECK(c.undo());
+  CHECK(c.project().find(1)->name == "take 1");
+  fs::remove_all(dir);
+}
+
 TEST_CASE("open refuses to close a project whose unsaved changes could not be autosaved",
           "[studio][controller]") {
   const auto dir = test::freshTempPath("studio_keeps_open");
