@@ -360,7 +360,7 @@ TEST_CASE("a panel value the project file would refuse is not kept, and the take
   fs::remove_all(dir);
 }
 
-TEST_CASE("a take is deleted and renamed as one undo step each; links to it go with it",
+TEST_CASE("a take is deleted and renamed as one undo step each, and links to it go with it",
           "[studio][controller]") {
   const auto dir = test::freshTempPath("studio_keeps_delete");
   Project p;
