@@ -23,6 +23,10 @@ fs::path lockPathFor(const fs::path& project) {
   return file.parent_path() / fileNameWithSuffix(file.filename().string(), ".lock");
 }
 
+std::string openElsewhere(const fs::path& project, const std::string& holder) {
+  return project.string() + " is open in another studio (" + holder + ")";
+}
+
 namespace {
 
 std::string readHolder(int fd) {

@@ -14,6 +14,9 @@ namespace xmogen {
 // FILE.lock beside the file `project` names (through symbolic links), shortened to fit.
 std::filesystem::path lockPathFor(const std::filesystem::path& project);
 
+// "PATH is open in another studio (HOLDER)": the one wording of a refusal, for every verb.
+std::string openElsewhere(const std::filesystem::path& project, const std::string& holder);
+
 class ProjectLock {
  public:
   // The lock of `project`, or nullopt when a live process holds it, with `holder` set to what

@@ -183,7 +183,7 @@ int runStudio(const StudioOptions& o) {
     throw std::runtime_error(why + " (not starting: a second studio would save over its takes)");
   };
   if (std::string holder; !ProjectLock::acquire(o.project, &holder))
-    refuseLocked(o.project.string() + " is open in another studio (" + holder + ")");
+    refuseLocked(openElsewhere(o.project, holder));
   ui::StudioController controller(openModel(o), o.project);
   if (!controller.lockConflict().empty()) refuseLocked(controller.lockConflict());
   MessageCursor cursor;

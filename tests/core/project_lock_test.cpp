@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "core/project_lock.h"
+#include "test_paths.h"
 
 namespace fs = std::filesystem;
 using namespace xmogen;
@@ -19,8 +20,7 @@ using namespace xmogen;
 namespace {
 
 fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("xmogen_lock_test_" + name);
-  fs::remove_all(p);
+  const fs::path p = test::freshTempPath("lock_test_" + name);
   fs::create_directories(p);
   return p;
 }

@@ -13,7 +13,7 @@
 #include "core/project_autosave.h"
 #include "core/project_file.h"
 #include "core/project_lock.h"
-#include "core/species_table.h"
+#include "rest_take_project.h"
 #include "run_command.h"
 #include "test_paths.h"
 
@@ -26,24 +26,6 @@ std::string studioExe() { return XMOGEN_STUDIO_EXE; }
 
 void writeText(const fs::path& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
-}
-
-// A project of one imported take (the tiger's rest pose, 40 frames) with `draft`.
-void writeProject(const fs::path& path, std::optional<ProjectDraft> draft) {
-  const Species& s = builtinSpecies().at("tiger");
-  const auto pose = restPose(s.plan, s.bones);
-  auto clip = std::make_shared<MotionClip>(40);
-  for (int t = 0; t < 40; ++t)
-    for (int j = 0; j < kNumJoints; ++j) clip->setJoint(t, j, pose[j]);
-  Project p;
-  Take take;
-  take.name = "rest";
-  take.origin = TakeOrigin::kImported;
-  take.species = "tiger";
-  take.motion = clip;
-  p.selected_take = p.add(std::move(take));
-  p.draft = std::move(draft);
-  saveProject(path, p);
 }
 
 // The studio headless on `project` with no model, running `script` (written to the folder), from
@@ -62,7 +44,7 @@ TEST_CASE("studio: a project or a Save As whose name holds ': ' opens and saves"
   const fs::path dir = test::freshTempPath("studio_files_colon");
   fs::create_directories(dir);
   const fs::path project = dir / "shot: one.json";
-  writeProject(project, std::nullopt);
+  test::writeRestTakeProject(project);
   auto r = runStudio(project, "accept\nsave \"take two: final.json\"\n");
   INFO(r.output);
   CHECK(r.exit_code == 0);
@@ -77,7 +59,7 @@ TEST_CASE("studio: fields a script sets are saved by the next save, and autosave
   const fs::path dir = test::freshTempPath("studio_files_fields");
   fs::create_directories(dir);
   const fs::path project = dir / "p.json";
-  writeProject(project, std::nullopt);
+  test::writeRestTakeProject(project);
   auto r = runStudio(project, "prompt hello world\nspecies okapi\nsave\n");
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
@@ -110,7 +92,7 @@ TEST_CASE("studio: opening a project changes nothing in its draft, an auto lengt
     d.prompt = "a tiger walks";
     d.species = "tiger";
     d.frames = frames;  // 0: the length the model predicts; 82: not whole tokens
-    writeProject(project, d);
+    test::writeRestTakeProject(project, d);
     const std::string before = readFile(project);
     const auto r = runStudio(project, "frames-run 3\n");
     INFO(r.output);
@@ -129,7 +111,7 @@ TEST_CASE("studio: a project another studio has open is refused at start, and wr
   const fs::path dir = test::freshTempPath("studio_files_locked");
   fs::create_directories(dir);
   const fs::path project = dir / "p.json";
-  writeProject(project, std::nullopt);
+  test::writeRestTakeProject(project);
   const std::string before = readFile(project);
   {
     // As the first studio holds it (core/project_lock.h): this process here.
@@ -156,8 +138,8 @@ TEST_CASE("studio: a script's save onto another existing project needs 'replace'
   const fs::path dir = test::freshTempPath("studio_files_replace");
   fs::create_directories(dir);
   const fs::path project = dir / "p.json", other = dir / "other.json";
-  writeProject(project, std::nullopt);
-  writeProject(other, std::nullopt);
+  test::writeRestTakeProject(project);
+  test::writeRestTakeProject(other);
   const std::string other_before = readFile(other);
   test::CommandResult r = runStudio(project, "select 1\naccept\nsave other.json\n");
   CHECK(r.exit_code == 1);
@@ -177,7 +159,7 @@ TEST_CASE("studio: a script renames and deletes the selected take", "[studio]") 
   const fs::path dir = test::freshTempPath("studio_files_delete");
   fs::create_directories(dir);
   const fs::path project = dir / "p.json";
-  writeProject(project, std::nullopt);
+  test::writeRestTakeProject(project);
   test::CommandResult r = runStudio(project, "select 1\nrename the rest pose\nsave\n");
   INFO(r.output);
   CHECK(r.exit_code == 0);

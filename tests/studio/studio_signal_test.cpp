@@ -23,7 +23,7 @@
 #include "app/studio/quit_signals.h"
 #include "core/project_autosave.h"
 #include "core/project_file.h"
-#include "core/species_table.h"
+#include "rest_take_project.h"
 #include "test_paths.h"
 
 extern char** environ;
@@ -42,23 +42,6 @@ std::string readText(const fs::path& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
-}
-
-// A project of one imported take (the tiger's rest pose, 40 frames), status new, no draft.
-void writeProject(const fs::path& path) {
-  const Species& s = builtinSpecies().at("tiger");
-  const auto pose = restPose(s.plan, s.bones);
-  auto clip = std::make_shared<MotionClip>(40);
-  for (int t = 0; t < 40; ++t)
-    for (int j = 0; j < kNumJoints; ++j) clip->setJoint(t, j, pose[j]);
-  Project p;
-  Take take;
-  take.name = "rest";
-  take.origin = TakeOrigin::kImported;
-  take.species = "tiger";
-  take.motion = clip;
-  p.selected_take = p.add(std::move(take));
-  saveProject(path, p);
 }
 
 // The studio started in the background with `args`, stdout and stderr into `log`, the three
@@ -130,7 +113,7 @@ TEST_CASE("studio: SIGTERM, SIGINT and SIGHUP quit as closing the window does, a
     const fs::path project = dir / "p.json";
     const fs::path marker = dir / "marker.npy";
     const fs::path log = dir / "studio.log";
-    writeProject(project);
+    test::writeRestTakeProject(project);
     // Unsaved work (a take accepted, a prompt typed), then an export to see that the script got
     // that far, then frames that would run for hours.
     writeText(dir / "run.script", "select 1\naccept\nprompt a typed prompt nobody saved\nexport " +
