@@ -1,5 +1,5 @@
-// StudioController: the document and its undo history, generation and export jobs, the panels' draft
-// and Invent's preview. Saving, opening, the autosave and the project lock are in
+// StudioController: the document and its undo history, generation and export jobs, the panels'
+// draft and Invent's preview. Saving, opening, the autosave and the project lock are in
 // studio_controller_files.cpp.
 #include "ui/studio_controller.h"
 
